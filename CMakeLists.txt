@@ -1,0 +1,88 @@
+cmake_minimum_required(VERSION 3.20)
+project(isoink VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+    set(CMAKE_BUILD_TYPE Release)
+endif()
+
+option(ISOINK_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(ISOINK_BUILD_BENCH "Build the benchmarks" ON)
+
+find_package(glm REQUIRED)
+find_package(TBB REQUIRED)
+find_package(OpenImageIO REQUIRED)
+find_package(Imath REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(ZLIB REQUIRED)
+find_package(embree 3 REQUIRED)
+
+# Debian's OpenImageIO config names /usr/include/opencv4 even when OpenCV is absent.
+get_target_property(_oiio_inc OpenImageIO::OpenImageIO INTERFACE_INCLUDE_DIRECTORIES)
+if(_oiio_inc)
+    list(FILTER _oiio_inc EXCLUDE REGEX "opencv")
+    set_target_properties(OpenImageIO::OpenImageIO PROPERTIES INTERFACE_INCLUDE_DIRECTORIES "${_oiio_inc}")
+endif()
+
+# Teem's exported target points at Debian's build machine; find the library directly.
+find_library(TEEM_LIBRARY NAMES teem REQUIRED)
+find_path(TEEM_INCLUDE_DIR teem/nrrd.h REQUIRED)
+# Debian's NIfTI CMake config names files that do not exist; find the libraries directly.
+find_library(NIFTIIO_LIBRARY NAMES niftiio REQUIRED)
+find_library(ZNZ_LIBRARY NAMES znz REQUIRED)
+find_path(NIFTI_INCLUDE_DIR nifti1_io.h PATH_SUFFIXES nifti REQUIRED)
+
+add_library(isoink_core STATIC
+    src/core/camera.cpp
+    src/core/error.cpp
+    src/core/memory.cpp
+    src/volume/volume.cpp
+    src/volume/sample_type.cpp
+    src/volume/nan_policy.cpp
+    src/volume/nrrd_io.cpp
+    src/volume/nifti_reader.cpp
+    src/volume/metaimage_reader.cpp
+    src/volume/raw_reader.cpp
+    src/volume/load_volume.cpp
+    src/volume/phantoms.cpp
+    src/volume/volume_stats.cpp
+    src/volume/macrocells.cpp
+    src/surface/trilinear_roots.cpp
+    src/surface/crossings.cpp
+    src/render/film.cpp
+    src/render/shading.cpp
+    src/render/render.cpp
+    src/core/atomic_file.cpp
+    src/io/image_writer.cpp
+    src/io/report.cpp
+)
+target_include_directories(isoink_core PUBLIC src ${TEEM_INCLUDE_DIR} ${NIFTI_INCLUDE_DIR})
+target_link_libraries(isoink_core PUBLIC glm::glm TBB::tbb OpenImageIO::OpenImageIO Imath::Imath
+    nlohmann_json::nlohmann_json embree ${TEEM_LIBRARY} ${NIFTIIO_LIBRARY} ${ZNZ_LIBRARY} ZLIB::ZLIB)
+target_compile_options(isoink_core PRIVATE -Wall -Wextra)
+
+add_library(isoink_app STATIC
+    src/app/json_reader.cpp
+    src/app/scene.cpp
+    src/app/scene_overrides.cpp
+    src/app/render_pipeline.cpp
+    src/app/command_render.cpp
+    src/app/command_info.cpp
+    src/app/command_phantom.cpp
+)
+target_link_libraries(isoink_app PUBLIC isoink_core CLI11::CLI11)
+target_compile_options(isoink_app PRIVATE -Wall -Wextra)
+
+add_executable(isoink src/app/main.cpp)
+target_link_libraries(isoink PRIVATE isoink_app)
+
+if(ISOINK_BUILD_TESTS)
+    enable_testing()
+    add_subdirectory(tests)
+endif()
+if(ISOINK_BUILD_BENCH)
+    add_subdirectory(bench)
+endif()

@@ -1,0 +1,3 @@
+find_package(benchmark REQUIRED)
+add_executable(isoink_bench_render bench_render.cpp)
+target_link_libraries(isoink_bench_render PRIVATE isoink_app)

@@ -1,0 +1,152 @@
+#include "app/render_pipeline.h"
+
+#include <chrono>
+#include <cstdio>
+#include <map>
+#include <mutex>
+
+#include "core/error.h"
+#include "core/memory.h"
+#include "volume/macrocells.h"
+
+namespace isoink {
+namespace {
+
+// A bar on stderr that appears only for renders longer than half a second.
+class ProgressBar {
+public:
+    explicit ProgressBar(bool enabled) : enabled_(enabled), start_(std::chrono::steady_clock::now()) {}
+    ~ProgressBar() {
+        if (shown_) std::fprintf(stderr, "\r%60s\r", "");
+    }
+    void update(double fraction) {
+        if (!enabled_) return;
+        std::lock_guard<std::mutex> lock(mutex_);
+        const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+        const int percent = int(fraction * 100.0);
+        if (elapsed < 0.5 || percent == last_) return;
+        last_ = percent;
+        shown_ = true;
+        const int filled = percent * 40 / 100;
+        std::fprintf(stderr, "\rraycast [%.*s%*s] %3d%%", filled,
+                     "########################################", 40 - filled, "", percent);
+        std::fflush(stderr);
+    }
+
+private:
+    bool enabled_, shown_ = false;
+    int last_ = -1;
+    std::mutex mutex_;
+    std::chrono::steady_clock::time_point start_;
+};
+
+const char* method_name(IntersectMethod m) { return m == IntersectMethod::exact ? "exact" : "march"; }
+
+}  // namespace
+
+json scene_settings_json(const Scene& s) {
+    json j;
+    j["image"] = {{"width", s.image.width}, {"height", s.image.height}};
+    j["samples"] = s.render.samples;
+    j["seed"] = s.render.seed;
+    j["intersection"] = method_name(s.render.method);
+    if (s.render.method == IntersectMethod::march) j["step_mm"] = s.render.step_mm;
+    j["normal_kernel"] = "central differences, trilinear";
+    j["termination_alpha"] = s.render.termination_alpha;
+    j["max_crossings"] = s.render.max_crossings;
+    j["macrocell_cells"] = Macrocells::block_cells;
+    j["memory_limit_bytes"] = memory_limit_bytes();
+    json surfaces = json::array();
+    for (const SurfaceEntry& e : s.surfaces)
+        surfaces.push_back({{"volume", e.volume}, {"isovalue", e.isovalue}, {"opacity", e.opacity},
+                            {"first_crossing_only", e.first_crossing_only}, {"texture", e.texture}});
+    j["surfaces"] = surfaces;
+    return j;
+}
+
+Film render_scene(const Scene& scene, Report& report, const PipelineOptions& options) {
+    report.settings() = scene_settings_json(scene);
+    check_allocation(film_bytes(scene.image.width, scene.image.height),
+                     "image of " + std::to_string(scene.image.width) + "×" + std::to_string(scene.image.height) + " pixels");
+
+    // Only the volumes a surface uses are loaded.
+    std::map<std::string, const VolumeEntry*> entries;
+    for (const VolumeEntry& v : scene.volumes) entries[v.name] = &v;
+    std::map<std::string, Volume> volumes;
+    report.begin_stage("load");
+    json loaded = json::array();
+    for (const SurfaceEntry& s : scene.surfaces) {
+        if (volumes.count(s.volume)) continue;
+        const VolumeEntry& e = *entries.at(s.volume);
+        Volume v = e.phantom.empty() ? load_volume(e.file, e.load) : make_phantom(e.phantom, e.phantom_params);
+        loaded.push_back({{"name", e.name}, {"source", v.source}, {"dims", {v.dims().x, v.dims().y, v.dims().z}},
+                          {"type", sample_type_name(v.type())}, {"bytes", v.byte_count()}});
+        volumes.emplace(s.volume, std::move(v));
+    }
+    report.end_stage()["volumes"] = loaded;
+
+    report.begin_stage("macrocells");
+    std::map<std::string, Macrocells> blocks;
+    for (const auto& [name, v] : volumes) blocks.emplace(name, Macrocells(v));
+    report.end_stage()["block_cells"] = Macrocells::block_cells;
+
+    const std::string not_needed = "no surface texture or line drawing in this scene uses it";
+    for (const char* stage : {"marching_cubes", "curvature", "centres", "bvh", "lines", "visibility"})
+        report.skip_stage(stage, not_needed);
+
+    std::vector<SurfaceLayer> layers;
+    Box bounds{vec3(1e300), vec3(-1e300)};
+    for (const SurfaceEntry& s : scene.surfaces) {
+        SurfaceLayer l;
+        l.volume = &volumes.at(s.volume);
+        l.blocks = &blocks.at(s.volume);
+        l.isovalue = s.isovalue;
+        l.color = s.color;
+        l.opacity = s.opacity;
+        l.first_crossing_only = s.first_crossing_only;
+        layers.push_back(l);
+        // The camera frames where the surfaces can be, not the whole grid.
+        Box b;
+        if (l.blocks->surface_bounds(l.volume->grid(), l.isovalue, b)) {
+            bounds.lo = glm::min(bounds.lo, b.lo);
+            bounds.hi = glm::max(bounds.hi, b.hi);
+        }
+    }
+    if (bounds.lo.x > bounds.hi.x) {
+        std::fprintf(stderr, "isoink: warning: no isovalue lies within its volume's range; the image shows only the background\n");
+        bounds = layers.front().volume->grid().world_bounds();
+    }
+    const double aspect = double(scene.image.width) / scene.image.height;
+    const Camera camera(resolve_camera(scene.camera, bounds, aspect), scene.image.width, scene.image.height);
+    report.settings()["camera"] = {
+        {"projection", camera.spec().projection == Projection::perspective ? "perspective" : "orthographic"},
+        {"eye", {camera.spec().eye.x, camera.spec().eye.y, camera.spec().eye.z}},
+        {"target", {camera.spec().target.x, camera.spec().target.y, camera.spec().target.z}},
+        {"fov_deg", camera.spec().fov_deg}};
+
+    Film film(scene.image.width, scene.image.height);
+    RenderSettings settings = scene.render;
+    settings.serial = options.serial;
+    report.begin_stage("raycast");
+    RenderCounters c;
+    {
+        ProgressBar bar(options.progress);
+        c = render(layers, camera, scene.shading, settings, film, [&](double f) { bar.update(f); });
+    }
+    json& st = report.end_stage();
+    st["rays"] = c.rays;
+    st["hits"] = c.hits;
+    st["cells_visited"] = c.cells;
+    st["blocks_visited"] = c.blocks;
+    st["blocks_skipped"] = c.blocks_skipped;
+    if (settings.method == IntersectMethod::march) st["field_samples"] = c.samples;
+    st["zero_gradient_normals"] = c.zero_gradient_normals;
+    st["early_terminations"] = c.early_terminations;
+    st["rays_per_second"] = st["seconds"].get<double>() > 0 ? double(c.rays) / st["seconds"].get<double>() : 0.0;
+    if (c.zero_gradient_normals)
+        std::fprintf(stderr, "isoink: warning: %llu crossings had a zero gradient; their normals face the viewer\n",
+                     static_cast<unsigned long long>(c.zero_gradient_normals));
+    return film;
+}
+
+}  // namespace isoink

@@ -1,0 +1,25 @@
+// A scene turned into an image: plan the stages it needs, load its volumes, build what the
+// raycaster walks, render. Each stage is timed in the report; stages the scene does not need
+// are listed as skipped.
+#pragma once
+
+#include <memory>
+
+#include "app/scene.h"
+#include "io/report.h"
+#include "render/film.h"
+
+namespace isoink {
+
+struct PipelineOptions {
+    bool progress = false;  // a progress bar on stderr (the caller checks it is a terminal)
+    bool serial = false;
+};
+
+// Throws InputError for missing files, bad volumes or sizes over the memory limit.
+Film render_scene(const Scene& scene, Report& report, const PipelineOptions& options = {});
+
+// The error-relevant settings of a scene as the report states them.
+json scene_settings_json(const Scene& scene);
+
+}  // namespace isoink

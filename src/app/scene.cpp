@@ -1,0 +1,225 @@
+#include "app/scene.h"
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "core/error.h"
+
+namespace isoink {
+namespace fs = std::filesystem;
+namespace {
+
+std::string resolve(const std::string& base_dir, const std::string& p) {
+    if (p.empty() || fs::path(p).is_absolute() || base_dir.empty()) return p;
+    return (fs::path(base_dir) / p).lexically_normal().string();
+}
+
+RawLayout parse_raw(JsonObject o) {
+    RawLayout r;
+    const vec4 dims = o.numbers("dims", 3, vec4(0.0), 1, 1 << 30);
+    for (int a = 0; a < 3; ++a) {
+        if (dims[a] != std::floor(dims[a])) o.fail("dims", "three positive integers");
+        r.dims[a] = int(dims[a]);
+    }
+    if (!o.has("dims")) o.fail("dims", "three positive integers");
+    const std::string type = o.string_required("type");
+    if (!parse_sample_type(type, r.type))
+        o.fail("type", "one of uint8, int8, uint16, int16, uint32, int32, float32, float64");
+    r.spacing = vec3(o.numbers("spacing", 3, vec4(1.0), 1e-9, 1e9));
+    r.origin = vec3(o.numbers("origin", 3, vec4(0.0)));
+    const std::string order = o.string("byte_order", "little");
+    if (order != "little" && order != "big") o.fail("byte_order", "\"little\" or \"big\"");
+    r.big_endian = order == "big";
+    r.header_bytes = std::uint64_t(o.number("header_bytes", 0, 0, 1e15));
+    o.finish();
+    return r;
+}
+
+VolumeEntry parse_volume(JsonObject o, const std::string& name, const std::string& base_dir) {
+    VolumeEntry v;
+    v.name = name;
+    if (o.has("nan")) {
+        const json& n = o.raw("nan");
+        if (n.is_string() && n.get<std::string>() == "error") {
+            v.load.nan.replace = false;
+        } else if (n.is_number() && std::isfinite(n.get<double>())) {
+            v.load.nan.replace = true;
+            v.load.nan.replacement = n.get<double>();
+        } else {
+            o.fail("nan", "\"error\" or a finite replacement value");
+        }
+    }
+    const bool has_file = o.has("file"), has_phantom = o.has("phantom");
+    if (has_file == has_phantom) o.fail("file", "exactly one of \"file\" or \"phantom\"");
+    if (has_file) {
+        v.file = resolve(base_dir, o.string_required("file"));
+        if (o.has("raw")) v.load.raw = parse_raw(o.object("raw"));
+        o.finish();
+        return v;
+    }
+    v.phantom = o.string_required("phantom");
+    // Every other key is a phantom parameter; make_phantom rejects unknown ones.
+    for (auto it = o.value().begin(); it != o.value().end(); ++it) {
+        if (it.key() == "phantom" || it.key() == "nan") continue;
+        v.phantom_params[it.key()] = o.number_required(it.key());
+    }
+    o.finish();
+    return v;
+}
+
+SurfaceEntry parse_surface(JsonObject o, const std::vector<VolumeEntry>& volumes) {
+    SurfaceEntry s;
+    s.volume = o.string_required("volume");
+    bool found = false;
+    std::string names;
+    for (const VolumeEntry& v : volumes) {
+        found |= v.name == s.volume;
+        names += (names.empty() ? "" : ", ") + v.name;
+    }
+    if (!found) o.fail("volume", "the name of a volume in \"volumes\" (" + names + ")");
+    s.isovalue = o.number_required("isovalue");
+    s.color = vec3(o.numbers("color", 3, vec4(0.8), 0.0, 1.0));
+    s.opacity = o.number("opacity", 1.0, 0.0, 1.0);
+    s.first_crossing_only = o.boolean("first_crossing_only", false);
+    if (o.has("texture")) {
+        JsonObject t = o.object("texture");
+        s.texture = t.string_required("type");
+        if (s.texture != "none")
+            t.fail("type", "\"none\" (the stroke, spot and contour textures are not built yet)");
+        t.finish();
+    }
+    o.finish();
+    return s;
+}
+
+CameraEntry parse_camera(JsonObject o) {
+    CameraEntry c;
+    const std::string projection = o.string("projection", "perspective");
+    if (projection == "orthographic") c.projection = Projection::orthographic;
+    else if (projection != "perspective") o.fail("projection", "\"perspective\" or \"orthographic\"");
+    c.fov_deg = o.number("fov_deg", 30.0, 0.1, 170.0);
+    if (o.has("height_mm")) c.height_mm = o.number_required("height_mm", 1e-6, 1e9);
+    const bool orbit = o.has("orbit"), explicit_eye = o.has("eye");
+    if (orbit && explicit_eye) o.fail("eye", "either \"orbit\" or \"eye\"/\"target\", not both");
+    if (explicit_eye) {
+        c.orbit = false;
+        c.eye = vec3(o.numbers("eye", 3, vec4(0.0)));
+        c.target = vec3(o.numbers("target", 3, vec4(0.0)));
+        if (!o.has("target")) o.fail("target", "the point the camera looks at, [x, y, z] in mm");
+        c.up = vec3(o.numbers("up", 3, vec4(0, 0, 1, 0)));
+    } else if (orbit) {
+        JsonObject b = o.object("orbit");
+        c.azimuth_deg = b.number("azimuth_deg", 30.0, -1e6, 1e6);
+        c.elevation_deg = b.number("elevation_deg", 20.0, -90.0, 90.0);
+        if (b.has("distance_mm")) c.distance_mm = b.number_required("distance_mm", 1e-6, 1e9);
+        if (b.has("center")) c.center = vec3(b.numbers("center", 3, vec4(0.0)));
+        b.finish();
+    }
+    o.finish();
+    return c;
+}
+
+void parse_image(JsonObject o, Scene& s) {
+    s.image.width = o.integer("width", 800, 1, 32768);
+    s.image.height = o.integer("height", s.image.width, 1, 32768);
+    s.render.samples = o.integer("samples", 4, 1, 4096);
+    s.render.seed = std::uint64_t(o.number("seed", 1, 0, 9007199254740992.0));
+    s.render.background = fvec4(o.numbers("background", 4, vec4(1.0), 0.0, 1.0));
+    o.finish();
+}
+
+void parse_render(JsonObject o, Scene& s) {
+    const std::string method = o.string("method", "exact");
+    if (method == "march") s.render.method = IntersectMethod::march;
+    else if (method != "exact") o.fail("method", "\"exact\" or \"march\"");
+    s.render.step_mm = o.number("step_mm", 0.5, 1e-4, 1e6);
+    s.render.max_crossings = o.integer("max_crossings", 64, 1, 4096);
+    s.render.termination_alpha = o.number("termination_alpha", 0.995, 0.5, 1.0);
+    o.finish();
+}
+
+void parse_shading(JsonObject o, ShadingParams& p) {
+    p.ambient = o.number("ambient", p.ambient, 0.0, 10.0);
+    p.diffuse = o.number("diffuse", p.diffuse, 0.0, 10.0);
+    p.specular = o.number("specular", p.specular, 0.0, 10.0);
+    p.shininess = o.number("shininess", p.shininess, 1.0, 10000.0);
+    p.headlight = o.number("headlight", p.headlight, 0.0, 10.0);
+    o.finish();
+}
+
+}  // namespace
+
+json read_scene_json(const std::string& path) {
+    std::ifstream in(path);
+    if (!in) throw InputError(path + ": cannot open the scene file");
+    try {
+        return json::parse(in, nullptr, true, /*ignore_comments=*/true);
+    } catch (const json::parse_error& e) {
+        throw InputError(path + ": not valid JSON: " + e.what());
+    }
+}
+
+Scene parse_scene(const json& doc, const std::string& context, const std::string& base_dir) {
+    Scene s;
+    s.path = context;
+    JsonObject top(doc, context, "");
+    {
+        JsonObject vols = top.object("volumes");
+        if (vols.value().empty()) top.fail("volumes", "at least one named volume");
+        for (auto it = vols.value().begin(); it != vols.value().end(); ++it)
+            s.volumes.push_back(parse_volume(vols.object(it.key()), it.key(), base_dir));
+        vols.finish();
+    }
+    const json& surfaces = top.array("surfaces");
+    if (surfaces.empty()) top.fail("surfaces", "at least one surface");
+    for (std::size_t i = 0; i < surfaces.size(); ++i)
+        s.surfaces.push_back(parse_surface(JsonObject(surfaces[i], context, "surfaces[" + std::to_string(i) + "]"), s.volumes));
+    if (top.has("camera")) s.camera = parse_camera(top.object("camera"));
+    if (top.has("image")) parse_image(top.object("image"), s);
+    else s.render.samples = 4;
+    if (top.has("render")) parse_render(top.object("render"), s);
+    if (top.has("shading")) parse_shading(top.object("shading"), s.shading);
+    if (top.has("lights")) {
+        const json& lights = top.array("lights");
+        for (std::size_t i = 0; i < lights.size(); ++i) {
+            JsonObject l(lights[i], context, "lights[" + std::to_string(i) + "]");
+            DirectionalLight d;
+            d.toward = vec3(l.numbers("direction", 3, vec4(0, -1, 1, 0)));
+            if (!(glm::length(d.toward) > 0.0)) l.fail("direction", "a non-zero vector toward the light");
+            d.intensity = l.number("intensity", 0.5, 0.0, 10.0);
+            l.finish();
+            s.shading.lights.push_back(d);
+        }
+    }
+    s.output = resolve(base_dir, top.string("output", ""));
+    top.finish();
+    return s;
+}
+
+CameraSpec resolve_camera(const CameraEntry& c, const Box& bounds, double aspect) {
+    CameraSpec spec;
+    spec.projection = c.projection;
+    spec.fov_deg = c.fov_deg;
+    const double radius = 0.5 * glm::length(bounds.extent());
+    // Fit the bounding sphere in the narrower of the two image directions.
+    const double fit = aspect < 1.0 ? 1.0 / aspect : 1.0;
+    spec.height_mm = c.height_mm.value_or(2.1 * radius * fit);
+    if (c.orbit) {
+        const vec3 center = c.center.value_or(bounds.center());
+        double half = glm::radians(c.fov_deg) * 0.5;
+        if (aspect < 1.0) half = std::atan(std::tan(half) * aspect);
+        const double distance = c.distance_mm.value_or(1.05 * radius / std::sin(half));
+        spec.eye = orbit_eye(center, c.azimuth_deg, c.elevation_deg, distance);
+        spec.target = center;
+        spec.up = vec3(0.0, 0.0, 1.0);
+    } else {
+        spec.eye = c.eye;
+        spec.target = c.target;
+        spec.up = c.up;
+    }
+    return spec;
+}
+
+}  // namespace isoink

@@ -1,0 +1,72 @@
+// A scene file (JSON, shaped as in DESIGN.md and documented key by key in docs/scene.md) turned
+// into settings structs. Paths are resolved relative to the scene file.
+#pragma once
+
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "app/json_reader.h"
+#include "core/camera.h"
+#include "render/render.h"
+#include "render/shading.h"
+#include "volume/load_volume.h"
+#include "volume/phantoms.h"
+
+namespace isoink {
+
+struct VolumeEntry {
+    std::string name;
+    std::string file;                    // resolved path; empty for a phantom
+    std::string phantom;                 // phantom name; empty for a file
+    PhantomParams phantom_params;
+    LoadOptions load;
+};
+
+struct SurfaceEntry {
+    std::string volume;
+    double isovalue = 0.0;
+    vec3 color{0.8};
+    double opacity = 1.0;
+    bool first_crossing_only = false;
+    std::string texture = "none";
+};
+
+struct CameraEntry {
+    Projection projection = Projection::perspective;
+    bool orbit = true;
+    double azimuth_deg = 30.0, elevation_deg = 20.0;
+    std::optional<double> distance_mm;   // default: fits the volumes' bounding sphere
+    std::optional<vec3> center;          // default: the centre of the volumes' bounds
+    vec3 eye{0.0}, target{0.0}, up{0.0, 0.0, 1.0};
+    double fov_deg = 30.0;
+    std::optional<double> height_mm;     // orthographic; default fits the bounding sphere
+};
+
+struct ImageEntry {
+    int width = 800, height = 800;
+};
+
+struct Scene {
+    std::string path;  // the scene file, for messages ("" for a flag-only scene)
+    std::vector<VolumeEntry> volumes;
+    std::vector<SurfaceEntry> surfaces;
+    CameraEntry camera;
+    ImageEntry image;
+    RenderSettings render;
+    ShadingParams shading;
+    std::string output;  // resolved path; may be empty
+};
+
+// Parses a scene document. `context` names it in messages; `base_dir` resolves relative paths.
+// Throws InputError naming the JSON path of any unknown key, wrong type or value out of range.
+Scene parse_scene(const json& doc, const std::string& context, const std::string& base_dir);
+
+// Reads and parses a scene file; a syntax error names the file, line and column.
+json read_scene_json(const std::string& path);
+
+// The camera of a scene, given the world bounds of what it shows.
+CameraSpec resolve_camera(const CameraEntry& camera, const Box& bounds, double aspect);
+
+}  // namespace isoink

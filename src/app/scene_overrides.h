@@ -1,0 +1,15 @@
+// `--set key.path=value` overrides applied to a scene document before it is parsed.
+// Paths use dots and [n] (or .n) for array elements: camera.fov_deg, surfaces[0].isovalue.
+// The value is read as JSON when it parses (25, true, [1,0,0]), otherwise as a string.
+#pragma once
+
+#include <string>
+
+#include "app/json_reader.h"
+
+namespace isoink {
+
+// Throws UsageError for a malformed assignment or an array index out of range.
+void apply_override(json& doc, const std::string& assignment);
+
+}  // namespace isoink

@@ -1,0 +1,18 @@
+// Writes a film through OpenImageIO, atomically, the format chosen by extension:
+// .png → 8-bit sRGB RGBA (straight alpha); .exr → float RGBA (premultiplied, linear) + Z + id;
+// .tif/.tiff → 16-bit sRGB RGBA.
+#pragma once
+
+#include <string>
+
+#include "render/film.h"
+
+namespace isoink {
+
+// Throws InputError for an unknown extension or a failed write; leaves no partial file.
+void write_image(const Film& film, const std::string& path);
+
+// sRGB encoding of a linear value in [0, 1].
+double linear_to_srgb(double v);
+
+}  // namespace isoink

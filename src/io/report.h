@@ -1,0 +1,36 @@
+// The render report: each stage with its wall time, counters, and whether it was skipped; the
+// settings used; peak memory. Written as JSON (shape in DESIGN.md).
+#pragma once
+
+#include <chrono>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+namespace isoink {
+
+class Report {
+public:
+    // Starts timing a stage; call end_stage() with its counters when done.
+    void begin_stage(const std::string& name);
+    nlohmann::json& end_stage();
+    void skip_stage(const std::string& name, const std::string& reason);
+
+    nlohmann::json& settings() { return settings_; }
+    nlohmann::json& extra() { return extra_; }
+    double stage_seconds(const std::string& name) const;
+    bool has_stage(const std::string& name, bool* skipped = nullptr) const;
+
+    nlohmann::json to_json() const;
+    // Atomic write; throws InputError on failure.
+    void write(const std::string& path) const;
+
+private:
+    std::vector<nlohmann::json> stages_;
+    std::string open_;
+    std::chrono::steady_clock::time_point start_;
+    nlohmann::json settings_ = nlohmann::json::object();
+    nlohmann::json extra_ = nlohmann::json::object();
+};
+
+}  // namespace isoink

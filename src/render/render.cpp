@@ -1,0 +1,190 @@
+#include "render/render.h"
+
+#include <tbb/blocked_range2d.h>
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+
+#include "volume/voxel_view.h"
+
+namespace isoink {
+namespace {
+
+std::uint64_t mix64(std::uint64_t z) {
+    z += 0x9E3779B97F4A7C15ull;
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+    return z ^ (z >> 31);
+}
+
+double unit(std::uint64_t h) { return double(h >> 11) * (1.0 / 9007199254740992.0); }
+
+// Per-tile scratch: crossings of every surface for one ray, then merged.
+struct Scratch {
+    std::vector<SurfaceHit> hits, merged;
+};
+
+struct SampleResult {
+    vec4 rgba{0.0};  // premultiplied
+    double depth = -1.0;
+    int id = -1;
+};
+
+vec3 surface_normal(const SurfaceLayer& s, const SurfaceHit& h, const Ray& ray, RenderCounters& c) {
+    const vec3 g_index = dispatch_sample_type(s.volume->type(), [&](auto tag) {
+        using T = std::remove_const_t<std::remove_pointer_t<decltype(tag)>>;
+        return VoxelView<T>(*s.volume).gradient(h.p_index);
+    });
+    const vec3 g = s.volume->grid().gradient_to_world(g_index);
+    const double len = glm::length(g);
+    if (!(len > 1e-30) || !std::isfinite(len)) {
+        ++c.zero_gradient_normals;
+        return -ray.dir;
+    }
+    return -g / len;
+}
+
+SampleResult trace(const std::vector<SurfaceLayer>& surfaces, const ShadingParams& shading,
+                   const RenderSettings& settings, const Ray& ray, Scratch& scratch,
+                   RenderCounters& counters) {
+    ++counters.rays;
+    const int n_surf = int(surfaces.size());
+    const int cap = settings.max_crossings;
+    scratch.merged.clear();
+    double t_limit = 1e300;
+    CrossingCounters cc;
+    // Opaque surfaces first: their nearest crossing bounds every other search.
+    for (int pass = 0; pass < 2; ++pass)
+        for (int i = 0; i < n_surf; ++i) {
+            const SurfaceLayer& s = surfaces[i];
+            const bool opaque = s.opacity >= 1.0;
+            if (opaque != (pass == 0)) continue;
+            double t0 = 0.0, t1 = t_limit;
+            if (!clip_ray_to_box(ray, s.volume->grid().world_bounds(), t0, t1)) continue;
+            const IsoTracer tracer(*s.volume, *s.blocks, s.isovalue);
+            const int want = (opaque || s.first_crossing_only) ? 1 : cap;
+            std::span<SurfaceHit> out(scratch.hits.data(), std::size_t(want));
+            const int n = settings.method == IntersectMethod::exact
+                              ? tracer.find_crossings(ray, t0, t1, out, cc)
+                              : tracer.march_crossings(ray, t0, t1, settings.step_mm, out, cc);
+            for (int k = 0; k < n; ++k) {
+                out[k].surface = i;
+                scratch.merged.push_back(out[k]);
+            }
+            if (opaque && n > 0) t_limit = std::min(t_limit, out[0].t_world);
+        }
+    counters.cells += cc.cells;
+    counters.blocks += cc.blocks;
+    counters.blocks_skipped += cc.blocks_skipped;
+    counters.samples += cc.samples;
+    auto& m = scratch.merged;
+    std::sort(m.begin(), m.end(), [](const SurfaceHit& a, const SurfaceHit& b) {
+        return a.t_world != b.t_world ? a.t_world < b.t_world : a.surface < b.surface;
+    });
+    SampleResult r;
+    double alpha = 0.0;
+    vec3 color(0.0);
+    for (const SurfaceHit& h : m) {
+        if (h.t_world > t_limit) break;
+        const SurfaceLayer& s = surfaces[h.surface];
+        if (r.id < 0) {
+            r.id = h.surface;
+            r.depth = h.t_world;
+        }
+        ++counters.hits;
+        const vec3 n = surface_normal(s, h, ray, counters);
+        const vec3 c = shade(shading, s.color, n, -ray.dir);
+        const double a = std::clamp(s.opacity, 0.0, 1.0);
+        color += (1.0 - alpha) * a * c;
+        alpha += (1.0 - alpha) * a;
+        if (alpha >= settings.termination_alpha) {
+            ++counters.early_terminations;
+            break;
+        }
+    }
+    // The background shows through what the surfaces leave.
+    const vec4 bg(settings.background);
+    const double bg_a = std::clamp(bg.a, 0.0, 1.0);
+    color += (1.0 - alpha) * bg_a * vec3(bg);
+    const double total_alpha = alpha + (1.0 - alpha) * bg_a;
+    r.rgba = vec4(color, total_alpha);
+    return r;
+}
+
+}  // namespace
+
+void RenderCounters::add(const RenderCounters& o) {
+    rays += o.rays;
+    hits += o.hits;
+    cells += o.cells;
+    blocks += o.blocks;
+    blocks_skipped += o.blocks_skipped;
+    samples += o.samples;
+    zero_gradient_normals += o.zero_gradient_normals;
+    early_terminations += o.early_terminations;
+}
+
+vec2 sample_offset(int x, int y, int index, int samples, std::uint64_t seed) {
+    if (samples <= 1) return vec2(0.5);
+    const int cols = int(std::ceil(std::sqrt(double(samples))));
+    const int rows = (samples + cols - 1) / cols;
+    const std::uint64_t h = mix64(mix64(mix64(seed) ^ std::uint64_t(std::uint32_t(x))) ^
+                                  (std::uint64_t(std::uint32_t(y)) << 20) ^ std::uint64_t(index) << 42);
+    const double jx = unit(h), jy = unit(mix64(h));
+    return vec2((index % cols + jx) / cols, (index / cols + jy) / rows);
+}
+
+RenderCounters render(const std::vector<SurfaceLayer>& surfaces, const Camera& camera,
+                      const ShadingParams& shading, const RenderSettings& settings, Film& film,
+                      const std::function<void(double)>& progress) {
+    tbb::enumerable_thread_specific<RenderCounters> counters;
+    const int tile = 16;
+    const int tiles_total = ((film.width() + tile - 1) / tile) * ((film.height() + tile - 1) / tile);
+    std::atomic<int> tiles_done{0};
+    const int samples = std::max(1, settings.samples);
+    auto render_tile = [&](const tbb::blocked_range2d<int>& range) {
+        RenderCounters& c = counters.local();
+        Scratch scratch;
+        scratch.hits.resize(std::size_t(std::max(1, settings.max_crossings)));
+        scratch.merged.reserve(surfaces.size() * 8);
+        for (int y = range.rows().begin(); y < range.rows().end(); ++y)
+            for (int x = range.cols().begin(); x < range.cols().end(); ++x) {
+                vec4 sum(0.0);
+                double depth = -1.0;
+                int id = -1;
+                for (int s = 0; s < samples; ++s) {
+                    const vec2 o = sample_offset(x, y, s, samples, settings.seed);
+                    const SampleResult r =
+                        trace(surfaces, shading, settings, camera.ray(x + o.x, y + o.y), scratch, c);
+                    sum += r.rgba;
+                    if (r.id >= 0 && (depth < 0.0 || r.depth < depth)) {
+                        depth = r.depth;
+                        id = r.id;
+                    }
+                }
+                film.rgba(x, y) = fvec4(sum / double(samples));
+                film.depth(x, y) = depth < 0.0 ? 0.0f : float(depth);
+                film.surface_id(x, y) = float(id);
+            }
+        const int done = ++tiles_done;
+        if (progress) progress(double(done) / tiles_total);
+    };
+    const tbb::blocked_range2d<int> all(0, film.height(), tile, 0, film.width(), tile);
+    if (settings.serial) {
+        // The same tiles in order: each pixel's value depends only on its own samples anyway.
+        for (int y0 = 0; y0 < film.height(); y0 += tile)
+            for (int x0 = 0; x0 < film.width(); x0 += tile)
+                render_tile(tbb::blocked_range2d<int>(y0, std::min(y0 + tile, film.height()), tile,
+                                                      x0, std::min(x0 + tile, film.width()), tile));
+    } else {
+        tbb::parallel_for(all, render_tile, tbb::simple_partitioner());
+    }
+    RenderCounters total;
+    counters.combine_each([&](const RenderCounters& c) { total.add(c); });
+    return total;
+}
+
+}  // namespace isoink

@@ -1,0 +1,29 @@
+// Blinn–Phong shading with a headlight and optional directional lights, two-sided: the normal is
+// turned toward the viewer, so transparent surfaces look the same from either side.
+#pragma once
+
+#include <vector>
+
+#include "core/math.h"
+
+namespace isoink {
+
+struct DirectionalLight {
+    vec3 toward{0.0, -1.0, 1.0};  // world direction from the surface toward the light
+    double intensity = 0.5;
+};
+
+struct ShadingParams {
+    double ambient = 0.25;
+    double diffuse = 0.7;
+    double specular = 0.25;
+    double shininess = 40.0;
+    double headlight = 1.0;  // intensity of the light at the eye
+    std::vector<DirectionalLight> lights;
+};
+
+// Colour of a surface point: `normal` unit, `view` unit from the point toward the eye.
+// Linear RGB; never NaN for unit inputs.
+vec3 shade(const ShadingParams& params, const vec3& color, vec3 normal, const vec3& view);
+
+}  // namespace isoink

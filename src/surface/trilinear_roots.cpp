@@ -1,0 +1,110 @@
+#include "surface/trilinear_roots.h"
+
+#include <cmath>
+
+#include "volume/voxel_view.h"
+
+namespace isoink {
+namespace {
+
+double value_at(const CellSegment& seg, double s) {
+    vec3 u = seg.entry + s * seg.dir;
+    u = glm::clamp(u, vec3(0.0), vec3(1.0));
+    return VoxelView<float>::trilinear(seg.v, u);
+}
+
+double cubic(const double c[4], double s) { return ((c[3] * s + c[2]) * s + c[1]) * s + c[0]; }
+double cubic_slope(const double c[4], double s) { return (3.0 * c[3] * s + 2.0 * c[2]) * s + c[1]; }
+
+// Roots of the derivative 3 c3 s² + 2 c2 s + c1 strictly inside (0, s_max), ascending.
+int derivative_roots(const double c[4], double s_max, double out[2]) {
+    const double a = 3.0 * c[3], b = 2.0 * c[2], cc = c[1];
+    double r[2];
+    int n = 0;
+    const double scale = std::abs(a) * s_max + std::abs(b);
+    if (std::abs(a) * s_max <= 1e-14 * (scale + std::abs(cc) / s_max)) {
+        if (b != 0.0) r[n++] = -cc / b;
+    } else {
+        const double disc = b * b - 4.0 * a * cc;
+        if (disc >= 0.0) {
+            // The stable pair: q = −(b + sign(b)√disc)/2, roots q/a and cc/q.
+            const double q = -0.5 * (b + std::copysign(std::sqrt(disc), b));
+            r[n++] = q / a;
+            if (q != 0.0) r[n++] = cc / q;
+        }
+    }
+    int m = 0;
+    for (int i = 0; i < n; ++i)
+        if (r[i] > 0.0 && r[i] < s_max && std::isfinite(r[i])) out[m++] = r[i];
+    if (m == 2 && out[0] > out[1]) std::swap(out[0], out[1]);
+    return m;
+}
+
+// The root in (lo, hi], where sign(lo) = lo_positive ≠ sign(hi). Bisection on the robust sign for
+// a fixed number of steps, then one Newton step on the cubic kept inside the final bracket.
+double refine(const CellSegment& seg, const double c[4], double lo, double hi, bool lo_positive) {
+    for (int it = 0; it < 40 && hi - lo > 1e-12 * seg.s_max; ++it) {
+        const double mid = 0.5 * (lo + hi);
+        if ((value_at(seg, mid) >= 0.0) == lo_positive) lo = mid;
+        else hi = mid;
+    }
+    double s = 0.5 * (lo + hi);
+    const double slope = cubic_slope(c, s);
+    if (slope != 0.0) {
+        const double step = s - cubic(c, s) / slope;
+        if (step >= lo && step <= hi) s = step;
+    }
+    return s;
+}
+
+}  // namespace
+
+void cell_cubic(const CellSegment& seg, double c[4]) {
+    c[0] = c[1] = c[2] = c[3] = 0.0;
+    // Each corner weight is a product of three linear factors (a + b s) along the ray.
+    const vec3& e = seg.entry;
+    const vec3& d = seg.dir;
+    for (int n = 0; n < 8; ++n) {
+        const double ax = (n & 1) ? e.x : 1.0 - e.x, bx = (n & 1) ? d.x : -d.x;
+        const double ay = (n & 2) ? e.y : 1.0 - e.y, by = (n & 2) ? d.y : -d.y;
+        const double az = (n & 4) ? e.z : 1.0 - e.z, bz = (n & 4) ? d.z : -d.z;
+        const double v = seg.v[n];
+        c[0] += v * ax * ay * az;
+        c[1] += v * (bx * ay * az + ax * by * az + ax * ay * bz);
+        c[2] += v * (ax * by * bz + bx * ay * bz + bx * by * az);
+        c[3] += v * bx * by * bz;
+    }
+}
+
+int cell_roots(const CellSegment& seg, bool& positive, double roots[3], bool rising[3]) {
+    bool any_pos = false, any_neg = false;
+    for (int n = 0; n < 8; ++n) {
+        any_pos |= seg.v[n] >= 0.0;
+        any_neg |= seg.v[n] < 0.0;
+    }
+    if (!any_neg || !any_pos) {
+        positive = any_pos;
+        return 0;
+    }
+    double c[4];
+    cell_cubic(seg, c);
+    double breaks[4];
+    int nb = derivative_roots(c, seg.s_max, breaks);
+    breaks[nb++] = seg.s_max;
+    int count = 0;
+    double a = 0.0;
+    for (int i = 0; i < nb; ++i) {
+        const double b = breaks[i];
+        const bool b_positive = value_at(seg, b) >= 0.0;
+        if (b_positive != positive) {
+            roots[count] = refine(seg, c, a, b, positive);
+            if (rising) rising[count] = b_positive;
+            ++count;
+            positive = b_positive;
+        }
+        a = b;
+    }
+    return count;
+}
+
+}  // namespace isoink

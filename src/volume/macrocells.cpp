@@ -1,0 +1,72 @@
+#include "volume/macrocells.h"
+
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+
+#include "core/memory.h"
+
+namespace isoink {
+
+Macrocells::Macrocells(const Volume& volume) {
+    const ivec3 cells = glm::max(volume.dims() - 1, ivec3(0));
+    blocks_ = (cells + block_cells - 1) / block_cells;
+    const std::size_t count = std::size_t(blocks_.x) * blocks_.y * blocks_.z;
+    check_allocation(count * 2 * sizeof(double), volume.source + " macrocells");
+    lo_.assign(count, 0.0);
+    hi_.assign(count, 0.0);
+    if (count == 0) return;
+    dispatch_sample_type(volume.type(), [&](auto tag) {
+        using T = std::remove_const_t<std::remove_pointer_t<decltype(tag)>>;
+        const T* s = volume.samples<T>();
+        const ivec3 d = volume.dims();
+        tbb::parallel_for(0, blocks_.z, [&](int bz) {
+            for (int by = 0; by < blocks_.y; ++by)
+                for (int bx = 0; bx < blocks_.x; ++bx) {
+                    const ivec3 b(bx, by, bz);
+                    const ivec3 a = b * block_cells;
+                    const ivec3 e = glm::min(a + block_cells, d - 1);
+                    double lo = double(s[volume.linear_index(a.x, a.y, a.z)]), hi = lo;
+                    for (int k = a.z; k <= e.z; ++k)
+                        for (int j = a.y; j <= e.y; ++j) {
+                            const T* row = s + volume.linear_index(0, j, k);
+                            for (int i = a.x; i <= e.x; ++i) {
+                                const double v = double(row[i]);
+                                lo = std::min(lo, v);
+                                hi = std::max(hi, v);
+                            }
+                        }
+                    lo_[index(b)] = lo;
+                    hi_[index(b)] = hi;
+                }
+        });
+        return 0;
+    });
+}
+
+}  // namespace isoink
+
+namespace isoink {
+
+bool Macrocells::surface_bounds(const Grid& grid, double iso, Box& world) const {
+    ivec3 lo(blocks_), hi(-1);
+    for (int z = 0; z < blocks_.z; ++z)
+        for (int y = 0; y < blocks_.y; ++y)
+            for (int x = 0; x < blocks_.x; ++x)
+                if (spans(ivec3(x, y, z), iso)) {
+                    lo = glm::min(lo, ivec3(x, y, z));
+                    hi = glm::max(hi, ivec3(x, y, z));
+                }
+    if (hi.x < 0) return false;
+    const vec3 a = vec3(lo * block_cells);
+    const vec3 b = glm::min(vec3((hi + 1) * block_cells), vec3(grid.dims - 1));
+    world = Box{vec3(1e300), vec3(-1e300)};
+    for (int c = 0; c < 8; ++c) {
+        const vec3 w = grid.index_to_world(vec3((c & 1) ? b.x : a.x, (c & 2) ? b.y : a.y, (c & 4) ? b.z : a.z));
+        world.lo = glm::min(world.lo, w);
+        world.hi = glm::max(world.hi, w);
+    }
+    return true;
+}
+
+}  // namespace isoink

@@ -1,0 +1,37 @@
+// Min/max of the samples over blocks of cells, so ray walks skip blocks whose value range
+// excludes the isovalue. A block of B³ cells spans (B+1)³ samples (shared faces included).
+#pragma once
+
+#include <vector>
+
+#include "volume/volume.h"
+
+namespace isoink {
+
+class Macrocells {
+public:
+    static constexpr int block_cells = 8;
+
+    Macrocells() = default;
+    explicit Macrocells(const Volume& volume);
+
+    const ivec3& blocks() const { return blocks_; }
+    // True when block b's range contains `iso` (min ≤ iso ≤ max).
+    bool spans(const ivec3& b, double iso) const {
+        const std::size_t n = index(b);
+        return lo_[n] <= iso && iso <= hi_[n];
+    }
+    // World bounds of the blocks that span `iso` (where its surface can be); false when none do.
+    bool surface_bounds(const Grid& grid, double iso, Box& world) const;
+    double lo(const ivec3& b) const { return lo_[index(b)]; }
+    double hi(const ivec3& b) const { return hi_[index(b)]; }
+
+private:
+    std::size_t index(const ivec3& b) const {
+        return std::size_t(b.x) + std::size_t(blocks_.x) * (std::size_t(b.y) + std::size_t(blocks_.y) * b.z);
+    }
+    ivec3 blocks_{0};
+    std::vector<double> lo_, hi_;
+};
+
+}  // namespace isoink

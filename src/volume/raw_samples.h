@@ -1,0 +1,20 @@
+// Reading a block of samples from a file at an offset, in either byte order, optionally
+// zlib/gzip-compressed: shared by the raw and MetaImage readers.
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include "volume/volume.h"
+
+namespace isoink {
+
+// Fills volume's samples from `path` starting at byte `offset`. Throws InputError naming the
+// file when it holds fewer bytes than needed (checked before reading).
+void read_raw_samples(const std::string& path, std::uint64_t offset, bool big_endian,
+                      Volume& volume);
+// Same, for zlib or gzip-wrapped data of `compressed_bytes` (0: to the end of the file).
+void read_compressed_samples(const std::string& path, std::uint64_t offset,
+                             std::uint64_t compressed_bytes, bool big_endian, Volume& volume);
+
+}  // namespace isoink

@@ -1,0 +1,95 @@
+// Typed, non-owning access to a volume's samples for hot loops: corner values of a cell,
+// trilinear values and central-difference gradients in index space.
+#pragma once
+
+#include <cmath>
+#include <cstddef>
+
+#include "volume/volume.h"
+
+namespace isoink {
+
+// Corner order of a cell: bit 0 → +i, bit 1 → +j, bit 2 → +k.
+template <class T>
+class VoxelView {
+public:
+    explicit VoxelView(const Volume& v)
+        : s_(v.samples<T>()), d_(v.dims()), sy_(std::size_t(d_.x)), sz_(std::size_t(d_.x) * d_.y) {}
+
+    const ivec3& dims() const { return d_; }
+    double at(int i, int j, int k) const { return double(s_[i + sy_ * j + sz_ * k]); }
+
+    // The 8 corner samples of cell c (0 ≤ c < dims − 1).
+    void cell(const ivec3& c, double v[8]) const {
+        const T* p = s_ + c.x + sy_ * c.y + sz_ * c.z;
+        v[0] = double(p[0]);
+        v[1] = double(p[1]);
+        v[2] = double(p[sy_]);
+        v[3] = double(p[sy_ + 1]);
+        v[4] = double(p[sz_]);
+        v[5] = double(p[sz_ + 1]);
+        v[6] = double(p[sz_ + sy_]);
+        v[7] = double(p[sz_ + sy_ + 1]);
+    }
+
+    // The cell holding an index-space point, clamped to the volume; `local` gets the point's
+    // coordinates in that cell, in [0, 1]. Requires dims ≥ 2 on every axis.
+    ivec3 locate(const vec3& p_index, vec3& local) const {
+        ivec3 c;
+        for (int a = 0; a < 3; ++a) {
+            const double x = std::fmin(std::fmax(p_index[a], 0.0), double(d_[a] - 1));
+            c[a] = std::min(int(x), d_[a] - 2);
+            local[a] = x - c[a];
+        }
+        return c;
+    }
+
+    // Trilinear value at an index-space point (clamped to the volume).
+    double value(const vec3& p_index) const {
+        vec3 u;
+        double v[8];
+        cell(locate(p_index, u), v);
+        return trilinear(v, u);
+    }
+
+    // Central-difference gradient at a voxel (one-sided at the border), index units.
+    vec3 voxel_gradient(int i, int j, int k) const {
+        auto diff = [&](int a) {
+            ivec3 lo(i, j, k), hi(i, j, k);
+            lo[a] = std::max(lo[a] - 1, 0);
+            hi[a] = std::min(hi[a] + 1, d_[a] - 1);
+            if (hi[a] == lo[a]) return 0.0;
+            return (at(hi.x, hi.y, hi.z) - at(lo.x, lo.y, lo.z)) / double(hi[a] - lo[a]);
+        };
+        return vec3(diff(0), diff(1), diff(2));
+    }
+
+    // Central-difference gradients at the 8 corners, interpolated trilinearly (index units).
+    vec3 gradient(const vec3& p_index) const {
+        vec3 u;
+        const ivec3 c = locate(p_index, u);
+        vec3 g(0.0);
+        for (int n = 0; n < 8; ++n) {
+            const double w = ((n & 1) ? u.x : 1.0 - u.x) * ((n & 2) ? u.y : 1.0 - u.y) *
+                             ((n & 4) ? u.z : 1.0 - u.z);
+            g += w * voxel_gradient(c.x + (n & 1), c.y + ((n >> 1) & 1), c.z + ((n >> 2) & 1));
+        }
+        return g;
+    }
+
+    // Trilinear interpolation of corner values v at local coordinates u ∈ [0, 1]³, written as a
+    // convex combination so that one-signed corners give a value of the same sign.
+    static double trilinear(const double v[8], const vec3& u) {
+        const double x0 = v[0] + (v[1] - v[0]) * u.x, x1 = v[2] + (v[3] - v[2]) * u.x;
+        const double x2 = v[4] + (v[5] - v[4]) * u.x, x3 = v[6] + (v[7] - v[6]) * u.x;
+        const double y0 = x0 + (x1 - x0) * u.y, y1 = x2 + (x3 - x2) * u.y;
+        return y0 + (y1 - y0) * u.z;
+    }
+
+private:
+    const T* s_;
+    ivec3 d_;
+    std::size_t sy_, sz_;
+};
+
+}  // namespace isoink

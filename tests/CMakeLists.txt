@@ -1,0 +1,21 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+add_executable(isoink_tests
+    test_util.cpp
+    core_camera_test.cpp
+    volume_readers_test.cpp
+    volume_phantoms_test.cpp
+    surface_roots_test.cpp
+    surface_crossings_test.cpp
+    render_test.cpp
+    app_scene_test.cpp
+    app_cli_test.cpp
+    real_data_test.cpp
+)
+target_link_libraries(isoink_tests PRIVATE isoink_app GTest::gtest GTest::gtest_main)
+target_compile_definitions(isoink_tests PRIVATE
+    ISOINK_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    ISOINK_BINARY="$<TARGET_FILE:isoink>")
+add_dependencies(isoink_tests isoink)
+gtest_discover_tests(isoink_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
