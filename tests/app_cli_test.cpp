@@ -1,1 +1,84 @@
+// The command line end to end: exit codes, messages, no output left by a failed run, --help.
 #include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "test_util.h"
+
+namespace isoink {
+namespace {
+namespace fs = std::filesystem;
+
+TEST(Cli, HelpOnEverySubcommand) {
+    for (const char* sub : {"", "render ", "info ", "phantom "}) {
+        const auto r = test::run_isoink(std::string(sub) + "--help");
+        EXPECT_EQ(r.exit_code, 0) << sub;
+        EXPECT_NE(r.out.find("Usage"), std::string::npos) << sub << r.out;
+    }
+}
+
+TEST(Cli, BadCommandLinesExitWithTwo) {
+    EXPECT_EQ(test::run_isoink("").exit_code, 2);
+    EXPECT_EQ(test::run_isoink("frobnicate").exit_code, 2);
+    EXPECT_EQ(test::run_isoink("render --threads 0 x.json").exit_code, 2);
+    EXPECT_EQ(test::run_isoink("render").exit_code, 2);
+    EXPECT_EQ(test::run_isoink("--max-memory lots info x.nrrd").exit_code, 2);
+}
+
+TEST(Cli, PhantomInfoAndQuickLookRender) {
+    const std::string dir = test::scratch_dir("cli");
+    auto r = test::run_isoink("phantom dose -p size=40 -o " + dir + "/dose.nrrd");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_TRUE(fs::exists(dir + "/dose.nrrd"));
+    EXPECT_TRUE(fs::exists(dir + "/dose_target.nrrd"));
+    r = test::run_isoink("info " + dir + "/dose.nrrd");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_NE(r.out.find("40 x 40 x 40"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("float32"), std::string::npos);
+    r = test::run_isoink("render --volume " + dir + "/dose.nrrd --iso 30 --iso 57 --set image.width=48 "
+                         "--set image.height=40 -o " + dir + "/q.png --report " + dir + "/q.json");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_TRUE(fs::exists(dir + "/q.png"));
+    EXPECT_TRUE(fs::exists(dir + "/q.json"));
+    r = test::run_isoink("render --volume " + dir + "/dose.nrrd --iso 30 --set image.width=16 -o " + dir + "/q.exr");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_TRUE(fs::exists(dir + "/q.exr"));
+}
+
+TEST(Cli, FailedRunsExitWithOneAndLeaveNoOutput) {
+    const std::string dir = test::scratch_dir("cli_fail");
+    // Missing volume.
+    auto r = test::run_isoink("render --volume " + dir + "/none.nrrd --iso 1 -o " + dir + "/x.png");
+    EXPECT_EQ(r.exit_code, 1);
+    EXPECT_NE(r.err.find("none.nrrd: no such file"), std::string::npos) << r.err;
+    // Unknown key in a scene file.
+    test::write_text(dir + "/s.json", R"({"volumes": {"s": {"phantom": "sphere", "size": 8}},
+        "surfaces": [{"volume": "s", "isovalue": 0, "opacty": 0.5}]})");
+    r = test::run_isoink("render " + dir + "/s.json -o " + dir + "/x.png");
+    EXPECT_EQ(r.exit_code, 1);
+    EXPECT_NE(r.err.find("surfaces[0].opacty: unknown key"), std::string::npos) << r.err;
+    // An absurd image size against a small memory limit.
+    test::write_text(dir + "/t.json", R"({"volumes": {"s": {"phantom": "sphere", "size": 8}},
+        "surfaces": [{"volume": "s", "isovalue": 0}], "image": {"width": 30000, "height": 30000}})");
+    r = test::run_isoink("--max-memory 1G render " + dir + "/t.json -o " + dir + "/x.png");
+    EXPECT_EQ(r.exit_code, 1);
+    EXPECT_NE(r.err.find("memory limit"), std::string::npos) << r.err;
+    // Syntax error in the JSON names the file.
+    test::write_text(dir + "/u.json", "{ \"volumes\": ");
+    r = test::run_isoink("render " + dir + "/u.json -o " + dir + "/x.png");
+    EXPECT_EQ(r.exit_code, 1);
+    EXPECT_NE(r.err.find("u.json: not valid JSON"), std::string::npos) << r.err;
+    // Unknown image extension.
+    test::write_text(dir + "/v.json", R"({"volumes": {"s": {"phantom": "sphere", "size": 8}},
+        "surfaces": [{"volume": "s", "isovalue": 0}], "image": {"width": 8}})");
+    r = test::run_isoink("render " + dir + "/v.json -o " + dir + "/x.bmpx");
+    EXPECT_EQ(r.exit_code, 1);
+    // Nothing was left behind, not even a temporary file.
+    for (const auto& e : fs::directory_iterator(dir)) {
+        const std::string name = e.path().filename().string();
+        EXPECT_TRUE(name.ends_with(".json")) << "left behind: " << name;
+    }
+}
+
+}  // namespace
+}  // namespace isoink

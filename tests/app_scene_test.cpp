@@ -1,1 +1,136 @@
+// Scene files: every key checked, errors that name the JSON path, overrides, the skipped stages
+// the report lists.
 #include <gtest/gtest.h>
+
+#include "app/render_pipeline.h"
+#include "app/scene.h"
+#include "app/scene_overrides.h"
+#include "core/error.h"
+#include "test_util.h"
+
+namespace isoink {
+namespace {
+
+json small_scene() {
+    return json::parse(R"({
+      "volumes": { "s": { "phantom": "sphere", "size": 24, "extent_mm": 24, "radius_mm": 8 } },
+      "surfaces": [ { "volume": "s", "isovalue": 0.0, "opacity": 0.5, "color": [1, 0.5, 0.2] },
+                    { "volume": "s", "isovalue": 4.0 } ],
+      "camera": { "orbit": { "azimuth_deg": 10, "elevation_deg": 5 }, "fov_deg": 25 },
+      "image": { "width": 40, "height": 30, "samples": 2 },
+      "output": "out.png"
+    })");
+}
+
+std::string error_of(const json& doc) {
+    try {
+        parse_scene(doc, "scene.json", "/base");
+    } catch (const InputError& e) {
+        return e.what();
+    }
+    return "";
+}
+
+TEST(Scene, ParsesTheDesignShape) {
+    const Scene s = parse_scene(small_scene(), "scene.json", "/base");
+    ASSERT_EQ(s.surfaces.size(), 2u);
+    EXPECT_EQ(s.surfaces[0].opacity, 0.5);
+    EXPECT_EQ(s.surfaces[1].opacity, 1.0);
+    EXPECT_EQ(s.image.width, 40);
+    EXPECT_EQ(s.render.samples, 2);
+    EXPECT_EQ(s.output, "/base/out.png");
+    EXPECT_EQ(s.volumes[0].phantom, "sphere");
+    EXPECT_EQ(s.volumes[0].phantom_params.at("radius_mm"), 8.0);
+}
+
+TEST(Scene, UnknownKeysAreRejectedWithTheirPath) {
+    json d = small_scene();
+    d["surfaces"][1]["colr"] = {1, 0, 0};
+    const std::string m = error_of(d);
+    EXPECT_NE(m.find("scene.json: surfaces[1].colr: unknown key"), std::string::npos) << m;
+    EXPECT_NE(m.find("color"), std::string::npos) << "lists the known keys: " << m;
+    d = small_scene();
+    d["camera"]["orbit"]["azimuth"] = 3;
+    EXPECT_NE(error_of(d).find("camera.orbit.azimuth: unknown key"), std::string::npos) << error_of(d);
+    d = small_scene();
+    d["extra"] = 1;
+    EXPECT_NE(error_of(d).find("extra: unknown key"), std::string::npos);
+}
+
+TEST(Scene, WrongTypesAndRangesNameThePathAndWhatWasExpected) {
+    json d = small_scene();
+    d["surfaces"][0]["isovalue"] = "high";
+    EXPECT_NE(error_of(d).find("surfaces[0].isovalue: expected a number, found a string \"high\""), std::string::npos)
+        << error_of(d);
+    d = small_scene();
+    d["surfaces"][0]["opacity"] = 1.5;
+    EXPECT_NE(error_of(d).find("surfaces[0].opacity: expected a number in [0"), std::string::npos) << error_of(d);
+    d = small_scene();
+    d["surfaces"][0]["volume"] = "dose";
+    EXPECT_NE(error_of(d).find("the name of a volume"), std::string::npos) << error_of(d);
+    d = small_scene();
+    d["image"]["width"] = 0;
+    EXPECT_NE(error_of(d).find("image.width: expected an integer in [1, 32768]"), std::string::npos) << error_of(d);
+    d = small_scene();
+    d["volumes"]["s"]["radius"] = 3;  // a phantom parameter that does not exist
+    Scene s = parse_scene(d, "scene.json", "");
+    Report report;
+    try {
+        render_scene(s, report);
+        FAIL();
+    } catch (const InputError& e) {
+        EXPECT_NE(std::string(e.what()).find("unknown parameter 'radius'"), std::string::npos) << e.what();
+    }
+}
+
+TEST(Scene, MissingVolumeFileNamesIt) {
+    json d = small_scene();
+    d["volumes"]["s"] = {{"file", "nope.nrrd"}};
+    const Scene s = parse_scene(d, "scene.json", "/tmp/nowhere");
+    Report report;
+    try {
+        render_scene(s, report);
+        FAIL();
+    } catch (const InputError& e) {
+        EXPECT_NE(std::string(e.what()).find("/tmp/nowhere/nope.nrrd: no such file"), std::string::npos) << e.what();
+    }
+}
+
+TEST(Scene, OverridesSetKeysByPath) {
+    json d = small_scene();
+    apply_override(d, "camera.fov_deg=12.5");
+    apply_override(d, "surfaces[1].isovalue=3");
+    apply_override(d, "surfaces.0.color=[0,0,1]");
+    apply_override(d, "render.method=march");
+    const Scene s = parse_scene(d, "scene.json", "");
+    EXPECT_EQ(s.camera.fov_deg, 12.5);
+    EXPECT_EQ(s.surfaces[1].isovalue, 3.0);
+    EXPECT_EQ(s.surfaces[0].color, vec3(0, 0, 1));
+    EXPECT_EQ(s.render.method, IntersectMethod::march);
+    EXPECT_THROW(apply_override(d, "surfaces[5].isovalue=1"), UsageError);
+    EXPECT_THROW(apply_override(d, "novalue"), UsageError);
+}
+
+TEST(Scene, ReportListsSkippedStagesAndSettings) {
+    const Scene s = parse_scene(small_scene(), "scene.json", "");
+    Report report;
+    const Film film = render_scene(s, report);
+    EXPECT_TRUE(test::film_is_finite(film));
+    const json j = report.to_json();
+    for (const char* stage : {"marching_cubes", "curvature", "centres", "bvh", "lines", "visibility"}) {
+        bool skipped = false;
+        EXPECT_TRUE(report.has_stage(stage, &skipped)) << stage;
+        EXPECT_TRUE(skipped) << stage;
+    }
+    bool skipped = true;
+    EXPECT_TRUE(report.has_stage("raycast", &skipped));
+    EXPECT_FALSE(skipped);
+    EXPECT_EQ(j["settings"]["samples"], 2);
+    EXPECT_EQ(j["settings"]["intersection"], "exact");
+    for (const auto& st : j["stages"])
+        if (st["name"] == "raycast") EXPECT_EQ(st["rays"].get<std::uint64_t>(), 40u * 30u * 2u);
+    EXPECT_GT(j["peak_rss_mb"].get<double>(), 0.0);
+}
+
+}  // namespace
+}  // namespace isoink

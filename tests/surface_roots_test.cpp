@@ -1,1 +1,150 @@
+// Exact trilinear roots against a dense brute-force search, on random cells and on the cases
+// that break naive code: grazing rays, axis-parallel rays, rays along faces and edges, roots on
+// corners and faces, isovalues equal to sample values.
 #include <gtest/gtest.h>
+
+#include <algorithm>
+#include <random>
+#include <vector>
+
+#include "surface/crossings.h"
+#include "surface/trilinear_roots.h"
+#include "volume/voxel_view.h"
+
+namespace isoink {
+namespace {
+
+double eval(const CellSegment& s, double t) {
+    return VoxelView<float>::trilinear(s.v, glm::clamp(s.entry + t * s.dir, vec3(0.0), vec3(1.0)));
+}
+
+// Sign changes of f ≥ 0 on a dense grid of the segment, each bisected to machine precision.
+std::vector<double> brute_roots(const CellSegment& s, int n = 200000) {
+    std::vector<double> roots;
+    double prev_t = 0.0;
+    bool prev = eval(s, 0.0) >= 0.0;
+    for (int i = 1; i <= n; ++i) {
+        const double t = s.s_max * i / n;
+        const bool pos = eval(s, t) >= 0.0;
+        if (pos != prev) {
+            double lo = prev_t, hi = t;
+            for (int k = 0; k < 80; ++k) {
+                const double mid = 0.5 * (lo + hi);
+                ((eval(s, mid) >= 0.0) == prev ? lo : hi) = mid;
+            }
+            roots.push_back(0.5 * (lo + hi));
+        }
+        prev = pos;
+        prev_t = t;
+    }
+    return roots;
+}
+
+void expect_roots_match(const CellSegment& s, const std::string& what) {
+    bool positive = eval(s, 0.0) >= 0.0;
+    double roots[3];
+    const int n = cell_roots(s, positive, roots);
+    const std::vector<double> truth = brute_roots(s);
+    ASSERT_EQ(std::size_t(n), truth.size()) << what;
+    // The segment is within one cell, so 1e-6 of s_max · |dir| is below 1e-6 of the cell size.
+    const double tol = 1e-6 / std::max(1.0, glm::length(s.dir));
+    for (int i = 0; i < n; ++i) EXPECT_NEAR(roots[i], truth[i], tol) << what << " root " << i;
+    EXPECT_EQ(positive, eval(s, s.s_max) >= 0.0) << what;
+}
+
+// The segment of the line p + t d inside the unit cube, or false.
+bool clip_to_cell(const vec3& p, const vec3& d, CellSegment& s) {
+    double t0 = -1e9, t1 = 1e9;
+    if (!clip_ray_to_box(Ray{p, d}, Box{vec3(0), vec3(1)}, t0, t1) || t1 - t0 < 1e-9) return false;
+    s.entry = p + t0 * d;
+    s.dir = d;
+    s.s_max = t1 - t0;
+    return true;
+}
+
+TEST(TrilinearRoots, MatchBruteForceOnRandomCells) {
+    std::mt19937_64 rng(12345);
+    std::uniform_real_distribution<double> u(-1.0, 1.0), w(0.0, 1.0);
+    int tested = 0, with_roots = 0, multi = 0;
+    for (int trial = 0; trial < 3000; ++trial) {
+        CellSegment s;
+        for (double& v : s.v) v = u(rng);
+        const vec3 p(w(rng), w(rng), w(rng));
+        const vec3 d = glm::normalize(vec3(u(rng), u(rng), u(rng)));
+        if (!clip_to_cell(p - 2.0 * d, d, s)) continue;
+        expect_roots_match(s, "trial " + std::to_string(trial));
+        ++tested;
+        const auto r = brute_roots(s, 20000);
+        with_roots += !r.empty();
+        multi += r.size() > 1;
+    }
+    EXPECT_GT(tested, 2500);
+    EXPECT_GT(with_roots, 500);
+    EXPECT_GT(multi, 10);  // the two- and three-root cases are exercised
+}
+
+TEST(TrilinearRoots, AxisParallelFaceAndEdgeRays) {
+    std::mt19937_64 rng(7);
+    std::uniform_real_distribution<double> u(-1.0, 1.0), w(0.0, 1.0);
+    for (int trial = 0; trial < 600; ++trial) {
+        CellSegment s;
+        for (double& v : s.v) v = u(rng);
+        const int axis = trial % 3;
+        vec3 p(w(rng), w(rng), w(rng));
+        // A third of the rays run along a face (one other coordinate 0 or 1), a third along an edge.
+        const int kind = (trial / 3) % 3;
+        if (kind >= 1) p[(axis + 1) % 3] = double(trial & 1);
+        if (kind == 2) p[(axis + 2) % 3] = double((trial >> 1) & 1);
+        vec3 d(0.0);
+        d[axis] = (trial & 4) ? 1.0 : -1.0;
+        p[axis] = d[axis] > 0 ? 0.0 : 1.0;
+        s.entry = p;
+        s.dir = d;
+        s.s_max = 1.0;
+        expect_roots_match(s, "axis trial " + std::to_string(trial));
+    }
+}
+
+TEST(TrilinearRoots, GrazingRaysFindBothNearbyRoots) {
+    // The saddle f = 4 (x − ½)(y − ½) + ε along the diagonal y = 1 − x is −4 (x − ½)² + ε: a ray
+    // grazing the surface, with two roots at x = ½ ± √ε / 2, closer together as ε shrinks.
+    for (double eps : {1e-2, 1e-4, 1e-6, 1e-8}) {
+        CellSegment s;
+        for (int n = 0; n < 8; ++n) {
+            const double x = n & 1, y = (n >> 1) & 1;
+            s.v[n] = 4.0 * (x - 0.5) * (y - 0.5) + eps;
+        }
+        s.entry = vec3(0, 1, 0.3);
+        s.dir = glm::normalize(vec3(1, -1, 0));
+        s.s_max = std::sqrt(2.0);
+        bool positive = eval(s, 0.0) >= 0.0;
+        double roots[3];
+        ASSERT_EQ(cell_roots(s, positive, roots), 2) << "eps " << eps;
+        const double half = std::sqrt(2.0) * std::sqrt(eps) / 2.0;  // arc length along the ray
+        EXPECT_NEAR(roots[0], std::sqrt(2.0) / 2 - half, 1e-9) << eps;
+        EXPECT_NEAR(roots[1], std::sqrt(2.0) / 2 + half, 1e-9) << eps;
+    }
+}
+
+TEST(TrilinearRoots, RootsAtCornersAndIsovaluesEqualToSamples) {
+    // Corner 0 exactly at the isovalue; the ray starts on it.
+    CellSegment s;
+    const double v[8] = {0.0, 1.0, -1.0, 0.5, 0.25, -0.5, 1.0, -2.0};
+    std::copy(v, v + 8, s.v);
+    s.entry = vec3(0.0);
+    s.dir = glm::normalize(vec3(1, 1, 1));
+    s.s_max = std::sqrt(3.0);
+    expect_roots_match(s, "from corner");
+    // A ray through the far corner whose value is exactly the isovalue.
+    s.v[7] = 0.0;
+    expect_roots_match(s, "to corner");
+    // One-signed cells report nothing, even with zeros on corners.
+    for (double& x : s.v) x = std::abs(x);
+    bool positive = true;
+    double roots[3];
+    EXPECT_EQ(cell_roots(s, positive, roots), 0);
+    EXPECT_TRUE(positive);
+}
+
+}  // namespace
+}  // namespace isoink

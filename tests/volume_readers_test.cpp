@@ -1,1 +1,329 @@
+// Readers against the samples and geometry that were written, for every type and encoding, and
+// the errors malformed, truncated and oversized files give.
 #include <gtest/gtest.h>
+#include <nifti1_io.h>
+
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <limits>
+
+#include "core/error.h"
+#include "core/memory.h"
+#include "test_util.h"
+#include "volume/load_volume.h"
+
+namespace isoink {
+namespace {
+
+const SampleType all_types[] = {SampleType::uint8,  SampleType::int8,  SampleType::uint16,
+                                SampleType::int16,  SampleType::uint32, SampleType::int32,
+                                SampleType::float32, SampleType::float64};
+
+// A 5×4×3 volume whose samples use each type's range: negatives, large values, fractions.
+Volume test_volume(SampleType type) {
+    Grid g;
+    g.dims = ivec3(5, 4, 3);
+    g.spacing = vec3(0.5, 1.25, 3.0);
+    g.origin = vec3(-10, 20.5, 7);
+    // A rotation of 30° about z, with the j and k axes swapped: not the identity, not diagonal.
+    const double c = std::cos(glm::radians(30.0)), s = std::sin(glm::radians(30.0));
+    g.direction = mat3(vec3(c, s, 0), vec3(0, 0, 1), vec3(s, -c, 0));
+    Volume v(g, type);
+    int n = 0;
+    for (int k = 0; k < 3; ++k)
+        for (int j = 0; j < 4; ++j)
+            for (int i = 0; i < 5; ++i, ++n) {
+                double x = n * 7 % 60;
+                if (type == SampleType::int8 || type == SampleType::int16 || type == SampleType::int32) x -= 30;
+                if (type == SampleType::uint16) x *= 1000;
+                if (type == SampleType::uint32) x *= 70000000.0;
+                if (type == SampleType::int32) x *= 7000000.0;
+                if (is_floating(type)) x = x * 0.37 - 5.5;
+                v.set_value(i, j, k, x);
+            }
+    return v;
+}
+
+void expect_same(const Volume& a, const Volume& b) {
+    ASSERT_EQ(a.dims(), b.dims());
+    ASSERT_EQ(a.type(), b.type());
+    EXPECT_EQ(std::memcmp(a.data(), b.data(), a.byte_count()), 0);
+    for (int c = 0; c < 3; ++c) {
+        EXPECT_NEAR(a.grid().spacing[c], b.grid().spacing[c], 1e-9);
+        EXPECT_NEAR(a.grid().origin[c], b.grid().origin[c], 1e-9);
+        for (int r = 0; r < 3; ++r) EXPECT_NEAR(a.grid().direction[c][r], b.grid().direction[c][r], 1e-9);
+    }
+}
+
+TEST(NrrdReader, RoundTripsEveryTypeEncodingAndByteOrder) {
+    const std::string dir = test::scratch_dir("nrrd_rt");
+    for (SampleType type : all_types)
+        for (bool gzip : {false, true})
+            for (bool big : {false, true}) {
+                SCOPED_TRACE(std::string(sample_type_name(type)) + (gzip ? " gzip" : " raw") + (big ? " big" : " little"));
+                const Volume v = test_volume(type);
+                const std::string path = dir + "/v.nrrd";
+                write_nrrd(v, path, {gzip, big});
+                expect_same(v, read_nrrd(path));
+            }
+}
+
+TEST(NrrdReader, DetachedHeaderWithByteSkipAndBigEndianPlacesSamples) {
+    const std::string dir = test::scratch_dir("nhdr");
+    // 3×2×2 int16, big-endian, after 13 junk bytes; axes stored k-fastest-in-world (a permutation).
+    std::vector<unsigned char> bytes(13, 0xAB);
+    for (int n = 0; n < 12; ++n) {
+        const std::int16_t value = std::int16_t(n * 100 - 500);
+        bytes.push_back((unsigned char)((std::uint16_t(value) >> 8) & 0xFF));
+        bytes.push_back((unsigned char)(std::uint16_t(value) & 0xFF));
+    }
+    test::write_bytes(dir + "/data.raw", bytes.data(), bytes.size());
+    test::write_text(dir + "/v.nhdr",
+                     "NRRD0004\ntype: short\ndimension: 3\nspace: left-posterior-superior\n"
+                     "sizes: 3 2 2\nspace directions: (0,0,2) (0,-1.5,0) (4,0,0)\n"
+                     "space origin: (1,2,3)\nendian: big\nencoding: raw\nbyte skip: 13\n"
+                     "data file: data.raw\n");
+    const Volume v = read_nrrd(dir + "/v.nhdr");
+    ASSERT_EQ(v.dims(), ivec3(3, 2, 2));
+    EXPECT_EQ(v.type(), SampleType::int16);
+    EXPECT_EQ(v.value(2, 1, 1), 11 * 100 - 500);
+    EXPECT_EQ(v.value(1, 0, 1), 7 * 100 - 500);
+    // Voxel (i, j, k) sits at origin + i (0,0,2) + j (0,−1.5,0) + k (4,0,0).
+    const vec3 w = v.grid().index_to_world(vec3(2, 1, 1));
+    EXPECT_NEAR(w.x, 1 + 4, 1e-12);
+    EXPECT_NEAR(w.y, 2 - 1.5, 1e-12);
+    EXPECT_NEAR(w.z, 3 + 4, 1e-12);
+    const vec3 back = v.grid().world_to_index(w);
+    EXPECT_NEAR(glm::length(back - vec3(2, 1, 1)), 0.0, 1e-12);
+}
+
+TEST(NrrdReader, RasSpaceBecomesLps) {
+    const std::string dir = test::scratch_dir("ras");
+    const unsigned char data[8] = {0, 1, 2, 3, 4, 5, 6, 7};
+    test::write_bytes(dir + "/d.raw", data, 8);
+    test::write_text(dir + "/v.nhdr",
+                     "NRRD0004\ntype: uchar\ndimension: 3\nspace: right-anterior-superior\nsizes: 2 2 2\n"
+                     "space directions: (1,0,0) (0,1,0) (0,0,1)\nspace origin: (10,20,30)\n"
+                     "encoding: raw\ndata file: d.raw\n");
+    const Volume v = read_nrrd(dir + "/v.nhdr");
+    const vec3 w = v.grid().index_to_world(vec3(1, 1, 1));
+    EXPECT_NEAR(w.x, -11, 1e-12);  // RAS x = 11 is LPS x = −11
+    EXPECT_NEAR(w.y, -21, 1e-12);
+    EXPECT_NEAR(w.z, 31, 1e-12);
+}
+
+TEST(NrrdReader, TruncatedRawDataIsRefusedBeforeReading) {
+    const std::string dir = test::scratch_dir("trunc");
+    const std::vector<unsigned char> data(100, 1);
+    test::write_bytes(dir + "/d.raw", data.data(), data.size());
+    test::write_text(dir + "/v.nhdr", "NRRD0004\ntype: ushort\ndimension: 3\nsizes: 10 10 10\n"
+                                      "endian: little\nencoding: raw\ndata file: d.raw\n");
+    try {
+        read_nrrd(dir + "/v.nhdr");
+        FAIL() << "expected an error";
+    } catch (const InputError& e) {
+        const std::string m = e.what();
+        EXPECT_NE(m.find("v.nhdr"), std::string::npos) << m;
+        EXPECT_NE(m.find("2000 bytes"), std::string::npos) << m;
+        EXPECT_NE(m.find("holds 100"), std::string::npos) << m;
+    }
+}
+
+TEST(NrrdReader, TruncatedGzipDataIsAnError) {
+    const std::string dir = test::scratch_dir("truncgz");
+    const Volume v = test_volume(SampleType::float32);
+    write_nrrd(v, dir + "/v.nrrd", {true, false});
+    const auto size = std::filesystem::file_size(dir + "/v.nrrd");
+    std::filesystem::resize_file(dir + "/v.nrrd", size - 40);
+    EXPECT_THROW(read_nrrd(dir + "/v.nrrd"), InputError);
+}
+
+TEST(NrrdReader, HugeClaimsAreRefusedBeforeAllocating) {
+    const std::string dir = test::scratch_dir("huge");
+    test::write_text(dir + "/v.nrrd", "NRRD0004\ntype: float\ndimension: 3\nsizes: 100000 100000 100000\n"
+                                      "endian: little\nencoding: raw\n\n0123456789");
+    try {
+        read_nrrd(dir + "/v.nrrd");
+        FAIL() << "expected an error";
+    } catch (const InputError& e) {
+        EXPECT_NE(std::string(e.what()).find("memory limit"), std::string::npos) << e.what();
+    }
+    // Under the limit but far more than the file: the size check names both.
+    test::write_text(dir + "/w.nrrd", "NRRD0004\ntype: float\ndimension: 3\nsizes: 200 200 200\n"
+                                      "endian: little\nencoding: gzip\n\nxxxxxxxxxxxx");
+    try {
+        read_nrrd(dir + "/w.nrrd");
+        FAIL() << "expected an error";
+    } catch (const InputError& e) {
+        EXPECT_NE(std::string(e.what()).find("compressed bytes"), std::string::npos) << e.what();
+    }
+}
+
+TEST(NrrdReader, MalformedHeadersNameTheFile) {
+    const std::string dir = test::scratch_dir("bad");
+    const std::pair<const char*, const char*> cases[] = {
+        {"a.nrrd", "this is not a nrrd\n"},
+        {"b.nrrd", "NRRD0004\ntype: float\ndimension: 3\nsizes: 2 2\nencoding: raw\n\n"},
+        {"c.nrrd", "NRRD0004\ntype: banana\ndimension: 3\nsizes: 2 2 2\nencoding: raw\n\n"},
+        {"d.nrrd", "NRRD0004\ntype: float\ndimension: 4\nsizes: 2 2 2 2\nencoding: raw\n\n"},
+    };
+    for (const auto& [name, text] : cases) {
+        test::write_text(dir + "/" + name, text);
+        try {
+            read_nrrd(dir + "/" + name);
+            ADD_FAILURE() << name << ": expected an error";
+        } catch (const InputError& e) {
+            EXPECT_NE(std::string(e.what()).find(name), std::string::npos) << e.what();
+            EXPECT_EQ(std::string(e.what()).find('\n'), std::string::npos) << "one line: " << e.what();
+        }
+    }
+}
+
+// NIfTI written with nifticlib itself: sform placement, RAS → LPS, every type, .nii and .nii.gz.
+TEST(NiftiReader, RoundTripsTypesAndPlacement) {
+    const std::string dir = test::scratch_dir("nifti");
+    const std::pair<SampleType, int> types[] = {
+        {SampleType::uint8, DT_UINT8},   {SampleType::int8, DT_INT8},     {SampleType::uint16, DT_UINT16},
+        {SampleType::int16, DT_INT16},   {SampleType::uint32, DT_UINT32}, {SampleType::int32, DT_INT32},
+        {SampleType::float32, DT_FLOAT32}, {SampleType::float64, DT_FLOAT64}};
+    for (const auto& [type, dt] : types)
+        for (const char* ext : {".nii", ".nii.gz"}) {
+            SCOPED_TRACE(std::string(sample_type_name(type)) + ext);
+            const Volume v = test_volume(type);
+            int dims[8] = {3, 5, 4, 3, 1, 1, 1, 1};
+            nifti_image* nim = nifti_make_new_nim(dims, dt, 1);
+            std::memcpy(nim->data, v.data(), v.byte_count());
+            nim->sform_code = NIFTI_XFORM_SCANNER_ANAT;
+            // sform in RAS: the LPS matrix with x and y rows negated.
+            const mat3 m = v.grid().index_to_world_linear();
+            for (int a = 0; a < 3; ++a) {
+                nim->sto_xyz.m[0][a] = float(-m[a].x);
+                nim->sto_xyz.m[1][a] = float(-m[a].y);
+                nim->sto_xyz.m[2][a] = float(m[a].z);
+            }
+            nim->sto_xyz.m[0][3] = float(-v.grid().origin.x);
+            nim->sto_xyz.m[1][3] = float(-v.grid().origin.y);
+            nim->sto_xyz.m[2][3] = float(v.grid().origin.z);
+            const std::string path = dir + "/v" + ext;
+            nifti_set_filenames(nim, path.c_str(), 0, 1);
+            nifti_image_write(nim);
+            nifti_image_free(nim);
+            const Volume r = load_volume(path);
+            ASSERT_EQ(r.type(), type);
+            EXPECT_EQ(std::memcmp(r.data(), v.data(), v.byte_count()), 0);
+            for (const vec3 p : {vec3(0), vec3(4, 3, 2), vec3(1, 2, 0)}) {
+                const vec3 a = r.grid().index_to_world(p), b = v.grid().index_to_world(p);
+                EXPECT_NEAR(glm::length(a - b), 0.0, 1e-4);  // the sform is stored as float
+            }
+        }
+}
+
+TEST(NiftiReader, TruncatedFileIsRefused) {
+    const std::string dir = test::scratch_dir("nifti_trunc");
+    int dims[8] = {3, 20, 20, 20, 1, 1, 1, 1};
+    nifti_image* nim = nifti_make_new_nim(dims, DT_FLOAT32, 1);
+    const std::string path = dir + "/v.nii";
+    nifti_set_filenames(nim, path.c_str(), 0, 1);
+    nifti_image_write(nim);
+    nifti_image_free(nim);
+    std::filesystem::resize_file(path, 2000);
+    try {
+        load_volume(path);
+        FAIL() << "expected an error";
+    } catch (const InputError& e) {
+        EXPECT_NE(std::string(e.what()).find("truncated"), std::string::npos) << e.what();
+    }
+}
+
+TEST(MetaImageReader, ReadsAttachedDetachedAndCompressed) {
+    const std::string dir = test::scratch_dir("mha");
+    const Volume v = test_volume(SampleType::int16);
+    const std::string geom =
+        "ObjectType = Image\nNDims = 3\nDimSize = 5 4 3\nElementSpacing = 0.5 1.25 3\n"
+        "Offset = -10 20.5 7\nTransformMatrix = " +
+        [&] {
+            std::string s;
+            for (int a = 0; a < 3; ++a)
+                for (int c = 0; c < 3; ++c) s += std::to_string(v.grid().direction[a][c]) + " ";
+            return s;
+        }() + "\nElementType = MET_SHORT\n";
+    // Attached, little-endian.
+    std::string mha = geom + "BinaryDataByteOrderMSB = False\nElementDataFile = LOCAL\n";
+    std::string bytes(static_cast<const char*>(v.data()), v.byte_count());
+    test::write_text(dir + "/a.mha", mha + bytes);
+    const Volume a = load_volume(dir + "/a.mha");
+    EXPECT_EQ(std::memcmp(a.data(), v.data(), v.byte_count()), 0);
+    EXPECT_NEAR(glm::length(a.grid().index_to_world(vec3(4, 3, 2)) - v.grid().index_to_world(vec3(4, 3, 2))), 0, 1e-5);
+    // Detached, big-endian.
+    std::string swapped = bytes;
+    for (std::size_t i = 0; i + 1 < swapped.size(); i += 2) std::swap(swapped[i], swapped[i + 1]);
+    test::write_text(dir + "/b.raw", swapped);
+    test::write_text(dir + "/b.mhd", geom + "ElementByteOrderMSB = True\nElementDataFile = b.raw\n");
+    const Volume b = load_volume(dir + "/b.mhd");
+    EXPECT_EQ(std::memcmp(b.data(), v.data(), v.byte_count()), 0);
+    // Truncated detached data.
+    test::write_text(dir + "/c.raw", bytes.substr(0, 50));
+    test::write_text(dir + "/c.mhd", geom + "ElementDataFile = c.raw\n");
+    EXPECT_THROW(load_volume(dir + "/c.mhd"), InputError);
+    // A header without the data key.
+    test::write_text(dir + "/d.mha", "ObjectType = Image\nNDims = 3\n");
+    EXPECT_THROW(load_volume(dir + "/d.mha"), InputError);
+}
+
+TEST(RawReader, ReadsTheGivenLayoutAndRefusesShortFiles) {
+    const std::string dir = test::scratch_dir("raw");
+    const Volume v = test_volume(SampleType::uint16);
+    std::string bytes(7, 'h');
+    bytes += std::string(static_cast<const char*>(v.data()), v.byte_count());
+    test::write_text(dir + "/v.raw", bytes);
+    LoadOptions opt;
+    opt.raw = RawLayout{ivec3(5, 4, 3), SampleType::uint16, vec3(0.5, 1.25, 3), vec3(1, 2, 3), false, 7};
+    const Volume r = load_volume(dir + "/v.raw", opt);
+    EXPECT_EQ(std::memcmp(r.data(), v.data(), v.byte_count()), 0);
+    EXPECT_NEAR(r.grid().index_to_world(vec3(1, 1, 1)).z, 3 + 3, 1e-12);
+    opt.raw->dims = ivec3(50, 4, 3);
+    EXPECT_THROW(load_volume(dir + "/v.raw", opt), InputError);
+}
+
+TEST(NanPolicy, RefusesByDefaultAndReplacesOnRequest) {
+    Volume v = test_volume(SampleType::float32);
+    v.source = "test.nrrd";
+    v.set_value(1, 2, 0, std::numeric_limits<double>::quiet_NaN());
+    v.set_value(4, 0, 2, std::numeric_limits<double>::infinity());
+    try {
+        apply_nan_policy(v, {});
+        FAIL() << "expected an error";
+    } catch (const InputError& e) {
+        const std::string m = e.what();
+        EXPECT_NE(m.find("test.nrrd: 2 samples"), std::string::npos) << m;
+        EXPECT_NE(m.find("1,2,0"), std::string::npos) << m;
+    }
+    EXPECT_EQ(apply_nan_policy(v, {true, -7.0}), 2u);
+    EXPECT_EQ(v.value(1, 2, 0), -7.0);
+    EXPECT_EQ(v.value(4, 0, 2), -7.0);
+}
+
+TEST(LoadVolume, UnknownExtensionAndMissingFileAreClearErrors) {
+    EXPECT_THROW(load_volume("/nonexistent/x.nrrd"), InputError);
+    const std::string dir = test::scratch_dir("ext");
+    test::write_text(dir + "/v.xyz", "hello");
+    try {
+        load_volume(dir + "/v.xyz");
+        FAIL();
+    } catch (const InputError& e) {
+        EXPECT_NE(std::string(e.what()).find("unknown volume format"), std::string::npos);
+    }
+}
+
+TEST(MemoryLimit, VolumesOverTheLimitAreRefused) {
+    const auto saved = memory_limit_bytes();
+    set_memory_limit_bytes(1 << 20);
+    Grid g;
+    g.dims = ivec3(128);
+    EXPECT_THROW(Volume(g, SampleType::float32), InputError);
+    set_memory_limit_bytes(saved);
+}
+
+}  // namespace
+}  // namespace isoink

@@ -2,10 +2,12 @@
 // memory limit before any sample is allocated; then the full load, whose buffer the Volume keeps.
 #include <teem/nrrd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <memory>
+#include <vector>
 
 #include "core/atomic_file.h"
 #include "core/error.h"
@@ -15,21 +17,24 @@
 namespace isoink {
 namespace {
 
-// Teem reports errors as multi-line biff text; one line reads better in a message.
+// Teem reports errors as a multi-line biff trace, outermost call first; its last line is the
+// specific complaint. Keep that, without the "[nrrd] function:" prefix.
 std::string biff_message() {
     char* err = biffGetDone(NRRD);
     std::string text = err ? err : "unknown error";
     free(err);
-    std::string line;
-    for (char c : text) {
-        if (c == '\n') {
-            if (!line.empty() && line.back() != ' ') line += "; ";
-        } else {
-            line += c;
-        }
+    std::string last;
+    std::size_t start = 0;
+    while (start < text.size()) {
+        std::size_t end = text.find('\n', start);
+        if (end == std::string::npos) end = text.size();
+        std::string line = text.substr(start, end - start);
+        if (line.find_first_not_of(" \t") != std::string::npos) last = line;
+        start = end + 1;
     }
-    while (!line.empty() && (line.back() == ' ' || line.back() == ';')) line.pop_back();
-    return line;
+    const auto colon = last.find(": ");
+    if (last.rfind("[nrrd]", 0) == 0 && colon != std::string::npos) last = last.substr(colon + 2);
+    return last;
 }
 
 struct NrrdDeleter {
@@ -133,8 +138,8 @@ void check_claimed_size(const Nrrd* nrrd, const NrrdIoState* nio, const std::str
     std::fseek(nio->dataFile, 0, SEEK_END);
     const long end = std::ftell(nio->dataFile);
     if (pos < 0 || end < 0) return;
-    std::uint64_t available = std::uint64_t(end - pos);
-    if (nio->byteSkip > 0) available -= std::min<std::uint64_t>(available, nio->byteSkip);
+    // With the data file kept open, Teem has already moved past the header and any byte skip.
+    const std::uint64_t available = std::uint64_t(end - pos);
     const NrrdEncoding* enc = nio->encoding;
     (void)nrrd;
     if (enc == nrrdEncodingRaw) {
@@ -190,9 +195,21 @@ void write_nrrd(const Volume& volume, const std::string& path, const NrrdWriteOp
     AtomicOutput out(path);
     std::unique_ptr<Nrrd, NrrdDeleter> nrrd(nrrdNew());
     const Grid& g = volume.grid();
+    // Teem labels the byte order it is told but writes memory order: swap a copy ourselves.
+    const bool swap = options.big_endian != (airMyEndian() == airEndianBig) && sample_size(volume.type()) > 1;
+    std::vector<unsigned char> swapped;
+    const void* samples = volume.data();
+    if (swap) {
+        const std::size_t size = sample_size(volume.type());
+        check_allocation(volume.byte_count(), path + " (byte-swapped copy)");
+        const auto* src = static_cast<const unsigned char*>(volume.data());
+        swapped.assign(src, src + volume.byte_count());
+        for (std::size_t i = 0; i < swapped.size(); i += size) std::reverse(&swapped[i], &swapped[i] + size);
+        samples = swapped.data();
+    }
     // nrrdWrap_nva does not copy; the nrrd must not free our buffer, so it is cleared below.
     size_t sizes[3] = {size_t(g.dims.x), size_t(g.dims.y), size_t(g.dims.z)};
-    if (nrrdWrap_nva(nrrd.get(), const_cast<void*>(volume.data()), sample_type_to_nrrd(volume.type()),
+    if (nrrdWrap_nva(nrrd.get(), const_cast<void*>(samples), sample_type_to_nrrd(volume.type()),
                      3, sizes) ||
         nrrdSpaceDimensionSet(nrrd.get(), 3)) {
         nrrd->data = nullptr;
