@@ -102,13 +102,14 @@ CameraEntry parse_camera(JsonObject o) {
     c.fov_deg = o.number("fov_deg", 30.0, 0.1, 170.0);
     if (o.has("height_mm")) c.height_mm = o.number_required("height_mm", 1e-6, 1e9);
     const bool orbit = o.has("orbit"), explicit_eye = o.has("eye");
+    c.up = vec3(o.numbers("up", 3, vec4(0, 0, 1, 0)));
+    if (!(glm::length(c.up) > 0.0)) o.fail("up", "a non-zero vector");
     if (orbit && explicit_eye) o.fail("eye", "either \"orbit\" or \"eye\"/\"target\", not both");
     if (explicit_eye) {
         c.orbit = false;
         c.eye = vec3(o.numbers("eye", 3, vec4(0.0)));
         c.target = vec3(o.numbers("target", 3, vec4(0.0)));
         if (!o.has("target")) o.fail("target", "the point the camera looks at, [x, y, z] in mm");
-        c.up = vec3(o.numbers("up", 3, vec4(0, 0, 1, 0)));
     } else if (orbit) {
         JsonObject b = o.object("orbit");
         c.azimuth_deg = b.number("azimuth_deg", 30.0, -1e6, 1e6);
@@ -205,15 +206,16 @@ CameraSpec resolve_camera(const CameraEntry& c, const Box& bounds, double aspect
     const double radius = 0.5 * glm::length(bounds.extent());
     // Fit the bounding sphere in the narrower of the two image directions.
     const double fit = aspect < 1.0 ? 1.0 / aspect : 1.0;
-    spec.height_mm = c.height_mm.value_or(2.1 * radius * fit);
+    spec.height_mm = c.height_mm.value_or(1.8 * radius * fit);
     if (c.orbit) {
         const vec3 center = c.center.value_or(bounds.center());
         double half = glm::radians(c.fov_deg) * 0.5;
         if (aspect < 1.0) half = std::atan(std::tan(half) * aspect);
-        const double distance = c.distance_mm.value_or(1.05 * radius / std::sin(half));
+        // The box's bounding sphere overstates most shapes: 0.9 of it still frames them.
+        const double distance = c.distance_mm.value_or(0.9 * radius / std::sin(half));
         spec.eye = orbit_eye(center, c.azimuth_deg, c.elevation_deg, distance);
         spec.target = center;
-        spec.up = vec3(0.0, 0.0, 1.0);
+        spec.up = c.up;
     } else {
         spec.eye = c.eye;
         spec.target = c.target;
