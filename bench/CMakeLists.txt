@@ -1,3 +1,9 @@
 find_package(benchmark REQUIRED)
-add_executable(isoink_bench_render bench_render.cpp)
-target_link_libraries(isoink_bench_render PRIVATE isoink_app)
+
+# Whole renders side by side (prints a Markdown table); run by bench/run.sh.
+add_executable(isoink_bench_raycast bench_raycast.cpp)
+target_link_libraries(isoink_bench_raycast PRIVATE isoink_core)
+
+# Micro-benchmarks of the hot loops (Google Benchmark).
+add_executable(isoink_bench_micro bench_micro.cpp)
+target_link_libraries(isoink_bench_micro PRIVATE isoink_core benchmark::benchmark)

@@ -7,6 +7,10 @@ packages=(
     libteem-dev teem-apps libniftiio-dev libnifti2-dev libznz-dev zlib1g-dev libtbb-dev
     nlohmann-json3-dev libcli11-dev libgtest-dev libgmock-dev libbenchmark-dev
 )
+# `setup.sh --bench` adds what the side-by-side benchmarks need (VTK under a virtual display).
+if [ "${1:-}" = "--bench" ]; then
+    packages+=(python3-vtk9 python3-numpy xvfb xauth)
+fi
 missing=()
 for p in "${packages[@]}"; do
     dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -47,9 +47,15 @@ vec3 surface_normal(const SurfaceLayer& s, const SurfaceHit& h, const Ray& ray, 
     return -g / len;
 }
 
-SampleResult trace(const std::vector<SurfaceLayer>& surfaces, const ShadingParams& shading,
-                   const RenderSettings& settings, const Ray& ray, Scratch& scratch,
-                   RenderCounters& counters) {
+// What each surface needs per ray, built once per render.
+struct PreparedSurface {
+    IsoTracer tracer;
+    Box bounds;
+};
+
+SampleResult trace(const std::vector<SurfaceLayer>& surfaces, const std::vector<PreparedSurface>& prepared,
+                   const ShadingParams& shading, const RenderSettings& settings, const Ray& ray,
+                   Scratch& scratch, RenderCounters& counters) {
     ++counters.rays;
     const int n_surf = int(surfaces.size());
     const int cap = settings.max_crossings;
@@ -63,8 +69,8 @@ SampleResult trace(const std::vector<SurfaceLayer>& surfaces, const ShadingParam
             const bool opaque = s.opacity >= 1.0;
             if (opaque != (pass == 0)) continue;
             double t0 = 0.0, t1 = t_limit;
-            if (!clip_ray_to_box(ray, s.volume->grid().world_bounds(), t0, t1)) continue;
-            const IsoTracer tracer(*s.volume, *s.blocks, s.isovalue);
+            if (!clip_ray_to_box(ray, prepared[i].bounds, t0, t1)) continue;
+            const IsoTracer& tracer = prepared[i].tracer;
             const int want = (opaque || s.first_crossing_only) ? 1 : cap;
             std::span<SurfaceHit> out(scratch.hits.data(), std::size_t(want));
             const int n = settings.method == IntersectMethod::exact
@@ -140,6 +146,9 @@ vec2 sample_offset(int x, int y, int index, int samples, std::uint64_t seed) {
 RenderCounters render(const std::vector<SurfaceLayer>& surfaces, const Camera& camera,
                       const ShadingParams& shading, const RenderSettings& settings, Film& film,
                       const std::function<void(double)>& progress) {
+    std::vector<PreparedSurface> prepared;
+    for (const SurfaceLayer& s : surfaces)
+        prepared.push_back(PreparedSurface{IsoTracer(*s.volume, *s.blocks, s.isovalue), s.volume->grid().world_bounds()});
     tbb::enumerable_thread_specific<RenderCounters> counters;
     const int tile = 16;
     const int tiles_total = ((film.width() + tile - 1) / tile) * ((film.height() + tile - 1) / tile);
@@ -158,7 +167,7 @@ RenderCounters render(const std::vector<SurfaceLayer>& surfaces, const Camera& c
                 for (int s = 0; s < samples; ++s) {
                     const vec2 o = sample_offset(x, y, s, samples, settings.seed);
                     const SampleResult r =
-                        trace(surfaces, shading, settings, camera.ray(x + o.x, y + o.y), scratch, c);
+                        trace(surfaces, prepared, shading, settings, camera.ray(x + o.x, y + o.y), scratch, c);
                     sum += r.rgba;
                     if (r.id >= 0 && (depth < 0.0 || r.depth < depth)) {
                         depth = r.depth;

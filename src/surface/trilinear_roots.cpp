@@ -1,5 +1,6 @@
 #include "surface/trilinear_roots.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "volume/voxel_view.h"
@@ -40,21 +41,26 @@ int derivative_roots(const double c[4], double s_max, double out[2]) {
     return m;
 }
 
-// The root in (lo, hi], where sign(lo) = lo_positive ≠ sign(hi). Bisection on the robust sign for
-// a fixed number of steps, then one Newton step on the cubic kept inside the final bracket.
+// The root in (lo, hi], where sign(lo) = lo_positive ≠ sign(hi). Newton steps on the cubic
+// (monotone on the bracket), kept inside a bracket that the robust sign shrinks at every step;
+// a step that would leave the bracket becomes a bisection. At most 60 steps.
 double refine(const CellSegment& seg, const double c[4], double lo, double hi, bool lo_positive) {
-    for (int it = 0; it < 40 && hi - lo > 1e-12 * seg.s_max; ++it) {
-        const double mid = 0.5 * (lo + hi);
-        if ((value_at(seg, mid) >= 0.0) == lo_positive) lo = mid;
-        else hi = mid;
-    }
+    const double tol = 1e-12 * std::max(seg.s_max, 1e-300);
     double s = 0.5 * (lo + hi);
-    const double slope = cubic_slope(c, s);
-    if (slope != 0.0) {
-        const double step = s - cubic(c, s) / slope;
-        if (step >= lo && step <= hi) s = step;
+    for (int it = 0; it < 60 && hi - lo > tol; ++it) {
+        if ((value_at(seg, s) >= 0.0) == lo_positive) lo = s;
+        else hi = s;
+        const double slope = cubic_slope(c, s);
+        const double next = slope != 0.0 ? s - cubic(c, s) / slope : lo - 1.0;
+        if (!(next > lo && next < hi)) {
+            s = 0.5 * (lo + hi);
+            continue;
+        }
+        const bool done = std::abs(next - s) <= tol;
+        s = next;
+        if (done) break;
     }
-    return s;
+    return std::clamp(s, lo, hi);
 }
 
 }  // namespace

@@ -1,0 +1,107 @@
+// Whole-render benchmarks, run side by side in one process: the dose phantom at 256³ into
+// 1024² with two surfaces at 1 and 2 threads (alternating, medians), and the fixed-step marcher
+// against the exact intersection — time and image error at each step. Prints a Markdown table.
+#include <tbb/global_control.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+#include <vector>
+
+#include "render/render.h"
+#include "volume/phantoms.h"
+
+using namespace isoink;
+
+namespace {
+
+double median(std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    return v[v.size() / 2];
+}
+
+struct Errors {
+    double rmse = 0, max = 0;
+};
+
+Errors image_error(const Film& ref, const Film& f) {
+    Errors e;
+    double se = 0;
+    for (std::size_t i = 0; i < ref.rgba_data().size(); ++i)
+        for (int c = 0; c < 3; ++c) {
+            const double d = std::abs(double(ref.rgba_data()[i][c]) - f.rgba_data()[i][c]);
+            se += d * d;
+            e.max = std::max(e.max, d);
+        }
+    e.rmse = std::sqrt(se / (3.0 * ref.rgba_data().size()));
+    return e;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    const int n = argc > 1 ? std::atoi(argv[1]) : 256;
+    const int size = argc > 2 ? std::atoi(argv[2]) : 1024;
+    const int reps = argc > 3 ? std::atoi(argv[3]) : 3;
+    const Volume dose = make_phantom("dose", {{"size", double(n)}});
+    const Volume target = make_phantom("dose_target", {{"size", double(n)}});
+    const Macrocells bd(dose), bt(target);
+    std::vector<SurfaceLayer> layers(2);
+    layers[0] = SurfaceLayer{&dose, &bd, 30.0, vec3(0.25, 0.45, 0.95), 0.3, false};
+    layers[1] = SurfaceLayer{&target, &bt, 0.0, vec3(0.85, 0.12, 0.15), 1.0, false};
+    CameraSpec spec;
+    spec.eye = orbit_eye(vec3(0), 35, 25, 330);
+    spec.target = vec3(0);
+    const Camera cam(spec, size, size);
+    const ShadingParams shading;
+
+    auto timed = [&](const RenderSettings& s, int threads, Film& film, RenderCounters* c = nullptr) {
+        tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
+        const auto t0 = std::chrono::steady_clock::now();
+        RenderCounters rc = render(layers, cam, shading, s, film);
+        const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        if (c) *c = rc;
+        return sec;
+    };
+
+    std::printf("## Raycast: dose phantom %d³ (float32), %d² pixels, 1 sample, 2 surfaces\n\n", n, size);
+    RenderSettings exact;
+    Film ref(size, size);
+    RenderCounters counters;
+    timed(exact, 2, ref, &counters);  // warm-up, and the reference image
+    std::vector<double> t1, t2;
+    for (int r = 0; r < reps; ++r) {
+        Film f(size, size);
+        t1.push_back(timed(exact, 1, f));
+        t2.push_back(timed(exact, 2, f));
+    }
+    const double rays = double(size) * size;
+    std::printf("| threads | ms per frame (median of %d) | rays per second |\n|---|---|---|\n", reps);
+    std::printf("| 1 | %.1f | %.3g |\n", 1e3 * median(t1), rays / median(t1));
+    std::printf("| 2 | %.1f | %.3g |\n", 1e3 * median(t2), rays / median(t2));
+    std::printf("\n2 threads / 1 thread speed-up: %.2f×. Crossings per ray %.2f, cells per ray %.1f, "
+                "macrocells skipped %.0f%%.\n\n",
+                median(t1) / median(t2), double(counters.hits) / rays, double(counters.cells) / rays,
+                100.0 * counters.blocks_skipped / std::max<double>(1, counters.blocks));
+
+    std::printf("## Exact intersection against the fixed-step marcher (2 threads)\n\n");
+    std::printf("Error is against the exact image, linear RGB; 0.5/255 ≈ 0.00196 is half an 8-bit step.\n\n");
+    std::printf("| method | step (mm) | ms per frame | RMSE | max error | time / exact |\n|---|---|---|---|---|---|\n");
+    std::printf("| exact | — | %.1f | 0 | 0 | 1.00 |\n", 1e3 * median(t2));
+    RenderSettings march;
+    march.method = IntersectMethod::march;
+    const double spacing = dose.grid().spacing.x;
+    for (double cells : {4.0, 2.0, 1.0, 0.5, 0.25, 0.125, 0.0625}) {
+        march.step_mm = cells * spacing;
+        std::vector<double> t;
+        Film f(size, size);
+        for (int r = 0; r < reps; ++r) t.push_back(timed(march, 2, f));
+        const Errors e = image_error(ref, f);
+        std::printf("| march | %.4f (%.4g cell) | %.1f | %.2e | %.2e | %.2f |\n", march.step_mm, cells,
+                    1e3 * median(t), e.rmse, e.max, median(t) / median(t2));
+    }
+    return 0;
+}

@@ -1,0 +1,62 @@
+#!/usr/bin/env bash
+# Benchmarks, printed as Markdown: raycast speed at 1 and 2 threads, exact against the marcher,
+# a still against VTK's flying edges + depth peeling (side by side, alternating, medians), and the
+# peak memory of a 512³ uint16 volume. Never part of CI. Usage: bash bench/run.sh [REPS]
+set -euo pipefail
+root=$(cd "$(dirname "$0")/.." && pwd)
+reps=${1:-3}
+bash "$root/scripts/setup.sh" --bench
+bash "$root/scripts/build.sh"
+bin=$root/build
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+
+echo "# isoink benchmarks"
+echo
+echo "Machine: $(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ //'), $(free -g | awk '/Mem/{print $2}') GiB;" \
+     "commit $(git -C "$root" rev-parse --short HEAD 2>/dev/null || echo unknown); $(date -u +%Y-%m-%d)."
+echo
+"$bin/bench/isoink_bench_raycast" 256 1024 "$reps"
+echo
+
+# A still, side by side with VTK: the same two surfaces of the same 256³ volumes into 1024².
+"$bin/isoink" phantom dose -p size=256 --raw -o "$work/dose.nrrd" >/dev/null
+cat > "$work/still.json" <<JSON
+{ "volumes": { "dose": { "file": "dose.nrrd" }, "target": { "file": "dose_target.nrrd" } },
+  "surfaces": [ { "volume": "dose", "isovalue": 30.0, "color": [0.25, 0.45, 0.95], "opacity": 0.3 },
+                { "volume": "target", "isovalue": 0.0, "color": [0.85, 0.12, 0.15] } ],
+  "camera": { "orbit": { "azimuth_deg": 35, "elevation_deg": 25, "distance_mm": 330, "center": [0, 0, 0] } },
+  "image": { "width": 1024, "height": 1024, "samples": 1 } }
+JSON
+isoink_still=() vtk_still=() vtk_steady=()
+for r in $(seq "$reps"); do
+    "$bin/isoink" render "$work/still.json" -o "$work/still.png" --report "$work/r.json" -q
+    isoink_still+=("$(/usr/bin/python3 -c "import json,sys; r=json.load(open(sys.argv[1])); print(sum(s['seconds'] for s in r['stages'] if s['name'] in ('macrocells','raycast')))" "$work/r.json")")
+    xvfb-run -a /usr/bin/python3 "$root/bench/vtk_still.py" "$work/dose.nrrd" "$work/dose_target.nrrd" 1024 3 \
+        2>/dev/null > "$work/vtk.json"
+    vtk_still+=("$(/usr/bin/python3 -c "import json,sys; print(json.load(open(sys.argv[1]))['still_seconds'])" "$work/vtk.json")")
+    vtk_steady+=("$(/usr/bin/python3 -c "import json,sys; print(json.load(open(sys.argv[1]))['render_seconds_median'])" "$work/vtk.json")")
+done
+median() { printf '%s\n' "$@" | sort -g | awk '{a[NR]=$1} END {print a[int((NR+1)/2)]}'; }
+mi=$(median "${isoink_still[@]}"); mv=$(median "${vtk_still[@]}"); ms=$(median "${vtk_steady[@]}")
+echo "## A still against VTK (dose phantom 256³, 1024², 2 surfaces, 2 threads, median of $reps)"
+echo
+echo "| path | seconds |"
+echo "|---|---|"
+echo "| isoink: macrocells + exact raycast, 1 sample | $mi |"
+echo "| VTK $(/usr/bin/python3 -c "import json,sys; j=json.load(open(sys.argv[1])); print(j['vtk_version'], '—', j['triangles'], 'triangles;', ' '.join(j['opengl_renderer']))" "$work/vtk.json"): flying edges + first depth-peeled render | $mv |"
+echo "| VTK: a further render of the same meshes | $ms |"
+echo
+echo "VTK still / isoink still: $(/usr/bin/python3 -c "print(f'{$mv/$mi:.2f}')")×"
+echo
+
+# Peak memory with a 512³ uint16 volume (256 MiB of samples).
+"$bin/isoink" phantom dose -p size=512 --type uint16 --scale 100 -o "$work/dose512.nrrd" >/dev/null
+rm -f "$work/dose512_target.nrrd"
+"$bin/isoink" render --volume "$work/dose512.nrrd" --iso 3000 --set image.width=1024 --set image.height=1024 \
+    -o "$work/m.png" --report "$work/m.json" -q
+peak=$(/usr/bin/python3 -c "import json,sys; print(round(json.load(open(sys.argv[1]))['peak_rss_mb'],1))" "$work/m.json")
+echo "## Memory"
+echo
+echo "512³ uint16 dose (256 MiB of samples) rendered at 1024²: peak RSS $peak MiB;" \
+     "the aim is at most 1.5 × 256 + 200 = 584 MiB."
