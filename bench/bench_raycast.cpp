@@ -87,21 +87,41 @@ int main(int argc, char** argv) {
                 median(t1) / median(t2), double(counters.hits) / rays, double(counters.cells) / rays,
                 100.0 * counters.blocks_skipped / std::max<double>(1, counters.blocks));
 
-    std::printf("## Exact intersection against the fixed-step marcher (2 threads)\n\n");
-    std::printf("Error is against the exact image, linear RGB; 0.5/255 ≈ 0.00196 is half an 8-bit step.\n\n");
-    std::printf("| method | step (mm) | ms per frame | RMSE | max error | time / exact |\n|---|---|---|---|---|---|\n");
-    std::printf("| exact | — | %.1f | 0 | 0 | 1.00 |\n", 1e3 * median(t2));
+    // Equal error: both methods at 1 sample against a 16-sample exact reference, so the exact
+    // method's own error (pixel aliasing) is the bar the marcher must reach.
+    std::printf("## Exact intersection against the fixed-step marcher (2 threads, 1 sample)\n\n");
+    std::printf("Linear RGB error against the exact image at the same sampling (the intersection error\n"
+                "alone) and against a 16-sample exact reference (what a viewer sees, pixel aliasing included).\n"
+                "0.5/255 ≈ 0.00196 is half an 8-bit step.\n\n");
+    RenderSettings reference_settings;
+    reference_settings.samples = 16;
+    Film reference(size, size);
+    timed(reference_settings, 2, reference);
+    const Errors exact_err = image_error(reference, ref);
+    std::printf("| method | step (mm) | ms per frame | RMSE vs exact | max vs exact | RMSE vs reference | "
+                "max vs reference | time / exact |\n|---|---|---|---|---|---|---|---|\n");
+    std::printf("| exact | — | %.1f | 0 | 0 | %.2e | %.2e | 1.00 |\n", 1e3 * median(t2), exact_err.rmse, exact_err.max);
     RenderSettings march;
     march.method = IntersectMethod::march;
     const double spacing = dose.grid().spacing.x;
+    double equal_error_step = 0, equal_error_time = 0;
     for (double cells : {4.0, 2.0, 1.0, 0.5, 0.25, 0.125, 0.0625}) {
         march.step_mm = cells * spacing;
         std::vector<double> t;
         Film f(size, size);
         for (int r = 0; r < reps; ++r) t.push_back(timed(march, 2, f));
-        const Errors e = image_error(ref, f);
-        std::printf("| march | %.4f (%.4g cell) | %.1f | %.2e | %.2e | %.2f |\n", march.step_mm, cells,
-                    1e3 * median(t), e.rmse, e.max, median(t) / median(t2));
+        const Errors e = image_error(reference, f), own = image_error(ref, f);
+        std::printf("| march | %.4f (%.4g cell) | %.1f | %.2e | %.2e | %.2e | %.2e | %.2f |\n", march.step_mm, cells,
+                    1e3 * median(t), own.rmse, own.max, e.rmse, e.max, median(t) / median(t2));
+        if (equal_error_step == 0 && e.rmse <= 1.05 * exact_err.rmse) {
+            equal_error_step = march.step_mm;
+            equal_error_time = median(t);
+        }
     }
+    if (equal_error_step > 0)
+        std::printf("\nAt equal error (RMSE against the reference within 5%% of exact's) the marcher needs a %.4f mm step and %.2f× "
+                    "the exact method's time.\n", equal_error_step, equal_error_time / median(t2));
+    else
+        std::printf("\nNo step tried brings the marcher within 5%% of the exact method's RMSE.\n");
     return 0;
 }

@@ -115,5 +115,26 @@ TEST(RealData, EachRendersThroughTheQuickLook) {
     }
 }
 
+TEST(RealData, QuickLookFlagsRenderCtSkinAndBoneOnTheRotatedGrid) {
+    const std::string data = test::shared_data_dir();
+    ISOINK_REQUIRE_DATA(data);
+    const std::string dir = test::scratch_dir("quick");
+    const auto r = test::run_isoink("render --volume " + data + "/headsq/headsq.nhdr --iso 500 --iso 1150 "
+                                    "--set image.width=96 --set image.height=96 -o " + dir + "/h.exr --report " +
+                                    dir + "/h.json");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const json report = read_scene_json(dir + "/h.json");
+    bool found = false;
+    for (const auto& s : report["stages"])
+        if (s["name"] == "raycast") {
+            found = true;
+            EXPECT_GT(s["hits"].get<double>(), 96.0 * 96 * 4 * 0.2);  // skin and bone both hit
+        }
+    EXPECT_TRUE(found);
+    EXPECT_EQ(report["settings"]["surfaces"][0]["isovalue"], 500.0);  // the skin, transparent
+    EXPECT_EQ(report["settings"]["surfaces"][0]["opacity"], 0.35);
+    EXPECT_EQ(report["settings"]["surfaces"][1]["opacity"], 1.0);
+}
+
 }  // namespace
 }  // namespace isoink

@@ -27,6 +27,7 @@ void write_display(const Film& film, const std::string& temp, OIIO::TypeDesc typ
     if (!out) throw InputError(temp + ": " + OIIO::geterror());
     OIIO::ImageSpec spec(w, h, 4, type);
     spec.attribute("oiio:ColorSpace", "sRGB");
+    spec.attribute("oiio:UnassociatedAlpha", 1);  // the pixels are already straight alpha
     spec.attribute("Software", "isoink");
     if (!out->open(temp, spec)) throw InputError(out->geterror());
     if (type == OIIO::TypeDesc::UINT8) {

@@ -1,0 +1,73 @@
+// Images as written: PNG is sRGB-encoded straight alpha, EXR keeps linear premultiplied RGBA
+// with the Z and id channels; failed writes leave nothing.
+#include <gtest/gtest.h>
+
+#include <OpenImageIO/imageio.h>
+
+#include <filesystem>
+
+#include "core/error.h"
+#include "io/image_writer.h"
+#include "test_util.h"
+
+namespace isoink {
+namespace {
+
+Film test_film() {
+    Film f(4, 3);
+    f.rgba(0, 0) = fvec4(0.5f, 0.25f, 0.0f, 1.0f);      // opaque mid-grey-ish
+    f.rgba(1, 0) = fvec4(0.25f, 0.125f, 0.0f, 0.5f);    // half transparent, premultiplied
+    f.depth(0, 0) = 123.5f;
+    f.surface_id(0, 0) = 1.0f;
+    return f;
+}
+
+TEST(ImageWriter, PngIsSrgbWithStraightAlpha) {
+    const std::string dir = test::scratch_dir("png");
+    write_image(test_film(), dir + "/a.png");
+    OIIO::ImageSpec config;
+    config.attribute("oiio:UnassociatedAlpha", 1);  // the file's own values, not premultiplied
+    auto in = OIIO::ImageInput::open(dir + "/a.png", &config);
+    ASSERT_TRUE(in);
+    const OIIO::ImageSpec& spec = in->spec();
+    ASSERT_EQ(spec.nchannels, 4);
+    std::vector<unsigned char> px(4 * 3 * 4);
+    ASSERT_TRUE(in->read_image(OIIO::TypeDesc::UINT8, px.data()));
+    // Linear 0.5 → sRGB 0.7354 → 188; 0.25 → 137.
+    EXPECT_EQ(px[0], 188);
+    EXPECT_EQ(px[1], 137);
+    EXPECT_EQ(px[3], 255);
+    // The half-transparent pixel un-premultiplies to the same colour, alpha 128.
+    EXPECT_EQ(px[4], 188);
+    EXPECT_EQ(px[7], 128);
+}
+
+TEST(ImageWriter, ExrHoldsLinearRgbaDepthAndId) {
+    const std::string dir = test::scratch_dir("exr");
+    write_image(test_film(), dir + "/a.exr");
+    auto in = OIIO::ImageInput::open(dir + "/a.exr");
+    ASSERT_TRUE(in);
+    const OIIO::ImageSpec& spec = in->spec();
+    ASSERT_EQ(spec.nchannels, 6);
+    std::vector<std::string> names(spec.channelnames.begin(), spec.channelnames.end());
+    for (const char* n : {"R", "G", "B", "A", "Z", "id"})
+        EXPECT_NE(std::find(names.begin(), names.end(), n), names.end()) << n;
+    std::vector<float> px(6 * 4 * 3);
+    ASSERT_TRUE(in->read_image(OIIO::TypeDesc::FLOAT, px.data()));
+    auto channel = [&](const char* n) { return int(std::find(names.begin(), names.end(), n) - names.begin()); };
+    EXPECT_EQ(px[channel("R")], 0.5f);
+    EXPECT_EQ(px[6 + channel("A")], 0.5f);
+    EXPECT_EQ(px[channel("Z")], 123.5f);
+    EXPECT_EQ(px[channel("id")], 1.0f);
+    EXPECT_EQ(px[6 * 2 + channel("id")], -1.0f);
+}
+
+TEST(ImageWriter, UnknownFormatsAndMissingFoldersFailCleanly) {
+    const std::string dir = test::scratch_dir("bad_img");
+    EXPECT_THROW(write_image(test_film(), dir + "/a.jpeg2"), InputError);
+    EXPECT_THROW(write_image(test_film(), dir + "/no/such/folder/a.png"), InputError);
+    EXPECT_TRUE(std::filesystem::is_empty(dir));
+}
+
+}  // namespace
+}  // namespace isoink
