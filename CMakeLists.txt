@@ -50,6 +50,7 @@ add_library(isoink_core STATIC
     src/volume/phantoms.cpp
     src/volume/volume_stats.cpp
     src/volume/macrocells.cpp
+    src/volume/kernels.cpp
     src/surface/trilinear_roots.cpp
     src/surface/crossings.cpp
     src/render/film.cpp

@@ -10,9 +10,22 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <vector>
 
 namespace isoink::test {
 namespace fs = std::filesystem;
+
+namespace {
+// Removes every scratch folder when the test binary exits.
+struct ScratchFolders {
+    std::vector<fs::path> paths;
+    ~ScratchFolders() {
+        std::error_code ec;
+        for (const fs::path& p : paths) fs::remove_all(p, ec);
+    }
+};
+ScratchFolders scratch_folders;
+}  // namespace
 
 std::string scratch_dir(const std::string& name) {
     static std::atomic<int> counter{0};
@@ -20,6 +33,7 @@ std::string scratch_dir(const std::string& name) {
                        ("isoink_test_" + std::to_string(getpid()) + "_" + std::to_string(counter++) + "_" + name);
     fs::remove_all(p);
     fs::create_directories(p);
+    scratch_folders.paths.push_back(p);
     return p.string();
 }
 
