@@ -53,6 +53,8 @@ add_library(isoink_core STATIC
     src/volume/kernels.cpp
     src/surface/trilinear_roots.cpp
     src/surface/crossings.cpp
+    src/surface/curvature.cpp
+    src/surface/analytic_shapes.cpp
     src/render/film.cpp
     src/render/shading.cpp
     src/render/render.cpp
@@ -73,6 +75,7 @@ add_library(isoink_app STATIC
     src/app/command_render.cpp
     src/app/command_info.cpp
     src/app/command_phantom.cpp
+    src/app/command_probe.cpp
 )
 target_link_libraries(isoink_app PUBLIC isoink_core CLI11::CLI11)
 target_compile_options(isoink_app PRIVATE -Wall -Wextra)

@@ -7,3 +7,7 @@ target_link_libraries(isoink_bench_raycast PRIVATE isoink_core)
 # Micro-benchmarks of the hot loops (Google Benchmark).
 add_executable(isoink_bench_micro bench_micro.cpp)
 target_link_libraries(isoink_bench_micro PRIVATE isoink_core benchmark::benchmark)
+
+# Curvature accuracy and speed against closed form (prints a Markdown table).
+add_executable(isoink_bench_curvature bench_curvature.cpp)
+target_link_libraries(isoink_bench_curvature PRIVATE isoink_core)

@@ -10,6 +10,7 @@ add_executable(isoink_tests
     surface_crossings_test.cpp
     render_test.cpp
     io_image_test.cpp
+    surface_curvature_test.cpp
     app_scene_test.cpp
     app_cli_test.cpp
     real_data_test.cpp

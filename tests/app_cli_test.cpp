@@ -2,6 +2,8 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 
 #include "test_util.h"
 
@@ -10,7 +12,7 @@ namespace {
 namespace fs = std::filesystem;
 
 TEST(Cli, HelpOnEverySubcommand) {
-    for (const char* sub : {"", "render ", "info ", "phantom "}) {
+    for (const char* sub : {"", "render ", "info ", "phantom ", "probe "}) {
         const auto r = test::run_isoink(std::string(sub) + "--help");
         EXPECT_EQ(r.exit_code, 0) << sub;
         EXPECT_NE(r.out.find("Usage"), std::string::npos) << sub << r.out;
@@ -78,6 +80,35 @@ TEST(Cli, FailedRunsExitWithOneAndLeaveNoOutput) {
         const std::string name = e.path().filename().string();
         EXPECT_TRUE(name.ends_with(".json")) << "left behind: " << name;
     }
+}
+
+TEST(Cli, ProbeReportsTheTorusCurvaturesAndRejectsBadPoints) {
+    const std::string dir = test::scratch_dir("probe");
+    ASSERT_EQ(test::run_isoink("phantom torus -o " + dir + "/t.nrrd").exit_code, 0);
+    // Outer equator (R + r, 0, 0): k = 1/r and 1/(R + r); inner (0, R − r, 0): 1/r and −1/(R − r).
+    test::write_text(dir + "/p.csv", "x,y,z\n25,0,0\n0,11,0\n");
+    const auto r = test::run_isoink("probe " + dir + "/t.nrrd --points " + dir + "/p.csv --kernel bspline3 "
+                                    "--quantities k1,k2 -o " + dir + "/out.csv");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    std::ifstream in(dir + "/out.csv");
+    std::string header, a, b;
+    std::getline(in, header);
+    std::getline(in, a);
+    std::getline(in, b);
+    EXPECT_EQ(header, "x,y,z,k1,k2");
+    double x, y, z, k1, k2;
+    char c;
+    std::istringstream(a) >> x >> c >> y >> c >> z >> c >> k1 >> c >> k2;
+    EXPECT_NEAR(k1, 1.0 / 7, 2e-3);
+    EXPECT_NEAR(k2, 1.0 / 25, 2e-3);
+    std::istringstream(b) >> x >> c >> y >> c >> z >> c >> k1 >> c >> k2;
+    EXPECT_NEAR(k1, 1.0 / 7, 2e-3);
+    EXPECT_NEAR(k2, -1.0 / 11, 2e-3);
+    test::write_text(dir + "/bad.csv", "x,y,z\n1,2\n");
+    const auto bad = test::run_isoink("probe " + dir + "/t.nrrd --points " + dir + "/bad.csv");
+    EXPECT_EQ(bad.exit_code, 1);
+    EXPECT_NE(bad.err.find("bad.csv: line 2"), std::string::npos) << bad.err;
+    EXPECT_EQ(test::run_isoink("probe " + dir + "/t.nrrd --points " + dir + "/p.csv --kernel cubic").exit_code, 2);
 }
 
 }  // namespace

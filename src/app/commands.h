@@ -8,5 +8,6 @@ namespace isoink {
 void add_render_command(CLI::App& root);
 void add_info_command(CLI::App& root);
 void add_phantom_command(CLI::App& root);
+void add_probe_command(CLI::App& root);
 
 }  // namespace isoink
