@@ -55,6 +55,7 @@ add_library(isoink_core STATIC
     src/surface/crossings.cpp
     src/surface/curvature.cpp
     src/surface/analytic_shapes.cpp
+    src/surface/marching_cubes.cpp
     src/render/film.cpp
     src/render/shading.cpp
     src/render/render.cpp
