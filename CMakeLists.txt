@@ -56,6 +56,9 @@ add_library(isoink_core STATIC
     src/surface/curvature.cpp
     src/surface/analytic_shapes.cpp
     src/surface/marching_cubes.cpp
+    src/strokes/centres.cpp
+    src/strokes/slabs.cpp
+    src/strokes/slab_bvh.cpp
     src/render/film.cpp
     src/render/shading.cpp
     src/render/render.cpp

@@ -12,6 +12,7 @@ add_executable(isoink_tests
     io_image_test.cpp
     surface_curvature_test.cpp
     surface_marching_cubes_test.cpp
+    strokes_test.cpp
     app_scene_test.cpp
     app_cli_test.cpp
     real_data_test.cpp

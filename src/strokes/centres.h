@@ -1,0 +1,24 @@
+// Stroke centres (Interrante, Fuchs, Pizer 1997, §7.2): triangle centres of the isosurface mesh
+// visited in a seeded random order, each accepted when no accepted centre lies within d_min.
+// A hash grid of cell d_min keeps it linear. The result is maximal: every candidate lies within
+// d_min of an accepted centre.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "core/math.h"
+#include "surface/marching_cubes.h"
+
+namespace isoink {
+
+// Centres of the mesh's triangles, world mm.
+std::vector<vec3> triangle_centres(const TriangleMesh& mesh);
+
+// The accepted subset of `candidates`, in acceptance order. Throws InputError when d_min ≤ 0.
+std::vector<vec3> select_centres(const std::vector<vec3>& candidates, double d_min_mm, std::uint64_t seed);
+
+// A splitmix64 step: the project's seeded generator, the same on every platform.
+std::uint64_t splitmix64(std::uint64_t& state);
+
+}  // namespace isoink

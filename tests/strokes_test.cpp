@@ -1,0 +1,111 @@
+// Stroke centres are maximal and d_min apart; the slab BVH agrees with a brute-force point-in-box
+// test; strokes on a torus follow its tube and stay short where the surface is flat.
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "strokes/centres.h"
+#include "strokes/slab_bvh.h"
+#include "strokes/slabs.h"
+#include "surface/curvature.h"
+#include "surface/marching_cubes.h"
+#include "volume/kernels.h"
+#include "volume/phantoms.h"
+
+namespace isoink {
+namespace {
+
+TEST(Centres, AreMaximalAndRespectTheMinimumDistance) {
+    const Volume v = make_phantom("torus", {{"size", 64}});
+    const Macrocells b(v);
+    const std::vector<vec3> candidates = triangle_centres(marching_cubes(v, b, 0.0));
+    const double d_min = 3.0;
+    const std::vector<vec3> c = select_centres(candidates, d_min, 7);
+    ASSERT_GT(c.size(), 100u);
+    for (std::size_t i = 0; i < c.size(); ++i)
+        for (std::size_t j = i + 1; j < c.size(); ++j) ASSERT_GE(glm::length(c[i] - c[j]), d_min);
+    for (const vec3& p : candidates) {
+        double nearest = 1e9;
+        for (const vec3& q : c) nearest = std::min(nearest, glm::length(p - q));
+        ASSERT_LT(nearest, d_min);
+    }
+    EXPECT_EQ(select_centres(candidates, d_min, 7), c);  // same seed, same centres
+    EXPECT_NE(select_centres(candidates, d_min, 8), c);
+}
+
+TEST(SlabBvh, AgreesWithBruteForceOnRandomPoints) {
+    std::mt19937_64 rng(5);
+    std::uniform_real_distribution<double> u(-1, 1);
+    Slabs s;
+    for (int i = 0; i < 2000; ++i) {
+        const vec3 n = glm::normalize(vec3(u(rng), u(rng), u(rng)));
+        vec3 a, b;
+        tangent_basis(n, a, b);
+        const double t = 3.14159 * u(rng);
+        const vec3 l = std::cos(t) * a + std::sin(t) * b;
+        s.add(30.0 * vec3(u(rng), u(rng), u(rng)), l, glm::cross(n, l), n,
+              vec3(0.5 + 2.5 * std::abs(u(rng)), 0.3, 0.2 + 0.5 * std::abs(u(rng))));
+    }
+    const SlabBvh bvh(s);
+    int inside = 0;
+    for (int k = 0; k < 200000; ++k) {
+        // Half the points near a slab's face, where a float mistake would show.
+        vec3 p = 31.0 * vec3(u(rng), u(rng), u(rng));
+        if (k % 2) {
+            const std::size_t i = std::size_t(std::abs(u(rng)) * (s.size() - 1));
+            p = s.centre[i] + s.axis_l[i] * (s.half[i].x * u(rng)) + s.axis_w[i] * (s.half[i].y * u(rng)) +
+                s.axis_h[i] * (s.half[i].z * (k % 4 == 1 ? (1.0 + 1e-7 * u(rng)) : u(rng)));
+        }
+        int truth = -1;
+        for (std::size_t i = 0; i < s.size() && truth < 0; ++i)
+            if (s.contains(i, p)) truth = int(i);
+        ASSERT_EQ(bvh.find(p), truth) << "point " << k;
+        inside += truth >= 0;
+    }
+    EXPECT_GT(inside, 40000);
+}
+
+TEST(Strokes, FollowTheTorusTubeAndStayShortWhereFlat) {
+    // Torus R = 18, r = 7: |k1| = 1/r everywhere (around the tube); k2 runs from 1/25 to −1/11.
+    const Volume v = make_phantom("torus", {{"size", 96}, {"extent_mm", 64}, {"major_mm", 18}, {"minor_mm", 7}});
+    const Macrocells b(v);
+    const std::vector<vec3> centres = select_centres(triangle_centres(marching_cubes(v, b, 0.0)), 2.5, 1);
+    const FieldProbe probe(v, Kernel::bspline3);
+    std::vector<Curvature> curv;
+    for (const vec3& p : centres) {
+        const Derivatives d = probe.at_world(p);
+        curv.push_back(curvature_from_derivatives(d.gradient, d.hessian, 1e-9));
+    }
+    SlabStats st;
+    const Slabs s = curvature_slabs(centres, curv, StrokeStyle{}, &st);
+    ASSERT_EQ(s.size(), centres.size());
+    EXPECT_NEAR(st.k_max, 1.0 / 7, 0.002);
+    double worst = 0;
+    for (std::size_t i = 0; i < s.size(); ++i) {
+        const vec3 p = s.centre[i];
+        const double u = std::atan2(p.y, p.x), rho = std::hypot(p.x, p.y) - 18.0, vv = std::atan2(p.z, rho);
+        const vec3 tube(-std::sin(vv) * std::cos(u), -std::sin(vv) * std::sin(u), std::cos(vv));
+        worst = std::max(worst, glm::degrees(std::acos(std::min(1.0, std::abs(glm::dot(s.axis_l[i], tube))))));
+    }
+    EXPECT_LT(worst, 1.0);  // degrees; the tube direction is the analytic e1
+    // A plane has no curvature: its strokes have zero length (and still a defined frame).
+    Grid g;
+    g.dims = ivec3(16);
+    Volume plane(g, SampleType::float32);
+    for (int k = 0; k < 16; ++k)
+        for (int j = 0; j < 16; ++j)
+            for (int i = 0; i < 16; ++i) plane.set_value(i, j, k, 7.5 - k + 0.0 * i);
+    const Macrocells pb(plane);
+    const auto pc = select_centres(triangle_centres(marching_cubes(plane, pb, 0.0)), 2.0, 1);
+    const FieldProbe pp(plane, Kernel::bspline3);
+    std::vector<Curvature> pcurv;
+    for (const vec3& p : pc) {
+        const Derivatives d = pp.at_world(p);
+        pcurv.push_back(curvature_from_derivatives(d.gradient, d.hessian, 1e-9));
+    }
+    const Slabs ps = curvature_slabs(pc, pcurv, StrokeStyle{});
+    for (std::size_t i = 0; i < ps.size(); ++i) EXPECT_LT(ps.half[i].x, 1e-6);
+}
+
+}  // namespace
+}  // namespace isoink
