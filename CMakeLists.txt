@@ -59,6 +59,7 @@ add_library(isoink_core STATIC
     src/strokes/centres.cpp
     src/strokes/slabs.cpp
     src/strokes/slab_bvh.cpp
+    src/strokes/texture.cpp
     src/render/film.cpp
     src/render/shading.cpp
     src/render/render.cpp
@@ -75,6 +76,7 @@ add_library(isoink_app STATIC
     src/app/json_reader.cpp
     src/app/scene.cpp
     src/app/scene_overrides.cpp
+    src/app/build_textures.cpp
     src/app/render_pipeline.cpp
     src/app/command_render.cpp
     src/app/command_info.cpp

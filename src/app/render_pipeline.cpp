@@ -1,5 +1,7 @@
 #include "app/render_pipeline.h"
 
+#include "app/build_textures.h"
+
 #include <chrono>
 #include <cstdio>
 #include <map>
@@ -42,6 +44,36 @@ private:
 
 const char* method_name(IntersectMethod m) { return m == IntersectMethod::exact ? "exact" : "march"; }
 
+json texture_settings(const TextureEntry& t) {
+    json j = {{"type", texture_type_name(t.type)}};
+    switch (t.type) {
+        case TextureType::none: break;
+        case TextureType::strokes:
+            j["curvature_kernel"] = kernel_name(t.kernel);
+            j["prefilter"] = t.prefilter;
+            j["kmax_percentile"] = t.stroke.kmax_percentile;
+            [[fallthrough]];
+        case TextureType::random_strokes:
+            j["spacing_mm"] = t.spacing_mm;
+            j["length_mm"] = t.stroke.length_mm;
+            j["width_mm"] = t.stroke.width_mm;
+            j["height_margin_mm"] = t.stroke.height_margin_mm;
+            j["seed"] = t.seed;
+            break;
+        case TextureType::spots:
+            j["spacing_mm"] = t.spacing_mm;
+            j["radius_mm"] = t.radius_mm;
+            j["seed"] = t.seed;
+            break;
+        case TextureType::contours:
+            j["spacing_mm"] = t.contours.spacing_mm;
+            j["width_mm"] = t.contours.width_mm;
+            j["axes"] = std::string(t.contours.axis[0] ? "x" : "") + (t.contours.axis[1] ? "y" : "") + (t.contours.axis[2] ? "z" : "");
+            break;
+    }
+    return j;
+}
+
 }  // namespace
 
 json scene_settings_json(const Scene& s) {
@@ -59,7 +91,8 @@ json scene_settings_json(const Scene& s) {
     json surfaces = json::array();
     for (const SurfaceEntry& e : s.surfaces)
         surfaces.push_back({{"volume", e.volume}, {"isovalue", e.isovalue}, {"opacity", e.opacity},
-                            {"first_crossing_only", e.first_crossing_only}, {"texture", e.texture}});
+                            {"first_crossing_only", e.first_crossing_only},
+                            {"texture", texture_settings(e.texture)}});
     j["surfaces"] = surfaces;
     return j;
 }
@@ -90,9 +123,6 @@ Film render_scene(const Scene& scene, Report& report, const PipelineOptions& opt
     for (const auto& [name, v] : volumes) blocks.emplace(name, Macrocells(v));
     report.end_stage()["block_cells"] = Macrocells::block_cells;
 
-    const std::string not_needed = "no surface texture or line drawing in this scene uses it";
-    for (const char* stage : {"marching_cubes", "curvature", "centres", "bvh", "lines", "visibility"})
-        report.skip_stage(stage, not_needed);
 
     std::vector<SurfaceLayer> layers;
     Box bounds{vec3(1e300), vec3(-1e300)};
@@ -116,6 +146,10 @@ Film render_scene(const Scene& scene, Report& report, const PipelineOptions& opt
         std::fprintf(stderr, "isoink: warning: no isovalue lies within its volume's range; the image shows only the background\n");
         bounds = layers.front().volume->grid().world_bounds();
     }
+    const std::vector<std::unique_ptr<SurfaceTexture>> textures = build_textures(scene, layers, report);
+    for (std::size_t i = 0; i < layers.size(); ++i) layers[i].texture = textures[i].get();
+    for (const char* stage : {"lines", "visibility"}) report.skip_stage(stage, "the scene draws no lines");
+
     const double aspect = double(scene.image.width) / scene.image.height;
     const Camera camera(resolve_camera(scene.camera, bounds, aspect), scene.image.width, scene.image.height);
     report.settings()["camera"] = {
@@ -142,6 +176,8 @@ Film render_scene(const Scene& scene, Report& report, const PipelineOptions& opt
     if (settings.method == IntersectMethod::march) st["field_samples"] = c.samples;
     st["zero_gradient_normals"] = c.zero_gradient_normals;
     st["early_terminations"] = c.early_terminations;
+    st["texture_queries"] = c.texture_queries;
+    st["texture_covered"] = c.texture_covered;
     st["rays_per_second"] = st["seconds"].get<double>() > 0 ? double(c.rays) / st["seconds"].get<double>() : 0.0;
     if (c.zero_gradient_normals)
         std::fprintf(stderr, "isoink: warning: %llu crossings had a zero gradient; their normals face the viewer\n",

@@ -11,6 +11,9 @@
 #include "core/camera.h"
 #include "render/render.h"
 #include "render/shading.h"
+#include "strokes/slabs.h"
+#include "strokes/texture.h"
+#include "volume/kernels.h"
 #include "volume/load_volume.h"
 #include "volume/phantoms.h"
 
@@ -24,13 +27,26 @@ struct VolumeEntry {
     LoadOptions load;
 };
 
+// A surface's texture as the scene gives it; keys depend on the type (docs/scene.md).
+struct TextureEntry {
+    TextureType type = TextureType::none;
+    std::optional<vec3> color;           // default: the surface colour at 35 % brightness
+    double spacing_mm = 4.0;             // minimum distance between centres (strokes, spots)
+    StrokeStyle stroke;                  // strokes, random strokes
+    Kernel kernel = Kernel::bspline3;    // curvature kernel (strokes)
+    bool prefilter = false;
+    std::uint64_t seed = 1;
+    double radius_mm = 1.5;              // spots: opacity exp(−2) at this distance (σ = radius/2)
+    ContourPlanes contours;              // contours: spacing, width, axes
+};
+
 struct SurfaceEntry {
     std::string volume;
     double isovalue = 0.0;
     vec3 color{0.8};
     double opacity = 1.0;
     bool first_crossing_only = false;
-    std::string texture = "none";
+    TextureEntry texture;
 };
 
 struct CameraEntry {

@@ -102,8 +102,18 @@ SampleResult trace(const std::vector<SurfaceLayer>& surfaces, const std::vector<
         }
         ++counters.hits;
         const vec3 n = surface_normal(s, h, ray, counters);
-        const vec3 c = shade(shading, s.color, n, -ray.dir);
-        const double a = std::clamp(s.opacity, 0.0, 1.0);
+        vec3 c = shade(shading, s.color, n, -ray.dir);
+        double a = std::clamp(s.opacity, 0.0, 1.0);
+        if (s.texture && s.texture->type != TextureType::none) {
+            // A covered point takes the mark's colour and becomes opaque in proportion.
+            ++counters.texture_queries;
+            const double cover = s.texture->coverage(ray.at(h.t_world));
+            if (cover > 0.0) {
+                ++counters.texture_covered;
+                c = glm::mix(c, shade(shading, s.texture->color, n, -ray.dir), cover);
+                a = a + (1.0 - a) * cover;
+            }
+        }
         color += (1.0 - alpha) * a * c;
         alpha += (1.0 - alpha) * a;
         if (alpha >= settings.termination_alpha) {
@@ -131,6 +141,8 @@ void RenderCounters::add(const RenderCounters& o) {
     samples += o.samples;
     zero_gradient_normals += o.zero_gradient_normals;
     early_terminations += o.early_terminations;
+    texture_queries += o.texture_queries;
+    texture_covered += o.texture_covered;
 }
 
 vec2 sample_offset(int x, int y, int index, int samples, std::uint64_t seed) {

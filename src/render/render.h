@@ -9,6 +9,7 @@
 #include "core/camera.h"
 #include "render/film.h"
 #include "render/shading.h"
+#include "strokes/texture.h"
 #include "surface/crossings.h"
 
 namespace isoink {
@@ -20,6 +21,7 @@ struct SurfaceLayer {
     vec3 color{0.8};
     double opacity = 1.0;             // 1: opaque, ends the ray
     bool first_crossing_only = false; // count only the first crossing (Interrante §8)
+    const SurfaceTexture* texture = nullptr;  // opaque marks on the surface, or none
 };
 
 struct RenderSettings {
@@ -39,6 +41,7 @@ struct RenderCounters {
     std::uint64_t cells = 0, blocks = 0, blocks_skipped = 0, samples = 0;
     std::uint64_t zero_gradient_normals = 0;  // fell back to facing the viewer
     std::uint64_t early_terminations = 0;
+    std::uint64_t texture_queries = 0, texture_covered = 0;
     void add(const RenderCounters& o);
 };
 
