@@ -66,6 +66,7 @@ add_library(isoink_core STATIC
     src/core/atomic_file.cpp
     src/io/image_writer.cpp
     src/io/report.cpp
+    src/io/montage.cpp
 )
 target_include_directories(isoink_core PUBLIC src ${TEEM_INCLUDE_DIR} ${NIFTI_INCLUDE_DIR})
 target_link_libraries(isoink_core PUBLIC glm::glm TBB::tbb OpenImageIO::OpenImageIO Imath::Imath
@@ -82,6 +83,7 @@ add_library(isoink_app STATIC
     src/app/command_info.cpp
     src/app/command_phantom.cpp
     src/app/command_probe.cpp
+    src/app/command_compare.cpp
 )
 target_link_libraries(isoink_app PUBLIC isoink_core CLI11::CLI11)
 target_compile_options(isoink_app PRIVATE -Wall -Wextra)

@@ -2,6 +2,8 @@
 // the report lists.
 #include <gtest/gtest.h>
 
+#include <map>
+
 #include "app/render_pipeline.h"
 #include "app/scene.h"
 #include "app/scene_overrides.h"
@@ -117,7 +119,7 @@ TEST(Scene, ReportListsSkippedStagesAndSettings) {
     const Film film = render_scene(s, report);
     EXPECT_TRUE(test::film_is_finite(film));
     const json j = report.to_json();
-    for (const char* stage : {"marching_cubes", "curvature", "centres", "bvh", "lines", "visibility"}) {
+    for (const char* stage : {"marching_cubes", "curvature", "centres", "bvh", "lines", "visibility"}) {  // untextured
         bool skipped = false;
         EXPECT_TRUE(report.has_stage(stage, &skipped)) << stage;
         EXPECT_TRUE(skipped) << stage;
@@ -130,6 +132,60 @@ TEST(Scene, ReportListsSkippedStagesAndSettings) {
     for (const auto& st : j["stages"])
         if (st["name"] == "raycast") EXPECT_EQ(st["rays"].get<std::uint64_t>(), 40u * 30u * 2u);
     EXPECT_GT(j["peak_rss_mb"].get<double>(), 0.0);
+}
+
+std::map<std::string, json> stages_of(const Report& report) {
+    std::map<std::string, json> out;
+    const json j = report.to_json();
+    for (const auto& s : j["stages"]) out[s["name"].get<std::string>()] = s;
+    return out;
+}
+
+TEST(Scene, AContourSceneRunsNoMeshCurvatureOrBvhAndAStrokeSceneRunsAll) {
+    json d = small_scene();
+    d["surfaces"][0]["texture"] = {{"type", "contours"}, {"contour_spacing_mm", 2.0}, {"contour_width_mm", 0.5}, {"contour_axes", "xz"}};
+    Report contours;
+    render_scene(parse_scene(d, "scene.json", ""), contours);
+    auto st = stages_of(contours);
+    for (const char* s : {"marching_cubes", "curvature", "centres", "bvh"}) EXPECT_TRUE(st[s]["skipped"].get<bool>()) << s;
+    EXPECT_GT(st["raycast"]["texture_covered"].get<double>(), 0.0);
+
+    d["surfaces"][0]["texture"] = {{"type", "strokes"}, {"spacing_mm", 2.0}, {"length_mm", 4.0}};
+    Report strokes;
+    render_scene(parse_scene(d, "scene.json", ""), strokes);
+    st = stages_of(strokes);
+    for (const char* s : {"marching_cubes", "curvature", "centres", "bvh"}) EXPECT_FALSE(st[s]["skipped"].get<bool>()) << s;
+    EXPECT_GT(st["marching_cubes"]["triangles"].get<double>(), 100.0);
+    EXPECT_GT(st["bvh"]["strokes"].get<double>(), 50.0);
+    EXPECT_EQ(st["bvh"]["strokes"], st["centres"]["centres"]);
+    EXPECT_GT(st["raycast"]["texture_covered"].get<double>(), 0.0);
+
+    // Spots need centres but no curvature or BVH; random strokes need a BVH but no curvature.
+    d["surfaces"][0]["texture"] = {{"type", "spots"}, {"spacing_mm", 2.0}, {"radius_mm", 0.8}};
+    Report spots;
+    render_scene(parse_scene(d, "scene.json", ""), spots);
+    st = stages_of(spots);
+    EXPECT_FALSE(st["centres"]["skipped"].get<bool>());
+    EXPECT_TRUE(st["curvature"]["skipped"].get<bool>());
+    EXPECT_TRUE(st["bvh"]["skipped"].get<bool>());
+    d["surfaces"][0]["texture"] = {{"type", "random_strokes"}, {"spacing_mm", 2.0}};
+    Report random;
+    render_scene(parse_scene(d, "scene.json", ""), random);
+    st = stages_of(random);
+    EXPECT_TRUE(st["curvature"]["skipped"].get<bool>());
+    EXPECT_FALSE(st["bvh"]["skipped"].get<bool>());
+}
+
+TEST(Scene, TextureKeysAreChecked) {
+    json d = small_scene();
+    d["surfaces"][0]["texture"] = {{"type", "contours"}, {"lenght_mm", 3}};
+    EXPECT_NE(error_of(d).find("surfaces[0].texture.lenght_mm: unknown key"), std::string::npos) << error_of(d);
+    d["surfaces"][0]["texture"] = {{"type", "contours"}, {"contour_axes", "xw"}};
+    EXPECT_NE(error_of(d).find("letters from xyz"), std::string::npos) << error_of(d);
+    d["surfaces"][0]["texture"] = {{"type", "hatching"}};
+    EXPECT_NE(error_of(d).find("one of none, strokes, random_strokes, spots, contours"), std::string::npos);
+    d["surfaces"][0]["texture"] = {{"type", "strokes"}, {"kernel", "cubic"}};
+    EXPECT_NE(error_of(d).find("texture.kernel: expected trilinear, catmull-rom or bspline3"), std::string::npos);
 }
 
 }  // namespace

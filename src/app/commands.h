@@ -9,5 +9,6 @@ void add_render_command(CLI::App& root);
 void add_info_command(CLI::App& root);
 void add_phantom_command(CLI::App& root);
 void add_probe_command(CLI::App& root);
+void add_compare_command(CLI::App& root);
 
 }  // namespace isoink

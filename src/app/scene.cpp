@@ -69,40 +69,30 @@ VolumeEntry parse_volume(JsonObject o, const std::string& name, const std::strin
     return v;
 }
 
+// Every texture key is accepted with every texture type, so `isoink compare` can switch the
+// type of one scene and keep the parameters of each; a type uses the keys that concern it.
 TextureEntry parse_texture(JsonObject t) {
     TextureEntry e;
     if (!parse_texture_type(t.string_required("type"), e.type))
         t.fail("type", "one of none, strokes, random_strokes, spots, contours");
-    if (e.type == TextureType::none) {
-        t.finish();
-        return e;
-    }
     if (t.has("color")) e.color = vec3(t.numbers("color", 3, vec4(0.0), 0.0, 1.0));
-    const bool strokes = e.type == TextureType::strokes || e.type == TextureType::random_strokes;
-    if (e.type != TextureType::contours) {
-        e.spacing_mm = t.number("spacing_mm", 4.0, 1e-3, 1e6);
-        e.seed = std::uint64_t(t.number("seed", 1, 0, 9007199254740992.0));
-    }
-    if (strokes) {
-        e.stroke.length_mm = t.number("length_mm", 6.0, 0.0, 1e6);
-        e.stroke.width_mm = t.number("width_mm", 0.6, 1e-4, 1e6);
-        e.stroke.height_margin_mm = t.number("height_margin_mm", 0.5, 0.0, 1e6);
-    }
-    if (e.type == TextureType::strokes) {
-        e.stroke.kmax_percentile = t.number("kmax_percentile", 95.0, 1.0, 100.0);
-        if (t.has("kernel") && !parse_kernel(t.string_required("kernel"), e.kernel))
-            t.fail("kernel", "trilinear, catmull-rom or bspline3");
-        e.prefilter = t.boolean("prefilter", false);
-    }
-    if (e.type == TextureType::spots) e.radius_mm = t.number("radius_mm", 1.5, 1e-3, 1e6);
-    if (e.type == TextureType::contours) {
-        e.contours.spacing_mm = t.number("spacing_mm", 5.0, 1e-3, 1e6);
-        e.contours.width_mm = t.number("width_mm", 0.6, 1e-4, 1e6);
-        if (t.has("axes")) {
-            const std::string axes = t.string_required("axes");
-            if (axes.empty() || axes.find_first_not_of("xyz") != std::string::npos) t.fail("axes", "letters from xyz, e.g. \"xz\"");
-            for (int a = 0; a < 3; ++a) e.contours.axis[a] = axes.find("xyz"[a]) != std::string::npos;
-        }
+    e.spacing_mm = t.number("spacing_mm", 4.0, 1e-3, 1e6);
+    e.seed = std::uint64_t(t.number("seed", 1, 0, 9007199254740992.0));
+    e.stroke.length_mm = t.number("length_mm", 6.0, 0.0, 1e6);
+    e.stroke.width_mm = t.number("width_mm", 0.6, 1e-4, 1e6);
+    e.stroke.height_margin_mm = t.number("height_margin_mm", 0.5, 0.0, 1e6);
+    e.stroke.kmax_percentile = t.number("kmax_percentile", 95.0, 1.0, 100.0);
+    if (t.has("kernel") && !parse_kernel(t.string_required("kernel"), e.kernel))
+        t.fail("kernel", "trilinear, catmull-rom or bspline3");
+    e.prefilter = t.boolean("prefilter", false);
+    e.radius_mm = t.number("radius_mm", 1.5, 1e-3, 1e6);
+    e.contours.spacing_mm = t.number("contour_spacing_mm", 5.0, 1e-3, 1e6);
+    e.contours.width_mm = t.number("contour_width_mm", 0.6, 1e-4, 1e6);
+    if (t.has("contour_axes")) {
+        const std::string axes = t.string_required("contour_axes");
+        if (axes.empty() || axes.find_first_not_of("xyz") != std::string::npos)
+            t.fail("contour_axes", "letters from xyz, e.g. \"xz\"");
+        for (int a = 0; a < 3; ++a) e.contours.axis[a] = axes.find("xyz"[a]) != std::string::npos;
     }
     t.finish();
     return e;

@@ -1,0 +1,113 @@
+// `isoink compare SCENE.json -o MONTAGE.png`: the same view once per texture on one surface,
+// laid out and labelled, as in the strokes paper's figures 3–5.
+#include <unistd.h>
+
+#include <filesystem>
+#include <memory>
+#include <sstream>
+
+#include "app/commands.h"
+#include "app/render_pipeline.h"
+#include "app/scene_overrides.h"
+#include "core/error.h"
+#include "io/montage.h"
+
+namespace isoink {
+namespace {
+
+struct CompareArgs {
+    std::string scene, output, report, textures = "none,opaque,strokes,random_strokes";
+    std::vector<std::string> sets;
+    int surface = -1, columns = 0;
+};
+
+const char* label(const std::string& t) {
+    if (t == "none") return "plain transparent";
+    if (t == "opaque") return "opaque";
+    if (t == "strokes") return "principal-direction strokes";
+    if (t == "random_strokes") return "random strokes";
+    if (t == "spots") return "spots";
+    return "contour lines";
+}
+
+void run_compare(const CompareArgs& a) {
+    json doc = read_scene_json(a.scene);
+    for (const std::string& s : a.sets) apply_override(doc, s);
+    const Scene base = parse_scene(doc, a.scene, std::filesystem::path(a.scene).parent_path().string());
+    int surface = a.surface;
+    if (surface < 0) {
+        // The first transparent surface is the one the textures are for.
+        surface = 0;
+        for (std::size_t i = 0; i < base.surfaces.size(); ++i)
+            if (base.surfaces[i].opacity < 1.0) {
+                surface = int(i);
+                break;
+            }
+    }
+    if (surface >= int(base.surfaces.size()))
+        throw UsageError("compare: --surface " + std::to_string(surface) + ": the scene has " +
+                         std::to_string(base.surfaces.size()) + " surfaces");
+    std::vector<std::string> names;
+    {
+        std::stringstream s(a.textures);
+        std::string t;
+        while (std::getline(s, t, ',')) {
+            TextureType type;
+            if (t != "opaque" && !parse_texture_type(t, type))
+                throw UsageError("compare: --textures: unknown '" + t +
+                                 "'; expected none, opaque, strokes, random_strokes, spots, contours");
+            names.push_back(t);
+        }
+    }
+    if (names.empty()) throw UsageError("compare: --textures lists nothing");
+    std::vector<Film> films;
+    json reports = json::array();
+    for (const std::string& t : names) {
+        Scene scene = base;
+        SurfaceEntry& s = scene.surfaces[std::size_t(surface)];
+        if (t == "opaque") {
+            s.opacity = 1.0;
+            s.texture.type = TextureType::none;
+        } else {
+            parse_texture_type(t, s.texture.type);
+        }
+        Report report;
+        PipelineOptions options;
+        options.progress = isatty(STDERR_FILENO);
+        films.push_back(render_scene(scene, report, options));
+        json r = report.to_json();
+        r["texture"] = t;
+        reports.push_back(r);
+    }
+    std::vector<const Film*> ptrs;
+    std::vector<std::string> labels;
+    for (std::size_t i = 0; i < films.size(); ++i) {
+        ptrs.push_back(&films[i]);
+        labels.push_back(label(names[i]));
+    }
+    const int columns = a.columns > 0 ? a.columns : (names.size() == 4 ? 2 : 3);
+    write_montage(ptrs, labels, columns, a.output);
+    if (!a.report.empty()) {
+        Report r;
+        r.extra()["renders"] = reports;
+        r.write(a.report);
+    }
+}
+
+}  // namespace
+
+void add_compare_command(CLI::App& root) {
+    auto args = std::make_shared<CompareArgs>();
+    CLI::App* cmd = root.add_subcommand("compare", "Render one view per texture and lay them out, labelled");
+    cmd->add_option("scene", args->scene, "Scene file")->required();
+    cmd->add_option("-o,--output", args->output, "Montage image (.png)")->required();
+    cmd->add_option("--textures", args->textures,
+                    "Comma list of none, opaque, strokes, random_strokes, spots, contours (default none,opaque,strokes,random_strokes)");
+    cmd->add_option("--surface", args->surface, "Index of the surface to texture (default: the first transparent one)");
+    cmd->add_option("--columns", args->columns, "Images per row");
+    cmd->add_option("--set", args->sets, "Override a scene key: key.path=value (repeatable)");
+    cmd->add_option("--report", args->report, "JSON with the report of each render");
+    cmd->callback([args] { run_compare(*args); });
+}
+
+}  // namespace isoink

@@ -1,0 +1,16 @@
+// Side-by-side comparison images: films laid out in a grid, each with a label above it, written
+// as one sRGB PNG (atomically). Labels use DejaVu Sans through OpenImageIO's text renderer.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "render/film.h"
+
+namespace isoink {
+
+// Throws InputError when the films differ in size, the font is missing or the write fails.
+void write_montage(const std::vector<const Film*>& films, const std::vector<std::string>& labels, int columns,
+                   const std::string& path);
+
+}  // namespace isoink
