@@ -11,3 +11,7 @@ target_link_libraries(isoink_bench_micro PRIVATE isoink_core benchmark::benchmar
 # Curvature accuracy and speed against closed form (prints a Markdown table).
 add_executable(isoink_bench_curvature bench_curvature.cpp)
 target_link_libraries(isoink_bench_curvature PRIVATE isoink_core)
+
+# The stroke pipeline stage by stage, and marching cubes alone for the VTK comparison.
+add_executable(isoink_bench_strokes bench_strokes.cpp)
+target_link_libraries(isoink_bench_strokes PRIVATE isoink_core)

@@ -26,7 +26,7 @@ TEST(MarchingCubes, EveryRandomVolumeGivesAClosedConsistentlyWoundMesh) {
                 v.set_value(i, j, k, border ? -1.0 : u(rng));
             }
     const Macrocells blocks(v);
-    const TriangleMesh mesh = marching_cubes(v, blocks, 0.0);
+    const TriangleMesh mesh = marching_cubes(v, blocks, 0.0, nullptr, true);
     EXPECT_GT(mesh.triangle_count(), 1000u);
     EXPECT_EQ(mesh_boundary_edges(mesh), 0u);
     EXPECT_GT(mesh_enclosed_volume(mesh), 0.0);  // outward-facing: positive volume inside
@@ -38,7 +38,7 @@ TEST(MarchingCubes, SphereIsClosedWithTheSphereAreaAndVolume) {
         const Volume v = make_phantom("sphere", {{"size", double(n)}, {"extent_mm", 64}, {"radius_mm", R}});
         const Macrocells blocks(v);
         MarchingCubesCounters c;
-        const TriangleMesh mesh = marching_cubes(v, blocks, 0.0, &c);
+        const TriangleMesh mesh = marching_cubes(v, blocks, 0.0, &c, true);
         EXPECT_EQ(mesh_boundary_edges(mesh), 0u) << n;
         const double area = mesh_area(mesh), volume = mesh_enclosed_volume(mesh);
         const double true_area = 4 * M_PI * R * R, true_volume = 4.0 / 3 * M_PI * R * R * R;
@@ -50,7 +50,7 @@ TEST(MarchingCubes, SphereIsClosedWithTheSphereAreaAndVolume) {
         EXPECT_LT(c.blocks_active, c.blocks_total / 2) << "blocks away from the sphere are skipped";
         // Every vertex lies on the trilinear surface's edge crossings: within h²/(8R) of radius R.
         double worst = 0;
-        for (const vec3& p : mesh.vertices) worst = std::max(worst, std::abs(glm::length(p) - R));
+        for (const fvec3& p : mesh.vertices) worst = std::max(worst, std::abs(glm::length(vec3(p)) - R));
         EXPECT_LT(worst, 0.02) << n;
     }
 }
@@ -58,7 +58,7 @@ TEST(MarchingCubes, SphereIsClosedWithTheSphereAreaAndVolume) {
 TEST(MarchingCubes, RunsTheSameTrianglesEveryTime) {
     const Volume v = make_phantom("torus", {{"size", 48}});
     const Macrocells blocks(v);
-    const TriangleMesh a = marching_cubes(v, blocks, 0.0), b = marching_cubes(v, blocks, 0.0);
+    const TriangleMesh a = marching_cubes(v, blocks, 0.0, nullptr, true), b = marching_cubes(v, blocks, 0.0, nullptr, true);
     ASSERT_EQ(a.vertices.size(), b.vertices.size());
     EXPECT_EQ(a.vertex_edges, b.vertex_edges);
 }

@@ -31,7 +31,7 @@ std::vector<vec3> triangle_centres(const TriangleMesh& mesh) {
     std::vector<vec3> out;
     out.reserve(mesh.triangle_count());
     for (std::size_t i = 0; i + 2 < mesh.vertices.size(); i += 3)
-        out.push_back((mesh.vertices[i] + mesh.vertices[i + 1] + mesh.vertices[i + 2]) / 3.0);
+        out.push_back((vec3(mesh.vertices[i]) + vec3(mesh.vertices[i + 1]) + vec3(mesh.vertices[i + 2])) / 3.0);
     return out;
 }
 

@@ -6,6 +6,7 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "core/math.h"
@@ -14,9 +15,29 @@
 
 namespace isoink {
 
+// Leaves new elements uninitialised: the mesh is sized once and every element then written.
+template <class T>
+struct DefaultInitAllocator : std::allocator<T> {
+    template <class U>
+    struct rebind {
+        using other = DefaultInitAllocator<U>;
+    };
+    using std::allocator<T>::allocator;
+    template <class U>
+    void construct(U* p) noexcept {
+        ::new (static_cast<void*>(p)) U;
+    }
+    template <class U, class... Args>
+    void construct(U* p, Args&&... args) {
+        ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...);
+    }
+};
+
 struct TriangleMesh {
-    std::vector<vec3> vertices;               // world mm, three per triangle (a soup)
-    std::vector<std::uint64_t> vertex_edges;  // lattice edge of each vertex: equal ids, same point
+    // World mm, three per triangle (a soup), in single precision: 1e-7 of the volume's extent is
+    // far below any feature a mesh here is used for (stroke centres, areas).
+    std::vector<fvec3, DefaultInitAllocator<fvec3>> vertices;
+    std::vector<std::uint64_t> vertex_edges;  // lattice edge of each vertex (when asked for)
     std::size_t triangle_count() const { return vertices.size() / 3; }
 };
 
@@ -25,9 +46,9 @@ struct MarchingCubesCounters {
 };
 
 // Triangles wind counter-clockwise seen from the side of lower values (their normal points
-// along n = −∇φ).
+// along n = −∇φ). `edge_ids` also fills vertex_edges (for welding and closedness checks).
 TriangleMesh marching_cubes(const Volume& volume, const Macrocells& blocks, double isovalue,
-                            MarchingCubesCounters* counters = nullptr);
+                            MarchingCubesCounters* counters = nullptr, bool edge_ids = false);
 
 // Surface area (mm²) and enclosed volume (mm³, by the divergence theorem; meaningful for a
 // closed mesh) of a mesh.
