@@ -50,6 +50,37 @@ echo
 echo "VTK still / isoink still: $(/usr/bin/python3 -c "print(f'{$mv/$mi:.2f}')")×"
 echo
 
+# The stroke pipeline at 256³, stage by stage, and the render cost of strokes.
+"$bin/bench/isoink_bench_strokes" 256 "$reps"
+echo
+
+# Marching cubes against VTK's flying edges on the same 512³ fields, both at 2 threads.
+echo "## Marching cubes against VTK's flying edges (512³ float32, 2 threads, median of $reps)"
+echo
+echo "| field | isovalue | triangles (isoink / VTK) | isoink s | VTK s | isoink throughput / VTK's |"
+echo "|---|---|---|---|---|---|"
+for spec in "marschner_lobb:0.5" "dose:30"; do
+    name=${spec%%:*}; iso=${spec##*:}
+    "$bin/isoink" phantom "$name" -p size=512 --raw -o "$work/$name.nrrd" >/dev/null
+    rm -f "$work/${name}_target.nrrd"
+    ours=$("$bin/bench/isoink_bench_strokes" --mc "$work/$name.nrrd" "$iso" "$reps")
+    theirs=$(cd "$root/bench" && /usr/bin/python3 vtk_flying_edges.py "$work/$name.nrrd" "$iso" "$reps" 2)
+    /usr/bin/python3 - "$name" "$iso" "$ours" "$theirs" <<'PY'
+import json, sys
+name, iso, ours, theirs = sys.argv[1], sys.argv[2], json.loads(sys.argv[3]), json.loads(sys.argv[4])
+print(f"| {name} | {iso} | {ours['triangles']} / {theirs['triangles']} | {ours['seconds']:.3f} | "
+      f"{theirs['seconds']:.3f} | {theirs['seconds'] / ours['seconds']:.2f}× |")
+PY
+    rm -f "$work/$name.nrrd"
+done
+echo
+
+# Curvature against closed form (one thread), with the time per probe.
+echo "## Curvature against closed form"
+echo
+"$bin/bench/isoink_bench_curvature"
+echo
+
 # Peak memory with a 512³ uint16 volume (256 MiB of samples).
 "$bin/isoink" phantom dose -p size=512 --type uint16 --scale 100 -o "$work/dose512.nrrd" >/dev/null
 rm -f "$work/dose512_target.nrrd"
