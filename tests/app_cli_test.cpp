@@ -1,5 +1,6 @@
 // The command line end to end: exit codes, messages, no output left by a failed run, --help.
 #include <gtest/gtest.h>
+#include <OpenImageIO/imageio.h>
 
 #include <filesystem>
 #include <fstream>
@@ -12,7 +13,7 @@ namespace {
 namespace fs = std::filesystem;
 
 TEST(Cli, HelpOnEverySubcommand) {
-    for (const char* sub : {"", "render ", "info ", "phantom ", "probe "}) {
+    for (const char* sub : {"", "render ", "info ", "phantom ", "probe ", "compare "}) {
         const auto r = test::run_isoink(std::string(sub) + "--help");
         EXPECT_EQ(r.exit_code, 0) << sub;
         EXPECT_NE(r.out.find("Usage"), std::string::npos) << sub << r.out;
@@ -80,6 +81,25 @@ TEST(Cli, FailedRunsExitWithOneAndLeaveNoOutput) {
         const std::string name = e.path().filename().string();
         EXPECT_TRUE(name.ends_with(".json")) << "left behind: " << name;
     }
+}
+
+TEST(Cli, CompareLaysOutOneLabelledPanelPerTexture) {
+    const std::string dir = test::scratch_dir("compare");
+    test::write_text(dir + "/s.json", R"({"volumes": {"s": {"phantom": "torus", "size": 32}},
+        "surfaces": [{"volume": "s", "isovalue": 0, "opacity": 0.4,
+                      "texture": {"type": "strokes", "spacing_mm": 3, "radius_mm": 1}}],
+        "image": {"width": 64, "height": 48, "samples": 1}})");
+    auto r = test::run_isoink("compare " + dir + "/s.json --textures none,strokes,spots -o " + dir + "/m.png");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    auto in = OIIO::ImageInput::open(dir + "/m.png");
+    ASSERT_TRUE(in);
+    // Three panels in a row, each with a label strip above it: wider than three images, taller than one.
+    EXPECT_GT(in->spec().width, 3 * 64);
+    EXPECT_GT(in->spec().height, 48);
+    r = test::run_isoink("compare " + dir + "/s.json --textures none,hatching -o " + dir + "/n.png");
+    EXPECT_EQ(r.exit_code, 2);
+    EXPECT_NE(r.err.find("unknown 'hatching'"), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(dir + "/n.png"));
 }
 
 TEST(Cli, ProbeReportsTheTorusCurvaturesAndRejectsBadPoints) {
