@@ -19,6 +19,7 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(ZLIB REQUIRED)
 find_package(embree 3 REQUIRED)
+find_package(DCMTK REQUIRED)
 
 # Debian's OpenImageIO config names /usr/include/opencv4 even when OpenCV is absent.
 get_target_property(_oiio_inc OpenImageIO::OpenImageIO INTERFACE_INCLUDE_DIRECTORIES)
@@ -51,6 +52,9 @@ add_library(isoink_core STATIC
     src/volume/volume_stats.cpp
     src/volume/macrocells.cpp
     src/volume/kernels.cpp
+    src/volume/dicom_file.cpp
+    src/volume/dicom_dose.cpp
+    src/volume/dicom_structure.cpp
     src/surface/trilinear_roots.cpp
     src/surface/crossings.cpp
     src/surface/curvature.cpp
@@ -70,13 +74,14 @@ add_library(isoink_core STATIC
 )
 target_include_directories(isoink_core PUBLIC src ${TEEM_INCLUDE_DIR} ${NIFTI_INCLUDE_DIR})
 target_link_libraries(isoink_core PUBLIC glm::glm TBB::tbb OpenImageIO::OpenImageIO Imath::Imath
-    nlohmann_json::nlohmann_json embree ${TEEM_LIBRARY} ${NIFTIIO_LIBRARY} ${ZNZ_LIBRARY} ZLIB::ZLIB)
+    nlohmann_json::nlohmann_json embree DCMTK::dcmdata DCMTK::oflog DCMTK::ofstd ${TEEM_LIBRARY} ${NIFTIIO_LIBRARY} ${ZNZ_LIBRARY} ZLIB::ZLIB)
 target_compile_options(isoink_core PRIVATE -Wall -Wextra)
 
 add_library(isoink_app STATIC
     src/app/json_reader.cpp
     src/app/scene.cpp
     src/app/scene_overrides.cpp
+    src/app/scene_volumes.cpp
     src/app/build_textures.cpp
     src/app/render_pipeline.cpp
     src/app/command_render.cpp

@@ -1,6 +1,7 @@
 #include "app/render_pipeline.h"
 
 #include "app/build_textures.h"
+#include "app/scene_volumes.h"
 
 #include <chrono>
 #include <cstdio>
@@ -97,30 +98,23 @@ json scene_settings_json(const Scene& s) {
     return j;
 }
 
-Film render_scene(const Scene& scene, Report& report, const PipelineOptions& options) {
+Film render_scene(const Scene& given, Report& report, const PipelineOptions& options) {
+    Scene scene = given;
+    resolve_isovalues(scene);
     report.settings() = scene_settings_json(scene);
     check_allocation(film_bytes(scene.image.width, scene.image.height),
                      "image of " + std::to_string(scene.image.width) + "×" + std::to_string(scene.image.height) + " pixels");
 
-    // Only the volumes a surface uses are loaded.
-    std::map<std::string, const VolumeEntry*> entries;
-    for (const VolumeEntry& v : scene.volumes) entries[v.name] = &v;
-    std::map<std::string, Volume> volumes;
+    // Only the volumes a surface uses are loaded (and the grids their structures are sampled on).
     report.begin_stage("load");
     json loaded = json::array();
-    for (const SurfaceEntry& s : scene.surfaces) {
-        if (volumes.count(s.volume)) continue;
-        const VolumeEntry& e = *entries.at(s.volume);
-        Volume v = e.phantom.empty() ? load_volume(e.file, e.load) : make_phantom(e.phantom, e.phantom_params);
-        loaded.push_back({{"name", e.name}, {"source", v.source}, {"dims", {v.dims().x, v.dims().y, v.dims().z}},
-                          {"type", sample_type_name(v.type())}, {"bytes", v.byte_count()}});
-        volumes.emplace(s.volume, std::move(v));
-    }
+    std::map<std::string, Volume> volumes = load_scene_volumes(scene, &loaded);
     report.end_stage()["volumes"] = loaded;
 
     report.begin_stage("macrocells");
     std::map<std::string, Macrocells> blocks;
-    for (const auto& [name, v] : volumes) blocks.emplace(name, Macrocells(v));
+    for (const SurfaceEntry& s : scene.surfaces)
+        if (!blocks.count(s.volume)) blocks.emplace(s.volume, Macrocells(volumes.at(s.volume)));
     report.end_stage()["block_cells"] = Macrocells::block_cells;
 
 

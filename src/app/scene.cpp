@@ -1,6 +1,7 @@
 #include "app/scene.h"
 
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -11,7 +12,17 @@ namespace isoink {
 namespace fs = std::filesystem;
 namespace {
 
+// "$ISOINK_DATA/..." names the shared data folder: the ISOINK_DATA environment variable, or
+// ../shared/data from the working directory. Other relative paths are the scene file's.
 std::string resolve(const std::string& base_dir, const std::string& p) {
+    const std::string key = "$ISOINK_DATA";
+    if (p.rfind(key, 0) == 0) {
+        const char* env = std::getenv("ISOINK_DATA");
+        const std::string root = env && *env ? env : "../shared/data";
+        if (!fs::is_directory(root))
+            throw InputError(p + ": the shared data folder " + root + " does not exist; set ISOINK_DATA to it");
+        return (fs::path(root) / p.substr(std::min(p.size(), key.size() + 1))).lexically_normal().string();
+    }
     if (p.empty() || fs::path(p).is_absolute() || base_dir.empty()) return p;
     return (fs::path(base_dir) / p).lexically_normal().string();
 }
@@ -51,19 +62,36 @@ VolumeEntry parse_volume(JsonObject o, const std::string& name, const std::strin
             o.fail("nan", "\"error\" or a finite replacement value");
         }
     }
-    const bool has_file = o.has("file"), has_phantom = o.has("phantom");
-    if (has_file == has_phantom) o.fail("file", "exactly one of \"file\" or \"phantom\"");
-    if (has_file) {
+    // Exactly one source key.
+    const char* kinds[] = {"file", "phantom", "dicom_dose", "dicom_ct", "dicom_structure"};
+    int count = 0;
+    for (const char* k : kinds) count += o.has(k);
+    if (count != 1) o.fail("file", "exactly one of \"file\", \"phantom\", \"dicom_dose\", \"dicom_ct\", \"dicom_structure\"");
+    if (o.has("prescription_gy")) v.prescription_gy = o.number_required("prescription_gy", 1e-6, 1e6);
+    if (o.has("plan")) v.plan = resolve(base_dir, o.string_required("plan"));
+    if (o.has("file")) {
         v.file = resolve(base_dir, o.string_required("file"));
         if (o.has("raw")) v.load.raw = parse_raw(o.object("raw"));
-        o.finish();
-        return v;
-    }
-    v.phantom = o.string_required("phantom");
-    // Every other key is a phantom parameter; make_phantom rejects unknown ones.
-    for (auto it = o.value().begin(); it != o.value().end(); ++it) {
-        if (it.key() == "phantom" || it.key() == "nan") continue;
-        v.phantom_params[it.key()] = o.number_required(it.key());
+    } else if (o.has("dicom_dose")) {
+        v.source = VolumeSource::dicom_dose;
+        v.file = resolve(base_dir, o.string_required("dicom_dose"));
+    } else if (o.has("dicom_ct")) {
+        v.source = VolumeSource::dicom_ct;
+        v.file = resolve(base_dir, o.string_required("dicom_ct"));
+    } else if (o.has("dicom_structure")) {
+        v.source = VolumeSource::dicom_structure;
+        v.file = resolve(base_dir, o.string_required("dicom_structure"));
+        v.roi = o.string_required("roi");
+        v.grid = o.string_required("grid");
+        v.supersample = o.integer("supersample", 1, 1, 8);
+    } else {
+        v.source = VolumeSource::phantom;
+        v.phantom = o.string_required("phantom");
+        // Every other key is a phantom parameter; make_phantom rejects unknown ones.
+        for (auto it = o.value().begin(); it != o.value().end(); ++it) {
+            if (it.key() == "phantom" || it.key() == "nan" || it.key() == "prescription_gy" || it.key() == "plan") continue;
+            v.phantom_params[it.key()] = o.number_required(it.key());
+        }
     }
     o.finish();
     return v;
@@ -108,7 +136,10 @@ SurfaceEntry parse_surface(JsonObject o, const std::vector<VolumeEntry>& volumes
         names += (names.empty() ? "" : ", ") + v.name;
     }
     if (!found) o.fail("volume", "the name of a volume in \"volumes\" (" + names + ")");
-    s.isovalue = o.number_required("isovalue");
+    if (o.has("isovalue") == o.has("isovalue_percent"))
+        o.fail("isovalue", "exactly one of \"isovalue\" (stored units) or \"isovalue_percent\" (of the prescription)");
+    if (o.has("isovalue")) s.isovalue = o.number_required("isovalue");
+    else s.isovalue_percent = o.number_required("isovalue_percent", 0.0, 1000.0);
     s.color = vec3(o.numbers("color", 3, vec4(0.8), 0.0, 1.0));
     s.opacity = o.number("opacity", 1.0, 0.0, 1.0);
     s.first_crossing_only = o.boolean("first_crossing_only", false);

@@ -19,12 +19,20 @@
 
 namespace isoink {
 
+enum class VolumeSource { file, phantom, dicom_dose, dicom_ct, dicom_structure };
+
 struct VolumeEntry {
     std::string name;
-    std::string file;                    // resolved path; empty for a phantom
-    std::string phantom;                 // phantom name; empty for a file
+    VolumeSource source = VolumeSource::file;
+    std::string file;                    // resolved path: volume file, RT Dose, CT folder, RT Structure Set
+    std::string phantom;                 // phantom name
     PhantomParams phantom_params;
     LoadOptions load;
+    std::string roi;                     // dicom_structure: the ROI by name
+    std::string grid;                    // dicom_structure: the volume whose grid it is sampled on
+    int supersample = 1;                 // dicom_structure: grid refinement per axis
+    std::optional<double> prescription_gy;  // for isovalue_percent: given, or read from `plan`
+    std::string plan;                    // resolved path of an RT Plan
 };
 
 // A surface's texture as the scene gives it; keys depend on the type (docs/scene.md).
@@ -43,6 +51,7 @@ struct TextureEntry {
 struct SurfaceEntry {
     std::string volume;
     double isovalue = 0.0;
+    std::optional<double> isovalue_percent;  // of the volume's prescription, resolved at load
     vec3 color{0.8};
     double opacity = 1.0;
     bool first_crossing_only = false;

@@ -1,0 +1,50 @@
+// One DICOM file read leniently through DCMTK's dcmdata: any transfer syntax (encapsulated RLE
+// and deflated data are decoded to explicit little endian first), with accessors that name the
+// file and the attribute in their errors. The RT helpers of dcmrt refuse files that omit
+// attributes real planning systems often leave out, so isoink reads the attributes itself.
+#pragma once
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/math.h"
+
+class DcmFileFormat;
+class DcmItem;
+class DcmTagKey;
+
+namespace isoink {
+
+class DicomFile {
+public:
+    // Throws InputError when the file is not DICOM (or is truncated).
+    explicit DicomFile(const std::string& path);
+    ~DicomFile();
+
+    const std::string& path() const { return path_; }
+    std::string modality() const;
+    std::string transfer_syntax() const;  // the file's own, by name
+    bool was_big_endian() const { return big_endian_; }
+    DcmItem& dataset() const;
+
+    // Converts encapsulated pixel data to native little endian; throws InputError on failure.
+    void decode_pixels();
+
+    std::optional<std::string> text(const DcmItem& item, const DcmTagKey& tag) const;
+    std::string text_required(const DcmItem& item, const DcmTagKey& tag, const char* name) const;
+    std::vector<double> numbers(const DcmItem& item, const DcmTagKey& tag, const char* name, std::size_t count,
+                                bool required = true) const;  // exactly `count` (0: any number ≥ 1)
+    [[noreturn]] void fail(const std::string& what) const;
+
+private:
+    std::string path_;
+    std::unique_ptr<DcmFileFormat> file_;
+    bool big_endian_ = false;
+};
+
+// The DICOM files in a folder (not recursive), sorted by name; throws InputError when none.
+std::vector<std::string> dicom_files_in(const std::string& folder);
+
+}  // namespace isoink

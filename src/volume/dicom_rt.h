@@ -1,0 +1,70 @@
+// Treatment-planning input through DCMTK: RT Dose grids (scaled to Gy), CT series (sorted by
+// position, rescaled to HU), RT Structure Sets (ROIs and their closed planar contours, turned
+// into smooth fields whose 0-isosurface is the structure's surface), and an RT Plan's
+// prescription. World space is DICOM's patient frame (LPS), millimetres.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "volume/volume.h"
+
+namespace isoink {
+
+struct DoseInfo {
+    std::string units;            // GY or RELATIVE
+    std::string type;             // PHYSICAL, EFFECTIVE, ...
+    std::string summation;        // PLAN, BEAM, ...
+    std::string transfer_syntax;
+    double scaling = 1.0;         // Dose Grid Scaling
+    double raw_min = 0, raw_max = 0;
+    bool absolute_offsets = false;  // Grid Frame Offset Vector given as z, not from the first plane
+};
+
+// Reads an RT Dose as float32 (stored value × Dose Grid Scaling). Throws InputError for another
+// modality, a missing scaling, unevenly spaced frames, or a truncated file.
+Volume read_rt_dose(const std::string& path, DoseInfo* info = nullptr);
+
+struct CtInfo {
+    std::size_t slices = 0;
+    double slope = 1.0, intercept = 0.0;
+};
+// Reads every CT slice in a folder, sorted along the slice normal by Image Position (Patient),
+// rescaled to HU (int16 when the rescale is integral, float32 otherwise).
+Volume read_ct_series(const std::string& folder, CtInfo* info = nullptr);
+
+struct Contour {
+    std::string type;          // CLOSED_PLANAR, POINT, OPEN_PLANAR, ...
+    std::vector<vec3> points;  // world mm
+};
+
+struct Roi {
+    int number = 0;
+    std::string name, interpreted_type;
+    std::vector<Contour> contours;
+};
+
+struct StructureSet {
+    std::string path;
+    std::vector<Roi> rois;
+    const Roi& find(const std::string& name) const;  // throws InputError listing the names there are
+};
+
+StructureSet read_structure_set(const std::string& path);
+
+// The signed distance (mm, positive inside) to the ROI's surface, sampled on `grid`: exact in
+// each contour plane (distance to the polygons' edges, inside by the even–odd rule), linearly
+// interpolated between neighbouring planes, and capped half a plane spacing beyond the first and
+// last plane. `supersample` > 1 refines the grid by that factor on each axis.
+Volume structure_field(const Roi& roi, const Grid& grid, int supersample, const std::string& source);
+
+// The prescription in Gy of an RT Plan: its first Dose Reference's Target Prescription Dose,
+// else Delivery Maximum Dose; nullopt when it states none.
+std::optional<double> read_prescription_gy(const std::string& path);
+
+// Even–odd area of the closed planar contours in the plane of `contours` (mm²), by the
+// shoelace formula (a contour inside another subtracts).
+double contours_area(const std::vector<const Contour*>& contours);
+
+}  // namespace isoink
