@@ -14,6 +14,7 @@ add_executable(isoink_tests
     surface_marching_cubes_test.cpp
     strokes_test.cpp
     strokes_stiff_test.cpp
+    dicom_rt_test.cpp
     app_scene_test.cpp
     app_cli_test.cpp
     real_data_test.cpp

@@ -1,10 +1,15 @@
 // `isoink info FILE`: what a volume holds and where it sits in the world.
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <memory>
 
 #include "app/commands.h"
 #include "app/json_reader.h"
+#include "core/error.h"
+#include "volume/dicom_file.h"
+#include "volume/dicom_rt.h"
 #include "volume/load_volume.h"
 #include "volume/volume_stats.h"
 
@@ -17,7 +22,73 @@ struct InfoArgs {
     bool allow_nan = false;
 };
 
+bool is_dicom(const std::string& path) {
+    std::ifstream f(path, std::ios::binary);
+    char magic[4] = {};
+    f.seekg(128);
+    return f.read(magic, 4) && std::string(magic, 4) == "DICM";
+}
+
+void print_grid(const Volume& v) {
+    const Grid& g = v.grid();
+    const Box b = g.world_bounds();
+    std::printf("dims       %d x %d x %d  (%s)\n", g.dims.x, g.dims.y, g.dims.z, sample_type_name(v.type()));
+    std::printf("spacing    %g x %g x %g mm\n", g.spacing.x, g.spacing.y, g.spacing.z);
+    std::printf("origin     (%g, %g, %g) mm (LPS)\n", g.origin.x, g.origin.y, g.origin.z);
+    std::printf("bounds     (%g, %g, %g) .. (%g, %g, %g) mm\n", b.lo.x, b.lo.y, b.lo.z, b.hi.x, b.hi.y, b.hi.z);
+}
+
+// DICOM: a folder is a CT series; a file is described by its modality.
+void run_dicom_info(const std::string& path) {
+    if (std::filesystem::is_directory(path)) {
+        CtInfo ci;
+        const Volume v = read_ct_series(path, &ci);
+        const VolumeStats st = compute_stats(v);
+        std::printf("file       %s\nmodality   CT series, %zu slices sorted by position\n", path.c_str(), ci.slices);
+        print_grid(v);
+        std::printf("rescale    slope %g, intercept %g\nrange      %g .. %g HU\n", ci.slope, ci.intercept, st.min, st.max);
+        return;
+    }
+    const std::string modality = DicomFile(path).modality();
+    std::printf("file       %s\nmodality   %s\n", path.c_str(), modality.c_str());
+    if (modality == "RTDOSE") {
+        DoseInfo d;
+        const Volume v = read_rt_dose(path, &d);
+        const VolumeStats st = compute_stats(v);
+        print_grid(v);
+        std::printf("transfer   %s\n", d.transfer_syntax.c_str());
+        std::printf("dose       units %s, type %s, summation %s, grid scaling %.10g\n", d.units.c_str(), d.type.c_str(),
+                    d.summation.c_str(), d.scaling);
+        std::printf("range      %.6g .. %.6g %s (stored %g .. %g × scaling)\n", st.min, st.max,
+                    d.units == "GY" ? "Gy" : "(relative)", d.raw_min, d.raw_max);
+        std::printf("mean       %.6g\n", st.mean);
+    } else if (modality == "RTSTRUCT") {
+        const StructureSet s = read_structure_set(path);
+        std::printf("ROIs       %zu\n", s.rois.size());
+        for (const Roi& r : s.rois) {
+            std::size_t closed = 0, other = 0;
+            for (const Contour& c : r.contours) (c.type == "CLOSED_PLANAR" ? closed : other)++;
+            std::printf("  %3d  %-24s %-10s %4zu closed planar contours%s\n", r.number, r.name.c_str(),
+                        r.interpreted_type.c_str(), closed,
+                        r.contours.empty() ? "  (declared without contours)"
+                                           : other ? ("  (+" + std::to_string(other) + " point/open, skipped)").c_str() : "");
+        }
+    } else if (modality == "RTPLAN") {
+        const auto rx = read_prescription_gy(path);
+        if (rx) std::printf("prescription %g Gy\n", *rx);
+        else std::printf("prescription none stated\n");
+    } else if (modality == "CT") {
+        std::printf("a single CT slice: give its folder to read the series\n");
+    } else {
+        throw InputError(path + ": modality '" + modality + "' is not one isoink reads; expected RTDOSE, RTSTRUCT, RTPLAN or a CT folder");
+    }
+}
+
 void run_info(const InfoArgs& a) {
+    if (std::filesystem::is_directory(a.file) || is_dicom(a.file)) {
+        run_dicom_info(a.file);
+        return;
+    }
     LoadOptions options;
     if (a.allow_nan) {
         options.nan.replace = true;
@@ -62,7 +133,7 @@ void run_info(const InfoArgs& a) {
 void add_info_command(CLI::App& root) {
     auto args = std::make_shared<InfoArgs>();
     CLI::App* cmd = root.add_subcommand("info", "Describe a volume: grid, placement, type, range, percentiles");
-    cmd->add_option("file", args->file, "Volume file (.nrrd .nhdr .nii .nii.gz .mha .mhd)")->required();
+    cmd->add_option("file", args->file, "Volume file (.nrrd .nhdr .nii .nii.gz .mha .mhd), DICOM RT file, or CT folder")->required();
     cmd->add_flag("--json", args->json_out, "Print JSON instead of text");
     cmd->add_flag("--allow-nan", args->allow_nan, "Count NaN/Inf samples as 0 instead of refusing the file");
     cmd->callback([args] { run_info(*args); });

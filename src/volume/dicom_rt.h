@@ -56,7 +56,9 @@ StructureSet read_structure_set(const std::string& path);
 // The signed distance (mm, positive inside) to the ROI's surface, sampled on `grid`: exact in
 // each contour plane (distance to the polygons' edges, inside by the even–odd rule), linearly
 // interpolated between neighbouring planes, and capped half a plane spacing beyond the first and
-// last plane. `supersample` > 1 refines the grid by that factor on each axis.
+// last plane. More than 4 voxels outside every contour the value is the (negative) distance to
+// the contours' bounding box instead, a lower bound that keeps far voxels cheap. `supersample`
+// > 1 refines the grid by that factor on each axis.
 Volume structure_field(const Roi& roi, const Grid& grid, int supersample, const std::string& source);
 
 // The prescription in Gy of an RT Plan: its first Dose Reference's Target Prescription Dose,

@@ -35,6 +35,14 @@ double polygon_distance(const std::vector<std::vector<vec2>>& polys, const vec2&
     return inside ? best : -best;
 }
 
+struct Box2 {
+    vec2 lo{1e300}, hi{-1e300};
+    double distance(const vec2& p) const {
+        const vec2 d = glm::max(glm::max(lo - p, p - hi), vec2(0.0));
+        return glm::length(d);
+    }
+};
+
 }  // namespace
 
 const Roi& StructureSet::find(const std::string& name) const {
@@ -144,6 +152,18 @@ Volume structure_field(const Roi& roi, const Grid& base, int supersample, const 
         plane_w.push_back(double(key) / 1000.0);
         plane_polys.push_back(&polys);
     }
+    std::vector<Box2> plane_boxes;
+    for (const auto* polys : plane_polys) {
+        Box2 b;
+        for (const auto& poly : *polys)
+            for (const vec2& q : poly) {
+                b.lo = glm::min(b.lo, q);
+                b.hi = glm::max(b.hi, q);
+            }
+        plane_boxes.push_back(b);
+    }
+    // Beyond this distance from the contours the field is a lower bound of the distance only.
+    const double band = 4.0 * std::max({base.spacing.x, base.spacing.y, base.spacing.z});
     const double half_gap = plane_w.size() > 1 ? 0.5 * (plane_w.back() - plane_w.front()) / double(plane_w.size() - 1)
                                                : 0.5 * base.spacing.z;
     Grid g = base;
@@ -169,12 +189,27 @@ Volume structure_field(const Roi& roi, const Grid& base, int supersample, const 
         }
         // Distance inside the slab from the first to the last plane, widened by half a gap.
         const double cap = std::min(wk - (plane_w.front() - half_gap), (plane_w.back() + half_gap) - wk);
+        float* slice = field + std::size_t(k) * per;
+        if (cap < -band) {
+            std::fill(slice, slice + per, float(cap));
+            return;
+        }
+        const Box2& box_a = plane_boxes[a];
+        const Box2& box_b = plane_boxes[b];
         for (int j = 0; j < g.dims.y; ++j)
             for (int i = 0; i < g.dims.x; ++i) {
                 const vec2 p(i * g.spacing.x, j * g.spacing.y);
-                double d = polygon_distance(*plane_polys[a], p);
-                if (b != a) d = (1.0 - t) * d + t * polygon_distance(*plane_polys[b], p);
-                field[std::size_t(k) * per + std::size_t(j) * g.dims.x + i] = float(std::min(d, cap));
+                // Far outside both planes' contours the exact distance does not matter: the
+                // distance to their bounding boxes (a lower bound, and outside) stands in.
+                const double outside = std::min(box_a.distance(p), box_b.distance(p));
+                double d;
+                if (outside > band) {
+                    d = -outside;
+                } else {
+                    d = polygon_distance(*plane_polys[a], p);
+                    if (b != a) d = (1.0 - t) * d + t * polygon_distance(*plane_polys[b], p);
+                }
+                slice[std::size_t(j) * g.dims.x + i] = float(std::min(d, cap));
             }
     });
     return out;
