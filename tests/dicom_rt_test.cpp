@@ -209,6 +209,26 @@ TEST(DicomRt, BadInputGivesClearErrors) {
     ASSERT_TRUE(ff.saveFile((dir + "/noscale.dcm").c_str(), EXS_LittleEndianExplicit).good());
     EXPECT_NE(message([&] { read_rt_dose(dir + "/noscale.dcm"); }).find("noscale.dcm: has no Dose Grid Scaling"),
               std::string::npos);
+    // Unevenly spaced frames are refused, not silently misplaced.
+    DcmFileFormat uneven;
+    ASSERT_TRUE(uneven.loadFile((mcsquare(data) + "Dose.dcm").c_str()).good());
+    OFString offsets;
+    uneven.getDataset()->findAndGetOFStringArray(DCM_GridFrameOffsetVector, offsets);
+    std::string o(offsets.c_str());
+    o.replace(o.find("\\3\\"), 3, "\\3.7\\");
+    uneven.getDataset()->putAndInsertString(DCM_GridFrameOffsetVector, o.c_str());
+    ASSERT_TRUE(uneven.saveFile((dir + "/uneven.dcm").c_str(), EXS_LittleEndianExplicit).good());
+    EXPECT_NE(message([&] { read_rt_dose(dir + "/uneven.dcm"); }).find("unevenly spaced"), std::string::npos)
+        << message([&] { read_rt_dose(dir + "/uneven.dcm"); });
+    // ROIs declared without contours, and POINT contours, are reported, not drawn.
+    const StructureSet ecl = read_structure_set(data + "/rt_slicerrt_eclipse_prostate/RS.1.2.246.352.71.4.2088656855.2404649.20110920153449.dcm");
+    Grid g;
+    g.dims = ivec3(8);
+    EXPECT_NE(message([&] { structure_field(ecl.find("CTV"), g, 1, "RS"); }).find("ROI 'CTV' has no closed planar contours"),
+              std::string::npos);
+    const StructureSet aptg = read_structure_set(data + "/rt_aptg_proton_waterphantom/RS1.2.752.243.1.1.20250522124652761.2000.43711.dcm");
+    EXPECT_NE(message([&] { structure_field(aptg.find("LoPo"), g, 1, "RS"); }).find("only 1 point or open contours"),
+              std::string::npos);
     // Truncated in the pixel data.
     std::filesystem::copy_file(mcsquare(data) + "Dose.dcm", dir + "/short.dcm");
     std::filesystem::resize_file(dir + "/short.dcm", 400000);
