@@ -131,7 +131,7 @@ Film render_scene(const Scene& given, Report& report, const PipelineOptions& opt
         layers.push_back(l);
         // The camera frames where the surfaces can be, not the whole grid.
         Box b;
-        if (l.blocks->surface_bounds(l.volume->grid(), l.isovalue, b)) {
+        if (l.blocks->surface_bounds(*l.volume, l.isovalue, b)) {
             bounds.lo = glm::min(bounds.lo, b.lo);
             bounds.hi = glm::max(bounds.hi, b.hi);
         }

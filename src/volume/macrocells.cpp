@@ -3,6 +3,7 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <limits>
 
 #include "core/memory.h"
 
@@ -48,21 +49,39 @@ Macrocells::Macrocells(const Volume& volume) {
 
 namespace isoink {
 
-bool Macrocells::surface_bounds(const Grid& grid, double iso, Box& world) const {
-    ivec3 lo(blocks_), hi(-1);
-    for (int z = 0; z < blocks_.z; ++z)
-        for (int y = 0; y < blocks_.y; ++y)
-            for (int x = 0; x < blocks_.x; ++x)
-                if (spans(ivec3(x, y, z), iso)) {
-                    lo = glm::min(lo, ivec3(x, y, z));
-                    hi = glm::max(hi, ivec3(x, y, z));
+bool Macrocells::surface_bounds(const Volume& volume, double iso, Box& world) const {
+    ivec3 lo(std::numeric_limits<int>::max()), hi(-1);
+    const ivec3 d = volume.dims();
+    dispatch_sample_type(volume.type(), [&](auto tag) {
+        using T = std::remove_const_t<std::remove_pointer_t<decltype(tag)>>;
+        const T* s = volume.samples<T>();
+        for (int bz = 0; bz < blocks_.z; ++bz)
+            for (int by = 0; by < blocks_.y; ++by)
+                for (int bx = 0; bx < blocks_.x; ++bx) {
+                    const ivec3 b(bx, by, bz);
+                    if (!spans(b, iso)) continue;
+                    const ivec3 a = b * block_cells, e = glm::min(a + block_cells, d - 1);
+                    for (int k = a.z; k <= e.z; ++k)
+                        for (int j = a.y; j <= e.y; ++j)
+                            for (int i = a.x; i <= e.x; ++i) {
+                                const bool above = double(s[volume.linear_index(i, j, k)]) >= iso;
+                                // An edge to a neighbour on the other side holds a crossing.
+                                const bool crossed =
+                                    (i < e.x && (double(s[volume.linear_index(i + 1, j, k)]) >= iso) != above) ||
+                                    (j < e.y && (double(s[volume.linear_index(i, j + 1, k)]) >= iso) != above) ||
+                                    (k < e.z && (double(s[volume.linear_index(i, j, k + 1)]) >= iso) != above);
+                                if (!crossed) continue;
+                                lo = glm::min(lo, ivec3(i, j, k));
+                                hi = glm::max(hi, ivec3(i, j, k) + 1);
+                            }
                 }
+        return 0;
+    });
     if (hi.x < 0) return false;
-    const vec3 a = vec3(lo * block_cells);
-    const vec3 b = glm::min(vec3((hi + 1) * block_cells), vec3(grid.dims - 1));
+    const vec3 a = vec3(lo), b = glm::min(vec3(hi), vec3(d - 1));
     world = Box{vec3(1e300), vec3(-1e300)};
     for (int c = 0; c < 8; ++c) {
-        const vec3 w = grid.index_to_world(vec3((c & 1) ? b.x : a.x, (c & 2) ? b.y : a.y, (c & 4) ? b.z : a.z));
+        const vec3 w = volume.grid().index_to_world(vec3((c & 1) ? b.x : a.x, (c & 2) ? b.y : a.y, (c & 4) ? b.z : a.z));
         world.lo = glm::min(world.lo, w);
         world.hi = glm::max(world.hi, w);
     }

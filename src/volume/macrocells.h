@@ -21,8 +21,9 @@ public:
         const std::size_t n = index(b);
         return lo_[n] <= iso && iso <= hi_[n];
     }
-    // World bounds of the blocks that span `iso` (where its surface can be); false when none do.
-    bool surface_bounds(const Grid& grid, double iso, Box& world) const;
+    // World bounds of the lattice edges the isovalue crosses (searched in the blocks that span
+    // it), so a camera can frame the surface itself; false when no edge is crossed.
+    bool surface_bounds(const Volume& volume, double iso, Box& world) const;
     double lo(const ivec3& b) const { return lo_[index(b)]; }
     double hi(const ivec3& b) const { return hi_[index(b)]; }
 
