@@ -59,6 +59,7 @@ add_library(isoink_core STATIC
     src/surface/crossings.cpp
     src/surface/curvature.cpp
     src/surface/analytic_shapes.cpp
+    src/surface/cube_cases.cpp
     src/surface/marching_cubes.cpp
     src/strokes/centres.cpp
     src/strokes/slabs.cpp
