@@ -65,6 +65,8 @@ add_library(isoink_core STATIC
     src/strokes/slabs.cpp
     src/strokes/slab_bvh.cpp
     src/strokes/texture.cpp
+    src/lines/contours.cpp
+    src/lines/visibility.cpp
     src/render/film.cpp
     src/render/shading.cpp
     src/render/render.cpp
