@@ -83,6 +83,36 @@ TEST(Cli, FailedRunsExitWithOneAndLeaveNoOutput) {
     }
 }
 
+TEST(Cli, VectorOutputsHoldTheLinesAlone) {
+    const std::string dir = test::scratch_dir("svg");
+    const std::string scene = R"({"volumes": {"s": {"phantom": "torus", "size": 32}},
+        "surfaces": [{"volume": "s", "isovalue": 0, "opacity": 0.4}],
+        "image": {"width": 80, "height": 60, "samples": 1})";
+    test::write_text(dir + "/plain.json", scene + "}");
+    test::write_text(dir + "/lines.json", scene + R"(, "lines": {"style": {"hidden": {"omit": false, "dash_px": [3, 2]}}}})");
+    auto r = test::run_isoink("render " + dir + "/plain.json -o " + dir + "/a.svg");
+    EXPECT_EQ(r.exit_code, 1);
+    EXPECT_NE(r.err.find("holds the lines alone"), std::string::npos) << r.err;
+    r = test::run_isoink("render " + dir + "/lines.json -o " + dir + "/b.svg --report " + dir + "/b.json");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    std::ifstream svg(dir + "/b.svg");
+    std::stringstream ss;
+    ss << svg.rdbuf();
+    EXPECT_NE(ss.str().find("viewBox=\"0 0 80 60\""), std::string::npos) << ss.str().substr(0, 300);
+    EXPECT_NE(ss.str().find("<path"), std::string::npos);
+    EXPECT_NE(ss.str().find("stroke-dasharray"), std::string::npos) << "hidden lines dashed";
+    const std::string report = [&] {
+        std::ifstream f(dir + "/b.json");
+        std::stringstream s;
+        s << f.rdbuf();
+        return s.str();
+    }();
+    EXPECT_NE(report.find("\"the output holds lines only\""), std::string::npos) << "no raycast for vector output";
+    r = test::run_isoink("render " + dir + "/lines.json -o " + dir + "/c.pdf");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_GT(fs::file_size(dir + "/c.pdf"), 500u);
+}
+
 TEST(Cli, CompareLaysOutOneLabelledPanelPerTexture) {
     const std::string dir = test::scratch_dir("compare");
     test::write_text(dir + "/s.json", R"({"volumes": {"s": {"phantom": "torus", "size": 32}},

@@ -11,7 +11,9 @@
 #include "app/commands.h"
 #include "app/render_pipeline.h"
 #include "app/scene_overrides.h"
+#include "core/atomic_file.h"
 #include "core/error.h"
+#include "io/line_drawing.h"
 #include "io/image_writer.h"
 
 namespace isoink {
@@ -69,9 +71,14 @@ void run_render(const RenderArgs& a) {
     Report report;
     PipelineOptions options;
     options.progress = !a.quiet && isatty(STDERR_FILENO);
-    const Film film = render_scene(scene, report, options);
+    const std::string ext = file_extension(output);
+    options.lines_only = ext == ".svg" || ext == ".pdf";
+    if (options.lines_only && !scene.lines.enabled)
+        throw InputError(context + ": an " + ext + " output holds the lines alone, and the scene has no \"lines\"");
+    const RenderProducts products = render_products(scene, report, options);
     report.begin_stage("write");
-    write_image(film, output);
+    if (options.lines_only) write_vector_lines(products.lines, scene.lines.style, products.camera, output);
+    else write_image(products.film, output);
     report.end_stage()["output"] = output;
     report.extra()["threads"] = a.threads > 0 ? a.threads : tbb::info::default_concurrency();
     if (!a.report.empty()) report.write(a.report);

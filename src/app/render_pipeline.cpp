@@ -2,6 +2,8 @@
 
 #include "app/build_textures.h"
 #include "app/scene_volumes.h"
+#include "io/line_drawing.h"
+#include "lines/visibility.h"
 
 #include <chrono>
 #include <cstdio>
@@ -75,6 +77,65 @@ json texture_settings(const TextureEntry& t) {
     return j;
 }
 
+bool same_stroke(const LineStroke& a, const LineStroke& b) {
+    return a.omit == b.omit && a.width_px == b.width_px && a.color == b.color && a.dash_px == b.dash_px;
+}
+
+// The lines stage (contours of each listed surface) and, when the style tells hidden from
+// visible lines, the visibility stage; both skipped when the scene draws no lines.
+std::vector<Polyline> extract_lines(const Scene& scene, const std::vector<SurfaceLayer>& layers, const Camera& camera,
+                                    Report& report) {
+    std::vector<Polyline> lines;
+    if (!scene.lines.enabled || !scene.lines.contours) {
+        report.skip_stage("lines", "the scene draws no lines");
+        report.skip_stage("visibility", "the scene draws no lines");
+        return lines;
+    }
+    report.begin_stage("lines");
+    LineCounters total;
+    for (int i : scene.lines.surfaces) {
+        LineCounters c;
+        std::vector<Polyline> l = extract_contours(*layers[i].volume, *layers[i].blocks, layers[i].isovalue, camera, &c);
+        total.cells_visited += c.cells_visited;
+        total.segments += c.segments;
+        total.open_ends += c.open_ends;
+        for (Polyline& p : l) {
+            p.surface = i;
+            lines.push_back(std::move(p));
+        }
+    }
+    json& st = report.end_stage();
+    st["seeding"] = "brute force";
+    st["cells_visited"] = total.cells_visited;
+    st["segments"] = total.segments;
+    st["polylines"] = lines.size();
+    st["open_ends"] = total.open_ends;
+    if (same_stroke(scene.lines.style.visible, scene.lines.style.hidden)) {
+        report.skip_stage("visibility", "hidden and visible lines are drawn alike");
+        return lines;
+    }
+    report.begin_stage("visibility");
+    std::vector<Occluder> occluders;
+    double offset = scene.lines.depth_offset_mm;
+    for (std::size_t i = 0; i < layers.size(); ++i) {
+        const SurfaceLayer& l = layers[i];
+        occluders.push_back(Occluder{l.volume, l.blocks, l.isovalue, l.opacity >= 1.0, int(i)});
+        if (scene.lines.depth_offset_mm < 0) {
+            const double diag = glm::length(l.volume->grid().spacing);
+            offset = offset < 0 ? diag : std::max(offset, diag);
+        }
+    }
+    VisibilityCounters vc;
+    compute_visibility(lines, occluders, camera, scene.lines.visibility_stride, offset, &vc);
+    json& vs = report.end_stage();
+    vs["vertices"] = vc.vertices;
+    vs["tested"] = vc.tested;
+    vs["hidden"] = vc.hidden;
+    vs["stride"] = scene.lines.visibility_stride;
+    vs["depth_offset_mm"] = offset;
+    return lines;
+}
+
 }  // namespace
 
 json scene_settings_json(const Scene& s) {
@@ -98,7 +159,11 @@ json scene_settings_json(const Scene& s) {
     return j;
 }
 
-Film render_scene(const Scene& given, Report& report, const PipelineOptions& options) {
+Film render_scene(const Scene& scene, Report& report, const PipelineOptions& options) {
+    return std::move(render_products(scene, report, options).film);
+}
+
+RenderProducts render_products(const Scene& given, Report& report, const PipelineOptions& options) {
     Scene scene = given;
     resolve_isovalues(scene);
     report.settings() = scene_settings_json(scene);
@@ -142,7 +207,6 @@ Film render_scene(const Scene& given, Report& report, const PipelineOptions& opt
     }
     const std::vector<std::unique_ptr<SurfaceTexture>> textures = build_textures(scene, layers, report);
     for (std::size_t i = 0; i < layers.size(); ++i) layers[i].texture = textures[i].get();
-    for (const char* stage : {"lines", "visibility"}) report.skip_stage(stage, "the scene draws no lines");
 
     const double aspect = double(scene.image.width) / scene.image.height;
     const Camera camera(resolve_camera(scene.camera, bounds, aspect), scene.image.width, scene.image.height);
@@ -152,6 +216,13 @@ Film render_scene(const Scene& given, Report& report, const PipelineOptions& opt
         {"target", {camera.spec().target.x, camera.spec().target.y, camera.spec().target.z}},
         {"fov_deg", camera.spec().fov_deg}};
 
+    std::vector<Polyline> lines = extract_lines(scene, layers, camera, report);
+
+    if (options.lines_only) {
+        report.skip_stage("raycast", "the output holds lines only");
+        report.skip_stage("composite", "the output holds lines only");
+        return RenderProducts{Film(1, 1), std::move(lines), camera};
+    }
     Film film(scene.image.width, scene.image.height);
     RenderSettings settings = scene.render;
     settings.serial = options.serial;
@@ -173,10 +244,17 @@ Film render_scene(const Scene& given, Report& report, const PipelineOptions& opt
     st["texture_queries"] = c.texture_queries;
     st["texture_covered"] = c.texture_covered;
     st["rays_per_second"] = st["seconds"].get<double>() > 0 ? double(c.rays) / st["seconds"].get<double>() : 0.0;
+    if (scene.lines.enabled) {
+        report.begin_stage("composite");
+        draw_lines_on_film(lines, scene.lines.style, camera, film);
+        report.end_stage();
+    } else {
+        report.skip_stage("composite", "the scene draws no lines");
+    }
     if (c.zero_gradient_normals)
         std::fprintf(stderr, "isoink: warning: %llu crossings had a zero gradient; their normals face the viewer\n",
                      static_cast<unsigned long long>(c.zero_gradient_normals));
-    return film;
+    return RenderProducts{std::move(film), std::move(lines), camera};
 }
 
 }  // namespace isoink

@@ -12,11 +12,20 @@
 namespace isoink {
 
 struct PipelineOptions {
-    bool progress = false;  // a progress bar on stderr (the caller checks it is a terminal)
+    bool progress = false;    // a progress bar on stderr (the caller checks it is a terminal)
     bool serial = false;
+    bool lines_only = false;  // extract lines but raycast nothing (vector outputs)
+};
+
+struct RenderProducts {
+    Film film;                    // 1×1 when lines_only
+    std::vector<Polyline> lines;  // with visibility, when the scene draws lines
+    Camera camera;
 };
 
 // Throws InputError for missing files, bad volumes or sizes over the memory limit.
+RenderProducts render_products(const Scene& scene, Report& report, const PipelineOptions& options = {});
+// The image alone (lines, if any, drawn over it).
 Film render_scene(const Scene& scene, Report& report, const PipelineOptions& options = {});
 
 // The error-relevant settings of a scene as the report states them.

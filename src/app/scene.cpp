@@ -195,6 +195,48 @@ void parse_render(JsonObject o, Scene& s) {
     o.finish();
 }
 
+LineStroke parse_stroke(JsonObject o, LineStroke s) {
+    s.omit = o.boolean("omit", s.omit);
+    s.width_px = o.number("width_px", s.width_px, 0.01, 1000.0);
+    s.color = vec3(o.numbers("color", 3, vec4(s.color, 0.0), 0.0, 1.0));
+    if (o.has("dash_px")) {
+        const json& d = o.array("dash_px");
+        s.dash_px.clear();
+        for (const json& x : d) {
+            if (!x.is_number() || !(x.get<double>() > 0)) o.fail("dash_px", "an array of positive lengths in pixels");
+            s.dash_px.push_back(x.get<double>());
+        }
+    }
+    o.finish();
+    return s;
+}
+
+LinesEntry parse_lines(JsonObject o, std::size_t surface_count) {
+    LinesEntry l;
+    l.enabled = true;
+    if (o.has("surfaces")) {
+        for (const json& s : o.array("surfaces")) {
+            if (!s.is_number_integer() || s.get<int>() < 0 || s.get<std::size_t>() >= surface_count)
+                o.fail("surfaces", "indices of the scene's surfaces (0 … " + std::to_string(surface_count - 1) + ")");
+            l.surfaces.push_back(s.get<int>());
+        }
+    } else {
+        for (std::size_t i = 0; i < surface_count; ++i) l.surfaces.push_back(int(i));
+    }
+    l.contours = o.boolean("contours", true);
+    l.visibility_stride = o.integer("visibility_stride", 1, 1, 1024);
+    l.depth_offset_mm = o.number("depth_offset_mm", -1.0, -1.0, 1e6);
+    l.style.min_length_px = o.number("min_length_px", 0.0, 0.0, 1e6);
+    if (o.has("style")) {
+        JsonObject st = o.object("style");
+        if (st.has("visible")) l.style.visible = parse_stroke(st.object("visible"), l.style.visible);
+        if (st.has("hidden")) l.style.hidden = parse_stroke(st.object("hidden"), l.style.hidden);
+        st.finish();
+    }
+    o.finish();
+    return l;
+}
+
 void parse_shading(JsonObject o, ShadingParams& p) {
     p.ambient = o.number("ambient", p.ambient, 0.0, 10.0);
     p.diffuse = o.number("diffuse", p.diffuse, 0.0, 10.0);
@@ -248,6 +290,7 @@ Scene parse_scene(const json& doc, const std::string& context, const std::string
             s.shading.lights.push_back(d);
         }
     }
+    if (top.has("lines")) s.lines = parse_lines(top.object("lines"), s.surfaces.size());
     s.output = resolve(base_dir, top.string("output", ""));
     top.finish();
     return s;

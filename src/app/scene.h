@@ -9,6 +9,7 @@
 
 #include "app/json_reader.h"
 #include "core/camera.h"
+#include "io/line_drawing.h"
 #include "render/render.h"
 #include "render/shading.h"
 #include "strokes/slabs.h"
@@ -69,6 +70,16 @@ struct CameraEntry {
     std::optional<double> height_mm;     // orthographic; default fits the bounding sphere
 };
 
+// Line drawings extracted from the volume: which surfaces, which families, visibility, style.
+struct LinesEntry {
+    bool enabled = false;
+    std::vector<int> surfaces;      // indices into the scene's surfaces; default: all
+    bool contours = true;
+    int visibility_stride = 1;
+    double depth_offset_mm = -1.0;  // < 0: one voxel diagonal of the surface's volume
+    LineStyle style;
+};
+
 struct ImageEntry {
     int width = 800, height = 800;
 };
@@ -81,6 +92,7 @@ struct Scene {
     ImageEntry image;
     RenderSettings render;
     ShadingParams shading;
+    LinesEntry lines;
     std::string output;  // resolved path; may be empty
 };
 

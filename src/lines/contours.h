@@ -20,6 +20,7 @@ struct Polyline {
     std::vector<vec3> points;    // world mm
     std::vector<bool> visible;   // per point, filled by the visibility pass (all true before)
     bool closed = false;         // a loop: the last point joins the first
+    int surface = -1;            // the scene surface it was extracted from (set by the caller)
 };
 
 struct LineCounters {

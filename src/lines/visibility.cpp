@@ -10,8 +10,9 @@
 namespace isoink {
 namespace {
 
-bool visible_from_eye(const vec3& p, const std::vector<IsoTracer>& tracers, const std::vector<Box>& bounds,
-                      const Camera& camera, double offset) {
+bool visible_from_eye(const vec3& p, int surface, const std::vector<Occluder>& occluders,
+                      const std::vector<IsoTracer>& tracers, const std::vector<Box>& bounds, const Camera& camera,
+                      double offset) {
     const vec3 to_eye = camera.view_vector(p);
     const double t_max = camera.spec().projection == Projection::perspective ? glm::length(camera.spec().eye - p)
                                                                              : std::numeric_limits<double>::infinity();
@@ -19,6 +20,7 @@ bool visible_from_eye(const vec3& p, const std::vector<IsoTracer>& tracers, cons
     SurfaceHit hit[1];
     CrossingCounters cc;
     for (std::size_t i = 0; i < tracers.size(); ++i) {
+        if (!occluders[i].opaque && occluders[i].surface != surface) continue;
         double t0 = offset, t1 = t_max;
         if (!clip_ray_to_box(ray, bounds[i], t0, t1)) continue;
         if (tracers[i].find_crossings(ray, t0, t1, hit, cc) > 0) return false;
@@ -45,7 +47,7 @@ void compute_visibility(std::vector<Polyline>& lines, const std::vector<Occluder
         std::vector<signed char> known(n, -1);
         auto test = [&](std::size_t i) {
             if (known[i] < 0) {
-                known[i] = visible_from_eye(l.points[i], tracers, bounds, camera, offset_mm) ? 1 : 0;
+                known[i] = visible_from_eye(l.points[i], l.surface, occluders, tracers, bounds, camera, offset_mm) ? 1 : 0;
                 ++tested;
             }
             return known[i] == 1;

@@ -14,10 +14,15 @@
 
 namespace isoink {
 
+// A surface that can hide lines: every line when opaque, otherwise only its own lines (a
+// transparent surface shows what lies behind it, but a line on its far side is behind its own
+// near sheet).
 struct Occluder {
     const Volume* volume;
     const Macrocells* blocks;
     double isovalue;
+    bool opaque = true;
+    int surface = -1;
 };
 
 struct VisibilityCounters {
