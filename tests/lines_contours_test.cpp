@@ -159,3 +159,34 @@ TEST(Visibility, ASpherePartlyBehindAnotherHidesWhatItShould) {
 
 }  // namespace
 }  // namespace isoink
+
+namespace isoink {
+namespace {
+
+TEST(CuttingPlanes, ASphereIsCutInItsAnalyticCircles) {
+    const double R = 20.0;
+    const Volume v = make_phantom("sphere", {{"size", 64}, {"extent_mm", 64}, {"radius_mm", R}});
+    const Macrocells b(v);
+    for (const vec3 normal : {vec3(0, 0, 1), vec3(1, 0, 0), glm::normalize(vec3(1, 2, 2))})
+        for (double offset : {0.0, 8.0, -13.5}) {
+            LineFunction fn;
+            fn.kind = LineFunction::Kind::plane;
+            fn.normal = normal;
+            fn.offset_mm = offset;
+            LineCounters c;
+            const auto lines = extract_lines(v, b, 0.0, fn, &c);
+            ASSERT_EQ(lines.size(), 1u) << offset;
+            EXPECT_TRUE(lines[0].closed);
+            const double radius = std::sqrt(R * R - offset * offset);
+            double worst_plane = 0, worst_radius = 0;
+            for (const vec3& p : lines[0].points) {
+                worst_plane = std::max(worst_plane, std::abs(glm::dot(p, normal) - offset));
+                worst_radius = std::max(worst_radius, std::abs(glm::length(p - offset * normal) - radius));
+            }
+            EXPECT_LT(worst_plane, 1e-9);    // the cut of a linear mesh by a plane is exact
+            EXPECT_LT(worst_radius, 0.026);  // the mesh's chords, as for contours
+        }
+}
+
+}  // namespace
+}  // namespace isoink

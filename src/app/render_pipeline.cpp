@@ -86,24 +86,38 @@ bool same_stroke(const LineStroke& a, const LineStroke& b) {
 std::vector<Polyline> extract_lines(const Scene& scene, const std::vector<SurfaceLayer>& layers, const Camera& camera,
                                     Report& report) {
     std::vector<Polyline> lines;
-    if (!scene.lines.enabled || !scene.lines.contours) {
+    if (!scene.lines.enabled || (!scene.lines.contours && scene.lines.planes.empty())) {
         report.skip_stage("lines", "the scene draws no lines");
         report.skip_stage("visibility", "the scene draws no lines");
         return lines;
     }
     report.begin_stage("lines");
     LineCounters total;
-    for (int i : scene.lines.surfaces) {
-        LineCounters c;
-        std::vector<Polyline> l = extract_contours(*layers[i].volume, *layers[i].blocks, layers[i].isovalue, camera, &c);
-        total.cells_visited += c.cells_visited;
-        total.segments += c.segments;
-        total.open_ends += c.open_ends;
-        for (Polyline& p : l) {
-            p.surface = i;
-            lines.push_back(std::move(p));
-        }
+    std::vector<LineFunction> functions;
+    if (scene.lines.contours) {
+        LineFunction f;
+        f.camera = &camera;
+        functions.push_back(f);
     }
+    for (const auto& [normal, offset] : scene.lines.planes) {
+        LineFunction f;
+        f.kind = LineFunction::Kind::plane;
+        f.normal = normal;
+        f.offset_mm = offset;
+        functions.push_back(f);
+    }
+    for (int i : scene.lines.surfaces)
+        for (const LineFunction& f : functions) {
+            LineCounters c;
+            std::vector<Polyline> l = extract_lines(*layers[i].volume, *layers[i].blocks, layers[i].isovalue, f, &c);
+            total.cells_visited += c.cells_visited;
+            total.segments += c.segments;
+            total.open_ends += c.open_ends;
+            for (Polyline& p : l) {
+                p.surface = i;
+                lines.push_back(std::move(p));
+            }
+        }
     json& st = report.end_stage();
     st["seeding"] = "brute force";
     st["cells_visited"] = total.cells_visited;

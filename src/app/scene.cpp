@@ -224,6 +224,19 @@ LinesEntry parse_lines(JsonObject o, std::size_t surface_count) {
         for (std::size_t i = 0; i < surface_count; ++i) l.surfaces.push_back(int(i));
     }
     l.contours = o.boolean("contours", true);
+    if (o.has("planes")) {
+        const json& planes = o.array("planes");
+        if (planes.size() > 6) o.fail("planes", "at most six cutting planes");
+        for (std::size_t i = 0; i < planes.size(); ++i) {
+            JsonObject p(planes[i], o.context(), o.where("planes") + "[" + std::to_string(i) + "]");
+            const std::string axis = p.string_required("axis");
+            if (axis != "x" && axis != "y" && axis != "z") p.fail("axis", "\"x\", \"y\" or \"z\"");
+            vec3 n(0.0);
+            n[axis[0] - 'x'] = 1.0;
+            l.planes.emplace_back(n, p.number_required("offset_mm"));
+            p.finish();
+        }
+    }
     l.visibility_stride = o.integer("visibility_stride", 1, 1, 1024);
     l.depth_offset_mm = o.number("depth_offset_mm", -1.0, -1.0, 1e6);
     l.style.min_length_px = o.number("min_length_px", 0.0, 0.0, 1e6);

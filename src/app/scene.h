@@ -75,6 +75,7 @@ struct LinesEntry {
     bool enabled = false;
     std::vector<int> surfaces;      // indices into the scene's surfaces; default: all
     bool contours = true;
+    std::vector<std::pair<vec3, double>> planes;  // cutting planes: unit normal, offset (mm)
     int visibility_stride = 1;
     double depth_offset_mm = -1.0;  // < 0: one voxel diagonal of the surface's volume
     LineStyle style;

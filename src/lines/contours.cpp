@@ -16,7 +16,7 @@ struct Key {
 };
 
 template <class T>
-void cell_segments(const Volume& volume, const VoxelView<T>& view, const ivec3& c, double iso, const Camera& camera,
+void cell_segments(const Volume& volume, const VoxelView<T>& view, const ivec3& c, double iso, const LineFunction& fn,
                    const mat3& m, const mat3& g_to_world, std::vector<LineSegment>& out) {
     double v[8];
     view.cell(c, v);
@@ -42,10 +42,14 @@ void cell_segments(const Volume& volume, const VoxelView<T>& view, const ivec3& 
             const double t = (iso - v[ca]) / (v[cb] - v[ca]);
             const ivec3 qa = c + ivec3(corner_pos(ca)), qb = c + ivec3(corner_pos(cb));
             x.p = grid.origin + m * (vec3(qa) + t * vec3(qb - qa));
-            // The gradient depends on the lattice edge alone, so both cells sharing it agree.
-            const vec3 g = g_to_world * glm::mix(view.voxel_gradient(qa.x, qa.y, qa.z), view.voxel_gradient(qb.x, qb.y, qb.z), t);
-            const double len = glm::length(g);
-            x.c = len > 0.0 ? glm::dot(-g / len, camera.view_vector(x.p)) : 0.0;
+            if (fn.kind == LineFunction::Kind::plane) {
+                x.c = glm::dot(x.p, fn.normal) - fn.offset_mm;
+            } else {
+                // The gradient depends on the lattice edge alone, so both cells sharing it agree.
+                const vec3 g = g_to_world * glm::mix(view.voxel_gradient(qa.x, qa.y, qa.z), view.voxel_gradient(qb.x, qb.y, qb.z), t);
+                const double len = glm::length(g);
+                x.c = len > 0.0 ? glm::dot(-g / len, fn.camera->view_vector(x.p)) : 0.0;
+            }
             const int bit = ca ^ cb;
             x.key = 3 * volume.linear_index(qa.x, qa.y, qa.z) + std::uint64_t(bit == 1 ? 0 : bit == 2 ? 1 : 2);
         }
@@ -129,6 +133,13 @@ std::vector<Polyline> chain_segments(const std::vector<LineSegment>& segs, std::
 
 std::vector<Polyline> extract_contours(const Volume& volume, const Macrocells& blocks, double iso, const Camera& camera,
                                        LineCounters* counters) {
+    LineFunction fn;
+    fn.camera = &camera;
+    return extract_lines(volume, blocks, iso, fn, counters);
+}
+
+std::vector<Polyline> extract_lines(const Volume& volume, const Macrocells& blocks, double iso, const LineFunction& fn,
+                                    LineCounters* counters) {
     std::vector<LineSegment> segs;
     std::uint64_t cells = 0;
     const ivec3 d = volume.dims();
@@ -148,7 +159,7 @@ std::vector<Polyline> extract_contours(const Volume& volume, const Macrocells& b
                     for (int z = lo.z; z < hi.z; ++z)
                         for (int y = lo.y; y < hi.y; ++y)
                             for (int x = lo.x; x < hi.x; ++x, ++cells)
-                                cell_segments(volume, view, ivec3(x, y, z), iso, camera, m, g_to_world, segs);
+                                cell_segments(volume, view, ivec3(x, y, z), iso, fn, m, g_to_world, segs);
                 }
         return 0;
     });

@@ -23,11 +23,22 @@ struct Polyline {
     int surface = -1;            // the scene surface it was extracted from (set by the caller)
 };
 
+// The second function whose zero set meets the isosurface: the contour function n·v, or a
+// cutting plane x·normal − offset (exact on the mesh, which is linear on each triangle).
+struct LineFunction {
+    enum class Kind { contour, plane } kind = Kind::contour;
+    const Camera* camera = nullptr;  // contour
+    vec3 normal{0, 0, 1};            // plane, unit
+    double offset_mm = 0.0;          // plane
+};
+
 struct LineCounters {
     std::uint64_t cells_visited = 0, segments = 0, open_ends = 0;
 };
 
 // Brute force over every cell in a macrocell that spans τ: the reference.
+std::vector<Polyline> extract_lines(const Volume& volume, const Macrocells& blocks, double isovalue,
+                                    const LineFunction& function, LineCounters* counters = nullptr);
 std::vector<Polyline> extract_contours(const Volume& volume, const Macrocells& blocks, double isovalue,
                                        const Camera& camera, LineCounters* counters = nullptr);
 
