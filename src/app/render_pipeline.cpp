@@ -196,7 +196,6 @@ RenderProducts render_products(const Scene& given, Report& report, const Pipelin
         if (!blocks.count(s.volume)) blocks.emplace(s.volume, Macrocells(volumes.at(s.volume)));
     report.end_stage()["block_cells"] = Macrocells::block_cells;
 
-
     std::vector<SurfaceLayer> layers;
     Box bounds{vec3(1e300), vec3(-1e300)};
     for (const SurfaceEntry& s : scene.surfaces) {
@@ -219,8 +218,15 @@ RenderProducts render_products(const Scene& given, Report& report, const Pipelin
         std::fprintf(stderr, "isoink: warning: no isovalue lies within its volume's range; the image shows only the background\n");
         bounds = layers.front().volume->grid().world_bounds();
     }
-    const std::vector<std::unique_ptr<SurfaceTexture>> textures = build_textures(scene, layers, report);
-    for (std::size_t i = 0; i < layers.size(); ++i) layers[i].texture = textures[i].get();
+    // A vector output draws no surfaces, so their textures are not built.
+    std::vector<std::unique_ptr<SurfaceTexture>> textures;
+    if (options.lines_only) {
+        for (const char* stage : {"marching_cubes", "centres", "curvature", "bvh"})
+            report.skip_stage(stage, "the output holds lines only");
+    } else {
+        textures = build_textures(scene, layers, report);
+        for (std::size_t i = 0; i < layers.size(); ++i) layers[i].texture = textures[i].get();
+    }
 
     const double aspect = double(scene.image.width) / scene.image.height;
     const Camera camera(resolve_camera(scene.camera, bounds, aspect), scene.image.width, scene.image.height);
