@@ -77,6 +77,7 @@ add_library(isoink_core STATIC
     src/io/report.cpp
     src/io/montage.cpp
     src/io/line_drawing.cpp
+    src/io/plot.cpp
 )
 target_include_directories(isoink_core PUBLIC src ${TEEM_INCLUDE_DIR} ${NIFTI_INCLUDE_DIR})
 target_link_libraries(isoink_core PUBLIC glm::glm TBB::tbb OpenImageIO::OpenImageIO Imath::Imath
@@ -95,6 +96,7 @@ add_library(isoink_app STATIC
     src/app/command_phantom.cpp
     src/app/command_probe.cpp
     src/app/command_compare.cpp
+    src/app/command_study.cpp
 )
 target_link_libraries(isoink_app PUBLIC isoink_core CLI11::CLI11)
 target_compile_options(isoink_app PRIVATE -Wall -Wextra)

@@ -13,7 +13,7 @@ namespace {
 namespace fs = std::filesystem;
 
 TEST(Cli, HelpOnEverySubcommand) {
-    for (const char* sub : {"", "render ", "info ", "phantom ", "probe ", "compare "}) {
+    for (const char* sub : {"", "render ", "info ", "phantom ", "probe ", "compare ", "study "}) {
         const auto r = test::run_isoink(std::string(sub) + "--help");
         EXPECT_EQ(r.exit_code, 0) << sub;
         EXPECT_NE(r.out.find("Usage"), std::string::npos) << sub << r.out;
@@ -159,6 +159,44 @@ TEST(Cli, ProbeReportsTheTorusCurvaturesAndRejectsBadPoints) {
     EXPECT_EQ(bad.exit_code, 1);
     EXPECT_NE(bad.err.find("bad.csv: line 2"), std::string::npos) << bad.err;
     EXPECT_EQ(test::run_isoink("probe " + dir + "/t.nrrd --points " + dir + "/p.csv --kernel cubic").exit_code, 2);
+}
+
+}  // namespace
+}  // namespace isoink
+
+namespace isoink {
+namespace {
+
+TEST(Cli, StudyWritesTheErrorAgainstTimeTableAndPlot) {
+    const std::string dir = test::scratch_dir("study");
+    test::write_text(dir + "/s.json", R"({"volumes": {"s": {"phantom": "torus", "size": 32}},
+        "surfaces": [{"volume": "s", "isovalue": 0, "opacity": 0.5}],
+        "image": {"width": 48, "height": 48, "samples": 1}})");
+    const auto r = test::run_isoink("study " + dir + "/s.json --knob samples=1,4,16 --reference samples=64 --repeat 1 -o " +
+                                    dir + "/out");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    std::ifstream csv(dir + "/out/study.csv");
+    std::string header, line;
+    std::getline(csv, header);
+    EXPECT_EQ(header, "samples,seconds,rmse,max_error");
+    std::vector<double> errors;
+    while (std::getline(csv, line)) {
+        std::stringstream s(line);
+        std::string value, seconds, rmse;
+        std::getline(s, value, ',');
+        std::getline(s, seconds, ',');
+        std::getline(s, rmse, ',');
+        EXPECT_GT(std::stod(seconds), 0.0) << line;
+        errors.push_back(std::stod(rmse));
+    }
+    ASSERT_EQ(errors.size(), 4u);  // three settings and the reference
+    EXPECT_GT(errors[0], errors[1]);  // more samples, less aliasing against the 64-sample image
+    EXPECT_GT(errors[1], errors[2]);
+    EXPECT_EQ(errors[3], 0.0);
+    EXPECT_TRUE(fs::exists(dir + "/out/study.md"));
+    EXPECT_GT(fs::file_size(dir + "/out/study.png"), 1000u);
+    EXPECT_EQ(test::run_isoink("study " + dir + "/s.json --knob samples -o " + dir + "/x").exit_code, 2);
+    EXPECT_EQ(test::run_isoink("study " + dir + "/s.json --knob seeding=brute -o " + dir + "/x").exit_code, 2);
 }
 
 }  // namespace

@@ -10,5 +10,6 @@ void add_info_command(CLI::App& root);
 void add_phantom_command(CLI::App& root);
 void add_probe_command(CLI::App& root);
 void add_compare_command(CLI::App& root);
+void add_study_command(CLI::App& root);
 
 }  // namespace isoink

@@ -1,0 +1,178 @@
+// `isoink study SCENE.json --knob NAME=V1,V2,...`: renders the scene at each setting of one
+// approximation knob, times it (median of --repeat runs), measures its image error against a
+// reference setting, and writes DIR/study.csv, DIR/study.md and DIR/study.png (error against
+// time, log–log, the Pareto front marked).
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <sstream>
+
+#include "app/commands.h"
+#include "app/render_pipeline.h"
+#include "app/scene_overrides.h"
+#include "core/atomic_file.h"
+#include "core/error.h"
+#include "io/plot.h"
+
+namespace isoink {
+namespace {
+
+struct StudyArgs {
+    std::string scene, output, knob, reference;
+    std::vector<std::string> sets;
+    int repeat = 3;
+};
+
+// The scene keys a knob sets. Aliases: samples, step_mm (the marcher's step; the reference is the
+// exact method unless given), method, kernel (every stroke texture's curvature kernel),
+// visibility_stride; anything else is a scene key path.
+std::vector<std::string> assignments(const json& doc, const std::string& knob, const std::string& value) {
+    if (knob == "samples") return {"image.samples=" + value};
+    if (knob == "step_mm") return {"render.method=march", "render.step_mm=" + value};
+    if (knob == "method") return {"render.method=" + value};
+    if (knob == "visibility_stride") return {"lines.visibility_stride=" + value};
+    if (knob == "kernel") {
+        std::vector<std::string> out;
+        const json& s = doc.at("surfaces");
+        for (std::size_t i = 0; i < s.size(); ++i)
+            if (s[i].contains("texture")) out.push_back("surfaces[" + std::to_string(i) + "].texture.kernel=" + value);
+        if (out.empty()) throw UsageError("study: --knob kernel: no surface of the scene has a texture to probe curvature for");
+        return out;
+    }
+    if (knob == "seeding" || knob == "probes")
+        throw UsageError("study: --knob " + knob + ": seeded line search is not built yet; brute force is the only seeding");
+    return {knob + "=" + value};
+}
+
+double rmse(const Film& a, const Film& b, double* max_error) {
+    double se = 0, mx = 0;
+    for (std::size_t i = 0; i < a.rgba_data().size(); ++i)
+        for (int c = 0; c < 3; ++c) {
+            const double d = std::abs(double(a.rgba_data()[i][c]) - b.rgba_data()[i][c]);
+            se += d * d;
+            mx = std::max(mx, d);
+        }
+    if (max_error) *max_error = mx;
+    return std::sqrt(se / (3.0 * a.rgba_data().size()));
+}
+
+struct Row {
+    std::string value;
+    double seconds, rmse, max_error;
+};
+
+void run_study(const StudyArgs& a) {
+    const auto eq = a.knob.find('=');
+    if (eq == std::string::npos || eq == 0) throw UsageError("study: --knob: expected NAME=V1,V2,...");
+    const std::string name = a.knob.substr(0, eq);
+    std::vector<std::string> values;
+    {
+        std::stringstream s(a.knob.substr(eq + 1));
+        std::string v;
+        while (std::getline(s, v, ','))
+            if (!v.empty()) values.push_back(v);
+    }
+    if (values.empty()) throw UsageError("study: --knob " + name + ": no values");
+    json base = read_scene_json(a.scene);
+    for (const std::string& s : a.sets) apply_override(base, s);
+    const std::string dir = std::filesystem::path(a.scene).parent_path().string();
+    auto scene_for = [&](const std::vector<std::string>& sets) {
+        json doc = base;
+        for (const std::string& s : sets) apply_override(doc, s);
+        return parse_scene(doc, a.scene, dir);
+    };
+    // The reference: --reference NAME=V, else exact intersection for step_mm, else the last value.
+    std::vector<std::string> ref_sets;
+    std::string ref_label;
+    if (!a.reference.empty()) {
+        const auto r = a.reference.find('=');
+        if (r == std::string::npos) throw UsageError("study: --reference: expected NAME=V");
+        ref_sets = assignments(base, a.reference.substr(0, r), a.reference.substr(r + 1));
+        ref_label = a.reference;
+    } else if (name == "step_mm") {
+        ref_sets = {"render.method=exact"};
+        ref_label = "method=exact";
+    } else {
+        ref_sets = assignments(base, name, values.back());
+        ref_label = name + "=" + values.back();
+    }
+    // Each setting (the reference last) rendered --repeat times; the time is every stage but
+    // loading the volumes, the part the knob can change.
+    auto timed = [&](const Scene& scene, std::vector<double>& times) {
+        Film film(1, 1);
+        for (int r = 0; r < std::max(1, a.repeat); ++r) {
+            Report report;
+            film = render_scene(scene, report);
+            double s = 0.0;
+            const json j = report.to_json();
+            for (const auto& st : j["stages"])
+                if (st["name"] != "load") s += st["seconds"].get<double>();
+            times.push_back(s);
+        }
+        std::sort(times.begin(), times.end());
+        return film;
+    };
+    std::vector<double> ref_times;
+    const Film reference = timed(scene_for(ref_sets), ref_times);
+    std::vector<Row> rows;
+    for (const std::string& v : values) {
+        std::vector<double> times;
+        const Film film = timed(scene_for(assignments(base, name, v)), times);
+        Row row{v, times[times.size() / 2], 0, 0};
+        row.rmse = rmse(reference, film, &row.max_error);
+        rows.push_back(row);
+        std::fprintf(stderr, "study: %s=%s  %.3f s  rmse %.3g  max %.3g\n", name.c_str(), v.c_str(), row.seconds,
+                     row.rmse, row.max_error);
+    }
+    rows.push_back(Row{"reference (" + ref_label + ")", ref_times[ref_times.size() / 2], 0.0, 0.0});
+    std::filesystem::create_directories(a.output);
+    auto write_text = [](const std::string& path, const std::string& text) {
+        AtomicOutput out(path);
+        {
+            std::ofstream f(out.temp_path());
+            f << text;
+            if (!f) throw InputError(path + ": could not write");
+        }
+        out.commit();
+    };
+    std::ostringstream csv, md;
+    csv.precision(6);
+    md.precision(4);
+    csv << name << ",seconds,rmse,max_error\n";
+    md << "# Study of `" << name << "` on " << a.scene << "\n\nReference: " << ref_label << ". Seconds: median of "
+       << std::max(1, a.repeat) << " renders, every stage but loading the volumes. The reference is the last row. Error: linear RGB against the reference image.\n\n"
+       << "| " << name << " | seconds | RMSE | max error | Pareto |\n|---|---|---|---|---|\n";
+    std::vector<PlotPoint> points;
+    for (const Row& r : rows) points.push_back(PlotPoint{r.seconds, r.rmse, name + "=" + r.value});
+    const std::vector<std::size_t> front = pareto_front(points);
+    for (std::size_t i = 0; i < rows.size(); ++i) {
+        const Row& r = rows[i];
+        csv << r.value << "," << r.seconds << "," << r.rmse << "," << r.max_error << "\n";
+        md << "| " << r.value << " | " << r.seconds << " | " << r.rmse << " | " << r.max_error << " | "
+           << (std::find(front.begin(), front.end(), i) != front.end() ? "yes" : "") << " |\n";
+    }
+    write_text(a.output + "/study.csv", csv.str());
+    write_text(a.output + "/study.md", md.str());
+    write_pareto_plot(points, "seconds (median)", "RMSE against the reference", "isoink study: " + name,
+                      a.output + "/study.png");
+}
+
+}  // namespace
+
+void add_study_command(CLI::App& root) {
+    auto args = std::make_shared<StudyArgs>();
+    CLI::App* cmd = root.add_subcommand("study", "Error against run time for one approximation knob");
+    cmd->add_option("scene", args->scene, "Scene file")->required();
+    cmd->add_option("--knob", args->knob,
+                    "NAME=V1,V2,...: samples, step_mm, method, kernel, visibility_stride, or a scene key path")
+        ->required();
+    cmd->add_option("--reference", args->reference, "NAME=V of the reference (default: exact for step_mm, else the last value)");
+    cmd->add_option("--repeat", args->repeat, "Timed renders per setting (median)")->check(CLI::Range(1, 100));
+    cmd->add_option("--set", args->sets, "Override a scene key: key.path=value (repeatable)");
+    cmd->add_option("-o,--output", args->output, "Folder for study.csv, study.md, study.png")->required();
+    cmd->callback([args] { run_study(*args); });
+}
+
+}  // namespace isoink
