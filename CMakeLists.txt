@@ -10,6 +10,11 @@ endif()
 
 option(ISOINK_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(ISOINK_BUILD_BENCH "Build the benchmarks" ON)
+option(ISOINK_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+if(ISOINK_SANITIZE)
+    add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+    add_link_options(-fsanitize=address,undefined)
+endif()
 
 find_package(glm REQUIRED)
 find_package(TBB REQUIRED)
