@@ -119,13 +119,7 @@ void run_probe(const ProbeArgs& a) {
         std::cout << out.str();
         return;
     }
-    AtomicOutput file(a.output);
-    {
-        std::ofstream f(file.temp_path());
-        f << out.str();
-        if (!f) throw InputError(a.output + ": could not write");
-    }
-    file.commit();
+    write_text_file(a.output, out.str());
 }
 
 }  // namespace

@@ -128,15 +128,6 @@ void run_study(const StudyArgs& a) {
     }
     rows.push_back(Row{"reference (" + ref_label + ")", ref_times[ref_times.size() / 2], 0.0, 0.0});
     std::filesystem::create_directories(a.output);
-    auto write_text = [](const std::string& path, const std::string& text) {
-        AtomicOutput out(path);
-        {
-            std::ofstream f(out.temp_path());
-            f << text;
-            if (!f) throw InputError(path + ": could not write");
-        }
-        out.commit();
-    };
     std::ostringstream csv, md;
     csv.precision(6);
     md.precision(4);
@@ -153,8 +144,8 @@ void run_study(const StudyArgs& a) {
         md << "| " << r.value << " | " << r.seconds << " | " << r.rmse << " | " << r.max_error << " | "
            << (std::find(front.begin(), front.end(), i) != front.end() ? "yes" : "") << " |\n";
     }
-    write_text(a.output + "/study.csv", csv.str());
-    write_text(a.output + "/study.md", md.str());
+    write_text_file(a.output + "/study.csv", csv.str());
+    write_text_file(a.output + "/study.md", md.str());
     write_pareto_plot(points, "seconds (median)", "RMSE against the reference", "isoink study: " + name,
                       a.output + "/study.png");
 }

@@ -7,6 +7,7 @@
 #include <cctype>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 
 #include "core/error.h"
 
@@ -43,6 +44,16 @@ AtomicOutput::AtomicOutput(const std::string& final_path) : final_(final_path) {
 
 AtomicOutput::~AtomicOutput() {
     if (!committed_) std::remove(temp_.c_str());
+}
+
+void write_text_file(const std::string& path, const std::string& text) {
+    AtomicOutput out(path);
+    {
+        std::ofstream f(out.temp_path());
+        f << text;
+        if (!f) throw InputError(path + ": could not write");
+    }
+    out.commit();
 }
 
 void AtomicOutput::commit() {

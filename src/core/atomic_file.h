@@ -25,6 +25,9 @@ private:
     bool committed_ = false;
 };
 
+// Writes `text` to `path` through an AtomicOutput. Throws InputError naming the path on failure.
+void write_text_file(const std::string& path, const std::string& text);
+
 // The extension of a path in lower case, with compound ".nii.gz" kept whole: ".png", ".nii.gz".
 std::string file_extension(const std::string& path);
 

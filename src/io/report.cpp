@@ -48,13 +48,7 @@ nlohmann::json Report::to_json() const {
 }
 
 void Report::write(const std::string& path) const {
-    AtomicOutput out(path);
-    {
-        std::ofstream f(out.temp_path());
-        f << to_json().dump(2) << "\n";
-        if (!f) throw InputError(path + ": could not write the report");
-    }
-    out.commit();
+    write_text_file(path, to_json().dump(2) + "\n");
 }
 
 }  // namespace isoink
