@@ -72,7 +72,10 @@ add_library(isoink_core STATIC
     src/strokes/slabs.cpp
     src/strokes/slab_bvh.cpp
     src/strokes/texture.cpp
-    src/lines/contours.cpp
+    src/lines/brute_force.cpp
+    src/lines/cell_lines.cpp
+    src/lines/chain.cpp
+    src/lines/seeded_search.cpp
     src/lines/visibility.cpp
     src/render/film.cpp
     src/render/shading.cpp

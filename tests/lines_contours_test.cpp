@@ -3,7 +3,7 @@
 // or ends on the volume's boundary.
 #include <gtest/gtest.h>
 
-#include "lines/contours.h"
+#include "lines/brute_force.h"
 #include "lines/visibility.h"
 #include "volume/phantoms.h"
 
@@ -170,7 +170,7 @@ TEST(CuttingPlanes, ASphereIsCutInItsAnalyticCircles) {
     for (const vec3 normal : {vec3(0, 0, 1), vec3(1, 0, 0), glm::normalize(vec3(1, 2, 2))})
         for (double offset : {0.0, 8.0, -13.5}) {
             LineFunction fn;
-            fn.kind = LineFunction::Kind::plane;
+            fn.kind = LineType::plane;
             fn.normal = normal;
             fn.offset_mm = offset;
             LineCounters c;

@@ -3,6 +3,7 @@
 #include "app/build_textures.h"
 #include "app/scene_volumes.h"
 #include "io/line_drawing.h"
+#include "lines/brute_force.h"
 #include "lines/visibility.h"
 
 #include <chrono>
@@ -101,7 +102,7 @@ std::vector<Polyline> extract_lines(const Scene& scene, const std::vector<Surfac
     }
     for (const auto& [normal, offset] : scene.lines.planes) {
         LineFunction f;
-        f.kind = LineFunction::Kind::plane;
+        f.kind = LineType::plane;
         f.normal = normal;
         f.offset_mm = offset;
         functions.push_back(f);

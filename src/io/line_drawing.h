@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "core/camera.h"
-#include "lines/contours.h"
+#include "lines/line_types.h"
 #include "render/film.h"
 
 namespace isoink {

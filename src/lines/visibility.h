@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "core/camera.h"
-#include "lines/contours.h"
+#include "lines/line_types.h"
 #include "volume/macrocells.h"
 
 namespace isoink {

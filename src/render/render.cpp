@@ -8,19 +8,11 @@
 #include <atomic>
 #include <cmath>
 
+#include "core/random.h"
 #include "volume/voxel_view.h"
 
 namespace isoink {
 namespace {
-
-std::uint64_t mix64(std::uint64_t z) {
-    z += 0x9E3779B97F4A7C15ull;
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-    return z ^ (z >> 31);
-}
-
-double unit(std::uint64_t h) { return double(h >> 11) * (1.0 / 9007199254740992.0); }
 
 // Per-tile scratch: crossings of every surface for one ray, then merged.
 struct Scratch {
@@ -149,9 +141,9 @@ vec2 sample_offset(int x, int y, int index, int samples, std::uint64_t seed) {
     if (samples <= 1) return vec2(0.5);
     const int cols = int(std::ceil(std::sqrt(double(samples))));
     const int rows = (samples + cols - 1) / cols;
-    const std::uint64_t h = mix64(mix64(mix64(seed) ^ std::uint64_t(std::uint32_t(x))) ^
+    const std::uint64_t h = hash64(hash64(hash64(seed) ^ std::uint64_t(std::uint32_t(x))) ^
                                   (std::uint64_t(std::uint32_t(y)) << 20) ^ std::uint64_t(index) << 42);
-    const double jx = unit(h), jy = unit(mix64(h));
+    const double jx = unit_double(h), jy = unit_double(hash64(h));
     return vec2((index % cols + jx) / cols, (index / cols + jy) / rows);
 }
 

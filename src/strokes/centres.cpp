@@ -20,13 +20,6 @@ struct CellHash {
 
 }  // namespace
 
-std::uint64_t splitmix64(std::uint64_t& state) {
-    std::uint64_t z = (state += 0x9E3779B97F4A7C15ull);
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-    return z ^ (z >> 31);
-}
-
 std::vector<vec3> triangle_centres(const TriangleMesh& mesh) {
     std::vector<vec3> out;
     out.reserve(mesh.triangle_count());

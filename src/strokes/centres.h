@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "core/math.h"
+#include "core/random.h"
 #include "surface/marching_cubes.h"
 
 namespace isoink {
@@ -17,8 +18,5 @@ std::vector<vec3> triangle_centres(const TriangleMesh& mesh);
 
 // The accepted subset of `candidates`, in acceptance order. Throws InputError when d_min ≤ 0.
 std::vector<vec3> select_centres(const std::vector<vec3>& candidates, double d_min_mm, std::uint64_t seed);
-
-// A splitmix64 step: the project's seeded generator, the same on every platform.
-std::uint64_t splitmix64(std::uint64_t& state);
 
 }  // namespace isoink

@@ -1,0 +1,63 @@
+// What the line stages share: the line families, the second function whose zero set meets the
+// isosurface, segments as extracted from cells, and polylines as drawn.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "core/camera.h"
+
+namespace isoink {
+
+// Burns et al. §4.1: contours (n·v = 0), suggestive contours (s = 0 with the derivative test),
+// and intersections with cutting planes.
+enum class LineType { contour, suggestive, plane };
+const char* line_type_name(LineType t);
+
+// The second function g whose zero set meets f = φ − τ = 0:
+//   contour     g = n̂·v, n̂ = −∇φ/|∇φ|, v the unit view vector toward the eye;
+//   suggestive  g = s = ∇(n̂·v)·v = −vᵀ H w / |∇φ|, w = v − (n̂·v) n̂ (Burns et al. eq. 4), kept
+//               where D_w s > ε on front faces and D_w s < −ε on back faces;
+//   plane       g = x·normal − offset.
+struct LineFunction {
+    LineType kind = LineType::contour;
+    const Camera* camera = nullptr;  // contour, suggestive, and s for interior flags
+    vec3 normal{0, 0, 1};            // plane, unit
+    double offset_mm = 0.0;          // plane
+    double epsilon = 0.0;            // suggestive: threshold on |D_w s|, mm⁻²
+    bool radial = false;             // contour: also evaluate s at each point (interior flags)
+    int plane = -1;                  // plane: its index in the scene, carried to the polylines
+};
+
+// A piece of line inside one cell: its endpoints lie on triangle edges of the cell's
+// marching-cubes triangulation, each named by the pair of lattice-edge keys the triangle edge
+// joins, so pieces from neighbouring cells meet exactly.
+struct LineSegment {
+    std::uint64_t key_a[2], key_b[2];
+    vec3 a, b;
+    float s_a = 0.0f, s_b = 0.0f;  // s at the endpoints when evaluated (LineFunction::radial)
+    std::uint64_t cell = 0;        // the cell's linear index (of its lowest corner)
+    bool rejected = false;         // suggestive: fails the derivative test (kept only for tracing)
+};
+
+struct Polyline {
+    std::vector<vec3> points;    // world mm
+    std::vector<bool> visible;   // per point, filled by the visibility pass (all true before)
+    std::vector<float> radial;   // per point s (contours with radial evaluation), else empty
+    bool closed = false;         // a loop: the last point joins the first
+    int surface = -1;            // the scene surface it was extracted from (set by the caller)
+    LineType type = LineType::contour;
+    int plane = -1;              // cutting-plane lines: the plane's index
+};
+
+struct LineCounters {
+    std::uint64_t cells_visited = 0, segments = 0, open_ends = 0;
+    std::uint64_t seed_cells = 0, probes = 0, probe_hits = 0;  // seeded search only
+};
+
+// Chains segments into polylines (loops, or open curves whose ends lie on the volume boundary or,
+// for suggestive contours, where the derivative test stops them). Deterministic for a given
+// segment order.
+std::vector<Polyline> chain_segments(const std::vector<LineSegment>& segments, std::uint64_t* open_ends = nullptr);
+
+}  // namespace isoink
