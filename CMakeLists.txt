@@ -98,6 +98,7 @@ add_library(isoink_app STATIC
     src/app/scene_overrides.cpp
     src/app/scene_volumes.cpp
     src/app/build_textures.cpp
+    src/app/line_stages.cpp
     src/app/render_pipeline.cpp
     src/app/command_render.cpp
     src/app/command_info.cpp

@@ -15,3 +15,7 @@ target_link_libraries(isoink_bench_curvature PRIVATE isoink_core)
 # The stroke pipeline stage by stage, and marching cubes alone for the VTK comparison.
 add_executable(isoink_bench_strokes bench_strokes.cpp)
 target_link_libraries(isoink_bench_strokes PRIVATE isoink_core)
+
+# Burns et al.'s Figure 7: seeded line search against brute force, 64³ … 512³ (prints Markdown).
+add_executable(isoink_bench_lines bench_lines.cpp)
+target_link_libraries(isoink_bench_lines PRIVATE isoink_core)

@@ -16,6 +16,7 @@ add_executable(isoink_tests
     strokes_stiff_test.cpp
     dicom_rt_test.cpp
     lines_contours_test.cpp
+    lines_search_test.cpp
     app_scene_test.cpp
     app_cli_test.cpp
     real_data_test.cpp

@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "test_util.h"
@@ -197,6 +198,47 @@ TEST(Cli, StudyWritesTheErrorAgainstTimeTableAndPlot) {
     EXPECT_GT(fs::file_size(dir + "/out/study.png"), 1000u);
     EXPECT_EQ(test::run_isoink("study " + dir + "/s.json --knob samples -o " + dir + "/x").exit_code, 2);
     EXPECT_EQ(test::run_isoink("study " + dir + "/s.json --knob seeding=brute -o " + dir + "/x").exit_code, 2);
+}
+
+}  // namespace
+}  // namespace isoink
+
+namespace isoink {
+namespace {
+
+TEST(Cli, AnimationsWriteNumberedFramesAndReportRecallPerFrame) {
+    const std::string dir = test::scratch_dir("anim");
+    test::write_text(dir + "/anim.json", R"({"volumes": {"s": {"phantom": "torus", "size": 40}},
+        "surfaces": [{"volume": "s", "isovalue": 0, "opacity": 0.4}],
+        "image": {"width": 48, "height": 40, "samples": 1},
+        "lines": {"suggestive": true, "recall": true},
+        "animation": {"frames": 5, "camera": {"azimuth_deg": [0, 40]}, "surfaces": [{"isovalue": [-1, 1]}]},
+        "output": "f_%02d.png"})");
+    auto r = test::run_isoink("render " + dir + "/anim.json --frames 1:3 --report " + dir + "/r.json");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_FALSE(fs::exists(dir + "/f_00.png"));
+    for (const char* f : {"/f_01.png", "/f_02.png", "/f_03.png"}) EXPECT_TRUE(fs::exists(dir + f)) << f;
+    EXPECT_FALSE(fs::exists(dir + "/f_04.png"));
+    std::ifstream in(dir + "/r.json");
+    const nlohmann::json report = nlohmann::json::parse(in);
+    const auto& frames = report.at("frames");
+    ASSERT_EQ(frames.size(), 3u);
+    for (std::size_t i = 0; i < frames.size(); ++i) {
+        const auto& f = frames[i];
+        EXPECT_EQ(f.at("index").get<int>(), int(i) + 1);
+        const double recall = f.at("recall").get<double>();
+        EXPECT_GE(recall, i == 0 ? 1.0 : 0.9) << "frame " << i + 1;  // the first frame is brute force
+        EXPECT_LE(recall, 1.0);
+        EXPECT_GT(f.at("reference_segments").get<int>(), 0);
+        EXPECT_GE(f.at("reference_seconds").get<double>(), 0.0);
+    }
+    EXPECT_EQ(report.at("stages")[0].at("name"), "load");  // volumes loaded once, before the frames
+    r = test::run_isoink("render " + dir + "/anim.json --frames 3:9");
+    EXPECT_EQ(r.exit_code, 2);
+    EXPECT_NE(r.err.find("--frames 3:9"), std::string::npos) << r.err;
+    r = test::run_isoink("render " + dir + "/anim.json -o " + dir + "/still.png");
+    EXPECT_EQ(r.exit_code, 2);
+    EXPECT_NE(r.err.find("frame number"), std::string::npos) << r.err;
 }
 
 }  // namespace

@@ -190,3 +190,73 @@ TEST(Scene, TextureKeysAreChecked) {
 
 }  // namespace
 }  // namespace isoink
+
+namespace isoink {
+namespace {
+
+TEST(Animation, FrameNamesFillTheFirstNumberField) {
+    EXPECT_EQ(frame_output("out/frame_%04d.png", 7), "out/frame_0007.png");
+    EXPECT_EQ(frame_output("f%d.png", 123), "f123.png");
+    EXPECT_EQ(frame_output("a_%3d.exr", 5), "a_  5.exr");
+    EXPECT_EQ(frame_output("100%%_%02d.png", 3), "100%_03.png");
+    EXPECT_EQ(frame_output("plain.png", 3), "plain.png");
+    EXPECT_EQ(frame_output("%s.png", 3), "%s.png");
+}
+
+TEST(Animation, FramesInterpolateTheOrbitAndTheIsovalues) {
+    json doc = small_scene();
+    doc["output"] = "out/f_%03d.png";
+    doc["animation"] = json::parse(R"({"frames": 4, "camera": {"azimuth_deg": [0, 90], "distance_mm": [100, 130]},
+                                       "surfaces": [{"isovalue": [-1, 2]}]})");
+    const Scene s = parse_scene(doc, "scene.json", "/base");
+    ASSERT_EQ(s.animation.frames, 4);
+    const Scene f2 = scene_at_frame(s, 2);
+    EXPECT_DOUBLE_EQ(f2.camera.azimuth_deg, 60.0);
+    EXPECT_DOUBLE_EQ(*f2.camera.distance_mm, 120.0);
+    EXPECT_DOUBLE_EQ(f2.surfaces[0].isovalue, 1.0);
+    EXPECT_DOUBLE_EQ(f2.surfaces[1].isovalue, 4.0);  // not animated
+    EXPECT_DOUBLE_EQ(f2.camera.elevation_deg, 5.0);
+    EXPECT_EQ(f2.output, "/base/out/f_002.png");
+    EXPECT_EQ(f2.animation.frames, 0);
+}
+
+TEST(Animation, BadKeysNameTheirPath) {
+    json doc = small_scene();
+    doc["animation"] = {{"frames", 3}};
+    EXPECT_NE(error_of(doc).find("output: expected a name with the frame number"), std::string::npos) << error_of(doc);
+    doc["output"] = "f_%d.png";
+    doc["animation"] = json::parse(R"({"frames": 3, "camera": {"azimuth_deg": [0]}})");
+    EXPECT_NE(error_of(doc).find("animation.camera.azimuth_deg"), std::string::npos) << error_of(doc);
+    doc["animation"] = json::parse(R"({"frames": 3, "surfaces": [{}, {}, {}]})");
+    EXPECT_NE(error_of(doc).find("animation.surfaces"), std::string::npos) << error_of(doc);
+    doc["animation"] = json::parse(R"({"frames": 3, "surfaces": [{"isovalue": [0, 1], "isovalue_percent": [1, 2]}]})");
+    EXPECT_NE(error_of(doc).find("either isovalue or isovalue_percent"), std::string::npos) << error_of(doc);
+    doc["animation"] = json::parse(R"({"frames": 3, "spin": true})");
+    EXPECT_NE(error_of(doc).find("spin"), std::string::npos) << error_of(doc);
+}
+
+TEST(LineRules, ParseCheckAndResolve) {
+    json doc = small_scene();
+    doc["lines"] = json::parse(R"({"suggestive": true, "planes": [{"axis": "z", "offset_mm": 1}],
+        "style": {"rules": [{"when": {"type": "suggestive"}, "color": [1, 0, 0]},
+                            {"when": {"interior": true}, "omit": true},
+                            {"when": {"side": {"plane": 0, "side": "negative"}}, "dash_px": [2, 2]}]}})");
+    const Scene s = parse_scene(doc, "scene.json", "/base");
+    ASSERT_EQ(s.lines.style.rules.size(), 3u);
+    EXPECT_TRUE(s.lines.suggestive);
+    EXPECT_TRUE(s.lines.style.uses_interior());
+    EXPECT_EQ(*s.lines.style.rules[0].type, LineType::suggestive);
+    EXPECT_FALSE(s.lines.style.rules[2].side_positive);
+    ASSERT_EQ(s.lines.style.planes.size(), 1u);
+    doc["lines"] = json::parse(R"({"style": {"rules": [{"when": {"side": {"plane": 0, "side": "negative"}}}]}})");
+    EXPECT_NE(error_of(doc).find("there are none"), std::string::npos) << error_of(doc);
+    doc["lines"] = json::parse(R"({"style": {"rules": [{"when": {"kind": "contour"}}]}})");
+    EXPECT_NE(error_of(doc).find("lines.style.rules[0].when"), std::string::npos) << error_of(doc);
+    doc["lines"] = json::parse(R"({"style": {"rules": [{"when": {"type": "ridge"}}]}})");
+    EXPECT_NE(error_of(doc).find("\"contour\", \"suggestive\" or \"plane\""), std::string::npos) << error_of(doc);
+    doc["lines"] = json::parse(R"({"seeding": "psychic"})");
+    EXPECT_NE(error_of(doc).find("lines.seeding"), std::string::npos) << error_of(doc);
+}
+
+}  // namespace
+}  // namespace isoink

@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <filesystem>
 #include <iostream>
 #include <memory>
@@ -11,6 +12,7 @@
 #include "app/commands.h"
 #include "app/render_pipeline.h"
 #include "app/scene_overrides.h"
+#include "app/scene_volumes.h"
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "io/line_drawing.h"
@@ -23,6 +25,7 @@ struct RenderArgs {
     std::string scene, output, report, volume;
     std::vector<double> isovalues;
     std::vector<std::string> sets;
+    std::string frames;
     int threads = 0;
     bool quiet = false;
 };
@@ -44,6 +47,71 @@ json quick_look_scene(const RenderArgs& a) {
     return {{"volumes", {{"volume", {{"file", a.volume}}}}},
             {"surfaces", surfaces},
             {"image", {{"width", 800}, {"height", 800}, {"samples", 4}}}};
+}
+
+void write_products(const RenderProducts& products, const Scene& scene, const std::string& output, Report& report) {
+    report.begin_stage("write");
+    if (file_extension(output) == ".svg" || file_extension(output) == ".pdf")
+        write_vector_lines(products.lines, scene.lines.style, products.camera, output);
+    else
+        write_image(products.film, output);
+    report.end_stage()["output"] = output;
+}
+
+// "A:B" (inclusive) or "A" within [0, frames).
+std::pair<int, int> frame_range(const std::string& text, int frames) {
+    if (text.empty()) return {0, frames - 1};
+    int a = 0, b = 0;
+    char colon = 0, extra = 0;
+    const int n = std::sscanf(text.c_str(), "%d%c%d%c", &a, &colon, &b, &extra);
+    if (n == 1) b = a;
+    else if (n != 3 || colon != ':') throw UsageError("render: --frames " + text + ": expected A:B (inclusive) or A");
+    if (a < 0 || b < a || b >= frames)
+        throw UsageError("render: --frames " + text + ": expected 0 ≤ A ≤ B < " + std::to_string(frames) + " (the scene's frames)");
+    return {a, b};
+}
+
+// Every frame of an animation from volumes loaded once, line seeds carried frame to frame; the
+// report lists each frame with its stages and line counts.
+void render_animation(const Scene& scene, const RenderArgs& a, PipelineOptions options, Report& report) {
+    const auto [first, last] = frame_range(a.frames, scene.animation.frames);
+    const bool bar = options.progress;
+    options.progress = false;
+    Scene start = scene_at_frame(scene, first);
+    resolve_isovalues(start);
+    const LoadedVolumes loaded = load_volumes(start, report);
+    LineSeeds seeds;
+    json frames = json::array();
+    for (int f = first; f <= last; ++f) {
+        if (bar) {
+            std::fprintf(stderr, "\rframe %d of %d (%d … %d)", f - first + 1, last - first + 1, first, last);
+            std::fflush(stderr);
+        }
+        const Scene frame = scene_at_frame(scene, f);
+        Report fr;
+        LineFrameStats stats;
+        options.seeds = &seeds;
+        options.frame = std::uint64_t(f);
+        options.line_stats = &stats;
+        const RenderProducts products = render_frame(frame, loaded, fr, options);
+        write_products(products, frame, frame.output, fr);
+        if (f == first) report.settings() = fr.settings();
+        json j = {{"index", f}, {"output", frame.output}, {"stages", fr.to_json()["stages"]}};
+        if (frame.lines.enabled) {
+            j["segments"] = stats.segments;
+            j["lines_seconds"] = stats.lines_seconds;
+            if (stats.reference) {
+                j["reference_segments"] = stats.reference_segments;
+                j["recall"] = stats.reference_segments ? double(stats.matched) / double(stats.reference_segments) : 1.0;
+                j["reference_seconds"] = stats.reference_seconds;
+            }
+        }
+        frames.push_back(j);
+    }
+    if (bar) std::fprintf(stderr, "\r%60s\r", "");
+    report.extra()["animation"] = {{"frames", scene.animation.frames}, {"first", first}, {"last", last}};
+    report.extra()["frames"] = frames;
+    if (!a.report.empty()) report.write(a.report);
 }
 
 void run_render(const RenderArgs& a) {
@@ -75,12 +143,17 @@ void run_render(const RenderArgs& a) {
     options.lines_only = ext == ".svg" || ext == ".pdf";
     if (options.lines_only && !scene.lines.enabled)
         throw InputError(context + ": an " + ext + " output holds the lines alone, and the scene has no \"lines\"");
-    const RenderProducts products = render_products(scene, report, options);
-    report.begin_stage("write");
-    if (options.lines_only) write_vector_lines(products.lines, scene.lines.style, products.camera, output);
-    else write_image(products.film, output);
-    report.end_stage()["output"] = output;
     report.extra()["threads"] = a.threads > 0 ? a.threads : tbb::info::default_concurrency();
+    if (scene.animation.frames > 0) {
+        if (!a.output.empty() && frame_output(a.output, 0) == a.output)
+            throw UsageError("render: -o " + a.output + ": an animation needs the frame number's place, e.g. frame_%04d.png");
+        scene.output = output;
+        render_animation(scene, a, options, report);
+        return;
+    }
+    if (!a.frames.empty()) throw UsageError("render: --frames needs a scene with \"animation\"");
+    const RenderProducts products = render_products(scene, report, options);
+    write_products(products, scene, output, report);
     if (!a.report.empty()) report.write(a.report);
 }
 
@@ -95,6 +168,7 @@ void add_render_command(CLI::App& root) {
     cmd->add_option("--threads", args->threads, "Worker threads (default: all cores); the image is the same")
         ->check(CLI::Range(1, 1024));
     cmd->add_option("--report", args->report, "Write a JSON report of stages, counters and settings");
+    cmd->add_option("--frames", args->frames, "Animation: render frames A:B only (inclusive, from 0)");
     cmd->add_option("--volume", args->volume, "Quick look: the volume file to render");
     cmd->add_option("--iso", args->isovalues, "Quick look: an isovalue (repeatable)");
     cmd->add_flag("-q,--quiet", args->quiet, "No progress bar");

@@ -3,8 +3,7 @@
 #include "app/build_textures.h"
 #include "app/scene_volumes.h"
 #include "io/line_drawing.h"
-#include "lines/brute_force.h"
-#include "lines/visibility.h"
+#include "app/line_stages.h"
 
 #include <chrono>
 #include <cstdio>
@@ -78,79 +77,6 @@ json texture_settings(const TextureEntry& t) {
     return j;
 }
 
-bool same_stroke(const LineStroke& a, const LineStroke& b) {
-    return a.omit == b.omit && a.width_px == b.width_px && a.color == b.color && a.dash_px == b.dash_px;
-}
-
-// The lines stage (contours of each listed surface) and, when the style tells hidden from
-// visible lines, the visibility stage; both skipped when the scene draws no lines.
-std::vector<Polyline> extract_lines(const Scene& scene, const std::vector<SurfaceLayer>& layers, const Camera& camera,
-                                    Report& report) {
-    std::vector<Polyline> lines;
-    if (!scene.lines.enabled || (!scene.lines.contours && scene.lines.planes.empty())) {
-        report.skip_stage("lines", "the scene draws no lines");
-        report.skip_stage("visibility", "the scene draws no lines");
-        return lines;
-    }
-    report.begin_stage("lines");
-    LineCounters total;
-    std::vector<LineFunction> functions;
-    if (scene.lines.contours) {
-        LineFunction f;
-        f.camera = &camera;
-        functions.push_back(f);
-    }
-    for (const auto& [normal, offset] : scene.lines.planes) {
-        LineFunction f;
-        f.kind = LineType::plane;
-        f.normal = normal;
-        f.offset_mm = offset;
-        functions.push_back(f);
-    }
-    for (int i : scene.lines.surfaces)
-        for (const LineFunction& f : functions) {
-            LineCounters c;
-            std::vector<Polyline> l = extract_lines(*layers[i].volume, *layers[i].blocks, layers[i].isovalue, f, &c);
-            total.cells_visited += c.cells_visited;
-            total.segments += c.segments;
-            total.open_ends += c.open_ends;
-            for (Polyline& p : l) {
-                p.surface = i;
-                lines.push_back(std::move(p));
-            }
-        }
-    json& st = report.end_stage();
-    st["seeding"] = "brute force";
-    st["cells_visited"] = total.cells_visited;
-    st["segments"] = total.segments;
-    st["polylines"] = lines.size();
-    st["open_ends"] = total.open_ends;
-    if (same_stroke(scene.lines.style.visible, scene.lines.style.hidden)) {
-        report.skip_stage("visibility", "hidden and visible lines are drawn alike");
-        return lines;
-    }
-    report.begin_stage("visibility");
-    std::vector<Occluder> occluders;
-    double offset = scene.lines.depth_offset_mm;
-    for (std::size_t i = 0; i < layers.size(); ++i) {
-        const SurfaceLayer& l = layers[i];
-        occluders.push_back(Occluder{l.volume, l.blocks, l.isovalue, l.opacity >= 1.0, int(i)});
-        if (scene.lines.depth_offset_mm < 0) {
-            const double diag = glm::length(l.volume->grid().spacing);
-            offset = offset < 0 ? diag : std::max(offset, diag);
-        }
-    }
-    VisibilityCounters vc;
-    compute_visibility(lines, occluders, camera, scene.lines.visibility_stride, offset, &vc);
-    json& vs = report.end_stage();
-    vs["vertices"] = vc.vertices;
-    vs["tested"] = vc.tested;
-    vs["hidden"] = vc.hidden;
-    vs["stride"] = scene.lines.visibility_stride;
-    vs["depth_offset_mm"] = offset;
-    return lines;
-}
-
 }  // namespace
 
 json scene_settings_json(const Scene& s) {
@@ -178,25 +104,36 @@ Film render_scene(const Scene& scene, Report& report, const PipelineOptions& opt
     return std::move(render_products(scene, report, options).film);
 }
 
-RenderProducts render_products(const Scene& given, Report& report, const PipelineOptions& options) {
-    Scene scene = given;
-    resolve_isovalues(scene);
-    report.settings() = scene_settings_json(scene);
+LoadedVolumes load_volumes(const Scene& scene, Report& report) {
     check_allocation(film_bytes(scene.image.width, scene.image.height),
                      "image of " + std::to_string(scene.image.width) + "×" + std::to_string(scene.image.height) + " pixels");
-
     // Only the volumes a surface uses are loaded (and the grids their structures are sampled on).
+    LoadedVolumes out;
     report.begin_stage("load");
     json loaded = json::array();
-    std::map<std::string, Volume> volumes = load_scene_volumes(scene, &loaded);
+    out.volumes = load_scene_volumes(scene, &loaded);
     report.end_stage()["volumes"] = loaded;
 
     report.begin_stage("macrocells");
-    std::map<std::string, Macrocells> blocks;
     for (const SurfaceEntry& s : scene.surfaces)
-        if (!blocks.count(s.volume)) blocks.emplace(s.volume, Macrocells(volumes.at(s.volume)));
+        if (!out.blocks.count(s.volume)) out.blocks.emplace(s.volume, Macrocells(out.volumes.at(s.volume)));
     report.end_stage()["block_cells"] = Macrocells::block_cells;
+    return out;
+}
 
+RenderProducts render_products(const Scene& given, Report& report, const PipelineOptions& options) {
+    Scene scene = given;
+    resolve_isovalues(scene);
+    const LoadedVolumes loaded = load_volumes(scene, report);
+    return render_frame(scene, loaded, report, options);
+}
+
+RenderProducts render_frame(const Scene& given, const LoadedVolumes& loaded, Report& report, const PipelineOptions& options) {
+    Scene scene = given;
+    resolve_isovalues(scene);
+    report.settings() = scene_settings_json(scene);
+    const auto& volumes = loaded.volumes;
+    const auto& blocks = loaded.blocks;
     std::vector<SurfaceLayer> layers;
     Box bounds{vec3(1e300), vec3(-1e300)};
     for (const SurfaceEntry& s : scene.surfaces) {
@@ -237,7 +174,7 @@ RenderProducts render_products(const Scene& given, Report& report, const Pipelin
         {"target", {camera.spec().target.x, camera.spec().target.y, camera.spec().target.z}},
         {"fov_deg", camera.spec().fov_deg}};
 
-    std::vector<Polyline> lines = extract_lines(scene, layers, camera, report);
+    std::vector<Polyline> lines = run_line_stages(scene, layers, camera, report, options.seeds, options.frame, options.line_stats);
 
     if (options.lines_only) {
         report.skip_stage("raycast", "the output holds lines only");

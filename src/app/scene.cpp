@@ -1,5 +1,6 @@
 #include "app/scene.h"
 
+#include <cctype>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -211,6 +212,47 @@ LineStroke parse_stroke(JsonObject o, LineStroke s) {
     return s;
 }
 
+StyleRule parse_rule(JsonObject o, std::size_t surface_count, std::size_t plane_count) {
+    StyleRule r;
+    if (o.has("when")) {
+        JsonObject w = o.object("when");
+        if (w.has("type")) {
+            const std::string t = w.string_required("type");
+            if (t == "contour") r.type = LineType::contour;
+            else if (t == "suggestive") r.type = LineType::suggestive;
+            else if (t == "plane") r.type = LineType::plane;
+            else w.fail("type", "\"contour\", \"suggestive\" or \"plane\"");
+        }
+        if (w.has("surface")) r.surface = w.integer("surface", 0, 0, int(surface_count) - 1);
+        if (w.has("interior")) r.interior = w.boolean("interior", false);
+        if (w.has("visible")) r.visible = w.boolean("visible", true);
+        if (w.has("plane")) {
+            if (plane_count == 0) w.fail("plane", "the index of one of lines.planes (there are none)");
+            r.plane = w.integer("plane", 0, 0, int(plane_count) - 1);
+        }
+        if (w.has("side")) {
+            JsonObject sd = w.object("side");
+            if (plane_count == 0) sd.fail("plane", "the index of one of lines.planes (there are none)");
+            r.side_plane = sd.integer("plane", 0, 0, int(plane_count) - 1);
+            const std::string side = sd.string_required("side");
+            if (side != "positive" && side != "negative") sd.fail("side", "\"positive\" or \"negative\"");
+            r.side_positive = side == "positive";
+            sd.finish();
+        }
+        if (w.has("shorter_than_px")) r.shorter_than_px = w.number_required("shorter_than_px", 0.0, 1e9);
+        w.finish();
+    }
+    if (o.has("omit")) r.omit = o.boolean("omit", false);
+    if (o.has("width_px")) r.width_px = o.number_required("width_px", 0.01, 1000.0);
+    if (o.has("color")) r.color = vec3(o.numbers("color", 3, vec4(0.0), 0.0, 1.0));
+    if (o.has("dash_px")) {
+        LineStroke dashed = parse_stroke(JsonObject(json{{"dash_px", o.raw("dash_px")}}, o.context(), o.path()), LineStroke{});
+        r.dash_px = dashed.dash_px;
+    }
+    o.finish();
+    return r;
+}
+
 LinesEntry parse_lines(JsonObject o, std::size_t surface_count) {
     LinesEntry l;
     l.enabled = true;
@@ -224,6 +266,14 @@ LinesEntry parse_lines(JsonObject o, std::size_t surface_count) {
         for (std::size_t i = 0; i < surface_count; ++i) l.surfaces.push_back(int(i));
     }
     l.contours = o.boolean("contours", true);
+    l.suggestive = o.boolean("suggestive", false);
+    l.suggestive_epsilon = o.number("suggestive_epsilon", l.suggestive_epsilon, 0.0, 1e9);
+    const std::string seeding = o.string("seeding", "auto");
+    if (seeding == "brute_force") l.seeding = LineSeeding::brute_force;
+    else if (seeding == "seeded") l.seeding = LineSeeding::seeded;
+    else if (seeding != "auto") o.fail("seeding", "\"auto\", \"brute_force\" or \"seeded\"");
+    if (o.has("probes")) l.probes = o.integer("probes", 0, 0, 100000000);
+    l.recall = o.boolean("recall", false);
     if (o.has("planes")) {
         const json& planes = o.array("planes");
         if (planes.size() > 6) o.fail("planes", "at most six cutting planes");
@@ -244,10 +294,56 @@ LinesEntry parse_lines(JsonObject o, std::size_t surface_count) {
         JsonObject st = o.object("style");
         if (st.has("visible")) l.style.visible = parse_stroke(st.object("visible"), l.style.visible);
         if (st.has("hidden")) l.style.hidden = parse_stroke(st.object("hidden"), l.style.hidden);
+        if (st.has("rules")) {
+            const json& rules = st.array("rules");
+            for (std::size_t i = 0; i < rules.size(); ++i)
+                l.style.rules.push_back(parse_rule(JsonObject(rules[i], o.context(), st.where("rules") + "[" + std::to_string(i) + "]"),
+                                                   surface_count, l.planes.size()));
+        }
         st.finish();
     }
+    l.style.planes = l.planes;
     o.finish();
     return l;
+}
+
+Range parse_range(JsonObject& o, const std::string& key, double lo, double hi) {
+    if (!o.has(key)) return std::nullopt;
+    const json& a = o.array(key);
+    if (a.size() != 2 || !a[0].is_number() || !a[1].is_number())
+        o.fail(key, "[first, last]: two numbers in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+    const double x = a[0].get<double>(), y = a[1].get<double>();
+    if (!(x >= lo && x <= hi && y >= lo && y <= hi))
+        o.fail(key, "[first, last]: two numbers in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+    return std::make_pair(x, y);
+}
+
+AnimationEntry parse_animation(JsonObject o, const Scene& s) {
+    AnimationEntry a;
+    a.frames = o.integer("frames", 2, 1, 100000);
+    if (o.has("camera")) {
+        JsonObject c = o.object("camera");
+        if (!s.camera.orbit) c.fail("azimuth_deg", "an orbit camera (the scene's camera gives eye/target)");
+        a.azimuth_deg = parse_range(c, "azimuth_deg", -1e6, 1e6);
+        a.elevation_deg = parse_range(c, "elevation_deg", -90.0, 90.0);
+        a.distance_mm = parse_range(c, "distance_mm", 1e-6, 1e9);
+        c.finish();
+    }
+    if (o.has("surfaces")) {
+        const json& list = o.array("surfaces");
+        if (list.size() > s.surfaces.size())
+            o.fail("surfaces", "at most one entry per scene surface (" + std::to_string(s.surfaces.size()) + ")");
+        for (std::size_t i = 0; i < list.size(); ++i) {
+            JsonObject e(list[i], o.context(), o.where("surfaces") + "[" + std::to_string(i) + "]");
+            a.isovalue.push_back(parse_range(e, "isovalue", -1e300, 1e300));
+            a.isovalue_percent.push_back(parse_range(e, "isovalue_percent", 0.0, 1e6));
+            if (a.isovalue.back() && a.isovalue_percent.back())
+                e.fail("isovalue_percent", "either isovalue or isovalue_percent, not both");
+            e.finish();
+        }
+    }
+    o.finish();
+    return a;
 }
 
 void parse_shading(JsonObject o, ShadingParams& p) {
@@ -304,8 +400,63 @@ Scene parse_scene(const json& doc, const std::string& context, const std::string
         }
     }
     if (top.has("lines")) s.lines = parse_lines(top.object("lines"), s.surfaces.size());
+    if (top.has("animation")) s.animation = parse_animation(top.object("animation"), s);
     s.output = resolve(base_dir, top.string("output", ""));
+    if (s.animation.frames > 0 && !s.output.empty() && frame_output(s.output, 0) == s.output)
+        top.fail("output", "a name with the frame number's place, e.g. \"out/frame_%04d.png\", for an animation");
     top.finish();
+    return s;
+}
+
+std::string frame_output(const std::string& pattern, int frame) {
+    // One %d-style field (optionally 0-padded with a width); "%%" is a literal percent.
+    std::string out;
+    bool done = false;
+    for (std::size_t i = 0; i < pattern.size(); ++i) {
+        if (pattern[i] != '%') {
+            out += pattern[i];
+            continue;
+        }
+        if (i + 1 < pattern.size() && pattern[i + 1] == '%') {
+            out += '%';
+            ++i;
+            continue;
+        }
+        std::size_t j = i + 1;
+        const bool zero = j < pattern.size() && pattern[j] == '0';
+        int width = 0;
+        while (j < pattern.size() && std::isdigit(static_cast<unsigned char>(pattern[j]))) width = width * 10 + (pattern[j++] - '0');
+        if (done || j >= pattern.size() || pattern[j] != 'd' || width > 12) {
+            out += pattern[i];
+            continue;
+        }
+        std::string digits = std::to_string(frame);
+        if (int(digits.size()) < width) digits.insert(0, std::size_t(width) - digits.size(), zero ? '0' : ' ');
+        out += digits;
+        i = j;
+        done = true;
+    }
+    return out;
+}
+
+Scene scene_at_frame(const Scene& scene, int frame) {
+    Scene s = scene;
+    const AnimationEntry& a = scene.animation;
+    if (a.frames <= 0) return s;
+    const double t = a.frames > 1 ? double(frame) / double(a.frames - 1) : 0.0;
+    auto at = [t](const Range& r) { return r->first + t * (r->second - r->first); };
+    if (a.azimuth_deg) s.camera.azimuth_deg = at(a.azimuth_deg);
+    if (a.elevation_deg) s.camera.elevation_deg = at(a.elevation_deg);
+    if (a.distance_mm) s.camera.distance_mm = at(a.distance_mm);
+    for (std::size_t i = 0; i < a.isovalue.size() && i < s.surfaces.size(); ++i) {
+        if (a.isovalue[i]) {
+            s.surfaces[i].isovalue = at(a.isovalue[i]);
+            s.surfaces[i].isovalue_percent.reset();
+        }
+        if (a.isovalue_percent[i]) s.surfaces[i].isovalue_percent = at(a.isovalue_percent[i]);
+    }
+    s.animation.frames = 0;
+    if (!s.output.empty()) s.output = frame_output(scene.output, frame);
     return s;
 }
 

@@ -70,15 +70,33 @@ struct CameraEntry {
     std::optional<double> height_mm;     // orthographic; default fits the bounding sphere
 };
 
+// How lines are found: brute force over every candidate cell, or traced from seeds (previous
+// frame's cells and probes). `automatic`: brute force for a still and an animation's first frame,
+// seeded after it.
+enum class LineSeeding { automatic, brute_force, seeded };
+
 // Line drawings extracted from the volume: which surfaces, which families, visibility, style.
 struct LinesEntry {
     bool enabled = false;
     std::vector<int> surfaces;      // indices into the scene's surfaces; default: all
     bool contours = true;
+    bool suggestive = false;
+    double suggestive_epsilon = 100.0;  // D_w s threshold × (volume diagonal)², dimensionless
     std::vector<std::pair<vec3, double>> planes;  // cutting planes: unit normal, offset (mm)
+    LineSeeding seeding = LineSeeding::automatic;
+    std::optional<int> probes;      // default: the volume's largest dimension n
+    bool recall = false;            // also run brute force and report recall per frame
     int visibility_stride = 1;
     double depth_offset_mm = -1.0;  // < 0: one voxel diagonal of the surface's volume
     LineStyle style;
+};
+
+// A linear animation of the orbit camera and the isovalues over `frames` frames (0: a still).
+using Range = std::optional<std::pair<double, double>>;
+struct AnimationEntry {
+    int frames = 0;
+    Range azimuth_deg, elevation_deg, distance_mm;
+    std::vector<Range> isovalue, isovalue_percent;  // per surface (empty: not animated)
 };
 
 struct ImageEntry {
@@ -94,8 +112,14 @@ struct Scene {
     RenderSettings render;
     ShadingParams shading;
     LinesEntry lines;
-    std::string output;  // resolved path; may be empty
+    AnimationEntry animation;
+    std::string output;  // resolved path; may be empty (an animation's holds a %d pattern)
 };
+
+// The still scene of frame f (0 ≤ f < frames): camera and isovalues interpolated linearly.
+Scene scene_at_frame(const Scene& scene, int frame);
+// An animation's output name for frame f: the printf pattern (%d, %04d, …) filled in.
+std::string frame_output(const std::string& pattern, int frame);
 
 // Parses a scene document. `context` names it in messages; `base_dir` resolves relative paths.
 // Throws InputError naming the JSON path of any unknown key, wrong type or value out of range.

@@ -20,11 +20,94 @@ double screen_length(const Polyline& l, const Camera& camera) {
     return len;
 }
 
-// Strokes every run of points whose visibility equals `visible`, with that stroke's style.
-void stroke_runs(cairo_t* cr, const std::vector<Polyline>& lines, const LineStyle& style, const Camera& camera,
-                 bool visible, bool srgb_colour) {
-    const LineStroke& s = visible ? style.visible : style.hidden;
-    if (s.omit) return;
+// The piece of polyline from point i to point j, as the rules see it.
+struct Piece {
+    const Polyline* line;
+    std::size_t i, j;
+    double length_px;
+};
+
+bool matches(const StyleRule& r, const Piece& p, const LineStyle& style) {
+    const Polyline& l = *p.line;
+    // A piece whose ends disagree counts as visible (a line is not cut short at the change).
+    const bool visible = l.visible[p.i] || l.visible[p.j];
+    if (r.type && *r.type != l.type) return false;
+    if (r.surface && *r.surface != l.surface) return false;
+    if (r.visible && *r.visible != visible) return false;
+    if (r.plane && (l.type != LineType::plane || *r.plane != l.plane)) return false;
+    if (r.interior) {
+        const bool interior = l.type == LineType::contour && !l.radial.empty() && l.radial[p.i] < 0 && l.radial[p.j] < 0;
+        if (*r.interior != interior) return false;
+    }
+    if (r.side_plane) {
+        if (*r.side_plane < 0 || std::size_t(*r.side_plane) >= style.planes.size()) return false;
+        const auto& [n, offset] = style.planes[std::size_t(*r.side_plane)];
+        const double d = glm::dot(0.5 * (l.points[p.i] + l.points[p.j]), n) - offset;
+        if ((d >= 0.0) != r.side_positive) return false;
+    }
+    if (r.shorter_than_px && !(p.length_px < *r.shorter_than_px)) return false;
+    return true;
+}
+
+LineStroke stroke_of(const Piece& p, const LineStyle& style) {
+    const bool visible = p.line->visible[p.i] || p.line->visible[p.j];
+    LineStroke s = visible ? style.visible : style.hidden;
+    for (const StyleRule& r : style.rules) {
+        if (!matches(r, p, style)) continue;
+        if (r.omit) s.omit = *r.omit;
+        if (r.width_px) s.width_px = *r.width_px;
+        if (r.color) s.color = *r.color;
+        if (r.dash_px) s.dash_px = *r.dash_px;
+    }
+    return s;
+}
+
+// Every drawn piece resolved to one of a few distinct strokes; pieces are listed per stroke in
+// drawing order (hidden-looking strokes first, so visible lines lie on top).
+struct ResolvedLines {
+    std::vector<LineStroke> strokes;
+    std::vector<std::vector<Piece>> pieces;
+};
+
+ResolvedLines resolve(const std::vector<Polyline>& lines, const LineStyle& style, const Camera& camera) {
+    ResolvedLines out;
+    std::vector<bool> from_visible;
+    for (const Polyline& l : lines) {
+        const std::size_t n = l.points.size();
+        if (n < 2) continue;
+        const double length = screen_length(l, camera);
+        if (length < style.min_length_px) continue;
+        const std::size_t segments = l.closed ? n : n - 1;
+        for (std::size_t i = 0; i < segments; ++i) {
+            const Piece p{&l, i, (i + 1) % n, length};
+            const LineStroke s = stroke_of(p, style);
+            if (s.omit) continue;
+            std::size_t k = 0;
+            while (k < out.strokes.size() && !(out.strokes[k] == s)) ++k;
+            if (k == out.strokes.size()) {
+                out.strokes.push_back(s);
+                out.pieces.emplace_back();
+                from_visible.push_back(l.visible[p.i] || l.visible[p.j]);
+            }
+            out.pieces[k].push_back(p);
+        }
+    }
+    // Stable: strokes first met on hidden pieces draw first.
+    std::vector<std::size_t> order;
+    for (int pass = 0; pass < 2; ++pass)
+        for (std::size_t k = 0; k < out.strokes.size(); ++k)
+            if (from_visible[k] == (pass == 1)) order.push_back(k);
+    ResolvedLines sorted;
+    for (std::size_t k : order) {
+        sorted.strokes.push_back(out.strokes[k]);
+        sorted.pieces.push_back(std::move(out.pieces[k]));
+    }
+    return sorted;
+}
+
+// Strokes one stroke's pieces, joining consecutive pieces of a polyline into one path.
+void stroke_pieces(cairo_t* cr, const LineStroke& s, const std::vector<Piece>& pieces, const Camera& camera,
+                   bool srgb_colour) {
     cairo_set_line_width(cr, s.width_px);
     cairo_set_line_cap(cr, CAIRO_LINE_CAP_ROUND);
     cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
@@ -32,40 +115,45 @@ void stroke_runs(cairo_t* cr, const std::vector<Polyline>& lines, const LineStyl
     const vec3 c = srgb_colour ? vec3(linear_to_srgb(s.color.r), linear_to_srgb(s.color.g), linear_to_srgb(s.color.b))
                                : s.color;
     cairo_set_source_rgb(cr, c.r, c.g, c.b);
-    for (const Polyline& l : lines) {
-        const std::size_t n = l.points.size();
-        if (n < 2 || screen_length(l, camera) < style.min_length_px) continue;
-        const std::size_t segments = l.closed ? n : n - 1;
-        bool open = false;
-        for (std::size_t i = 0; i < segments; ++i) {
-            const std::size_t j = (i + 1) % n;
-            // A segment belongs to a run when both ends agree; a changing one goes to the visible side.
-            const bool seg_visible = l.visible[i] && l.visible[j] ? true : (!l.visible[i] && !l.visible[j] ? false : true);
-            if (seg_visible != visible) {
-                open = false;
-                continue;
-            }
-            const vec2 a = camera.project(l.points[i]), b = camera.project(l.points[j]);
-            if (!open) cairo_move_to(cr, a.x, a.y);
-            cairo_line_to(cr, b.x, b.y);
-            open = true;
+    const Polyline* line = nullptr;
+    std::size_t last = 0;
+    for (const Piece& p : pieces) {
+        const vec2 a = camera.project(p.line->points[p.i]), b = camera.project(p.line->points[p.j]);
+        if (p.line != line || p.i != last) {
+            cairo_new_sub_path(cr);
+            cairo_move_to(cr, a.x, a.y);
         }
-        cairo_new_sub_path(cr);
+        cairo_line_to(cr, b.x, b.y);
+        line = p.line;
+        last = p.j;
     }
     cairo_stroke(cr);
 }
 
 }  // namespace
 
+bool LineStyle::uses_interior() const {
+    for (const StyleRule& r : rules)
+        if (r.interior) return true;
+    return false;
+}
+
+bool LineStyle::uses_visibility() const {
+    if (!(visible == hidden)) return true;
+    for (const StyleRule& r : rules)
+        if (r.visible) return true;
+    return false;
+}
+
 void draw_lines_on_film(const std::vector<Polyline>& lines, const LineStyle& style, const Camera& camera, Film& film) {
-    // Each stroke style draws its coverage into its own alpha mask, composited in linear light.
-    for (bool visible : {false, true}) {
-        const LineStroke& s = visible ? style.visible : style.hidden;
-        if (s.omit) continue;
+    // Each stroke draws its coverage into its own alpha mask, composited in linear light.
+    const ResolvedLines r = resolve(lines, style, camera);
+    for (std::size_t k = 0; k < r.strokes.size(); ++k) {
+        const LineStroke& s = r.strokes[k];
         cairo_surface_t* mask = cairo_image_surface_create(CAIRO_FORMAT_A8, film.width(), film.height());
         cairo_t* cr = cairo_create(mask);
         cairo_set_antialias(cr, CAIRO_ANTIALIAS_GOOD);
-        stroke_runs(cr, lines, style, camera, visible, false);
+        stroke_pieces(cr, s, r.pieces[k], camera, false);
         cairo_destroy(cr);
         cairo_surface_flush(mask);
         const unsigned char* data = cairo_image_surface_get_data(mask);
@@ -94,8 +182,8 @@ void write_vector_lines(const std::vector<Polyline>& lines, const LineStyle& sty
         throw InputError(path + ": cairo could not create the file");
     }
     cairo_t* cr = cairo_create(surface);
-    stroke_runs(cr, lines, style, camera, false, true);
-    stroke_runs(cr, lines, style, camera, true, true);
+    const ResolvedLines r = resolve(lines, style, camera);
+    for (std::size_t k = 0; k < r.strokes.size(); ++k) stroke_pieces(cr, r.strokes[k], r.pieces[k], camera, true);
     cairo_destroy(cr);
     cairo_surface_finish(surface);
     const cairo_status_t st = cairo_surface_status(surface);

@@ -103,16 +103,22 @@ public:
     }
 
     double f_at(const vec3& p, vec3& g) const override {
-        g = view_.gradient(p);
-        return view_.value(p) - iso_;
+        return trilinear_with_gradient(p, g) - iso_;
     }
 
+    // Probes only need a direction to walk: the gradient of the trilinear interpolant (8 samples)
+    // serves for f and for n̂ in c; s needs the interpolated central-difference Hessian.
     double g_value(const vec3& p) const override {
         const ivec3 d = view_.dims();
         const vec3 q = glm::clamp(p, vec3(0.0), vec3(d - 1));
         PointFields pf;
-        pf.gradient = g_to_world_ * view_.gradient(q);
-        if (want_s_) pf.hessian = hessian_at(q);
+        vec3 g;
+        trilinear_with_gradient(q, g);
+        pf.gradient = g_to_world_ * g;
+        if (want_s_) {
+            pf.gradient = g_to_world_ * view_.gradient(q);
+            pf.hessian = hessian_at(q);
+        }
         return g_of(origin_ + m_ * q, pf, nullptr);
     }
 
@@ -124,6 +130,22 @@ private:
         std::uint64_t key = 0;
         bool done = false;
     };
+
+    // The trilinear value at an index-space point and its exact gradient (index units).
+    double trilinear_with_gradient(const vec3& p, vec3& g) const {
+        vec3 u;
+        double v[8];
+        view_.cell(view_.locate(p, u), v);
+        const double x00 = v[0] + (v[1] - v[0]) * u.x, x10 = v[2] + (v[3] - v[2]) * u.x;
+        const double x01 = v[4] + (v[5] - v[4]) * u.x, x11 = v[6] + (v[7] - v[6]) * u.x;
+        const double y0 = x00 + (x10 - x00) * u.y, y1 = x01 + (x11 - x01) * u.y;
+        const double dx00 = v[1] - v[0], dx10 = v[3] - v[2], dx01 = v[5] - v[4], dx11 = v[7] - v[6];
+        const double dx0 = dx00 + (dx10 - dx00) * u.y, dx1 = dx01 + (dx11 - dx01) * u.y;
+        g.x = dx0 + (dx1 - dx0) * u.z;
+        g.y = (x10 - x00) + ((x11 - x01) - (x10 - x00)) * u.z;
+        g.z = y1 - y0;
+        return y0 + (y1 - y0) * u.z;
+    }
 
     // Index-space central-difference Hessian at a lattice node (one-sided at the border).
     mat3 node_hessian(int i, int j, int k) const {
@@ -167,7 +189,7 @@ private:
         double s = 0.0;
         if (want_s_) {
             const vec3 w = v - nv * n;
-            s = -glm::dot(v, pf.hessian * w) / len;
+            s = -glm::dot(w, pf.hessian * w) / len;
         }
         if (s_out) *s_out = s;
         return fn_.kind == LineType::suggestive ? s : nv;

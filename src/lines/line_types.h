@@ -16,8 +16,12 @@ const char* line_type_name(LineType t);
 
 // The second function g whose zero set meets f = φ − τ = 0:
 //   contour     g = n̂·v, n̂ = −∇φ/|∇φ|, v the unit view vector toward the eye;
-//   suggestive  g = s = ∇(n̂·v)·v = −vᵀ H w / |∇φ|, w = v − (n̂·v) n̂ (Burns et al. eq. 4), kept
-//               where D_w s > ε on front faces and D_w s < −ε on back faces;
+//   suggestive  g = s = −wᵀ H w / |∇φ| = κ_r |w|², w = v − (n̂·v) n̂ the view vector in the tangent
+//               plane (DeCarlo et al.'s radial curvature), kept where D_w s > ε on front faces and
+//               D_w s < −ε on back faces. Burns et al.'s eq. 4, s = ∇(n̂·v)·v, adds the term
+//               −(n̂·v) n̂ᵀ H w / |∇φ|, which vanishes only where |∇φ| is constant across the
+//               surface (on the demo's convex ellipsoidal target it made 3 false segments where
+//               κ_r makes none), so isoink uses the radial curvature itself;
 //   plane       g = x·normal − offset.
 struct LineFunction {
     LineType kind = LineType::contour;

@@ -77,7 +77,7 @@ public:
         return true;
     }
 
-    // Walks a probe from p: a Newton step on f, test, a step on g, test, at most `rounds` times.
+    // Walks a probe from p: a Newton step on f, a step on g, test the cell; at most `rounds` times.
     bool descend(vec3 p, int rounds) {
         std::uint64_t id;
         for (int r = 0; r < rounds; ++r) {
@@ -92,7 +92,9 @@ public:
                 if (len > max_step_cells) step *= max_step_cells / len;
                 p += step;
                 if (!cell_at(p, id)) return false;
-                if (seed(id)) return true;
+                // The paper tests the cell after each (f, g) pair; a cell reached by the f step
+                // alone rarely holds the line and costs a full extraction to rule out.
+                if (which == 1 && seed(id)) return true;
             }
         }
         return false;

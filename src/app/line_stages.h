@@ -1,0 +1,35 @@
+// The lines stage (every listed surface's contours, suggestive contours and cutting-plane lines,
+// by brute force or traced from seeds), the optional brute-force reference for recall, and the
+// visibility stage; each skipped when the scene does not need it.
+#pragma once
+
+#include <map>
+#include <utility>
+#include <vector>
+
+#include "app/scene.h"
+#include "io/report.h"
+#include "lines/line_types.h"
+#include "render/render.h"
+
+namespace isoink {
+
+// What one frame's search leaves for the next: per (surface, line function), the cells that held
+// lines, and the frame's recall figures when the scene asks for them.
+struct LineSeeds {
+    std::map<std::pair<int, int>, std::vector<std::uint64_t>> cells;
+};
+
+struct LineFrameStats {
+    std::uint64_t segments = 0, reference_segments = 0, matched = 0;
+    double lines_seconds = 0.0, reference_seconds = 0.0;
+    bool reference = false;  // the reference was run
+};
+
+// `seeds` (may be null) carries the previous frame's cells in and this frame's out; `frame`
+// varies the probes' random sequence.
+std::vector<Polyline> run_line_stages(const Scene& scene, const std::vector<SurfaceLayer>& layers, const Camera& camera,
+                                      Report& report, LineSeeds* seeds, std::uint64_t frame,
+                                      LineFrameStats* stats = nullptr);
+
+}  // namespace isoink
