@@ -91,3 +91,12 @@ echo "## Memory"
 echo
 echo "512³ uint16 dose (256 MiB of samples) rendered at 1024²: peak RSS $peak MiB;" \
      "the aim is at most 1.5 × 256 + 200 = 584 MiB."
+echo
+
+# Burns et al.'s Figure 7: seeded line search against brute force, 64³ … 512³, from a real volume.
+data=${ISOINK_DATA:-$root/../shared/data}
+if [ -f "$data/neghip_slc/neghip.nrrd" ]; then
+    "$bin/bench/isoink_bench_lines" "$data/neghip_slc/neghip.nrrd" 64 128 24
+else
+    echo "Figure 7 skipped: $data/neghip_slc/neghip.nrrd not found (set ISOINK_DATA to the shared data folder)."
+fi
