@@ -11,6 +11,10 @@ packages=(
 if [ "${1:-}" = "--bench" ]; then
     packages+=(python3-vtk9 python3-numpy xvfb xauth)
 fi
+# `setup.sh --fuzz` adds clang and its runtime (libFuzzer, ASan, UBSan) for fuzz/run.sh.
+if [ "${1:-}" = "--fuzz" ]; then
+    packages+=(clang libclang-rt-14-dev)
+fi
 missing=()
 for p in "${packages[@]}"; do
     dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -17,11 +17,13 @@ add_executable(isoink_tests
     dicom_rt_test.cpp
     lines_contours_test.cpp
     lines_search_test.cpp
+    stability/stability_test.cpp
     app_scene_test.cpp
     app_cli_test.cpp
     real_data_test.cpp
 )
 target_link_libraries(isoink_tests PRIVATE isoink_app GTest::gtest GTest::gtest_main)
+target_include_directories(isoink_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(isoink_tests PRIVATE
     ISOINK_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     ISOINK_BINARY="$<TARGET_FILE:isoink>")

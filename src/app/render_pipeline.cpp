@@ -153,7 +153,7 @@ RenderProducts render_frame(const Scene& given, const LoadedVolumes& loaded, Rep
         }
     }
     if (bounds.lo.x > bounds.hi.x) {
-        std::fprintf(stderr, "isoink: warning: no isovalue lies within its volume's range; the image shows only the background\n");
+        std::fprintf(stderr, "isoink: warning: no surface: no isovalue crosses a cell of its volume; the image shows only the background\n");
         bounds = layers.front().volume->grid().world_bounds();
     }
     // A vector output draws no surfaces, so their textures are not built.

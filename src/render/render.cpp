@@ -32,7 +32,7 @@ vec3 surface_normal(const SurfaceLayer& s, const SurfaceHit& h, const Ray& ray, 
     });
     const vec3 g = s.volume->grid().gradient_to_world(g_index);
     const double len = glm::length(g);
-    if (!(len > 1e-30) || !std::isfinite(len)) {
+    if (!(len > 0.0) || !std::isfinite(len)) {  // relative to nothing: a field scaled by 1e-30 is still a field
         ++c.zero_gradient_normals;
         return -ray.dir;
     }

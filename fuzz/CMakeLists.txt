@@ -1,0 +1,16 @@
+# libFuzzer targets, one per reader and one for the scene parser (fuzz/README.md).
+foreach(format nrrd metaimage nifti raw)
+    add_executable(fuzz_${format} fuzz_volume.cpp)
+    target_compile_definitions(fuzz_${format} PRIVATE ISOINK_FUZZ_FORMAT_${format})
+    target_link_libraries(fuzz_${format} PRIVATE isoink_core)
+    target_link_options(fuzz_${format} PRIVATE -fsanitize=fuzzer)
+endforeach()
+foreach(target dicom_dose dicom_structure scene)
+    add_executable(fuzz_${target} fuzz_${target}.cpp)
+    target_link_libraries(fuzz_${target} PRIVATE isoink_app)
+    target_link_options(fuzz_${target} PRIVATE -fsanitize=fuzzer)
+endforeach()
+# Small seed files the corpora start from, besides the real data.
+add_executable(fuzz_make_seeds make_seeds.cpp)
+target_link_libraries(fuzz_make_seeds PRIVATE isoink_core)
+target_link_options(fuzz_make_seeds PRIVATE -fsanitize=fuzzer-no-link)

@@ -1,0 +1,33 @@
+// The scene parser: any JSON document either parses into a scene or is refused with an
+// InputError naming its path; a parsed scene's frames and camera resolve without trouble.
+#include <cstdint>
+#include <string>
+
+#include "app/scene.h"
+#include "core/error.h"
+#include "fuzz_input.h"
+
+using namespace isoink;
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+    fuzz::limit_memory();
+    json doc;
+    try {
+        doc = json::parse(data, data + size, nullptr, true, /*ignore_comments=*/true);
+    } catch (const json::parse_error&) {
+        return 0;  // not JSON: read_scene_json turns this into an InputError naming the file
+    }
+    try {
+        const Scene s = parse_scene(doc, "fuzz.json", "/base");
+        const int frames = std::min(s.animation.frames, 4);
+        for (int f = 0; f < frames; ++f) (void)scene_at_frame(s, f);
+        Box b{vec3(-10.0), vec3(10.0)};
+        try {
+            const CameraSpec spec = resolve_camera(s.camera, b, double(s.image.width) / s.image.height);
+            (void)Camera(spec, s.image.width, s.image.height);
+        } catch (const InputError&) {
+        }
+    } catch (const InputError&) {
+    }
+    return 0;
+}
