@@ -3,6 +3,7 @@
 #include <OpenImageIO/imageio.h>
 
 #include <filesystem>
+#include <map>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -197,7 +198,61 @@ TEST(Cli, StudyWritesTheErrorAgainstTimeTableAndPlot) {
     EXPECT_TRUE(fs::exists(dir + "/out/study.md"));
     EXPECT_GT(fs::file_size(dir + "/out/study.png"), 1000u);
     EXPECT_EQ(test::run_isoink("study " + dir + "/s.json --knob samples -o " + dir + "/x").exit_code, 2);
-    EXPECT_EQ(test::run_isoink("study " + dir + "/s.json --knob seeding=brute -o " + dir + "/x").exit_code, 2);
+    const auto bad = test::run_isoink("study " + dir + "/s.json --knob seeding=brute -o " + dir + "/x");
+    EXPECT_EQ(bad.exit_code, 1);
+    EXPECT_NE(bad.err.find("lines.seeding"), std::string::npos) << bad.err;
+}
+
+// The columns of one study.csv, by header name, one vector per row.
+std::vector<std::map<std::string, std::string>> read_csv(const std::string& path) {
+    std::ifstream in(path);
+    std::string line;
+    std::getline(in, line);
+    std::vector<std::string> names;
+    {
+        std::stringstream s(line);
+        std::string n;
+        while (std::getline(s, n, ',')) names.push_back(n);
+    }
+    std::vector<std::map<std::string, std::string>> rows;
+    while (std::getline(in, line)) {
+        std::stringstream s(line);
+        std::map<std::string, std::string> row;
+        for (const std::string& n : names) std::getline(s, row[n], ',');
+        rows.push_back(row);
+    }
+    return rows;
+}
+
+TEST(Cli, StudyMeasuresLineRecallAndCurvatureError) {
+    const std::string dir = test::scratch_dir("study_lines");
+    test::write_text(dir + "/s.json", R"({"volumes": {"s": {"phantom": "torus", "size": 40}},
+        "surfaces": [{"volume": "s", "isovalue": 0, "opacity": 0.5, "texture": {"type": "strokes", "spacing_mm": 4}}],
+        "image": {"width": 48, "height": 48, "samples": 1},
+        "lines": {"suggestive": true, "style": {"hidden": {"omit": false, "dash_px": [2, 2]}}}})");
+    auto r = test::run_isoink("study " + dir + "/s.json --knob probes=0,1,400 --repeat 1 -o " + dir + "/probes");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    auto rows = read_csv(dir + "/probes/study.csv");
+    ASSERT_EQ(rows.size(), 4u);
+    EXPECT_EQ(std::stod(rows[0].at("recall")), 0.0);  // no probes, no previous frame: nothing found
+    EXPECT_EQ(std::stod(rows[2].at("recall")), 1.0);  // enough probes reach every loop of a torus
+    for (const auto& row : rows) EXPECT_EQ(std::stod(row.at("precision")), 1.0);
+    EXPECT_EQ(std::stod(rows[3].at("recall")), 1.0);  // the reference against itself
+    r = test::run_isoink("study " + dir + "/s.json --knob visibility_stride=16,4,1 --repeat 1 -o " + dir + "/stride");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    rows = read_csv(dir + "/stride/study.csv");
+    ASSERT_EQ(rows.size(), 4u);
+    EXPECT_EQ(std::stod(rows[2].at("mislabelled")), 0.0);  // stride 1 is the reference
+    EXPECT_LT(std::stod(rows[0].at("mislabelled")), 0.05);
+    r = test::run_isoink("study " + dir + "/s.json --knob kernel=trilinear,bspline3 --repeat 1 -o " + dir + "/kernel");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    rows = read_csv(dir + "/kernel/study.csv");
+    ASSERT_EQ(rows.size(), 3u);
+    EXPECT_GT(std::stod(rows[0].at("k1_rel_error")), 0.0);
+    EXPECT_LT(std::stod(rows[0].at("k1_rel_error")), 0.5);
+    EXPECT_GT(std::stod(rows[0].at("e1_angle_deg")), 0.0);
+    EXPECT_EQ(std::stod(rows[1].at("k1_rel_error")), 0.0);
+    EXPECT_LT(std::stod(rows[1].at("e1_angle_deg")), 1e-9);
 }
 
 }  // namespace

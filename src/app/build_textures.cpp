@@ -115,6 +115,8 @@ std::vector<std::unique_ptr<SurfaceTexture>> build_textures(const Scene& scene, 
             if (out[i]->type == TextureType::strokes) {
                 SlabStats st;
                 out[i]->slabs = std::make_unique<Slabs>(curvature_slabs(centres[i], curvature[i], t.stroke, &st));
+                out[i]->centres = centres[i];
+                out[i]->curvature = std::move(curvature[i]);
                 invalid += st.skipped_invalid;
                 umbilic += st.umbilic;
                 kmax.push_back({{"surface", i}, {"k_max_per_mm", st.k_max}, {"mean_length_mm", st.mean_length_mm}});

@@ -6,6 +6,8 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
+#include <optional>
 #include <memory>
 #include <sstream>
 
@@ -41,8 +43,8 @@ std::vector<std::string> assignments(const json& doc, const std::string& knob, c
         if (out.empty()) throw UsageError("study: --knob kernel: no surface of the scene has a texture to probe curvature for");
         return out;
     }
-    if (knob == "seeding" || knob == "probes")
-        throw UsageError("study: --knob " + knob + ": seeded line search is not built yet; brute force is the only seeding");
+    if (knob == "seeding") return {"lines.seeding=" + value};
+    if (knob == "probes") return {"lines.seeding=seeded", "lines.probes=" + value};
     return {knob + "=" + value};
 }
 
@@ -58,9 +60,78 @@ double rmse(const Film& a, const Film& b, double* max_error) {
     return std::sqrt(se / (3.0 * a.rgba_data().size()));
 }
 
+// Curvature at the stroke centres against the reference's (the centres do not depend on the
+// curvature kernel): mean relative error of k1 and k2 (relative to max(|k_ref|, 1e-3 / mm)) and
+// mean angle of e1 (degrees, sign-free), over centres valid and non-umbilic in both.
+struct CurvatureError {
+    bool present = false;
+    double k1 = 0, k2 = 0, e1_deg = 0;
+};
+CurvatureError curvature_error(const RenderProducts& ref, const RenderProducts& p) {
+    CurvatureError e;
+    std::size_t n = 0;
+    for (std::size_t s = 0; s < ref.curvature.size() && s < p.curvature.size(); ++s) {
+        const auto& a = ref.curvature[s];
+        const auto& b = p.curvature[s];
+        if (a.empty() || a.size() != b.size()) continue;
+        e.present = true;
+        for (std::size_t i = 0; i < a.size(); ++i) {
+            if (!a[i].valid || !b[i].valid || a[i].umbilic || b[i].umbilic) continue;
+            e.k1 += std::abs(b[i].k1 - a[i].k1) / std::max(std::abs(a[i].k1), 1e-3);
+            e.k2 += std::abs(b[i].k2 - a[i].k2) / std::max(std::abs(a[i].k2), 1e-3);
+            e.e1_deg += std::atan2(glm::length(glm::cross(a[i].e1, b[i].e1)), std::abs(glm::dot(a[i].e1, b[i].e1))) * 180.0 / 3.14159265358979;
+            ++n;
+        }
+    }
+    if (n) {
+        e.k1 /= double(n);
+        e.k2 /= double(n);
+        e.e1_deg /= double(n);
+    }
+    return e;
+}
+
+// Lines against the reference's, matched point by point (searches find the same vertices, so a
+// point matches when its coordinates agree to 1e-6 mm): recall, precision, and the share of
+// matched points whose visibility differs.
+struct LineError {
+    bool present = false;
+    double recall = 1, precision = 1, mislabelled = 0;
+};
+LineError line_error(const RenderProducts& ref, const RenderProducts& p, bool scene_has_lines) {
+    LineError e;
+    e.present = scene_has_lines;
+    if (!scene_has_lines) return e;
+    auto key = [](const vec3& v) {
+        return std::to_string(std::llround(v.x * 1e6)) + "," + std::to_string(std::llround(v.y * 1e6)) + "," +
+               std::to_string(std::llround(v.z * 1e6));
+    };
+    std::map<std::string, bool> reference;
+    for (const Polyline& l : ref.lines)
+        for (std::size_t i = 0; i < l.points.size(); ++i) reference[key(l.points[i])] = l.visible[i];
+    std::size_t found = 0, matched = 0, differ = 0;
+    std::map<std::string, bool> seen;
+    for (const Polyline& l : p.lines)
+        for (std::size_t i = 0; i < l.points.size(); ++i) {
+            const std::string k = key(l.points[i]);
+            if (!seen.emplace(k, true).second) continue;
+            ++found;
+            const auto it = reference.find(k);
+            if (it == reference.end()) continue;
+            ++matched;
+            differ += it->second != l.visible[i];
+        }
+    e.recall = reference.empty() ? 1.0 : double(matched) / double(reference.size());
+    e.precision = found ? double(matched) / double(found) : 1.0;
+    e.mislabelled = matched ? double(differ) / double(matched) : 0.0;
+    return e;
+}
+
 struct Row {
     std::string value;
     double seconds, rmse, max_error;
+    CurvatureError curvature;
+    LineError lines;
 };
 
 void run_study(const StudyArgs& a) {
@@ -94,6 +165,12 @@ void run_study(const StudyArgs& a) {
     } else if (name == "step_mm") {
         ref_sets = {"render.method=exact"};
         ref_label = "method=exact";
+    } else if (name == "seeding" || name == "probes") {
+        ref_sets = {"lines.seeding=brute_force"};
+        ref_label = "seeding=brute_force";
+    } else if (name == "visibility_stride") {
+        ref_sets = {"lines.visibility_stride=1"};
+        ref_label = "visibility_stride=1";
     } else {
         ref_sets = assignments(base, name, values.back());
         ref_label = name + "=" + values.back();
@@ -101,10 +178,10 @@ void run_study(const StudyArgs& a) {
     // Each setting (the reference last) rendered --repeat times; the time is every stage but
     // loading the volumes, the part the knob can change.
     auto timed = [&](const Scene& scene, std::vector<double>& times) {
-        Film film(1, 1);
+        std::optional<RenderProducts> products;
         for (int r = 0; r < std::max(1, a.repeat); ++r) {
             Report report;
-            film = render_scene(scene, report);
+            products.emplace(render_products(scene, report));
             double s = 0.0;
             const json j = report.to_json();
             for (const auto& st : j["stages"])
@@ -112,37 +189,58 @@ void run_study(const StudyArgs& a) {
             times.push_back(s);
         }
         std::sort(times.begin(), times.end());
-        return film;
+        return std::move(*products);
     };
     std::vector<double> ref_times;
-    const Film reference = timed(scene_for(ref_sets), ref_times);
+    const Scene ref_scene = scene_for(ref_sets);
+    const bool has_lines = ref_scene.lines.enabled;
+    const RenderProducts reference = timed(ref_scene, ref_times);
     std::vector<Row> rows;
     for (const std::string& v : values) {
         std::vector<double> times;
-        const Film film = timed(scene_for(assignments(base, name, v)), times);
-        Row row{v, times[times.size() / 2], 0, 0};
-        row.rmse = rmse(reference, film, &row.max_error);
+        const RenderProducts p = timed(scene_for(assignments(base, name, v)), times);
+        Row row{v, times[times.size() / 2], 0, 0, curvature_error(reference, p), line_error(reference, p, has_lines)};
+        row.rmse = rmse(reference.film, p.film, &row.max_error);
         rows.push_back(row);
         std::fprintf(stderr, "study: %s=%s  %.3f s  rmse %.3g  max %.3g\n", name.c_str(), v.c_str(), row.seconds,
                      row.rmse, row.max_error);
     }
-    rows.push_back(Row{"reference (" + ref_label + ")", ref_times[ref_times.size() / 2], 0.0, 0.0});
+    {
+        Row self{"reference (" + ref_label + ")", ref_times[ref_times.size() / 2], 0.0, 0.0,
+                 curvature_error(reference, reference), line_error(reference, reference, has_lines)};
+        rows.push_back(self);
+    }
+    const bool curv = rows.front().curvature.present;
     std::filesystem::create_directories(a.output);
     std::ostringstream csv, md;
     csv.precision(6);
     md.precision(4);
-    csv << name << ",seconds,rmse,max_error\n";
+    csv << name << ",seconds,rmse,max_error" << (curv ? ",k1_rel_error,k2_rel_error,e1_angle_deg" : "")
+        << (has_lines ? ",recall,precision,mislabelled" : "") << "\n";
     md << "# Study of `" << name << "` on " << a.scene << "\n\nReference: " << ref_label << ". Seconds: median of "
-       << std::max(1, a.repeat) << " renders, every stage but loading the volumes. The reference is the last row. Error: linear RGB against the reference image.\n\n"
-       << "| " << name << " | seconds | RMSE | max error | Pareto |\n|---|---|---|---|---|\n";
+       << std::max(1, a.repeat) << " renders, every stage but loading the volumes. The reference is the last row. Error: linear RGB against the reference image"
+       << (curv ? "; curvature at the stroke centres against the reference's (mean relative error of k1, k2; mean angle of e1)" : "")
+       << (has_lines ? "; line vertices against the reference's (recall, precision, share of matched vertices whose visibility differs)" : "")
+       << ".\n\n| " << name << " | seconds | RMSE | max error |" << (curv ? " k1 rel. | k2 rel. | e1 ° |" : "")
+       << (has_lines ? " recall | precision | mislabelled |" : "") << " Pareto |\n|---|---|---|---|"
+       << (curv ? "---|---|---|" : "") << (has_lines ? "---|---|---|" : "") << "---|\n";
     std::vector<PlotPoint> points;
     for (const Row& r : rows) points.push_back(PlotPoint{r.seconds, r.rmse, name + "=" + r.value});
     const std::vector<std::size_t> front = pareto_front(points);
     for (std::size_t i = 0; i < rows.size(); ++i) {
         const Row& r = rows[i];
-        csv << r.value << "," << r.seconds << "," << r.rmse << "," << r.max_error << "\n";
-        md << "| " << r.value << " | " << r.seconds << " | " << r.rmse << " | " << r.max_error << " | "
-           << (std::find(front.begin(), front.end(), i) != front.end() ? "yes" : "") << " |\n";
+        csv << r.value << "," << r.seconds << "," << r.rmse << "," << r.max_error;
+        md << "| " << r.value << " | " << r.seconds << " | " << r.rmse << " | " << r.max_error << " | ";
+        if (curv) {
+            csv << "," << r.curvature.k1 << "," << r.curvature.k2 << "," << r.curvature.e1_deg;
+            md << r.curvature.k1 << " | " << r.curvature.k2 << " | " << r.curvature.e1_deg << " | ";
+        }
+        if (has_lines) {
+            csv << "," << r.lines.recall << "," << r.lines.precision << "," << r.lines.mislabelled;
+            md << r.lines.recall << " | " << r.lines.precision << " | " << r.lines.mislabelled << " | ";
+        }
+        csv << "\n";
+        md << (std::find(front.begin(), front.end(), i) != front.end() ? "yes" : "") << " |\n";
     }
     write_text_file(a.output + "/study.csv", csv.str());
     write_text_file(a.output + "/study.md", md.str());
@@ -157,7 +255,7 @@ void add_study_command(CLI::App& root) {
     CLI::App* cmd = root.add_subcommand("study", "Error against run time for one approximation knob");
     cmd->add_option("scene", args->scene, "Scene file")->required();
     cmd->add_option("--knob", args->knob,
-                    "NAME=V1,V2,...: samples, step_mm, method, kernel, visibility_stride, or a scene key path")
+                    "NAME=V1,V2,...: samples, step_mm, method, kernel, seeding, probes, visibility_stride, or a scene key path")
         ->required();
     cmd->add_option("--reference", args->reference, "NAME=V of the reference (default: exact for step_mm, else the last value)");
     cmd->add_option("--repeat", args->repeat, "Timed renders per setting (median)")->check(CLI::Range(1, 100));

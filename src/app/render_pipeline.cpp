@@ -179,7 +179,7 @@ RenderProducts render_frame(const Scene& given, const LoadedVolumes& loaded, Rep
     if (options.lines_only) {
         report.skip_stage("raycast", "the output holds lines only");
         report.skip_stage("composite", "the output holds lines only");
-        return RenderProducts{Film(1, 1), std::move(lines), camera};
+        return RenderProducts{Film(1, 1), std::move(lines), camera, {}};
     }
     Film film(scene.image.width, scene.image.height);
     RenderSettings settings = scene.render;
@@ -212,7 +212,9 @@ RenderProducts render_frame(const Scene& given, const LoadedVolumes& loaded, Rep
     if (c.zero_gradient_normals)
         std::fprintf(stderr, "isoink: warning: %llu crossings had a zero gradient; their normals face the viewer\n",
                      static_cast<unsigned long long>(c.zero_gradient_normals));
-    return RenderProducts{std::move(film), std::move(lines), camera};
+    RenderProducts products{std::move(film), std::move(lines), camera, {}};
+    for (const auto& t : textures) products.curvature.push_back(t ? t->curvature : std::vector<Curvature>{});
+    return products;
 }
 
 }  // namespace isoink

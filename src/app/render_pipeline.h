@@ -34,6 +34,7 @@ struct RenderProducts {
     Film film;                    // 1×1 when lines_only
     std::vector<Polyline> lines;  // with visibility, when the scene draws lines
     Camera camera;
+    std::vector<std::vector<Curvature>> curvature;  // per surface: at its stroke centres (strokes only)
 };
 
 // Throws InputError for missing files, bad volumes or sizes over the memory limit.

@@ -52,9 +52,11 @@ public:
         while (!pending.empty()) {
             const std::size_t i = pending.front();
             pending.pop_front();
-            for (const std::uint64_t* k : {found_[i].key_a, found_[i].key_b}) {
+            // Copies: extracting the next cells appends to found_, which may move its elements.
+            const LineSegment seg = found_[i];
+            for (const std::uint64_t* k : {seg.key_a, seg.key_b}) {
                 std::uint64_t next[2];
-                const int n = cells_sharing(k, dims_, found_[i].cell, next);
+                const int n = cells_sharing(k, dims_, seg.cell, next);
                 for (int j = 0; j < n; ++j) {
                     if (!visited_.insert(next[j]).second) continue;
                     const std::size_t at = found_.size();

@@ -10,6 +10,7 @@
 
 #include "core/math.h"
 #include "strokes/slab_bvh.h"
+#include "surface/curvature.h"
 
 namespace isoink {
 
@@ -45,6 +46,8 @@ struct SurfaceTexture {
     std::unique_ptr<SlabBvh> bvh;
     std::unique_ptr<SpotGrid> spots;    // spots
     ContourPlanes contours;             // contours
+    std::vector<vec3> centres;          // strokes: the stroke centres, world mm
+    std::vector<Curvature> curvature;   // strokes: the curvature measured at each centre
 
     // Coverage in [0, 1] at a surface point, world mm.
     double coverage(const vec3& p) const;
