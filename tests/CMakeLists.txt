@@ -20,6 +20,8 @@ add_executable(isoink_tests
     stability/stability_test.cpp
     app_scene_test.cpp
     app_cli_test.cpp
+    atomic_output_test.cpp
+    fuzz_inputs_test.cpp
     real_data_test.cpp
 )
 target_link_libraries(isoink_tests PRIVATE isoink_app GTest::gtest GTest::gtest_main)

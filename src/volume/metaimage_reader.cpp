@@ -38,6 +38,13 @@ bool is_true(const std::string& v) { return v == "True" || v == "true" || v == "
 
 }  // namespace
 
+// A byte count from the header: a whole number in [0, 2⁶²), checked before the conversion.
+static std::uint64_t byte_count(const std::string& path, const char* key, double v) {
+    if (!(v >= 0.0 && v < 4.6e18 && v == std::floor(v)))
+        throw InputError(path + ": " + key + " = " + std::to_string(v) + "; expected a whole number of bytes ≥ 0 (or -1 for HeaderSize)");
+    return std::uint64_t(v);
+}
+
 Volume read_metaimage(const std::string& path) {
     std::ifstream in(path, std::ios::binary);
     if (!in) throw InputError(path + ": cannot open for reading");
@@ -70,7 +77,9 @@ Volume read_metaimage(const std::string& path) {
         return it == keys.end() ? std::string() : it->second;
     };
     const std::string ndims_text = get("NDims");
-    const int ndims = ndims_text.empty() ? 0 : int(numbers(path, "NDims", ndims_text, 1)[0]);
+    // Compared as a double: a huge NDims must not be converted to int (undefined; found by fuzzing).
+    const double ndims_value = ndims_text.empty() ? 0.0 : numbers(path, "NDims", ndims_text, 1)[0];
+    const int ndims = ndims_value == 2.0 ? 2 : ndims_value == 3.0 ? 3 : 0;
     if (ndims != 2 && ndims != 3)
         throw InputError(path + ": NDims = '" + ndims_text + "'; expected 3 (or 2)");
     if (!get("ElementNumberOfChannels").empty() && get("ElementNumberOfChannels") != "1")
@@ -140,15 +149,15 @@ Volume read_metaimage(const std::string& path) {
                 throw InputError(data_path + ": holds " + std::to_string(size) + " bytes; expected at least " +
                                  std::to_string(needed));
             data_offset = size - needed;
-        } else if (hs >= 0) {
-            data_offset += std::uint64_t(hs);
+        } else {
+            data_offset += byte_count(path, "HeaderSize", hs);
         }
     }
     Volume volume(grid, type, path);
     volume.source = path;
     if (compressed) {
         const std::string cds = get("CompressedDataSize");
-        const std::uint64_t cbytes = cds.empty() ? 0 : std::uint64_t(numbers(path, "CompressedDataSize", cds, 1)[0]);
+        const std::uint64_t cbytes = cds.empty() ? 0 : byte_count(path, "CompressedDataSize", numbers(path, "CompressedDataSize", cds, 1)[0]);
         read_compressed_samples(data_path, data_offset, cbytes, big, volume);
     } else {
         read_raw_samples(data_path, data_offset, big, volume);
