@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <zlib.h>
+
 #include <cstdio>
 #include <cstring>
 #include <memory>
@@ -129,6 +131,41 @@ Grid nrrd_grid(const Nrrd* nrrd, const std::string& path) {
     return grid;
 }
 
+// Inflates the gzip data from the file's position into scratch space and refuses it unless it
+// holds at least `needed` bytes. Teem leaks its gzip stream when the data are truncated or
+// corrupt (found by fuzzing: 2 GB after 158 000 bad inputs), so such data must not reach it; the
+// cost is one extra inflate of the samples.
+void check_gzip_stream(std::FILE* f, std::uint64_t needed, const std::string& path) {
+    z_stream zs{};
+    if (inflateInit2(&zs, 16 + MAX_WBITS) != Z_OK) throw InputError(path + ": zlib could not start");
+    std::vector<unsigned char> in(1 << 16), out(1 << 16);
+    std::uint64_t produced = 0;
+    int rc = Z_OK;
+    bool failed = false;
+    while (produced < needed && !failed) {
+        if (zs.avail_in == 0) {
+            const std::size_t n = std::fread(in.data(), 1, in.size(), f);
+            if (n == 0) break;
+            zs.next_in = in.data();
+            zs.avail_in = unsigned(n);
+        }
+        zs.next_out = out.data();
+        zs.avail_out = unsigned(out.size());
+        rc = inflate(&zs, Z_NO_FLUSH);
+        produced += out.size() - zs.avail_out;
+        if (rc == Z_STREAM_END) {
+            if (produced < needed && inflateReset(&zs) != Z_OK) failed = true;  // another gzip member may follow
+        } else if (rc != Z_OK && rc != Z_BUF_ERROR) {
+            failed = true;
+        }
+    }
+    inflateEnd(&zs);
+    if (produced < needed)
+        throw InputError(path + ": could not read the samples: the gzip data " +
+                         (failed ? std::string("are corrupt") : "end early") + " after " + std::to_string(produced) +
+                         " of " + std::to_string(needed) + " bytes");
+}
+
 // Refuses a header whose data cannot be in the file, before Teem allocates it.
 void check_claimed_size(const Nrrd* nrrd, const NrrdIoState* nio, const std::string& path,
                         std::uint64_t needed) {
@@ -153,6 +190,7 @@ void check_claimed_size(const Nrrd* nrrd, const NrrdIoState* nio, const std::str
             throw InputError(path + ": header declares " + std::to_string(needed) +
                              " bytes of samples, more than " + std::to_string(available) +
                              " compressed bytes can hold");
+        if (enc == nrrdEncodingGzip && std::fseek(nio->dataFile, pos, SEEK_SET) == 0) check_gzip_stream(nio->dataFile, needed, path);
     }
 }
 
