@@ -212,3 +212,77 @@ TEST(SeededSearch, ShortStepsAndFlatFieldsEndProbesWithoutNaN) {
 
 }  // namespace
 }  // namespace isoink
+
+namespace isoink {
+namespace {
+
+// Every open polyline must end within a cell of the volume's boundary (or, for suggestive
+// contours, where the derivative test stops it); every vertex is finite.
+void expect_ends_on_boundary(const std::vector<Polyline>& lines, const Volume& v) {
+    const Box b = v.grid().world_bounds();
+    const double cell = glm::length(v.grid().spacing);
+    for (const Polyline& l : lines) {
+        for (const vec3& p : l.points) ASSERT_TRUE(std::isfinite(p.x + p.y + p.z));
+        if (l.closed || l.type == LineType::suggestive) continue;
+        for (const vec3& e : {l.points.front(), l.points.back()}) {
+            const vec3 lo = e - b.lo, hi = b.hi - e;
+            const double d = std::min({lo.x, lo.y, lo.z, hi.x, hi.y, hi.z});
+            EXPECT_LT(d, cell) << "an open line ends inside the volume at " << e.x << " " << e.y << " " << e.z;
+        }
+    }
+}
+
+TEST(LinesStiff, BothFunctionsVanishingAtLatticeNodesStillCloseTheLoop) {
+    // A sphere of integer radius on an integer grid, seen exactly along y: the contour is the
+    // circle y = 0, and nodes such as (10, 0, 0) have f = 0 and c = 0 at once.
+    Grid g;
+    g.dims = ivec3(25);
+    g.origin = vec3(-12.0);
+    Volume v(g, SampleType::float32);
+    for (int k = 0; k < 25; ++k)
+        for (int j = 0; j < 25; ++j)
+            for (int i = 0; i < 25; ++i) v.set_value(i, j, k, 10.0 - glm::length(g.index_to_world(vec3(i, j, k))));
+    const Macrocells b(v);
+    const Camera cam = orthographic_from(vec3(0, -100, 0), vec3(0.0));
+    LineFunction fn;
+    fn.camera = &cam;
+    LineCounters c;
+    const std::vector<Polyline> lines = extract_lines(v, b, 0.0, fn, &c);
+    expect_ends_on_boundary(lines, v);
+    EXPECT_EQ(c.open_ends, 0u);
+    EXPECT_GE(lines.size(), 1u);
+    SeedingOptions o;
+    o.probes = 100;
+    const std::vector<LineSegment> ref = find_segments_brute(v, b, 0.0, fn);
+    EXPECT_EQ(compare_segments(find_segments_seeded(v, b, 0.0, fn, o), ref).recall(), 1.0);
+}
+
+TEST(LinesStiff, ATangentCuttingPlaneAndSaddleCellsGiveFiniteLines) {
+    // The plane z = R touches the sphere at one point (a tangential intersection); the
+    // Marschner–Lobb signal at high frequency is full of saddle cells.
+    const Volume s = make_phantom("sphere", {{"size", 33}, {"extent_mm", 32}, {"radius_mm", 10}});
+    const Macrocells sb(s);
+    LineFunction plane;
+    plane.kind = LineType::plane;
+    plane.offset_mm = 10.0;
+    expect_ends_on_boundary(extract_lines(s, sb, 0.0, plane), s);
+    const Volume ml = make_phantom("marschner_lobb", {{"size", 41}, {"f_m", 10}});
+    const Macrocells mb(ml);
+    const Camera cam = perspective_orbit(20, 30);
+    for (LineType t : {LineType::contour, LineType::suggestive}) {
+        LineFunction fn;
+        fn.kind = t;
+        fn.camera = &cam;
+        LineCounters c;
+        const std::vector<Polyline> lines = extract_lines(ml, mb, 0.5, fn, &c);
+        EXPECT_GT(c.segments, 100u) << line_type_name(t);
+        expect_ends_on_boundary(lines, ml);
+        SeedingOptions o;
+        o.probes = 2000;
+        const SearchAgreement a = compare_segments(find_segments_seeded(ml, mb, 0.5, fn, o), find_segments_brute(ml, mb, 0.5, fn));
+        EXPECT_EQ(a.precision(), 1.0) << line_type_name(t);
+    }
+}
+
+}  // namespace
+}  // namespace isoink
