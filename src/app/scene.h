@@ -81,7 +81,7 @@ struct LinesEntry {
     std::vector<int> surfaces;      // indices into the scene's surfaces; default: all
     bool contours = true;
     bool suggestive = false;
-    double suggestive_epsilon = 100.0;  // D_w s threshold × (volume diagonal)², dimensionless
+    double suggestive_epsilon = 300.0;  // D_w s threshold × (volume diagonal)², dimensionless
     std::vector<std::pair<vec3, double>> planes;  // cutting planes: unit normal, offset (mm)
     LineSeeding seeding = LineSeeding::automatic;
     std::optional<int> probes;      // default: the volume's largest dimension n
