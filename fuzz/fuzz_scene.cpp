@@ -11,13 +11,8 @@ using namespace isoink;
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
     fuzz::limit_memory();
-    json doc;
     try {
-        doc = json::parse(data, data + size, nullptr, true, /*ignore_comments=*/true);
-    } catch (const json::parse_error&) {
-        return 0;  // not JSON: read_scene_json turns this into an InputError naming the file
-    }
-    try {
+        const json doc = parse_scene_text(std::string(reinterpret_cast<const char*>(data), size), "fuzz.json");
         const Scene s = parse_scene(doc, "fuzz.json", "/base");
         const int frames = std::min(s.animation.frames, 4);
         for (int f = 0; f < frames; ++f) (void)scene_at_frame(s, f);

@@ -357,14 +357,21 @@ void parse_shading(JsonObject o, ShadingParams& p) {
 
 }  // namespace
 
-json read_scene_json(const std::string& path) {
-    std::ifstream in(path);
-    if (!in) throw InputError(path + ": cannot open the scene file");
+json parse_scene_text(const std::string& text, const std::string& context) {
     try {
-        return json::parse(in, nullptr, true, /*ignore_comments=*/true);
-    } catch (const json::parse_error& e) {
-        throw InputError(path + ": not valid JSON: " + e.what());
+        return json::parse(text, nullptr, true, /*ignore_comments=*/true);
+    } catch (const json::exception& e) {
+        // parse_error, and out_of_range for numbers such as 4e22222222 (a fuzz finding).
+        throw InputError(context + ": not valid JSON: " + e.what());
     }
+}
+
+json read_scene_json(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw InputError(path + ": cannot open the scene file");
+    std::stringstream text;
+    text << in.rdbuf();
+    return parse_scene_text(text.str(), path);
 }
 
 Scene parse_scene(const json& doc, const std::string& context, const std::string& base_dir) {

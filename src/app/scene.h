@@ -127,6 +127,8 @@ Scene parse_scene(const json& doc, const std::string& context, const std::string
 
 // Reads and parses a scene file; a syntax error names the file, line and column.
 json read_scene_json(const std::string& path);
+// Parses scene text (comments allowed); any JSON error becomes an InputError naming `context`.
+json parse_scene_text(const std::string& text, const std::string& context);
 
 // The camera of a scene, given the world bounds of what it shows.
 CameraSpec resolve_camera(const CameraEntry& camera, const Box& bounds, double aspect);

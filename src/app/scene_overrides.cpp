@@ -54,7 +54,7 @@ void apply_override(json& doc, const std::string& assignment) {
     json value;
     try {
         value = json::parse(text);
-    } catch (const json::parse_error&) {
+    } catch (const json::exception&) {  // not JSON (or a number out of range): the text itself
         value = text;
     }
     json* node = &doc;
