@@ -154,7 +154,6 @@ Row run_size(const Volume& v, double iso0, double iso1, int frames) {
     std::vector<double> iso_cells, contour_cells, seeded_ms, seeded_vis_ms, brute1_ms, brute_all_ms, vis1_ms, vis4_ms;
     std::vector<double> prev_ms, recall_prev, recall, precision, mislabelled;
     std::vector<std::uint64_t> cells_with, cells_prev;  // seeds carried: with probes, and previous alone
-    const int threads = tbb::info::default_concurrency();
     for (int f = 0; f < frames; ++f) {
         const double iso = iso0 + (iso1 - iso0) * f / (frames - 1);
         const Camera cam = frame_camera(f, frames);
@@ -244,7 +243,6 @@ Row run_size(const Volume& v, double iso0, double iso1, int frames) {
             }
         mislabelled.push_back(total ? double(differ) / double(total) : 0.0);
     }
-    (void)threads;
     row.iso_cells = mean(iso_cells);
     row.contour_cells = mean(contour_cells);
     row.prev_ms = median(prev_ms);

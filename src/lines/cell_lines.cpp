@@ -28,7 +28,7 @@ public:
 
 namespace {
 
-// The two zero-set functions at one point: world position, normal data and the value of g.
+// The field's derivatives at one point, from which g is evaluated.
 struct PointFields {
     vec3 gradient{0.0};  // world
     mat3 hessian{0.0};   // world, only when s is wanted
