@@ -14,4 +14,5 @@ small=(--set image.width=512 --set image.height=512)
 "$bin" study "$scene" "${small[@]}" --set image.samples=1 --knob step_mm=4,2,1,0.5,0.25,0.125 -o "$out/step_mm"
 "$bin" study "$scene" "${small[@]}" --set image.samples=1 --knob kernel=trilinear,catmull-rom,bspline3 -o "$out/kernel"
 "$bin" study "$scene" "${small[@]}" --set image.samples=1 --knob visibility_stride=16,8,4,2,1 -o "$out/visibility_stride"
+"$bin" study "$scene" "${small[@]}" --set image.samples=1 --knob probes=16,64,256,1024 -o "$out/probes"
 echo "$out"

@@ -201,6 +201,7 @@ TEST(Animation, FrameNamesFillTheFirstNumberField) {
     EXPECT_EQ(frame_output("100%%_%02d.png", 3), "100%_03.png");
     EXPECT_EQ(frame_output("plain.png", 3), "plain.png");
     EXPECT_EQ(frame_output("%s.png", 3), "%s.png");
+    EXPECT_EQ(frame_output("f%3333333333d.png", 3), "f%3333333333d.png");  // no field: too wide
 }
 
 TEST(Animation, FramesInterpolateTheOrbitAndTheIsovalues) {

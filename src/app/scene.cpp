@@ -432,7 +432,11 @@ std::string frame_output(const std::string& pattern, int frame) {
         std::size_t j = i + 1;
         const bool zero = j < pattern.size() && pattern[j] == '0';
         int width = 0;
-        while (j < pattern.size() && std::isdigit(static_cast<unsigned char>(pattern[j]))) width = width * 10 + (pattern[j++] - '0');
+        // Widths past 12 digits are not a frame field (and must not overflow: a fuzz finding).
+        while (j < pattern.size() && std::isdigit(static_cast<unsigned char>(pattern[j]))) {
+            if (width <= 12) width = width * 10 + (pattern[j] - '0');
+            ++j;
+        }
         if (done || j >= pattern.size() || pattern[j] != 'd' || width > 12) {
             out += pattern[i];
             continue;
