@@ -163,11 +163,6 @@ TEST(Cli, ProbeReportsTheTorusCurvaturesAndRejectsBadPoints) {
     EXPECT_EQ(test::run_isoink("probe " + dir + "/t.nrrd --points " + dir + "/p.csv --kernel cubic").exit_code, 2);
 }
 
-}  // namespace
-}  // namespace isoink
-
-namespace isoink {
-namespace {
 
 TEST(Cli, StudyWritesTheErrorAgainstTimeTableAndPlot) {
     const std::string dir = test::scratch_dir("study");
@@ -255,11 +250,6 @@ TEST(Cli, StudyMeasuresLineRecallAndCurvatureError) {
     EXPECT_LT(std::stod(rows[1].at("e1_angle_deg")), 1e-9);
 }
 
-}  // namespace
-}  // namespace isoink
-
-namespace isoink {
-namespace {
 
 TEST(Cli, AnimationsWriteNumberedFramesAndReportRecallPerFrame) {
     const std::string dir = test::scratch_dir("anim");

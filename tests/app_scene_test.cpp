@@ -188,11 +188,6 @@ TEST(Scene, TextureKeysAreChecked) {
     EXPECT_NE(error_of(d).find("texture.kernel: expected trilinear, catmull-rom or bspline3"), std::string::npos);
 }
 
-}  // namespace
-}  // namespace isoink
-
-namespace isoink {
-namespace {
 
 TEST(Animation, FrameNamesFillTheFirstNumberField) {
     EXPECT_EQ(frame_output("out/frame_%04d.png", 7), "out/frame_0007.png");

@@ -109,11 +109,6 @@ TEST(Contours, SurfacesCutByTheVolumeBoundaryGiveOpenLinesEndingThere) {
     }
 }
 
-}  // namespace
-}  // namespace isoink
-
-namespace isoink {
-namespace {
 
 TEST(Visibility, ASpherePartlyBehindAnotherHidesWhatItShould) {
     // Two spheres of radius 10: A at x = −6, B at x = +6, y = 25 (farther from an eye at −y).
@@ -157,11 +152,6 @@ TEST(Visibility, ASpherePartlyBehindAnotherHidesWhatItShould) {
     }
 }
 
-}  // namespace
-}  // namespace isoink
-
-namespace isoink {
-namespace {
 
 TEST(CuttingPlanes, ASphereIsCutInItsAnalyticCircles) {
     const double R = 20.0;

@@ -210,11 +210,6 @@ TEST(SeededSearch, ShortStepsAndFlatFieldsEndProbesWithoutNaN) {
     EXPECT_LE(compare_segments(found, find_segments_brute(v, b, 2.0, fn)).matched, found.size());
 }
 
-}  // namespace
-}  // namespace isoink
-
-namespace isoink {
-namespace {
 
 // Every open polyline must end within a cell of the volume's boundary (or, for suggestive
 // contours, where the derivative test stops it); every vertex is finite.

@@ -12,7 +12,6 @@
 #include "app/commands.h"
 #include "app/render_pipeline.h"
 #include "app/scene_overrides.h"
-#include "app/scene_volumes.h"
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "io/line_drawing.h"
@@ -77,9 +76,7 @@ void render_animation(const Scene& scene, const RenderArgs& a, PipelineOptions o
     const auto [first, last] = frame_range(a.frames, scene.animation.frames);
     const bool bar = options.progress;
     options.progress = false;
-    Scene start = scene_at_frame(scene, first);
-    resolve_isovalues(start);
-    const LoadedVolumes loaded = load_volumes(start, report);
+    const LoadedVolumes loaded = load_volumes(scene_at_frame(scene, first), report);
     LineSeeds seeds;
     json frames = json::array();
     for (int f = first; f <= last; ++f) {

@@ -122,10 +122,9 @@ LoadedVolumes load_volumes(const Scene& scene, Report& report) {
 }
 
 RenderProducts render_products(const Scene& given, Report& report, const PipelineOptions& options) {
-    Scene scene = given;
-    resolve_isovalues(scene);
-    const LoadedVolumes loaded = load_volumes(scene, report);
-    return render_frame(scene, loaded, report, options);
+    // render_frame resolves the isovalues; loading does not need them.
+    const LoadedVolumes loaded = load_volumes(given, report);
+    return render_frame(given, loaded, report, options);
 }
 
 RenderProducts render_frame(const Scene& given, const LoadedVolumes& loaded, Report& report, const PipelineOptions& options) {
