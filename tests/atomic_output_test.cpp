@@ -1,4 +1,4 @@
-// Outputs are written to a temporary file and renamed: a render killed at any moment leaves the
+// Outputs are written to a temporary file and renamed: a render killed while it writes leaves the
 // previous image (byte for byte) or, when there was none, no image, never a partial file.
 #include <gtest/gtest.h>
 #include <fcntl.h>
@@ -28,9 +28,18 @@ std::string read_all(const std::string& path) {
     return s.str();
 }
 
-// Starts isoink with the arguments, kills it with SIGKILL after `delay`, and reaps it. True when
-// it was still running when killed.
-bool kill_after(const std::vector<std::string>& args, std::chrono::milliseconds delay) {
+// Whether `dir` holds a temporary output file (".out.tmp-<pid>-<n>.png").
+bool temp_file_in(const std::string& dir) {
+    for (const auto& e : fs::directory_iterator(dir))
+        if (e.path().filename().string().rfind(".out.tmp-", 0) == 0) return true;
+    return false;
+}
+
+// Starts isoink with the arguments, waits until its temporary output appears (it is writing the
+// image), waits `extra` more, kills it with SIGKILL and reaps it. True when it was killed while
+// still running; `mid_write` tells whether the temporary file was there when it died.
+bool kill_while_writing(const std::vector<std::string>& args, const std::string& dir, std::chrono::milliseconds extra,
+                        bool& mid_write) {
     std::vector<char*> argv;
     std::string bin = ISOINK_BINARY;
     argv.push_back(bin.data());
@@ -41,12 +50,20 @@ bool kill_after(const std::vector<std::string>& args, std::chrono::milliseconds 
     posix_spawn_file_actions_t actions;
     posix_spawn_file_actions_init(&actions);
     posix_spawn_file_actions_addopen(&actions, 2, "/dev/null", O_WRONLY, 0);
-    if (posix_spawn(&pid, bin.c_str(), &actions, nullptr, argv.data(), environ) != 0) return false;
+    const int rc = posix_spawn(&pid, bin.c_str(), &actions, nullptr, argv.data(), environ);
     posix_spawn_file_actions_destroy(&actions);
-    std::this_thread::sleep_for(delay);
-    const bool running = kill(pid, SIGKILL) == 0;
+    if (rc != 0) return false;
     int status = 0;
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::minutes(5);
+    while (!temp_file_in(dir)) {
+        if (waitpid(pid, &status, WNOHANG) == pid) return false;  // finished before we saw it write
+        if (std::chrono::steady_clock::now() > deadline) break;
+        std::this_thread::sleep_for(std::chrono::microseconds(200));
+    }
+    std::this_thread::sleep_for(extra);
+    const bool running = kill(pid, SIGKILL) == 0;
     waitpid(pid, &status, 0);
+    mid_write = temp_file_in(dir);
     return running && WIFSIGNALED(status);
 }
 
@@ -57,37 +74,33 @@ TEST(AtomicOutput, AKilledRenderLeavesTheOldImageOrNone) {
         "surfaces": [{"volume": "s", "isovalue": 0}],
         "image": {"width": 2000, "height": 2000, "samples": 1}, "output": "out.png"})");
     const std::string out = dir + "/out.png";
-    // A complete run first: its time spreads the kills over the whole run, and its image is the
-    // "old" file the killed runs must leave intact.
-    const auto t0 = std::chrono::steady_clock::now();
+    // A complete run first: its image is the "old" file the killed runs must leave intact.
     ASSERT_EQ(test::run_isoink("render " + dir + "/big.json -q").exit_code, 0);
-    const auto run_ms = std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::steady_clock::now() - t0);
     const std::string old = read_all(out);
     ASSERT_GT(old.size(), 1000u);
     int killed = 0, mid_write = 0;
-    // Kills spread over the later part of the run, where the image is encoded and written.
-    for (int i = 0; i < 8; ++i) {
-        const auto delay = run_ms * (3 + i) / 11;
+    // Each run is killed once its temporary file appears, at a few delays into the write.
+    for (int i = 0; i < 4; ++i) {
         for (const bool with_old : {true, false}) {
             if (with_old) std::ofstream(out, std::ios::binary) << old;
             else fs::remove(out);
-            if (!kill_after({"render", dir + "/big.json", "-q", "-o", out}, std::chrono::milliseconds(delay))) continue;
+            bool writing = false;
+            if (!kill_while_writing({"render", dir + "/big.json", "-q", "-o", out}, dir, std::chrono::milliseconds(5 * i),
+                                    writing))
+                continue;
             ++killed;
+            mid_write += writing;
             if (with_old) {
-                ASSERT_TRUE(fs::exists(out)) << "killed after " << delay.count() << " ms: the old image is gone";
-                EXPECT_EQ(read_all(out), old) << "killed after " << delay.count() << " ms: the image changed";
+                ASSERT_TRUE(fs::exists(out)) << "killed " << 5 * i << " ms into the write: the old image is gone";
+                EXPECT_EQ(read_all(out), old) << "killed " << 5 * i << " ms into the write: the image changed";
             } else {
-                EXPECT_FALSE(fs::exists(out)) << "killed after " << delay.count() << " ms: an image appeared";
+                EXPECT_FALSE(fs::exists(out)) << "killed " << 5 * i << " ms into the write: an image appeared";
             }
-            // A temporary file left behind shows the kill landed while the image was being written.
             for (const auto& e : fs::directory_iterator(dir))
-                if (e.path().filename().string().rfind(".out.tmp-", 0) == 0) {
-                    ++mid_write;
-                    fs::remove(e.path());
-                }
+                if (e.path().filename().string().rfind(".out.tmp-", 0) == 0) fs::remove(e.path());
         }
     }
-    EXPECT_GT(killed, 8);
+    EXPECT_GE(killed, 4);
     EXPECT_GT(mid_write, 0) << "no kill landed while the output was being written; the test proved nothing";
     std::printf("killed %d runs, %d of them while writing\n", killed, mid_write);
 }
