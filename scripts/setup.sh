@@ -3,7 +3,7 @@
 set -euo pipefail
 packages=(
     cmake g++ make pkg-config
-    libembree-dev libopenimageio-dev libopenexr-dev libimath-dev libglm-dev
+    libembree-dev libopenimageio-dev openimageio-tools libopenexr-dev libimath-dev libglm-dev
     libteem-dev teem-apps libniftiio-dev libnifti2-dev libznz-dev zlib1g-dev libtbb-dev
     nlohmann-json3-dev libcli11-dev libgtest-dev libgmock-dev libbenchmark-dev fonts-dejavu-core libdcmtk-dev libcairo2-dev
 )
