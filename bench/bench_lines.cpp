@@ -8,6 +8,13 @@
 // differently). Prints Markdown.
 //
 // usage: isoink_bench_lines VOLUME.nrrd ISO_FIRST ISO_LAST [FRAMES] [SIZES...]
+#include "lines/brute_force.h"
+#include "lines/cell_lines.h"
+#include "lines/seeded_search.h"
+#include "lines/visibility.h"
+#include "volume/kernels.h"
+#include "volume/load_volume.h"
+
 #include <tbb/global_control.h>
 #include <tbb/info.h>
 #include <tbb/parallel_for.h>
@@ -22,13 +29,6 @@
 #include <numbers>
 #include <string>
 #include <vector>
-
-#include "lines/brute_force.h"
-#include "lines/cell_lines.h"
-#include "lines/seeded_search.h"
-#include "lines/visibility.h"
-#include "volume/kernels.h"
-#include "volume/load_volume.h"
 
 using namespace isoink;
 
@@ -59,7 +59,8 @@ Volume band_limited_64(const Volume& source) {
     const vec3 scale = vec3(source.dims() - 1) / 63.0;
     tbb::parallel_for(0, 64, [&](int k) {
         for (int j = 0; j < 64; ++j)
-            for (int i = 0; i < 64; ++i) s[out.linear_index(i, j, k)] = float(probe.at_index(vec3(i, j, k) * scale).value);
+            for (int i = 0; i < 64; ++i)
+                s[out.linear_index(i, j, k)] = float(probe.at_index(vec3(i, j, k) * scale).value);
     });
     return out;
 }
@@ -91,7 +92,9 @@ std::vector<double> upsample_axis(const std::vector<double>& in, ivec3 dims, int
                     if (m > n_in - 1) m = 2 * (n_in - 1) - m;
                     ivec3 q = o;
                     q[axis] = std::clamp(m, 0, n_in - 1);
-                    v += in[std::size_t(q.x) + std::size_t(dims.x) * (q.y + std::size_t(dims.y) * q.z)] * bspline3(u - t);
+                    v += in[std::size_t(q.x) +
+                            std::size_t(dims.x) * (q.y + std::size_t(dims.y) * q.z)] *
+                         bspline3(u - t);
                 }
                 out[std::size_t(x) + std::size_t(od.x) * (y + std::size_t(od.y) * z)] = v;
             }
@@ -120,7 +123,8 @@ Camera frame_camera(int f, int frames) {
     CameraSpec spec;
     const double t = double(f) / frames;
     spec.target = vec3(0.5 * extent_mm);
-    spec.eye = orbit_eye(spec.target, 720.0 * t, 25.0 + 10.0 * std::sin(2.0 * std::numbers::pi * t), 4.0 * extent_mm);
+    spec.eye = orbit_eye(spec.target, 720.0 * t, 25.0 + 10.0 * std::sin(2.0 * std::numbers::pi * t),
+                         4.0 * extent_mm);
     spec.fov_deg = 30.0;
     return Camera(spec, 512, 512);
 }
@@ -134,7 +138,9 @@ double mean(const std::vector<double>& v) {
     for (double x : v) s += x;
     return v.empty() ? 0.0 : s / double(v.size());
 }
-double minimum(const std::vector<double>& v) { return v.empty() ? 0.0 : *std::min_element(v.begin(), v.end()); }
+double minimum(const std::vector<double>& v) {
+    return v.empty() ? 0.0 : *std::min_element(v.begin(), v.end());
+}
 
 struct Row {
     int n;
@@ -151,9 +157,11 @@ Row run_size(const Volume& v, double iso0, double iso1, int frames) {
     Row row{};
     row.n = n;
     row.cells = std::pow(double(n - 1), 3.0);
-    std::vector<double> iso_cells, contour_cells, seeded_ms, seeded_vis_ms, brute1_ms, brute_all_ms, vis1_ms, vis4_ms;
+    std::vector<double> iso_cells, contour_cells, seeded_ms, seeded_vis_ms, brute1_ms, brute_all_ms,
+        vis1_ms, vis4_ms;
     std::vector<double> prev_ms, recall_prev, recall, precision, mislabelled;
-    std::vector<std::uint64_t> cells_with, cells_prev;  // seeds carried: with probes, and previous alone
+    std::vector<std::uint64_t> cells_with,
+        cells_prev;  // seeds carried: with probes, and previous alone
     for (int f = 0; f < frames; ++f) {
         const double iso = iso0 + (iso1 - iso0) * f / (frames - 1);
         const Camera cam = frame_camera(f, frames);
@@ -164,9 +172,11 @@ Row run_size(const Volume& v, double iso0, double iso1, int frames) {
         LineCounters bc;
         {
             tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
-            brute1_ms.push_back(1e3 * seconds([&] { reference = find_segments_brute(v, blocks, iso, fn, &bc); }));
+            brute1_ms.push_back(
+                1e3 * seconds([&] { reference = find_segments_brute(v, blocks, iso, fn, &bc); }));
         }
-        brute_all_ms.push_back(1e3 * seconds([&] { reference = find_segments_brute(v, blocks, iso, fn); }));
+        brute_all_ms.push_back(
+            1e3 * seconds([&] { reference = find_segments_brute(v, blocks, iso, fn); }));
         contour_cells.push_back(double(segment_cells(reference).size()));
         {
             const CellLines cl(v, iso, fn);
@@ -177,10 +187,12 @@ Row run_size(const Volume& v, double iso0, double iso1, int frames) {
                     for (int bx = 0; bx < nb.x; ++bx) {
                         const ivec3 b(bx, by, bz);
                         if (!blocks.spans(b, iso)) continue;
-                        const ivec3 lo = b * Macrocells::block_cells, hi = glm::min(lo + Macrocells::block_cells, v.dims() - 1);
+                        const ivec3 lo = b * Macrocells::block_cells,
+                                    hi = glm::min(lo + Macrocells::block_cells, v.dims() - 1);
                         for (int z = lo.z; z < hi.z; ++z)
                             for (int y = lo.y; y < hi.y; ++y)
-                                for (int x = lo.x; x < hi.x; ++x) crossing += cl.crosses(ivec3(x, y, z));
+                                for (int x = lo.x; x < hi.x; ++x)
+                                    crossing += cl.crosses(ivec3(x, y, z));
                     }
             iso_cells.push_back(double(crossing));
         }
@@ -196,7 +208,8 @@ Row run_size(const Volume& v, double iso0, double iso1, int frames) {
             std::vector<LineSegment> found;
             {
                 tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
-                prev_ms.push_back(1e3 * seconds([&] { found = find_segments_seeded(v, blocks, iso, fn, o); }));
+                prev_ms.push_back(
+                    1e3 * seconds([&] { found = find_segments_seeded(v, blocks, iso, fn, o); }));
             }
             recall_prev.push_back(compare_segments(found, reference).recall());
             cells_prev = segment_cells(found);
@@ -212,7 +225,8 @@ Row run_size(const Volume& v, double iso0, double iso1, int frames) {
         double t_search = 0;
         {
             tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
-            t_search = 1e3 * seconds([&] { found = find_segments_seeded(v, blocks, iso, fn, o, &sc); });
+            t_search =
+                1e3 * seconds([&] { found = find_segments_seeded(v, blocks, iso, fn, o, &sc); });
         }
         seeded_ms.push_back(t_search);
         row.probes = double(sc.probes);
@@ -265,7 +279,8 @@ Row run_size(const Volume& v, double iso0, double iso1, int frames) {
 
 int main(int argc, char** argv) {
     if (argc < 4) {
-        std::fprintf(stderr, "usage: isoink_bench_lines VOLUME ISO_FIRST ISO_LAST [FRAMES] [SIZES...]\n");
+        std::fprintf(stderr,
+                     "usage: isoink_bench_lines VOLUME ISO_FIRST ISO_LAST [FRAMES] [SIZES...]\n");
         return 2;
     }
     const Volume source = load_volume(argv[1]);
@@ -277,20 +292,32 @@ int main(int argc, char** argv) {
     if (const char* e = std::getenv("PROBES_PER_N")) probe_factor = std::atoi(e);
     if (const char* e = std::getenv("DESCENT_STRIDE")) descent_stride = std::atoi(e);
     const Volume base = band_limited_64(source);
-    std::printf("## Figure 7: contour search against brute force (%s, band-limited at 64³, %d frames: two orbits, isovalue %g → %g)\n\n",
-                argv[1], frames, iso0, iso1);
-    std::printf("Searches and visibility on 1 thread; brute force also on all %d. Times are medians over the frames; "
-                "recall and mislabelled vertices are over frames 1 … %d (frame 0 starts from brute force).\n\n",
-                tbb::info::default_concurrency(), frames - 1);
-    std::printf("| n | cells | on isosurface | on contours | previous-only ms | seeded ms | seeded + visibility ms | brute force ms (1 thr) | brute (all thr) | brute / seeded | recall, previous only (mean / min) | recall, + descents + n probes (mean / min) | precision min | visibility ms stride 1 / 4 | stride 4 mislabelled |\n");
+    std::printf(
+        "## Figure 7: contour search against brute force (%s, band-limited at 64³, %d frames: two "
+        "orbits, isovalue %g → %g)\n\n",
+        argv[1], frames, iso0, iso1);
+    std::printf(
+        "Searches and visibility on 1 thread; brute force also on all %d. Times are medians over "
+        "the frames; "
+        "recall and mislabelled vertices are over frames 1 … %d (frame 0 starts from brute "
+        "force).\n\n",
+        tbb::info::default_concurrency(), frames - 1);
+    std::printf(
+        "| n | cells | on isosurface | on contours | previous-only ms | seeded ms | seeded + "
+        "visibility ms | brute force ms (1 thr) | brute (all thr) | brute / seeded | recall, "
+        "previous only (mean / min) | recall, + descents + n probes (mean / min) | precision min | "
+        "visibility ms stride 1 / 4 | stride 4 mislabelled |\n");
     std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
     for (int n : sizes) {
         const Volume v = n == 64 ? upsample(base, 64) : upsample(base, n);
         const Row r = run_size(v, iso0, iso1, frames);
-        std::printf("| %d³ | %.3g | %.3g | %.3g | %.2f | %.2f | %.2f | %.1f | %.1f | %.0f× | %.3f / %.3f | %.4f / %.4f | %.3f | %.2f / %.2f | %.3f %% |\n", n,
-                    r.cells, r.iso_cells, r.contour_cells, r.prev_ms, r.seeded_ms, r.seeded_vis_ms, r.brute1_ms, r.brute_all_ms,
-                    r.brute1_ms / r.seeded_ms, r.recall_prev_mean, r.recall_prev_min, r.recall_mean, r.recall_min,
-                    r.precision_min, r.vis1_ms, r.vis4_ms, 100.0 * r.mislabelled);
+        std::printf(
+            "| %d³ | %.3g | %.3g | %.3g | %.2f | %.2f | %.2f | %.1f | %.1f | %.0f× | %.3f / %.3f | "
+            "%.4f / %.4f | %.3f | %.2f / %.2f | %.3f %% |\n",
+            n, r.cells, r.iso_cells, r.contour_cells, r.prev_ms, r.seeded_ms, r.seeded_vis_ms,
+            r.brute1_ms, r.brute_all_ms, r.brute1_ms / r.seeded_ms, r.recall_prev_mean,
+            r.recall_prev_min, r.recall_mean, r.recall_min, r.precision_min, r.vis1_ms, r.vis4_ms,
+            100.0 * r.mislabelled);
         std::fflush(stdout);
     }
     return 0;

@@ -1,13 +1,13 @@
 // Micro-benchmarks: the exact roots of one cell, and one ray's crossings on the dose phantom by
 // the exact walk and by the marcher at two steps.
-#include <benchmark/benchmark.h>
-
-#include <random>
-
 #include "core/camera.h"
 #include "surface/crossings.h"
 #include "surface/trilinear_roots.h"
 #include "volume/phantoms.h"
+
+#include <benchmark/benchmark.h>
+
+#include <random>
 
 using namespace isoink;
 
@@ -50,7 +50,8 @@ static void BM_RayExact(benchmark::State& state) {
     SurfaceHit hits[64];
     CrossingCounters cc;
     std::size_t i = 0;
-    for (auto _ : state) benchmark::DoNotOptimize(tracer.find_crossings(d.rays[i++ & 4095], 0, 1e9, hits, cc));
+    for (auto _ : state)
+        benchmark::DoNotOptimize(tracer.find_crossings(d.rays[i++ & 4095], 0, 1e9, hits, cc));
 }
 BENCHMARK(BM_RayExact);
 
@@ -62,7 +63,8 @@ static void BM_RayMarch(benchmark::State& state) {
     const double step = state.range(0) / 100.0;
     std::size_t i = 0;
     for (auto _ : state)
-        benchmark::DoNotOptimize(tracer.march_crossings(d.rays[i++ & 4095], 0, 1e9, step, hits, cc));
+        benchmark::DoNotOptimize(
+            tracer.march_crossings(d.rays[i++ & 4095], 0, 1e9, step, hits, cc));
 }
 BENCHMARK(BM_RayMarch)->Arg(126)->Arg(31);  // one cell and a quarter cell (1.26 mm spacing)
 

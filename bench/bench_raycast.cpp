@@ -1,6 +1,9 @@
 // Whole-render benchmarks, run side by side in one process: the dose phantom at 256³ into
 // 1024² with two surfaces at 1 and 2 threads (alternating, medians), and the fixed-step marcher
 // against the exact intersection — time and image error at each step. Prints a Markdown table.
+#include "render/render.h"
+#include "volume/phantoms.h"
+
 #include <tbb/global_control.h>
 
 #include <algorithm>
@@ -10,9 +13,6 @@
 #include <cstdlib>
 #include <string>
 #include <vector>
-
-#include "render/render.h"
-#include "volume/phantoms.h"
 
 using namespace isoink;
 
@@ -58,16 +58,19 @@ int main(int argc, char** argv) {
     const Camera cam(spec, size, size);
     const ShadingParams shading;
 
-    auto timed = [&](const RenderSettings& s, int threads, Film& film, RenderCounters* c = nullptr) {
+    auto timed = [&](const RenderSettings& s, int threads, Film& film,
+                     RenderCounters* c = nullptr) {
         tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
         const auto t0 = std::chrono::steady_clock::now();
         RenderCounters rc = render(layers, cam, shading, s, film);
-        const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        const double sec =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         if (c) *c = rc;
         return sec;
     };
 
-    std::printf("## Raycast: dose phantom %d³ (float32), %d² pixels, 1 sample, 2 surfaces\n\n", n, size);
+    std::printf("## Raycast: dose phantom %d³ (float32), %d² pixels, 1 sample, 2 surfaces\n\n", n,
+                size);
     RenderSettings exact;
     Film ref(size, size);
     RenderCounters counters;
@@ -79,28 +82,34 @@ int main(int argc, char** argv) {
         t2.push_back(timed(exact, 2, f));
     }
     const double rays = double(size) * size;
-    std::printf("| threads | ms per frame (median of %d) | rays per second |\n|---|---|---|\n", reps);
+    std::printf("| threads | ms per frame (median of %d) | rays per second |\n|---|---|---|\n",
+                reps);
     std::printf("| 1 | %.1f | %.3g |\n", 1e3 * median(t1), rays / median(t1));
     std::printf("| 2 | %.1f | %.3g |\n", 1e3 * median(t2), rays / median(t2));
-    std::printf("\n2 threads / 1 thread speed-up: %.2f×. Crossings per ray %.2f, cells per ray %.1f, "
-                "macrocells skipped %.0f%%.\n\n",
-                median(t1) / median(t2), double(counters.hits) / rays, double(counters.cells) / rays,
-                100.0 * counters.blocks_skipped / std::max<double>(1, counters.blocks));
+    std::printf(
+        "\n2 threads / 1 thread speed-up: %.2f×. Crossings per ray %.2f, cells per ray %.1f, "
+        "macrocells skipped %.0f%%.\n\n",
+        median(t1) / median(t2), double(counters.hits) / rays, double(counters.cells) / rays,
+        100.0 * counters.blocks_skipped / std::max<double>(1, counters.blocks));
 
     // Equal error: both methods at 1 sample against a 16-sample exact reference, so the exact
     // method's own error (pixel aliasing) is the bar the marcher must reach.
     std::printf("## Exact intersection against the fixed-step marcher (2 threads, 1 sample)\n\n");
-    std::printf("Linear RGB error against the exact image at the same sampling (the intersection error\n"
-                "alone) and against a 16-sample exact reference (what a viewer sees, pixel aliasing included).\n"
-                "0.5/255 ≈ 0.00196 is half an 8-bit step.\n\n");
+    std::printf(
+        "Linear RGB error against the exact image at the same sampling (the intersection error\n"
+        "alone) and against a 16-sample exact reference (what a viewer sees, pixel aliasing "
+        "included).\n"
+        "0.5/255 ≈ 0.00196 is half an 8-bit step.\n\n");
     RenderSettings reference_settings;
     reference_settings.samples = 16;
     Film reference(size, size);
     timed(reference_settings, 2, reference);
     const Errors exact_err = image_error(reference, ref);
-    std::printf("| method | step (mm) | ms per frame | RMSE vs exact | max vs exact | RMSE vs reference | "
-                "max vs reference | time / exact |\n|---|---|---|---|---|---|---|---|\n");
-    std::printf("| exact | — | %.1f | 0 | 0 | %.2e | %.2e | 1.00 |\n", 1e3 * median(t2), exact_err.rmse, exact_err.max);
+    std::printf(
+        "| method | step (mm) | ms per frame | RMSE vs exact | max vs exact | RMSE vs reference | "
+        "max vs reference | time / exact |\n|---|---|---|---|---|---|---|---|\n");
+    std::printf("| exact | — | %.1f | 0 | 0 | %.2e | %.2e | 1.00 |\n", 1e3 * median(t2),
+                exact_err.rmse, exact_err.max);
     RenderSettings march;
     march.method = IntersectMethod::march;
     const double spacing = dose.grid().spacing.x;
@@ -111,16 +120,20 @@ int main(int argc, char** argv) {
         Film f(size, size);
         for (int r = 0; r < reps; ++r) t.push_back(timed(march, 2, f));
         const Errors e = image_error(reference, f), own = image_error(ref, f);
-        std::printf("| march | %.4f (%.4g cell) | %.1f | %.2e | %.2e | %.2e | %.2e | %.2f |\n", march.step_mm, cells,
-                    1e3 * median(t), own.rmse, own.max, e.rmse, e.max, median(t) / median(t2));
+        std::printf("| march | %.4f (%.4g cell) | %.1f | %.2e | %.2e | %.2e | %.2e | %.2f |\n",
+                    march.step_mm, cells, 1e3 * median(t), own.rmse, own.max, e.rmse, e.max,
+                    median(t) / median(t2));
         if (equal_error_step == 0 && e.rmse <= 1.05 * exact_err.rmse) {
             equal_error_step = march.step_mm;
             equal_error_time = median(t);
         }
     }
     if (equal_error_step > 0)
-        std::printf("\nAt equal error (RMSE against the reference within 5%% of exact's) the marcher needs a %.4f mm step and %.2f× "
-                    "the exact method's time.\n", equal_error_step, equal_error_time / median(t2));
+        std::printf(
+            "\nAt equal error (RMSE against the reference within 5%% of exact's) the marcher needs "
+            "a %.4f mm step and %.2f× "
+            "the exact method's time.\n",
+            equal_error_step, equal_error_time / median(t2));
     else
         std::printf("\nNo step tried brings the marcher within 5%% of the exact method's RMSE.\n");
     return 0;

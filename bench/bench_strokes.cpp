@@ -5,15 +5,6 @@
 //
 // usage: isoink_bench_strokes [N] [REPS]            the pipeline at N³ (default 256)
 //        isoink_bench_strokes --mc FILE ISO [REPS]  marching cubes on FILE, JSON timings
-#include <tbb/parallel_for.h>
-
-#include <algorithm>
-#include <chrono>
-#include <cstdio>
-#include <cstring>
-#include <functional>
-#include <string>
-
 #include "render/render.h"
 #include "strokes/centres.h"
 #include "strokes/slab_bvh.h"
@@ -24,6 +15,15 @@
 #include "volume/kernels.h"
 #include "volume/load_volume.h"
 #include "volume/phantoms.h"
+
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <functional>
+#include <string>
 
 using namespace isoink;
 
@@ -76,7 +76,8 @@ int main(int argc, char** argv) {
         std::vector<vec3> centres;
         std::vector<Curvature> curv;
         t_mc.push_back(seconds([&] { mesh = marching_cubes(dose, bd, 30.0); }));
-        t_centres.push_back(seconds([&] { centres = select_centres(triangle_centres(mesh), 3.5, 1); }));
+        t_centres.push_back(
+            seconds([&] { centres = select_centres(triangle_centres(mesh), 3.5, 1); }));
         t_curv.push_back(seconds([&] {
             const FieldProbe probe(dose, Kernel::bspline3);
             curv.resize(centres.size());
@@ -94,7 +95,10 @@ int main(int argc, char** argv) {
         strokes = slabs->size();
     }
     const double total = median(t_mc) + median(t_centres) + median(t_curv) + median(t_bvh);
-    std::printf("## Stroke pipeline: dose phantom %d³, 30 Gy isodose, spacing 3.5 mm (2 threads, median of %d)\n\n", n, reps);
+    std::printf(
+        "## Stroke pipeline: dose phantom %d³, 30 Gy isodose, spacing 3.5 mm (2 threads, median of "
+        "%d)\n\n",
+        n, reps);
     std::printf("| stage | ms |\n|---|---|\n");
     std::printf("| marching_cubes (%zu triangles) | %.1f |\n", triangles, 1e3 * median(t_mc));
     std::printf("| centres (%zu strokes) | %.1f |\n", strokes, 1e3 * median(t_centres));
@@ -122,7 +126,8 @@ int main(int argc, char** argv) {
         layers[0].texture = &texture;
         stroked.push_back(seconds([&] { render(layers, cam, ShadingParams{}, settings, f); }));
     }
-    std::printf("Render at 1024², 1 sample: plain transparent %.1f ms, with strokes %.1f ms (%.2f×).\n",
-                1e3 * median(plain), 1e3 * median(stroked), median(stroked) / median(plain));
+    std::printf(
+        "Render at 1024², 1 sample: plain transparent %.1f ms, with strokes %.1f ms (%.2f×).\n",
+        1e3 * median(plain), 1e3 * median(stroked), median(stroked) / median(plain));
     return 0;
 }

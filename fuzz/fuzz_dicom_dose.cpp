@@ -1,10 +1,10 @@
 // RT Dose through DCMTK and isoink's checks (frames, offsets, scaling, geometry).
-#include <cstdint>
-
 #include "core/error.h"
 #include "fuzz_input.h"
 #include "volume/dicom_rt.h"
 #include "volume/volume_stats.h"
+
+#include <cstdint>
 
 using namespace isoink;
 

@@ -1,10 +1,10 @@
 // RT Structure Sets: the reader, then every ROI sampled as a signed-distance field on a small
 // grid (the polygon rasterisation and the interpolation between planes see the fuzzed points).
-#include <cstdint>
-
 #include "core/error.h"
 #include "fuzz_input.h"
 #include "volume/dicom_rt.h"
+
+#include <cstdint>
 
 using namespace isoink;
 

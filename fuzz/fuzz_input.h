@@ -3,18 +3,19 @@
 // crash, a sanitizer report, another exception, a hang) is a finding.
 #pragma once
 
+#include "core/memory.h"
+
 #include <unistd.h>
 
 #include <cstdint>
 #include <cstdio>
 #include <string>
 
-#include "core/memory.h"
-
 namespace isoink::fuzz {
 
 // Writes the input to /dev/shm (or TMPDIR) as isoink_fuzz_<pid><suffix> and returns the path.
-inline std::string write_input(const std::uint8_t* data, std::size_t size, const std::string& suffix) {
+inline std::string write_input(const std::uint8_t* data, std::size_t size,
+                               const std::string& suffix) {
     const char* tmp = std::getenv("TMPDIR");
     const std::string dir = access("/dev/shm", W_OK) == 0 ? "/dev/shm" : (tmp ? tmp : "/tmp");
     const std::string path = dir + "/isoink_fuzz_" + std::to_string(getpid()) + suffix;

@@ -1,24 +1,26 @@
 // The scene parser: any JSON document either parses into a scene or is refused with an
 // InputError naming its path; a parsed scene's frames and camera resolve without trouble.
-#include <cstdint>
-#include <string>
-
 #include "app/scene.h"
 #include "core/error.h"
 #include "fuzz_input.h"
+
+#include <cstdint>
+#include <string>
 
 using namespace isoink;
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
     fuzz::limit_memory();
     try {
-        const json doc = parse_scene_text(std::string(reinterpret_cast<const char*>(data), size), "fuzz.json");
+        const json doc =
+            parse_scene_text(std::string(reinterpret_cast<const char*>(data), size), "fuzz.json");
         const Scene s = parse_scene(doc, "fuzz.json", "/base");
         const int frames = std::min(s.animation.frames, 4);
         for (int f = 0; f < frames; ++f) (void)scene_at_frame(s, f);
         Box b{vec3(-10.0), vec3(10.0)};
         try {
-            const CameraSpec spec = resolve_camera(s.camera, b, double(s.image.width) / s.image.height);
+            const CameraSpec spec =
+                resolve_camera(s.camera, b, double(s.image.width) / s.image.height);
             (void)Camera(spec, s.image.width, s.image.height);
         } catch (const InputError&) {
         }

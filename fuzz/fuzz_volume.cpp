@@ -1,11 +1,11 @@
 // One volume reader per binary (ISOINK_FUZZ_FORMAT_*): NRRD (Teem), MetaImage, NIfTI-1
 // (nifticlib), or headerless raw, whose layout the input's first 8 bytes choose.
-#include <cstdint>
-
 #include "core/error.h"
 #include "fuzz_input.h"
 #include "volume/load_volume.h"
 #include "volume/volume_stats.h"
+
+#include <cstdint>
 
 using namespace isoink;
 
@@ -23,8 +23,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         LoadOptions o;
         RawLayout r;
         r.dims = ivec3(1 + data[0] % 40, 1 + data[1] % 40, 1 + data[2] % 40);
-        const SampleType types[] = {SampleType::uint8, SampleType::int8, SampleType::uint16, SampleType::int16,
-                                    SampleType::uint32, SampleType::int32, SampleType::float32, SampleType::float64};
+        const SampleType types[] = {SampleType::uint8,   SampleType::int8,   SampleType::uint16,
+                                    SampleType::int16,   SampleType::uint32, SampleType::int32,
+                                    SampleType::float32, SampleType::float64};
         r.type = types[data[3] % 8];
         r.big_endian = data[4] & 1;
         r.header_bytes = data[5] % 16;

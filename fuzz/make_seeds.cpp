@@ -4,6 +4,9 @@
 // copied beside these by fuzz/run.sh.
 //
 // usage: fuzz_make_seeds DIR [RTDOSE.dcm]
+#include "volume/load_volume.h"
+#include "volume/phantoms.h"
+
 #include <dcmtk/dcmdata/dctk.h>
 #include <nifti1_io.h>
 
@@ -11,9 +14,6 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
-
-#include "volume/load_volume.h"
-#include "volume/phantoms.h"
 
 using namespace isoink;
 namespace fs = std::filesystem;
@@ -28,26 +28,32 @@ void nrrd_seeds(const std::string& dir) {
     const Volume sphere = make_phantom("sphere", {{"size", 6}, {"extent_mm", 6}, {"radius_mm", 2}});
     write_nrrd(sphere, dir + "/sphere_gz.nrrd");
     write_nrrd(sphere, dir + "/sphere_raw_be.nrrd", NrrdWriteOptions{false, true});
-    const SampleType types[] = {SampleType::uint8, SampleType::int16, SampleType::uint16, SampleType::float64};
+    const SampleType types[] = {SampleType::uint8, SampleType::int16, SampleType::uint16,
+                                SampleType::float64};
     for (SampleType t : types) {
         Grid g;
         g.dims = ivec3(3, 2, 2);
         g.spacing = vec3(1.0, 2.0, 3.0);
         Volume v(g, t);
         std::memset(v.samples<unsigned char>(), 7, v.byte_count());
-        write_nrrd(v, dir + "/tiny_" + std::to_string(int(t)) + ".nrrd", NrrdWriteOptions{false, false});
+        write_nrrd(v, dir + "/tiny_" + std::to_string(int(t)) + ".nrrd",
+                   NrrdWriteOptions{false, false});
     }
 }
 
 void metaimage_seeds(const std::string& dir) {
     std::string data(27, '\0');
     for (int i = 0; i < 27; ++i) data[std::size_t(i)] = char(i * 9);
-    write_file(dir + "/cube.mha", "ObjectType = Image\nNDims = 3\nBinaryData = True\nBinaryDataByteOrderMSB = False\n"
-                                  "TransformMatrix = 1 0 0 0 1 0 0 0 1\nOffset = -1 -1 -1\nElementSpacing = 1 1 2\n"
-                                  "DimSize = 3 3 3\nElementType = MET_UCHAR\nElementDataFile = LOCAL\n" + data);
+    write_file(dir + "/cube.mha",
+               "ObjectType = Image\nNDims = 3\nBinaryData = True\nBinaryDataByteOrderMSB = False\n"
+               "TransformMatrix = 1 0 0 0 1 0 0 0 1\nOffset = -1 -1 -1\nElementSpacing = 1 1 2\n"
+               "DimSize = 3 3 3\nElementType = MET_UCHAR\nElementDataFile = LOCAL\n" +
+                   data);
     std::string shorts(16, '\0');
-    write_file(dir + "/be_short.mha", "ObjectType = Image\nNDims = 3\nBinaryData = True\nBinaryDataByteOrderMSB = True\n"
-                                      "DimSize = 2 2 2\nElementType = MET_SHORT\nElementDataFile = LOCAL\n" + shorts);
+    write_file(dir + "/be_short.mha",
+               "ObjectType = Image\nNDims = 3\nBinaryData = True\nBinaryDataByteOrderMSB = True\n"
+               "DimSize = 2 2 2\nElementType = MET_SHORT\nElementDataFile = LOCAL\n" +
+                   shorts);
 }
 
 void nifti_seeds(const std::string& dir) {
@@ -102,7 +108,8 @@ int main(int argc, char** argv) {
         return 2;
     }
     const std::string root = argv[1];
-    for (const char* t : {"nrrd", "metaimage", "nifti", "raw", "dicom_dose", "dicom_structure", "scene"})
+    for (const char* t :
+         {"nrrd", "metaimage", "nifti", "raw", "dicom_dose", "dicom_structure", "scene"})
         fs::create_directories(root + "/" + t);
     nrrd_seeds(root + "/nrrd");
     metaimage_seeds(root + "/metaimage");

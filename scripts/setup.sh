@@ -5,7 +5,7 @@ packages=(
     cmake g++ make pkg-config
     libembree-dev libopenimageio-dev openimageio-tools libopenexr-dev libimath-dev libglm-dev
     libteem-dev teem-apps libniftiio-dev libnifti2-dev libznz-dev zlib1g-dev libtbb-dev
-    nlohmann-json3-dev libcli11-dev libgtest-dev libgmock-dev libbenchmark-dev fonts-dejavu-core libdcmtk-dev libcairo2-dev
+    nlohmann-json3-dev libcli11-dev clang-format libgtest-dev libgmock-dev libbenchmark-dev fonts-dejavu-core libdcmtk-dev libcairo2-dev
 )
 # `setup.sh --bench` adds what the side-by-side benchmarks need (VTK under a virtual display).
 if [ "${1:-}" = "--bench" ]; then

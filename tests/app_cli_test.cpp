@@ -1,14 +1,14 @@
 // The command line end to end: exit codes, messages, no output left by a failed run, --help.
-#include <gtest/gtest.h>
+#include "test_util.h"
+
 #include <OpenImageIO/imageio.h>
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include <filesystem>
-#include <map>
 #include <fstream>
-#include <nlohmann/json.hpp>
+#include <map>
 #include <sstream>
-
-#include "test_util.h"
 
 namespace isoink {
 namespace {
@@ -40,12 +40,15 @@ TEST(Cli, PhantomInfoAndQuickLookRender) {
     ASSERT_EQ(r.exit_code, 0) << r.err;
     EXPECT_NE(r.out.find("40 x 40 x 40"), std::string::npos) << r.out;
     EXPECT_NE(r.out.find("float32"), std::string::npos);
-    r = test::run_isoink("render --volume " + dir + "/dose.nrrd --iso 30 --iso 57 --set image.width=48 "
-                         "--set image.height=40 -o " + dir + "/q.png --report " + dir + "/q.json");
+    r = test::run_isoink("render --volume " + dir +
+                         "/dose.nrrd --iso 30 --iso 57 --set image.width=48 "
+                         "--set image.height=40 -o " +
+                         dir + "/q.png --report " + dir + "/q.json");
     ASSERT_EQ(r.exit_code, 0) << r.err;
     EXPECT_TRUE(fs::exists(dir + "/q.png"));
     EXPECT_TRUE(fs::exists(dir + "/q.json"));
-    r = test::run_isoink("render --volume " + dir + "/dose.nrrd --iso 30 --set image.width=16 -o " + dir + "/q.exr");
+    r = test::run_isoink("render --volume " + dir + "/dose.nrrd --iso 30 --set image.width=16 -o " +
+                         dir + "/q.exr");
     ASSERT_EQ(r.exit_code, 0) << r.err;
     EXPECT_TRUE(fs::exists(dir + "/q.exr"));
 }
@@ -91,11 +94,14 @@ TEST(Cli, VectorOutputsHoldTheLinesAlone) {
         "surfaces": [{"volume": "s", "isovalue": 0, "opacity": 0.4}],
         "image": {"width": 80, "height": 60, "samples": 1})";
     test::write_text(dir + "/plain.json", scene + "}");
-    test::write_text(dir + "/lines.json", scene + R"(, "lines": {"style": {"hidden": {"omit": false, "dash_px": [3, 2]}}}})");
+    test::write_text(
+        dir + "/lines.json",
+        scene + R"(, "lines": {"style": {"hidden": {"omit": false, "dash_px": [3, 2]}}}})");
     auto r = test::run_isoink("render " + dir + "/plain.json -o " + dir + "/a.svg");
     EXPECT_EQ(r.exit_code, 1);
     EXPECT_NE(r.err.find("holds the lines alone"), std::string::npos) << r.err;
-    r = test::run_isoink("render " + dir + "/lines.json -o " + dir + "/b.svg --report " + dir + "/b.json");
+    r = test::run_isoink("render " + dir + "/lines.json -o " + dir + "/b.svg --report " + dir +
+                         "/b.json");
     ASSERT_EQ(r.exit_code, 0) << r.err;
     std::ifstream svg(dir + "/b.svg");
     std::stringstream ss;
@@ -109,7 +115,8 @@ TEST(Cli, VectorOutputsHoldTheLinesAlone) {
         s << f.rdbuf();
         return s.str();
     }();
-    EXPECT_NE(report.find("\"the output holds lines only\""), std::string::npos) << "no raycast for vector output";
+    EXPECT_NE(report.find("\"the output holds lines only\""), std::string::npos)
+        << "no raycast for vector output";
     r = test::run_isoink("render " + dir + "/lines.json -o " + dir + "/c.pdf");
     ASSERT_EQ(r.exit_code, 0) << r.err;
     EXPECT_GT(fs::file_size(dir + "/c.pdf"), 500u);
@@ -121,14 +128,17 @@ TEST(Cli, CompareLaysOutOneLabelledPanelPerTexture) {
         "surfaces": [{"volume": "s", "isovalue": 0, "opacity": 0.4,
                       "texture": {"type": "strokes", "spacing_mm": 3, "radius_mm": 1}}],
         "image": {"width": 64, "height": 48, "samples": 1}})");
-    auto r = test::run_isoink("compare " + dir + "/s.json --textures none,strokes,spots -o " + dir + "/m.png");
+    auto r = test::run_isoink("compare " + dir + "/s.json --textures none,strokes,spots -o " + dir +
+                              "/m.png");
     ASSERT_EQ(r.exit_code, 0) << r.err;
     auto in = OIIO::ImageInput::open(dir + "/m.png");
     ASSERT_TRUE(in);
-    // Three panels in a row, each with a label strip above it: wider than three images, taller than one.
+    // Three panels in a row, each with a label strip above it: wider than three images, taller than
+    // one.
     EXPECT_GT(in->spec().width, 3 * 64);
     EXPECT_GT(in->spec().height, 48);
-    r = test::run_isoink("compare " + dir + "/s.json --textures none,hatching -o " + dir + "/n.png");
+    r = test::run_isoink("compare " + dir + "/s.json --textures none,hatching -o " + dir +
+                         "/n.png");
     EXPECT_EQ(r.exit_code, 2);
     EXPECT_NE(r.err.find("unknown 'hatching'"), std::string::npos) << r.err;
     EXPECT_FALSE(fs::exists(dir + "/n.png"));
@@ -139,8 +149,10 @@ TEST(Cli, ProbeReportsTheTorusCurvaturesAndRejectsBadPoints) {
     ASSERT_EQ(test::run_isoink("phantom torus -o " + dir + "/t.nrrd").exit_code, 0);
     // Outer equator (R + r, 0, 0): k = 1/r and 1/(R + r); inner (0, R − r, 0): 1/r and −1/(R − r).
     test::write_text(dir + "/p.csv", "x,y,z\n25,0,0\n0,11,0\n");
-    const auto r = test::run_isoink("probe " + dir + "/t.nrrd --points " + dir + "/p.csv --kernel bspline3 "
-                                    "--quantities k1,k2 -o " + dir + "/out.csv");
+    const auto r = test::run_isoink("probe " + dir + "/t.nrrd --points " + dir +
+                                    "/p.csv --kernel bspline3 "
+                                    "--quantities k1,k2 -o " +
+                                    dir + "/out.csv");
     ASSERT_EQ(r.exit_code, 0) << r.err;
     std::ifstream in(dir + "/out.csv");
     std::string header, a, b;
@@ -160,17 +172,19 @@ TEST(Cli, ProbeReportsTheTorusCurvaturesAndRejectsBadPoints) {
     const auto bad = test::run_isoink("probe " + dir + "/t.nrrd --points " + dir + "/bad.csv");
     EXPECT_EQ(bad.exit_code, 1);
     EXPECT_NE(bad.err.find("bad.csv: line 2"), std::string::npos) << bad.err;
-    EXPECT_EQ(test::run_isoink("probe " + dir + "/t.nrrd --points " + dir + "/p.csv --kernel cubic").exit_code, 2);
+    EXPECT_EQ(test::run_isoink("probe " + dir + "/t.nrrd --points " + dir + "/p.csv --kernel cubic")
+                  .exit_code,
+              2);
 }
-
 
 TEST(Cli, StudyWritesTheErrorAgainstTimeTableAndPlot) {
     const std::string dir = test::scratch_dir("study");
     test::write_text(dir + "/s.json", R"({"volumes": {"s": {"phantom": "torus", "size": 32}},
         "surfaces": [{"volume": "s", "isovalue": 0, "opacity": 0.5}],
         "image": {"width": 48, "height": 48, "samples": 1}})");
-    const auto r = test::run_isoink("study " + dir + "/s.json --knob samples=1,4,16 --reference samples=64 --repeat 1 -o " +
-                                    dir + "/out");
+    const auto r = test::run_isoink(
+        "study " + dir + "/s.json --knob samples=1,4,16 --reference samples=64 --repeat 1 -o " +
+        dir + "/out");
     ASSERT_EQ(r.exit_code, 0) << r.err;
     std::ifstream csv(dir + "/out/study.csv");
     std::string header, line;
@@ -186,14 +200,16 @@ TEST(Cli, StudyWritesTheErrorAgainstTimeTableAndPlot) {
         EXPECT_GT(std::stod(seconds), 0.0) << line;
         errors.push_back(std::stod(rmse));
     }
-    ASSERT_EQ(errors.size(), 4u);  // three settings and the reference
+    ASSERT_EQ(errors.size(), 4u);     // three settings and the reference
     EXPECT_GT(errors[0], errors[1]);  // more samples, less aliasing against the 64-sample image
     EXPECT_GT(errors[1], errors[2]);
     EXPECT_EQ(errors[3], 0.0);
     EXPECT_TRUE(fs::exists(dir + "/out/study.md"));
     EXPECT_GT(fs::file_size(dir + "/out/study.png"), 1000u);
-    EXPECT_EQ(test::run_isoink("study " + dir + "/s.json --knob samples -o " + dir + "/x").exit_code, 2);
-    const auto bad = test::run_isoink("study " + dir + "/s.json --knob seeding=brute -o " + dir + "/x");
+    EXPECT_EQ(
+        test::run_isoink("study " + dir + "/s.json --knob samples -o " + dir + "/x").exit_code, 2);
+    const auto bad =
+        test::run_isoink("study " + dir + "/s.json --knob seeding=brute -o " + dir + "/x");
     EXPECT_EQ(bad.exit_code, 1);
     EXPECT_NE(bad.err.find("lines.seeding"), std::string::npos) << bad.err;
 }
@@ -225,7 +241,8 @@ TEST(Cli, StudyMeasuresLineRecallAndCurvatureError) {
         "surfaces": [{"volume": "s", "isovalue": 0, "opacity": 0.5, "texture": {"type": "strokes", "spacing_mm": 4}}],
         "image": {"width": 48, "height": 48, "samples": 1},
         "lines": {"suggestive": true, "style": {"hidden": {"omit": false, "dash_px": [2, 2]}}}})");
-    auto r = test::run_isoink("study " + dir + "/s.json --knob probes=0,1,400 --repeat 1 -o " + dir + "/probes");
+    auto r = test::run_isoink("study " + dir + "/s.json --knob probes=0,1,400 --repeat 1 -o " +
+                              dir + "/probes");
     ASSERT_EQ(r.exit_code, 0) << r.err;
     auto rows = read_csv(dir + "/probes/study.csv");
     ASSERT_EQ(rows.size(), 4u);
@@ -233,13 +250,16 @@ TEST(Cli, StudyMeasuresLineRecallAndCurvatureError) {
     EXPECT_EQ(std::stod(rows[2].at("recall")), 1.0);  // enough probes reach every loop of a torus
     for (const auto& row : rows) EXPECT_EQ(std::stod(row.at("precision")), 1.0);
     EXPECT_EQ(std::stod(rows[3].at("recall")), 1.0);  // the reference against itself
-    r = test::run_isoink("study " + dir + "/s.json --knob visibility_stride=16,4,1 --repeat 1 -o " + dir + "/stride");
+    r = test::run_isoink("study " + dir + "/s.json --knob visibility_stride=16,4,1 --repeat 1 -o " +
+                         dir + "/stride");
     ASSERT_EQ(r.exit_code, 0) << r.err;
     rows = read_csv(dir + "/stride/study.csv");
     ASSERT_EQ(rows.size(), 4u);
     EXPECT_EQ(std::stod(rows[2].at("mislabelled")), 0.0);  // stride 1 is the reference
     EXPECT_LT(std::stod(rows[0].at("mislabelled")), 0.05);
-    r = test::run_isoink("study " + dir + "/s.json --knob kernel=trilinear,bspline3 --repeat 1 -o " + dir + "/kernel");
+    r = test::run_isoink("study " + dir +
+                         "/s.json --knob kernel=trilinear,bspline3 --repeat 1 -o " + dir +
+                         "/kernel");
     ASSERT_EQ(r.exit_code, 0) << r.err;
     rows = read_csv(dir + "/kernel/study.csv");
     ASSERT_EQ(rows.size(), 3u);
@@ -250,7 +270,6 @@ TEST(Cli, StudyMeasuresLineRecallAndCurvatureError) {
     EXPECT_LT(std::stod(rows[1].at("e1_angle_deg")), 1e-9);
 }
 
-
 TEST(Cli, AnimationsWriteNumberedFramesAndReportRecallPerFrame) {
     const std::string dir = test::scratch_dir("anim");
     test::write_text(dir + "/anim.json", R"({"volumes": {"s": {"phantom": "torus", "size": 40}},
@@ -259,10 +278,12 @@ TEST(Cli, AnimationsWriteNumberedFramesAndReportRecallPerFrame) {
         "lines": {"suggestive": true, "recall": true},
         "animation": {"frames": 5, "camera": {"azimuth_deg": [0, 40]}, "surfaces": [{"isovalue": [-1, 1]}]},
         "output": "f_%02d.png"})");
-    auto r = test::run_isoink("render " + dir + "/anim.json --frames 1:3 --report " + dir + "/r.json");
+    auto r =
+        test::run_isoink("render " + dir + "/anim.json --frames 1:3 --report " + dir + "/r.json");
     ASSERT_EQ(r.exit_code, 0) << r.err;
     EXPECT_FALSE(fs::exists(dir + "/f_00.png"));
-    for (const char* f : {"/f_01.png", "/f_02.png", "/f_03.png"}) EXPECT_TRUE(fs::exists(dir + f)) << f;
+    for (const char* f : {"/f_01.png", "/f_02.png", "/f_03.png"})
+        EXPECT_TRUE(fs::exists(dir + f)) << f;
     EXPECT_FALSE(fs::exists(dir + "/f_04.png"));
     std::ifstream in(dir + "/r.json");
     const nlohmann::json report = nlohmann::json::parse(in);
@@ -272,7 +293,8 @@ TEST(Cli, AnimationsWriteNumberedFramesAndReportRecallPerFrame) {
         const auto& f = frames[i];
         EXPECT_EQ(f.at("index").get<int>(), int(i) + 1);
         const double recall = f.at("recall").get<double>();
-        EXPECT_GE(recall, i == 0 ? 1.0 : 0.9) << "frame " << i + 1;  // the first frame is brute force
+        EXPECT_GE(recall, i == 0 ? 1.0 : 0.9)
+            << "frame " << i + 1;  // the first frame is brute force
         EXPECT_LE(recall, 1.0);
         EXPECT_GT(f.at("reference_segments").get<int>(), 0);
         EXPECT_GE(f.at("reference_seconds").get<double>(), 0.0);

@@ -1,14 +1,14 @@
 // Scene files: every key checked, errors that name the JSON path, overrides, the skipped stages
 // the report lists.
-#include <gtest/gtest.h>
-
-#include <map>
-
 #include "app/render_pipeline.h"
 #include "app/scene.h"
 #include "app/scene_overrides.h"
 #include "core/error.h"
 #include "test_util.h"
+
+#include <gtest/gtest.h>
+
+#include <map>
 
 namespace isoink {
 namespace {
@@ -53,7 +53,8 @@ TEST(Scene, UnknownKeysAreRejectedWithTheirPath) {
     EXPECT_NE(m.find("color"), std::string::npos) << "lists the known keys: " << m;
     d = small_scene();
     d["camera"]["orbit"]["azimuth"] = 3;
-    EXPECT_NE(error_of(d).find("camera.orbit.azimuth: unknown key"), std::string::npos) << error_of(d);
+    EXPECT_NE(error_of(d).find("camera.orbit.azimuth: unknown key"), std::string::npos)
+        << error_of(d);
     d = small_scene();
     d["extra"] = 1;
     EXPECT_NE(error_of(d).find("extra: unknown key"), std::string::npos);
@@ -62,17 +63,20 @@ TEST(Scene, UnknownKeysAreRejectedWithTheirPath) {
 TEST(Scene, WrongTypesAndRangesNameThePathAndWhatWasExpected) {
     json d = small_scene();
     d["surfaces"][0]["isovalue"] = "high";
-    EXPECT_NE(error_of(d).find("surfaces[0].isovalue: expected a number, found a string \"high\""), std::string::npos)
+    EXPECT_NE(error_of(d).find("surfaces[0].isovalue: expected a number, found a string \"high\""),
+              std::string::npos)
         << error_of(d);
     d = small_scene();
     d["surfaces"][0]["opacity"] = 1.5;
-    EXPECT_NE(error_of(d).find("surfaces[0].opacity: expected a number in [0"), std::string::npos) << error_of(d);
+    EXPECT_NE(error_of(d).find("surfaces[0].opacity: expected a number in [0"), std::string::npos)
+        << error_of(d);
     d = small_scene();
     d["surfaces"][0]["volume"] = "dose";
     EXPECT_NE(error_of(d).find("the name of a volume"), std::string::npos) << error_of(d);
     d = small_scene();
     d["image"]["width"] = 0;
-    EXPECT_NE(error_of(d).find("image.width: expected an integer in [1, 32768]"), std::string::npos) << error_of(d);
+    EXPECT_NE(error_of(d).find("image.width: expected an integer in [1, 32768]"), std::string::npos)
+        << error_of(d);
     d = small_scene();
     d["volumes"]["s"]["radius"] = 3;  // a phantom parameter that does not exist
     Scene s = parse_scene(d, "scene.json", "");
@@ -81,7 +85,8 @@ TEST(Scene, WrongTypesAndRangesNameThePathAndWhatWasExpected) {
         render_scene(s, report);
         FAIL();
     } catch (const InputError& e) {
-        EXPECT_NE(std::string(e.what()).find("unknown parameter 'radius'"), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find("unknown parameter 'radius'"), std::string::npos)
+            << e.what();
     }
 }
 
@@ -94,7 +99,9 @@ TEST(Scene, MissingVolumeFileNamesIt) {
         render_scene(s, report);
         FAIL();
     } catch (const InputError& e) {
-        EXPECT_NE(std::string(e.what()).find("/tmp/nowhere/nope.nrrd: no such file"), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find("/tmp/nowhere/nope.nrrd: no such file"),
+                  std::string::npos)
+            << e.what();
     }
 }
 
@@ -119,7 +126,8 @@ TEST(Scene, ReportListsSkippedStagesAndSettings) {
     const Film film = render_scene(s, report);
     EXPECT_TRUE(test::film_is_finite(film));
     const json j = report.to_json();
-    for (const char* stage : {"marching_cubes", "curvature", "centres", "bvh", "lines", "visibility"}) {  // untextured
+    for (const char* stage :
+         {"marching_cubes", "curvature", "centres", "bvh", "lines", "visibility"}) {  // untextured
         bool skipped = false;
         EXPECT_TRUE(report.has_stage(stage, &skipped)) << stage;
         EXPECT_TRUE(skipped) << stage;
@@ -143,18 +151,23 @@ std::map<std::string, json> stages_of(const Report& report) {
 
 TEST(Scene, AContourSceneRunsNoMeshCurvatureOrBvhAndAStrokeSceneRunsAll) {
     json d = small_scene();
-    d["surfaces"][0]["texture"] = {{"type", "contours"}, {"contour_spacing_mm", 2.0}, {"contour_width_mm", 0.5}, {"contour_axes", "xz"}};
+    d["surfaces"][0]["texture"] = {{"type", "contours"},
+                                   {"contour_spacing_mm", 2.0},
+                                   {"contour_width_mm", 0.5},
+                                   {"contour_axes", "xz"}};
     Report contours;
     render_scene(parse_scene(d, "scene.json", ""), contours);
     auto st = stages_of(contours);
-    for (const char* s : {"marching_cubes", "curvature", "centres", "bvh"}) EXPECT_TRUE(st[s]["skipped"].get<bool>()) << s;
+    for (const char* s : {"marching_cubes", "curvature", "centres", "bvh"})
+        EXPECT_TRUE(st[s]["skipped"].get<bool>()) << s;
     EXPECT_GT(st["raycast"]["texture_covered"].get<double>(), 0.0);
 
     d["surfaces"][0]["texture"] = {{"type", "strokes"}, {"spacing_mm", 2.0}, {"length_mm", 4.0}};
     Report strokes;
     render_scene(parse_scene(d, "scene.json", ""), strokes);
     st = stages_of(strokes);
-    for (const char* s : {"marching_cubes", "curvature", "centres", "bvh"}) EXPECT_FALSE(st[s]["skipped"].get<bool>()) << s;
+    for (const char* s : {"marching_cubes", "curvature", "centres", "bvh"})
+        EXPECT_FALSE(st[s]["skipped"].get<bool>()) << s;
     EXPECT_GT(st["marching_cubes"]["triangles"].get<double>(), 100.0);
     EXPECT_GT(st["bvh"]["strokes"].get<double>(), 50.0);
     EXPECT_EQ(st["bvh"]["strokes"], st["centres"]["centres"]);
@@ -179,15 +192,17 @@ TEST(Scene, AContourSceneRunsNoMeshCurvatureOrBvhAndAStrokeSceneRunsAll) {
 TEST(Scene, TextureKeysAreChecked) {
     json d = small_scene();
     d["surfaces"][0]["texture"] = {{"type", "contours"}, {"lenght_mm", 3}};
-    EXPECT_NE(error_of(d).find("surfaces[0].texture.lenght_mm: unknown key"), std::string::npos) << error_of(d);
+    EXPECT_NE(error_of(d).find("surfaces[0].texture.lenght_mm: unknown key"), std::string::npos)
+        << error_of(d);
     d["surfaces"][0]["texture"] = {{"type", "contours"}, {"contour_axes", "xw"}};
     EXPECT_NE(error_of(d).find("letters from xyz"), std::string::npos) << error_of(d);
     d["surfaces"][0]["texture"] = {{"type", "hatching"}};
-    EXPECT_NE(error_of(d).find("one of none, strokes, random_strokes, spots, contours"), std::string::npos);
+    EXPECT_NE(error_of(d).find("one of none, strokes, random_strokes, spots, contours"),
+              std::string::npos);
     d["surfaces"][0]["texture"] = {{"type", "strokes"}, {"kernel", "cubic"}};
-    EXPECT_NE(error_of(d).find("texture.kernel: expected trilinear, catmull-rom or bspline3"), std::string::npos);
+    EXPECT_NE(error_of(d).find("texture.kernel: expected trilinear, catmull-rom or bspline3"),
+              std::string::npos);
 }
-
 
 TEST(Animation, FrameNamesFillTheFirstNumberField) {
     EXPECT_EQ(frame_output("out/frame_%04d.png", 7), "out/frame_0007.png");
@@ -202,7 +217,8 @@ TEST(Animation, FrameNamesFillTheFirstNumberField) {
 TEST(Animation, FramesInterpolateTheOrbitAndTheIsovalues) {
     json doc = small_scene();
     doc["output"] = "out/f_%03d.png";
-    doc["animation"] = json::parse(R"({"frames": 4, "camera": {"azimuth_deg": [0, 90], "distance_mm": [100, 130]},
+    doc["animation"] =
+        json::parse(R"({"frames": 4, "camera": {"azimuth_deg": [0, 90], "distance_mm": [100, 130]},
                                        "surfaces": [{"isovalue": [-1, 2]}]})");
     const Scene s = parse_scene(doc, "scene.json", "/base");
     ASSERT_EQ(s.animation.frames, 4);
@@ -219,14 +235,19 @@ TEST(Animation, FramesInterpolateTheOrbitAndTheIsovalues) {
 TEST(Animation, BadKeysNameTheirPath) {
     json doc = small_scene();
     doc["animation"] = {{"frames", 3}};
-    EXPECT_NE(error_of(doc).find("output: expected a name with the frame number"), std::string::npos) << error_of(doc);
+    EXPECT_NE(error_of(doc).find("output: expected a name with the frame number"),
+              std::string::npos)
+        << error_of(doc);
     doc["output"] = "f_%d.png";
     doc["animation"] = json::parse(R"({"frames": 3, "camera": {"azimuth_deg": [0]}})");
-    EXPECT_NE(error_of(doc).find("animation.camera.azimuth_deg"), std::string::npos) << error_of(doc);
+    EXPECT_NE(error_of(doc).find("animation.camera.azimuth_deg"), std::string::npos)
+        << error_of(doc);
     doc["animation"] = json::parse(R"({"frames": 3, "surfaces": [{}, {}, {}]})");
     EXPECT_NE(error_of(doc).find("animation.surfaces"), std::string::npos) << error_of(doc);
-    doc["animation"] = json::parse(R"({"frames": 3, "surfaces": [{"isovalue": [0, 1], "isovalue_percent": [1, 2]}]})");
-    EXPECT_NE(error_of(doc).find("either isovalue or isovalue_percent"), std::string::npos) << error_of(doc);
+    doc["animation"] = json::parse(
+        R"({"frames": 3, "surfaces": [{"isovalue": [0, 1], "isovalue_percent": [1, 2]}]})");
+    EXPECT_NE(error_of(doc).find("either isovalue or isovalue_percent"), std::string::npos)
+        << error_of(doc);
     doc["animation"] = json::parse(R"({"frames": 3, "spin": true})");
     EXPECT_NE(error_of(doc).find("spin"), std::string::npos) << error_of(doc);
 }
@@ -244,12 +265,14 @@ TEST(LineRules, ParseCheckAndResolve) {
     EXPECT_EQ(*s.lines.style.rules[0].type, LineType::suggestive);
     EXPECT_FALSE(s.lines.style.rules[2].side_positive);
     ASSERT_EQ(s.lines.style.planes.size(), 1u);
-    doc["lines"] = json::parse(R"({"style": {"rules": [{"when": {"side": {"plane": 0, "side": "negative"}}}]}})");
+    doc["lines"] = json::parse(
+        R"({"style": {"rules": [{"when": {"side": {"plane": 0, "side": "negative"}}}]}})");
     EXPECT_NE(error_of(doc).find("there are none"), std::string::npos) << error_of(doc);
     doc["lines"] = json::parse(R"({"style": {"rules": [{"when": {"kind": "contour"}}]}})");
     EXPECT_NE(error_of(doc).find("lines.style.rules[0].when"), std::string::npos) << error_of(doc);
     doc["lines"] = json::parse(R"({"style": {"rules": [{"when": {"type": "ridge"}}]}})");
-    EXPECT_NE(error_of(doc).find("\"contour\", \"suggestive\" or \"plane\""), std::string::npos) << error_of(doc);
+    EXPECT_NE(error_of(doc).find("\"contour\", \"suggestive\" or \"plane\""), std::string::npos)
+        << error_of(doc);
     doc["lines"] = json::parse(R"({"seeding": "psychic"})");
     EXPECT_NE(error_of(doc).find("lines.seeding"), std::string::npos) << error_of(doc);
 }

@@ -1,7 +1,9 @@
 // Outputs are written to a temporary file and renamed: a render killed while it writes leaves the
 // previous image (byte for byte) or, when there was none, no image, never a partial file.
-#include <gtest/gtest.h>
+#include "test_util.h"
+
 #include <fcntl.h>
+#include <gtest/gtest.h>
 #include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
@@ -12,8 +14,6 @@
 #include <fstream>
 #include <sstream>
 #include <thread>
-
-#include "test_util.h"
 
 extern char** environ;
 
@@ -38,8 +38,8 @@ bool temp_file_in(const std::string& dir) {
 // Starts isoink with the arguments, waits until its temporary output appears (it is writing the
 // image), waits `extra` more, kills it with SIGKILL and reaps it. True when it was killed while
 // still running; `mid_write` tells whether the temporary file was there when it died.
-bool kill_while_writing(const std::vector<std::string>& args, const std::string& dir, std::chrono::milliseconds extra,
-                        bool& mid_write) {
+bool kill_while_writing(const std::vector<std::string>& args, const std::string& dir,
+                        std::chrono::milliseconds extra, bool& mid_write) {
     std::vector<char*> argv;
     std::string bin = ISOINK_BINARY;
     argv.push_back(bin.data());
@@ -82,26 +82,32 @@ TEST(AtomicOutput, AKilledRenderLeavesTheOldImageOrNone) {
     // Each run is killed once its temporary file appears, at a few delays into the write.
     for (int i = 0; i < 4; ++i) {
         for (const bool with_old : {true, false}) {
-            if (with_old) std::ofstream(out, std::ios::binary) << old;
-            else fs::remove(out);
+            if (with_old)
+                std::ofstream(out, std::ios::binary) << old;
+            else
+                fs::remove(out);
             bool writing = false;
-            if (!kill_while_writing({"render", dir + "/big.json", "-q", "-o", out}, dir, std::chrono::milliseconds(5 * i),
-                                    writing))
+            if (!kill_while_writing({"render", dir + "/big.json", "-q", "-o", out}, dir,
+                                    std::chrono::milliseconds(5 * i), writing))
                 continue;
             ++killed;
             mid_write += writing;
             if (with_old) {
-                ASSERT_TRUE(fs::exists(out)) << "killed " << 5 * i << " ms into the write: the old image is gone";
-                EXPECT_EQ(read_all(out), old) << "killed " << 5 * i << " ms into the write: the image changed";
+                ASSERT_TRUE(fs::exists(out))
+                    << "killed " << 5 * i << " ms into the write: the old image is gone";
+                EXPECT_EQ(read_all(out), old)
+                    << "killed " << 5 * i << " ms into the write: the image changed";
             } else {
-                EXPECT_FALSE(fs::exists(out)) << "killed " << 5 * i << " ms into the write: an image appeared";
+                EXPECT_FALSE(fs::exists(out))
+                    << "killed " << 5 * i << " ms into the write: an image appeared";
             }
             for (const auto& e : fs::directory_iterator(dir))
                 if (e.path().filename().string().rfind(".out.tmp-", 0) == 0) fs::remove(e.path());
         }
     }
     EXPECT_GE(killed, 4);
-    EXPECT_GT(mid_write, 0) << "no kill landed while the output was being written; the test proved nothing";
+    EXPECT_GT(mid_write, 0)
+        << "no kill landed while the output was being written; the test proved nothing";
     std::printf("killed %d runs, %d of them while writing\n", killed, mid_write);
 }
 

@@ -1,7 +1,7 @@
-#include <gtest/gtest.h>
-
 #include "core/camera.h"
 #include "core/error.h"
+
+#include <gtest/gtest.h>
 
 namespace isoink {
 

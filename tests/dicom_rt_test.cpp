@@ -2,23 +2,23 @@
 // transfer syntax, dose at the PTV in the range the plan was made for, structure fields whose
 // slices have the polygons' areas and whose surface passes through the contour points, and the
 // errors bad input gives.
-#include <gtest/gtest.h>
-
-#include <dcmtk/config/osconfig.h>
-#include <dcmtk/dcmdata/dcdeftag.h>
-#include <dcmtk/dcmdata/dcfilefo.h>
-
-#include <cstring>
-#include <filesystem>
-#include <fstream>
+#include "volume/dicom_rt.h"
 
 #include "app/render_pipeline.h"
 #include "app/scene.h"
 #include "core/error.h"
 #include "test_util.h"
-#include "volume/dicom_rt.h"
 #include "volume/load_volume.h"
 #include "volume/voxel_view.h"
+
+#include <dcmtk/config/osconfig.h>
+#include <dcmtk/dcmdata/dcdeftag.h>
+#include <dcmtk/dcmdata/dcfilefo.h>
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <filesystem>
+#include <fstream>
 
 namespace isoink {
 namespace {
@@ -59,8 +59,8 @@ TEST(DicomRt, DoseIsIdenticalInEveryTransferSyntax) {
     EXPECT_NEAR(info.scaling, 0.0012773415, 1e-12);
     EXPECT_NEAR(ref.grid().origin.x, -224.528, 1e-9);
     EXPECT_NEAR(ref.grid().spacing.z, 3.0, 1e-9);
-    for (const char* v : {"Dose_deflated.dcm", "Dose_explicit_big_endian.dcm", "Dose_explicit_little_endian.dcm",
-                          "Dose_rle.dcm"}) {
+    for (const char* v : {"Dose_deflated.dcm", "Dose_explicit_big_endian.dcm",
+                          "Dose_explicit_little_endian.dcm", "Dose_rle.dcm"}) {
         SCOPED_TRACE(v);
         DoseInfo i;
         const Volume d = read_rt_dose(mcsquare(data) + "variants/" + v, &i);
@@ -78,22 +78,28 @@ TEST(DicomRt, DoseAtEachPlansTargetIsWhatThePlanAimedFor) {
     // Proton prostate, 76 Gy prescribed: the SOURCE check found 67.2 … 83.0 Gy (mean 76.8) at the
     // PTV contour points with nearest-voxel sampling.
     const Volume dose = read_rt_dose(mcsquare(data) + "Dose.dcm");
-    const Range a = dose_at_contours(dose, read_structure_set(mcsquare(data) + "RTstructs.dcm").find("PTV"));
+    const Range a =
+        dose_at_contours(dose, read_structure_set(mcsquare(data) + "RTstructs.dcm").find("PTV"));
     EXPECT_GT(a.lo, 0.85 * 76);
     EXPECT_NEAR(a.mean, 76.0, 0.05 * 76);
     EXPECT_EQ(read_prescription_gy(mcsquare(data) + "Plan.dcm").value_or(0), 76.0);
     // Photon prostate (dose as SlicerRT's NRRD), 46 Gy: 44.4 … 46.3 Gy at the PTV.
     const std::string ecl = data + "/rt_slicerrt_eclipse_prostate/";
     const Volume d2 = load_volume(ecl + "EclipseProstate_Dose.nrrd");
-    const Range b = dose_at_contours(d2, read_structure_set(ecl + "RS.1.2.246.352.71.4.2088656855.2404649.20110920153449.dcm").find("PTV"));
+    const Range b = dose_at_contours(
+        d2, read_structure_set(ecl + "RS.1.2.246.352.71.4.2088656855.2404649.20110920153449.dcm")
+                .find("PTV"));
     EXPECT_GT(b.lo, 0.9 * 46);
     EXPECT_NEAR(b.mean, 46.0, 0.03 * 46);
     // Proton water phantom, 2 Gy (EFFECTIVE): 1.54 … 2.09 Gy on the slope PTV.
     const std::string aptg = data + "/rt_aptg_proton_waterphantom/";
     DoseInfo info;
-    const Volume d3 = read_rt_dose(aptg + "RD1.2.752.243.1.1.20250523160113556.3000.73252.dcm", &info);
+    const Volume d3 =
+        read_rt_dose(aptg + "RD1.2.752.243.1.1.20250523160113556.3000.73252.dcm", &info);
     EXPECT_EQ(info.type, "EFFECTIVE");
-    const Range c = dose_at_contours(d3, read_structure_set(aptg + "RS1.2.752.243.1.1.20250522124652761.2000.43711.dcm").find("Slope101004"));
+    const Range c = dose_at_contours(
+        d3, read_structure_set(aptg + "RS1.2.752.243.1.1.20250522124652761.2000.43711.dcm")
+                .find("Slope101004"));
     EXPECT_NEAR(c.mean, 2.0, 0.05 * 2);
     EXPECT_GT(c.lo, 0.7 * 2);
 }
@@ -104,7 +110,9 @@ TEST(DicomRt, InfoPrintsTheStoredRangeTimesTheScaling) {
     const auto r = test::run_isoink("info " + mcsquare(data) + "Dose.dcm");
     ASSERT_EQ(r.exit_code, 0) << r.err;
     // 65535 × 0.0012773415 = 83.7106 Gy.
-    EXPECT_NE(r.out.find("range      0 .. 83.7106 Gy (stored 0 .. 65535 × scaling)"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("range      0 .. 83.7106 Gy (stored 0 .. 65535 × scaling)"),
+              std::string::npos)
+        << r.out;
     const auto s = test::run_isoink("info " + mcsquare(data) + "RTstructs.dcm");
     ASSERT_EQ(s.exit_code, 0) << s.err;
     EXPECT_NE(s.out.find("PTV"), std::string::npos);
@@ -140,8 +148,9 @@ TEST(DicomRt, StructureSlicesHaveThePolygonsAreas) {
     Grid g;
     g.spacing = vec3(0.5, 0.5, 2.0);
     g.origin = vec3(box.lo.x - 3, box.lo.y - 3, box.lo.z);
-    g.dims = ivec3(int((box.hi.x - box.lo.x + 6) / 0.5) + 1, int((box.hi.y - box.lo.y + 6) / 0.5) + 1,
-                   int(std::round((box.hi.z - box.lo.z) / 2.0)) + 1);
+    g.dims =
+        ivec3(int((box.hi.x - box.lo.x + 6) / 0.5) + 1, int((box.hi.y - box.lo.y + 6) / 0.5) + 1,
+              int(std::round((box.hi.z - box.lo.z) / 2.0)) + 1);
     const Volume f = structure_field(ptv, g, 1, "RTstructs.dcm");
     double worst = 0;
     for (int k = 0; k < g.dims.z; ++k) {
@@ -197,17 +206,23 @@ TEST(DicomRt, BadInputGivesClearErrors) {
         }
         return std::string();
     };
-    EXPECT_NE(message([&] { read_rt_dose(mcsquare(data) + "CT/CT_1.dcm"); }).find("is a CT object; expected RTDOSE"),
+    EXPECT_NE(message([&] {
+                  read_rt_dose(mcsquare(data) + "CT/CT_1.dcm");
+              }).find("is a CT object; expected RTDOSE"),
               std::string::npos);
-    EXPECT_NE(message([&] { read_structure_set(mcsquare(data) + "RTstructs.dcm").find("GTV"); })
-                  .find("no ROI named 'GTV'; the structure set has: BODY, Prostate, Rectum, Bladder, PTV"),
-              std::string::npos);
+    EXPECT_NE(
+        message([&] {
+            read_structure_set(mcsquare(data) + "RTstructs.dcm").find("GTV");
+        }).find("no ROI named 'GTV'; the structure set has: BODY, Prostate, Rectum, Bladder, PTV"),
+        std::string::npos);
     // The dose without its Dose Grid Scaling.
     DcmFileFormat ff;
     ASSERT_TRUE(ff.loadFile((mcsquare(data) + "Dose.dcm").c_str()).good());
     ff.getDataset()->findAndDeleteElement(DCM_DoseGridScaling);
     ASSERT_TRUE(ff.saveFile((dir + "/noscale.dcm").c_str(), EXS_LittleEndianExplicit).good());
-    EXPECT_NE(message([&] { read_rt_dose(dir + "/noscale.dcm"); }).find("noscale.dcm: has no Dose Grid Scaling"),
+    EXPECT_NE(message([&] {
+                  read_rt_dose(dir + "/noscale.dcm");
+              }).find("noscale.dcm: has no Dose Grid Scaling"),
               std::string::npos);
     // Unevenly spaced frames are refused, not silently misplaced.
     DcmFileFormat uneven;
@@ -218,21 +233,30 @@ TEST(DicomRt, BadInputGivesClearErrors) {
     o.replace(o.find("\\3\\"), 3, "\\3.7\\");
     uneven.getDataset()->putAndInsertString(DCM_GridFrameOffsetVector, o.c_str());
     ASSERT_TRUE(uneven.saveFile((dir + "/uneven.dcm").c_str(), EXS_LittleEndianExplicit).good());
-    EXPECT_NE(message([&] { read_rt_dose(dir + "/uneven.dcm"); }).find("unevenly spaced"), std::string::npos)
+    EXPECT_NE(message([&] { read_rt_dose(dir + "/uneven.dcm"); }).find("unevenly spaced"),
+              std::string::npos)
         << message([&] { read_rt_dose(dir + "/uneven.dcm"); });
     // ROIs declared without contours, and POINT contours, are reported, not drawn.
-    const StructureSet ecl = read_structure_set(data + "/rt_slicerrt_eclipse_prostate/RS.1.2.246.352.71.4.2088656855.2404649.20110920153449.dcm");
+    const StructureSet ecl = read_structure_set(
+        data +
+        "/rt_slicerrt_eclipse_prostate/RS.1.2.246.352.71.4.2088656855.2404649.20110920153449.dcm");
     Grid g;
     g.dims = ivec3(8);
-    EXPECT_NE(message([&] { structure_field(ecl.find("CTV"), g, 1, "RS"); }).find("ROI 'CTV' has no closed planar contours"),
+    EXPECT_NE(message([&] {
+                  structure_field(ecl.find("CTV"), g, 1, "RS");
+              }).find("ROI 'CTV' has no closed planar contours"),
               std::string::npos);
-    const StructureSet aptg = read_structure_set(data + "/rt_aptg_proton_waterphantom/RS1.2.752.243.1.1.20250522124652761.2000.43711.dcm");
-    EXPECT_NE(message([&] { structure_field(aptg.find("LoPo"), g, 1, "RS"); }).find("only 1 point or open contours"),
+    const StructureSet aptg = read_structure_set(
+        data + "/rt_aptg_proton_waterphantom/RS1.2.752.243.1.1.20250522124652761.2000.43711.dcm");
+    EXPECT_NE(message([&] {
+                  structure_field(aptg.find("LoPo"), g, 1, "RS");
+              }).find("only 1 point or open contours"),
               std::string::npos);
     // Truncated in the pixel data.
     std::filesystem::copy_file(mcsquare(data) + "Dose.dcm", dir + "/short.dcm");
     std::filesystem::resize_file(dir + "/short.dcm", 400000);
-    EXPECT_NE(message([&] { read_rt_dose(dir + "/short.dcm"); }).find("short.dcm"), std::string::npos);
+    EXPECT_NE(message([&] { read_rt_dose(dir + "/short.dcm"); }).find("short.dcm"),
+              std::string::npos);
     // Through the command line: exit 1, one line.
     const auto r = test::run_isoink("info " + dir + "/short.dcm");
     EXPECT_EQ(r.exit_code, 1);
@@ -243,16 +267,19 @@ TEST(DicomRt, ProstatePlanSceneRendersTheIsodoseOverTheTarget) {
     const std::string data = test::shared_data_dir();
     ISOINK_REQUIRE_DATA(data);
     setenv("ISOINK_DATA", data.c_str(), 1);
-    const std::string scene_path = std::string(ISOINK_SOURCE_DIR) + "/data/scenes/prostate_plan.json";
+    const std::string scene_path =
+        std::string(ISOINK_SOURCE_DIR) + "/data/scenes/prostate_plan.json";
     json doc = read_scene_json(scene_path);
     doc["image"]["width"] = 96;
     doc["image"]["height"] = 96;
     doc["image"]["samples"] = 1;
     Report report;
-    const Film film = render_scene(parse_scene(doc, scene_path, std::string(ISOINK_SOURCE_DIR) + "/data/scenes"), report);
+    const Film film = render_scene(
+        parse_scene(doc, scene_path, std::string(ISOINK_SOURCE_DIR) + "/data/scenes"), report);
     EXPECT_TRUE(test::film_is_finite(film));
     const json j = report.to_json();
-    EXPECT_NEAR(j["settings"]["surfaces"][0]["isovalue"].get<double>(), 0.95 * 76, 1e-9);  // from the RT Plan
+    EXPECT_NEAR(j["settings"]["surfaces"][0]["isovalue"].get<double>(), 0.95 * 76,
+                1e-9);  // from the RT Plan
     for (const auto& s : j["stages"])
         if (s["name"] == "bvh") EXPECT_GT(s["strokes"].get<double>(), 100);
 }

@@ -1,6 +1,12 @@
 // Every input a fuzzer found crashing (kept in tests/fuzz_inputs/<target>/ after the fix) goes
 // through the same reader again: it must load or be refused with an InputError, and under the
 // sanitizer build (.ci/run's second half) without any sanitizer report.
+#include "app/scene.h"
+#include "core/error.h"
+#include "test_util.h"
+#include "volume/dicom_rt.h"
+#include "volume/load_volume.h"
+
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -9,21 +15,15 @@
 #include <map>
 #include <sstream>
 
-#include "app/scene.h"
-#include "core/error.h"
-#include "test_util.h"
-#include "volume/dicom_rt.h"
-#include "volume/load_volume.h"
-
 namespace isoink {
 namespace {
 namespace fs = std::filesystem;
 
 // Copies the input under the extension its reader expects (as the fuzz target does) and reads it.
 void read_as(const std::string& target, const fs::path& input, const std::string& dir) {
-    static const std::map<std::string, std::string> ext = {{"nrrd", ".nrrd"}, {"metaimage", ".mha"}, {"nifti", ".nii"},
-                                                           {"dicom_dose", ".dcm"}, {"dicom_structure", ".dcm"},
-                                                           {"scene", ".json"}};
+    static const std::map<std::string, std::string> ext = {
+        {"nrrd", ".nrrd"},      {"metaimage", ".mha"},       {"nifti", ".nii"},
+        {"dicom_dose", ".dcm"}, {"dicom_structure", ".dcm"}, {"scene", ".json"}};
     const std::string path = dir + "/input" + ext.at(target);
     fs::copy_file(input, path, fs::copy_options::overwrite_existing);
     if (target == "dicom_dose") {
@@ -48,7 +48,8 @@ TEST(FuzzInputs, EveryKeptInputIsReadOrRefusedCleanly) {
             try {
                 read_as(target.path().filename().string(), input.path(), dir);
             } catch (const InputError& e) {
-                EXPECT_NE(std::string(e.what()).find("input"), std::string::npos) << e.what();  // names the file
+                EXPECT_NE(std::string(e.what()).find("input"), std::string::npos)
+                    << e.what();  // names the file
             }
         }
     }

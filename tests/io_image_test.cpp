@@ -1,22 +1,21 @@
 // Images as written: PNG is sRGB-encoded straight alpha, EXR keeps linear premultiplied RGBA
 // with the Z and id channels; failed writes leave nothing.
-#include <gtest/gtest.h>
-
-#include <OpenImageIO/imageio.h>
-
-#include <filesystem>
-
 #include "core/error.h"
 #include "io/image_writer.h"
 #include "test_util.h"
+
+#include <OpenImageIO/imageio.h>
+#include <gtest/gtest.h>
+
+#include <filesystem>
 
 namespace isoink {
 namespace {
 
 Film test_film() {
     Film f(4, 3);
-    f.rgba(0, 0) = fvec4(0.5f, 0.25f, 0.0f, 1.0f);      // opaque mid-grey-ish
-    f.rgba(1, 0) = fvec4(0.25f, 0.125f, 0.0f, 0.5f);    // half transparent, premultiplied
+    f.rgba(0, 0) = fvec4(0.5f, 0.25f, 0.0f, 1.0f);    // opaque mid-grey-ish
+    f.rgba(1, 0) = fvec4(0.25f, 0.125f, 0.0f, 0.5f);  // half transparent, premultiplied
     f.depth(0, 0) = 123.5f;
     f.surface_id(0, 0) = 1.0f;
     return f;
@@ -54,7 +53,9 @@ TEST(ImageWriter, ExrHoldsLinearRgbaDepthAndId) {
         EXPECT_NE(std::find(names.begin(), names.end(), n), names.end()) << n;
     std::vector<float> px(6 * 4 * 3);
     ASSERT_TRUE(in->read_image(OIIO::TypeDesc::FLOAT, px.data()));
-    auto channel = [&](const char* n) { return int(std::find(names.begin(), names.end(), n) - names.begin()); };
+    auto channel = [&](const char* n) {
+        return int(std::find(names.begin(), names.end(), n) - names.begin());
+    };
     EXPECT_EQ(px[channel("R")], 0.5f);
     EXPECT_EQ(px[6 + channel("A")], 0.5f);
     EXPECT_EQ(px[channel("Z")], 123.5f);

@@ -1,11 +1,11 @@
 // Contours against truth: a sphere's orthographic contour is a great circle, its perspective
 // contour the circle of tangency; a torus seen from its axis has two loops; every loop is closed
 // or ends on the volume's boundary.
-#include <gtest/gtest.h>
-
 #include "lines/brute_force.h"
 #include "lines/visibility.h"
 #include "volume/phantoms.h"
+
+#include <gtest/gtest.h>
 
 namespace isoink {
 namespace {
@@ -62,7 +62,8 @@ TEST(Contours, SpherePerspectiveContourIsTheCircleOfTangency) {
 }
 
 TEST(Contours, TorusFromItsAxisHasTwoLoopsAndObliqueViewsStayClosed) {
-    const Volume v = make_phantom("torus", {{"size", 64}, {"extent_mm", 64}, {"major_mm", 18}, {"minor_mm", 7}});
+    const Volume v =
+        make_phantom("torus", {{"size", 64}, {"extent_mm", 64}, {"major_mm", 18}, {"minor_mm", 7}});
     const Macrocells b(v);
     CameraSpec spec;
     spec.projection = Projection::orthographic;
@@ -109,7 +110,6 @@ TEST(Contours, SurfacesCutByTheVolumeBoundaryGiveOpenLinesEndingThere) {
     }
 }
 
-
 TEST(Visibility, ASpherePartlyBehindAnotherHidesWhatItShould) {
     // Two spheres of radius 10: A at x = −6, B at x = +6, y = 25 (farther from an eye at −y).
     Grid g;
@@ -121,7 +121,8 @@ TEST(Visibility, ASpherePartlyBehindAnotherHidesWhatItShould) {
         for (int j = 0; j < g.dims.y; ++j)
             for (int i = 0; i < g.dims.x; ++i) {
                 const vec3 p = g.index_to_world(vec3(i, j, k));
-                v.set_value(i, j, k, std::max(10.0 - glm::length(p - a), 10.0 - glm::length(p - b)));
+                v.set_value(i, j, k,
+                            std::max(10.0 - glm::length(p - a), 10.0 - glm::length(p - b)));
             }
     const Macrocells blocks(v);
     CameraSpec spec;
@@ -152,7 +153,6 @@ TEST(Visibility, ASpherePartlyBehindAnotherHidesWhatItShould) {
     }
 }
 
-
 TEST(CuttingPlanes, ASphereIsCutInItsAnalyticCircles) {
     const double R = 20.0;
     const Volume v = make_phantom("sphere", {{"size", 64}, {"extent_mm", 64}, {"radius_mm", R}});
@@ -171,7 +171,8 @@ TEST(CuttingPlanes, ASphereIsCutInItsAnalyticCircles) {
             double worst_plane = 0, worst_radius = 0;
             for (const vec3& p : lines[0].points) {
                 worst_plane = std::max(worst_plane, std::abs(glm::dot(p, normal) - offset));
-                worst_radius = std::max(worst_radius, std::abs(glm::length(p - offset * normal) - radius));
+                worst_radius =
+                    std::max(worst_radius, std::abs(glm::length(p - offset * normal) - radius));
             }
             EXPECT_LT(worst_plane, 1e-9);    // the cut of a linear mesh by a plane is exact
             EXPECT_LT(worst_radius, 0.026);  // the mesh's chords, as for contours

@@ -1,15 +1,15 @@
 // Suggestive contours against their analytic places, and the seeded search against brute force:
 // the seeded search finds only real segments (precision 1), finds all of them on a static frame
 // once probes or previous-frame cells reach every loop, and keeps most of them over an orbit.
+#include "lines/brute_force.h"
+#include "lines/seeded_search.h"
+#include "volume/phantoms.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <numbers>
 #include <set>
-
-#include "lines/brute_force.h"
-#include "lines/seeded_search.h"
-#include "volume/phantoms.h"
 
 namespace isoink {
 namespace {
@@ -92,7 +92,8 @@ TEST(SuggestiveContours, InteriorContoursOfATorusLieWhereItIsSaddleShaped) {
     // normal curvature is, so s > 0 on its contours there; s < 0 (an interior contour, never seen
     // from outside) can only happen on the saddle-shaped inner half, and does from an oblique view.
     const double R = 24.0;
-    const Volume v = make_phantom("torus", {{"size", 96}, {"extent_mm", 96}, {"major_mm", R}, {"minor_mm", 9}});
+    const Volume v =
+        make_phantom("torus", {{"size", 96}, {"extent_mm", 96}, {"major_mm", R}, {"minor_mm", 9}});
     const Macrocells b(v);
     const Camera cam = orthographic_from(vec3(0.5, -190, 70), vec3(0.5, 0.3, 0));
     LineFunction fn;
@@ -127,7 +128,8 @@ Camera perspective_orbit(double azimuth_deg, double elevation_deg) {
 }
 
 TEST(SeededSearch, FindsWhatBruteForceFindsOnAStaticFrame) {
-    const Volume v = make_phantom("torus", {{"size", 96}, {"extent_mm", 96}, {"major_mm", 24}, {"minor_mm", 9}});
+    const Volume v =
+        make_phantom("torus", {{"size", 96}, {"extent_mm", 96}, {"major_mm", 24}, {"minor_mm", 9}});
     const Macrocells b(v);
     const Camera cam = perspective_orbit(30, 35);
     for (LineType type : {LineType::contour, LineType::suggestive}) {
@@ -142,7 +144,8 @@ TEST(SeededSearch, FindsWhatBruteForceFindsOnAStaticFrame) {
         const std::vector<std::uint64_t> cells = segment_cells(reference);
         SeedingOptions from_cells;
         from_cells.previous_cells = &cells;
-        SearchAgreement a = compare_segments(find_segments_seeded(v, b, 0.0, fn, from_cells), reference);
+        SearchAgreement a =
+            compare_segments(find_segments_seeded(v, b, 0.0, fn, from_cells), reference);
         EXPECT_EQ(a.matched, a.reference) << line_type_name(type);
         EXPECT_EQ(a.found, a.reference) << line_type_name(type);
         // From probes alone: enough of them reach every loop; the visited cells stay a small
@@ -151,14 +154,16 @@ TEST(SeededSearch, FindsWhatBruteForceFindsOnAStaticFrame) {
         probes.probes = 400;
         LineCounters sc;
         a = compare_segments(find_segments_seeded(v, b, 0.0, fn, probes, &sc), reference);
-        EXPECT_EQ(a.recall(), 1.0) << line_type_name(type) << ": " << a.matched << " of " << a.reference;
+        EXPECT_EQ(a.recall(), 1.0)
+            << line_type_name(type) << ": " << a.matched << " of " << a.reference;
         EXPECT_EQ(a.precision(), 1.0) << line_type_name(type);
         EXPECT_LT(sc.cells_visited * 5, bc.cells_visited) << line_type_name(type);
     }
 }
 
 TEST(SeededSearch, PreviousFrameSeedsFollowAnOrbitAndAnIsovalueSweep) {
-    const Volume v = make_phantom("torus", {{"size", 96}, {"extent_mm", 96}, {"major_mm", 24}, {"minor_mm", 9}});
+    const Volume v =
+        make_phantom("torus", {{"size", 96}, {"extent_mm", 96}, {"major_mm", 24}, {"minor_mm", 9}});
     const Macrocells b(v);
     std::vector<std::uint64_t> cells;
     double worst = 1.0, total = 0.0;
@@ -185,11 +190,13 @@ TEST(SeededSearch, PreviousFrameSeedsFollowAnOrbitAndAnIsovalueSweep) {
     // The loops move by about a cell per frame; seeds from the cells they left walk back to them.
     EXPECT_GE(worst, 0.95);
     EXPECT_GE(total / (frames - 1), 0.98);
-    std::printf("previous-frame seeds: recall worst %.4f, mean %.4f\n", worst, total / (frames - 1));
+    std::printf("previous-frame seeds: recall worst %.4f, mean %.4f\n", worst,
+                total / (frames - 1));
 }
 
 TEST(SeededSearch, ShortStepsAndFlatFieldsEndProbesWithoutNaN) {
-    // A plateau (zero gradient everywhere but one corner) gives probes nothing to follow: they stop.
+    // A plateau (zero gradient everywhere but one corner) gives probes nothing to follow: they
+    // stop.
     Grid g;
     g.dims = ivec3(17);
     Volume v(g, SampleType::float32);
@@ -210,7 +217,6 @@ TEST(SeededSearch, ShortStepsAndFlatFieldsEndProbesWithoutNaN) {
     EXPECT_LE(compare_segments(found, find_segments_brute(v, b, 2.0, fn)).matched, found.size());
 }
 
-
 // Every open polyline must end within a cell of the volume's boundary (or, for suggestive
 // contours, where the derivative test stops it); every vertex is finite.
 void expect_ends_on_boundary(const std::vector<Polyline>& lines, const Volume& v) {
@@ -222,7 +228,8 @@ void expect_ends_on_boundary(const std::vector<Polyline>& lines, const Volume& v
         for (const vec3& e : {l.points.front(), l.points.back()}) {
             const vec3 lo = e - b.lo, hi = b.hi - e;
             const double d = std::min({lo.x, lo.y, lo.z, hi.x, hi.y, hi.z});
-            EXPECT_LT(d, cell) << "an open line ends inside the volume at " << e.x << " " << e.y << " " << e.z;
+            EXPECT_LT(d, cell) << "an open line ends inside the volume at " << e.x << " " << e.y
+                               << " " << e.z;
         }
     }
 }
@@ -236,7 +243,8 @@ TEST(LinesStiff, BothFunctionsVanishingAtLatticeNodesStillCloseTheLoop) {
     Volume v(g, SampleType::float32);
     for (int k = 0; k < 25; ++k)
         for (int j = 0; j < 25; ++j)
-            for (int i = 0; i < 25; ++i) v.set_value(i, j, k, 10.0 - glm::length(g.index_to_world(vec3(i, j, k))));
+            for (int i = 0; i < 25; ++i)
+                v.set_value(i, j, k, 10.0 - glm::length(g.index_to_world(vec3(i, j, k))));
     const Macrocells b(v);
     const Camera cam = orthographic_from(vec3(0, -100, 0), vec3(0.0));
     LineFunction fn;
@@ -274,7 +282,8 @@ TEST(LinesStiff, ATangentCuttingPlaneAndSaddleCellsGiveFiniteLines) {
         expect_ends_on_boundary(lines, ml);
         SeedingOptions o;
         o.probes = 2000;
-        const SearchAgreement a = compare_segments(find_segments_seeded(ml, mb, 0.5, fn, o), find_segments_brute(ml, mb, 0.5, fn));
+        const SearchAgreement a = compare_segments(find_segments_seeded(ml, mb, 0.5, fn, o),
+                                                   find_segments_brute(ml, mb, 0.5, fn));
         EXPECT_EQ(a.precision(), 1.0) << line_type_name(t);
     }
 }

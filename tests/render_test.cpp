@@ -1,14 +1,15 @@
 // Known answers for the raycaster: a sphere's silhouette radius, the closed-form colour of nested
 // transparent spheres, identical bits at any thread count, and the marcher approaching exact.
+#include "render/render.h"
+
+#include "test_util.h"
+#include "volume/phantoms.h"
+
 #include <gtest/gtest.h>
 #include <tbb/global_control.h>
 
 #include <cmath>
 #include <cstring>
-
-#include "render/render.h"
-#include "test_util.h"
-#include "volume/phantoms.h"
 
 namespace isoink {
 namespace {
@@ -59,9 +60,10 @@ TEST(Render, SphereSilhouetteMatchesTheAnalyticProjection) {
         // Orthographic: R over half the view height. Perspective: the cone tangent to the
         // sphere has half-angle asin(R/D).
         const double R = 20.0;
-        const double expected = proj == Projection::orthographic
-                                    ? R / 25.0 * size / 2
-                                    : std::tan(std::asin(R / 150.0)) / std::tan(glm::radians(12.0)) * size / 2;
+        const double expected =
+            proj == Projection::orthographic
+                ? R / 25.0 * size / 2
+                : std::tan(std::asin(R / 150.0)) / std::tan(glm::radians(12.0)) * size / 2;
         // The trilinear surface lies inside the true sphere by ≲ h²/(8R) = 0.003 mm.
         EXPECT_NEAR(r_px, expected, 0.5) << (proj == Projection::orthographic ? "ortho" : "persp");
         EXPECT_TRUE(test::film_is_finite(film));
@@ -84,7 +86,8 @@ TEST(Render, NestedTransparentSpheresGiveTheClosedFormColour) {
     const Camera cam(spec, 33, 33);
     Film film(33, 33);
     // Radii 20, 14 (transparent) and 8 (opaque).
-    render(scene.layers({{0.0, a1}, {6.0, a2}, {12.0, 1.0}}, {c1, c2, c3}), cam, flat, settings, film);
+    render(scene.layers({{0.0, a1}, {6.0, a2}, {12.0, 1.0}}, {c1, c2, c3}), cam, flat, settings,
+           film);
     // Centre ray: enters 20 (a1), enters 14 (a2), hits the opaque core.
     const vec3 centre = a1 * c1 + (1 - a1) * a2 * c2 + (1 - a1) * (1 - a2) * c3;
     const fvec4 p = film.rgba(16, 16);
@@ -145,9 +148,11 @@ TEST(Render, OneAndTwoThreadsGiveIdenticalBits) {
         render(layers, cam, ShadingParams{}, settings, threaded);
     }
     EXPECT_EQ(std::memcmp(serial.rgba_data().data(), threaded.rgba_data().data(),
-                          serial.rgba_data().size() * sizeof(fvec4)), 0);
+                          serial.rgba_data().size() * sizeof(fvec4)),
+              0);
     EXPECT_EQ(std::memcmp(serial.depth_data().data(), threaded.depth_data().data(),
-                          serial.depth_data().size() * sizeof(float)), 0);
+                          serial.depth_data().size() * sizeof(float)),
+              0);
     EXPECT_EQ(serial.id_data(), threaded.id_data());
     EXPECT_GT(covered_area(serial), 0.0);
 }
@@ -155,7 +160,8 @@ TEST(Render, OneAndTwoThreadsGiveIdenticalBits) {
 TEST(Render, MarcherImageErrorShrinksWithTheStep) {
     const Volume dose = make_phantom("dose", {{"size", 48}});
     const Macrocells bd(dose);
-    std::vector<SurfaceLayer> layers{SurfaceLayer{&dose, &bd, 30.0, vec3(0.5, 0.6, 1.0), 0.35, false}};
+    std::vector<SurfaceLayer> layers{
+        SurfaceLayer{&dose, &bd, 30.0, vec3(0.5, 0.6, 1.0), 0.35, false}};
     CameraSpec spec;
     spec.eye = orbit_eye(vec3(0), 30, 20, 400);
     spec.target = vec3(0);
@@ -171,7 +177,8 @@ TEST(Render, MarcherImageErrorShrinksWithTheStep) {
         render(layers, cam, ShadingParams{}, settings, marched);
         double se = 0;
         for (std::size_t i = 0; i < exact.rgba_data().size(); ++i)
-            for (int c = 0; c < 3; ++c) se += std::pow(exact.rgba_data()[i][c] - marched.rgba_data()[i][c], 2);
+            for (int c = 0; c < 3; ++c)
+                se += std::pow(exact.rgba_data()[i][c] - marched.rgba_data()[i][c], 2);
         errors.push_back(std::sqrt(se / (3.0 * exact.rgba_data().size())));
     }
     EXPECT_GT(errors[0], 1e-3) << "a 16 mm step misses parts of the surface";

@@ -2,15 +2,15 @@
 // (zero gradients), umbilics (a sphere), one-voxel tubes and uint8 terraces with an isovalue equal
 // to sample values. Each must give a finite image, strokes where the surface is defined, and a
 // report that accounts for every centre.
-#include <gtest/gtest.h>
-
-#include <functional>
-#include <map>
-
 #include "app/render_pipeline.h"
 #include "app/scene.h"
 #include "test_util.h"
 #include "volume/load_volume.h"
+
+#include <gtest/gtest.h>
+
+#include <functional>
+#include <map>
 
 namespace isoink {
 namespace {
@@ -25,8 +25,11 @@ Outcome render_textured(const Volume& v, double iso, const std::string& name) {
     write_nrrd(v, dir + "/v.nrrd");
     const json doc = {
         {"volumes", {{"v", {{"file", dir + "/v.nrrd"}}}}},
-        {"surfaces", {{{"volume", "v"}, {"isovalue", iso}, {"opacity", 0.3},
-                       {"texture", {{"type", "strokes"}, {"spacing_mm", 1.5}, {"length_mm", 3.0}}}}}},
+        {"surfaces",
+         {{{"volume", "v"},
+           {"isovalue", iso},
+           {"opacity", 0.3},
+           {"texture", {{"type", "strokes"}, {"spacing_mm", 1.5}, {"length_mm", 3.0}}}}}},
         {"image", {{"width", 64}, {"height", 64}, {"samples", 2}}}};
     Report report;
     const Film film = render_scene(parse_scene(doc, name, ""), report);
@@ -79,14 +82,16 @@ TEST(StrokesStiff, UmbilicSphereGetsAStrokeAtEveryCentre) {
 }
 
 TEST(StrokesStiff, OneVoxelTubeAndTerracesStayFinite) {
-    const Volume tube = filled(ivec3(20, 12, 12), SampleType::uint8,
-                               [](int i, int j, int k) { return (j == 6 && k == 6 && i > 2 && i < 17) ? 255.0 : 0.0; });
+    const Volume tube = filled(ivec3(20, 12, 12), SampleType::uint8, [](int i, int j, int k) {
+        return (j == 6 && k == 6 && i > 2 && i < 17) ? 255.0 : 0.0;
+    });
     const Outcome a = render_textured(tube, 128.0, "tube");
     EXPECT_TRUE(a.finite);
     EXPECT_GT(a.centres, 0);
     EXPECT_EQ(a.strokes + a.zero_gradient, a.centres);
-    const Volume terraces = filled(ivec3(24), SampleType::uint8,
-                                   [](int i, int j, int k) { return 40.0 * ((i + j / 3 + k / 5) / 6); });
+    const Volume terraces = filled(ivec3(24), SampleType::uint8, [](int i, int j, int k) {
+        return 40.0 * ((i + j / 3 + k / 5) / 6);
+    });
     const Outcome b = render_textured(terraces, 80.0, "terraces");  // equal to sample values
     EXPECT_TRUE(b.finite);
     EXPECT_GT(b.strokes, 0);

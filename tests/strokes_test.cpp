@@ -1,9 +1,5 @@
 // Stroke centres are maximal and d_min apart; the slab BVH agrees with a brute-force point-in-box
 // test; strokes on a torus follow its tube and stay short where the surface is flat.
-#include <gtest/gtest.h>
-
-#include <random>
-
 #include "strokes/centres.h"
 #include "strokes/slab_bvh.h"
 #include "strokes/slabs.h"
@@ -11,6 +7,10 @@
 #include "surface/marching_cubes.h"
 #include "volume/kernels.h"
 #include "volume/phantoms.h"
+
+#include <gtest/gtest.h>
+
+#include <random>
 
 namespace isoink {
 namespace {
@@ -53,7 +53,8 @@ TEST(SlabBvh, AgreesWithBruteForceOnRandomPoints) {
         vec3 p = 31.0 * vec3(u(rng), u(rng), u(rng));
         if (k % 2) {
             const std::size_t i = std::size_t(std::abs(u(rng)) * (s.size() - 1));
-            p = s.centre[i] + s.axis_l[i] * (s.half[i].x * u(rng)) + s.axis_w[i] * (s.half[i].y * u(rng)) +
+            p = s.centre[i] + s.axis_l[i] * (s.half[i].x * u(rng)) +
+                s.axis_w[i] * (s.half[i].y * u(rng)) +
                 s.axis_h[i] * (s.half[i].z * (k % 4 == 1 ? (1.0 + 1e-7 * u(rng)) : u(rng)));
         }
         int truth = -1;
@@ -67,9 +68,11 @@ TEST(SlabBvh, AgreesWithBruteForceOnRandomPoints) {
 
 TEST(Strokes, FollowTheTorusTubeAndStayShortWhereFlat) {
     // Torus R = 18, r = 7: |k1| = 1/r everywhere (around the tube); k2 runs from 1/25 to −1/11.
-    const Volume v = make_phantom("torus", {{"size", 96}, {"extent_mm", 64}, {"major_mm", 18}, {"minor_mm", 7}});
+    const Volume v =
+        make_phantom("torus", {{"size", 96}, {"extent_mm", 64}, {"major_mm", 18}, {"minor_mm", 7}});
     const Macrocells b(v);
-    const std::vector<vec3> centres = select_centres(triangle_centres(marching_cubes(v, b, 0.0)), 2.5, 1);
+    const std::vector<vec3> centres =
+        select_centres(triangle_centres(marching_cubes(v, b, 0.0)), 2.5, 1);
     const FieldProbe probe(v, Kernel::bspline3);
     std::vector<Curvature> curv;
     for (const vec3& p : centres) {
@@ -83,9 +86,11 @@ TEST(Strokes, FollowTheTorusTubeAndStayShortWhereFlat) {
     double worst = 0;
     for (std::size_t i = 0; i < s.size(); ++i) {
         const vec3 p = s.centre[i];
-        const double u = std::atan2(p.y, p.x), rho = std::hypot(p.x, p.y) - 18.0, vv = std::atan2(p.z, rho);
+        const double u = std::atan2(p.y, p.x), rho = std::hypot(p.x, p.y) - 18.0,
+                     vv = std::atan2(p.z, rho);
         const vec3 tube(-std::sin(vv) * std::cos(u), -std::sin(vv) * std::sin(u), std::cos(vv));
-        worst = std::max(worst, glm::degrees(std::acos(std::min(1.0, std::abs(glm::dot(s.axis_l[i], tube))))));
+        worst = std::max(
+            worst, glm::degrees(std::acos(std::min(1.0, std::abs(glm::dot(s.axis_l[i], tube))))));
     }
     EXPECT_LT(worst, 1.0);  // degrees; the tube direction is the analytic e1
     // A plane has no curvature: its strokes have zero length (and still a defined frame).

@@ -1,19 +1,20 @@
 // Whole-ray crossings: the DDA over macrocells and cells against a dense march of the same
 // trilinear field, on random volumes and anisotropic rotated grids; the sphere phantom's known
 // radius; the marcher's error as its step grows.
-#include <gtest/gtest.h>
-
-#include <random>
-
 #include "surface/crossings.h"
 #include "volume/phantoms.h"
 #include "volume/voxel_view.h"
+
+#include <gtest/gtest.h>
+
+#include <random>
 
 namespace isoink {
 namespace {
 
 // Crossings of the trilinear field along the clipped ray by dense sampling in index space.
-std::vector<double> dense_crossings(const Volume& v, double iso, const Ray& ray, double t0, double t1, int n) {
+std::vector<double> dense_crossings(const Volume& v, double iso, const Ray& ray, double t0,
+                                    double t1, int n) {
     const VoxelView<float> view(v);
     const mat3 w2i = glm::inverse(v.grid().index_to_world_linear());
     const vec3 o = w2i * (ray.origin - v.grid().origin), d = w2i * ray.dir;
@@ -71,7 +72,8 @@ TEST(Crossings, DdaMatchesDenseMarchOnRandomVolumes) {
     for (int col = 0; col < 3; ++col) {
         vec3 e(0.0);
         e[col] = 1.0;
-        odd_grid.direction[col] = e * c + glm::cross(axis, e) * s + axis * glm::dot(axis, e) * (1 - c);
+        odd_grid.direction[col] =
+            e * c + glm::cross(axis, e) * s + axis * glm::dot(axis, e) * (1 - c);
     }
     int total = 0;
     for (const Grid* base : {&iso_grid, &odd_grid}) {
@@ -90,7 +92,8 @@ TEST(Crossings, DdaMatchesDenseMarchOnRandomVolumes) {
             const int n = tracer.find_crossings(ray, 0.0, 1e9, hits, cc);
             const auto truth = dense_crossings(v, iso, ray, 0.0, 1e9, 400000);
             ASSERT_EQ(std::size_t(n), truth.size()) << "trial " << trial;
-            for (int i = 0; i < n; ++i) EXPECT_NEAR(hits[i].t_world, truth[i], 1e-6) << "trial " << trial;
+            for (int i = 0; i < n; ++i)
+                EXPECT_NEAR(hits[i].t_world, truth[i], 1e-6) << "trial " << trial;
             total += n;
         }
     }
@@ -118,7 +121,8 @@ TEST(Crossings, RaysAlongGridLinesAndFacesOfAVolume) {
 }
 
 TEST(Crossings, SphereIsEnteredAndLeftAtItsRadius) {
-    const Volume grid = make_phantom("sphere", {{"size", 64}, {"extent_mm", 64}, {"radius_mm", 20}});
+    const Volume grid =
+        make_phantom("sphere", {{"size", 64}, {"extent_mm", 64}, {"radius_mm", 20}});
     const Macrocells blocks(grid);
     const IsoTracer tracer(grid, blocks, 0.0);
     const Ray ray{vec3(-40, 0.3, -0.2), vec3(1, 0, 0)};
@@ -146,7 +150,8 @@ TEST(Crossings, MarcherConvergesToExactAndMissesThinShellsWithBigSteps) {
     for (int k = 0; k < 64; ++k)
         for (int j = 0; j < 64; ++j)
             for (int i = 0; i < 64; ++i)
-                v.set_value(i, j, k, 0.8 - std::abs(20.0 - glm::length(g.index_to_world(vec3(i, j, k)))));
+                v.set_value(i, j, k,
+                            0.8 - std::abs(20.0 - glm::length(g.index_to_world(vec3(i, j, k)))));
     const Macrocells blocks(v);
     const IsoTracer tracer(v, blocks, 0.0);
     int exact_total = 0, fine_total = 0, coarse_total = 0;

@@ -1,16 +1,16 @@
 // Curvature against closed form on the phantoms (bounds are the measured values of
 // bench/bench_curvature rounded up by at most 1.5×), second-order convergence with resolution,
 // the stiff cases, and agreement with Teem's gage on the same volume and kernel.
+#include "surface/analytic_shapes.h"
+#include "surface/curvature.h"
+#include "volume/kernels.h"
+#include "volume/phantoms.h"
+
 #include <gtest/gtest.h>
 #include <teem/gage.h>
 
 #include <cmath>
 #include <memory>
-
-#include "surface/analytic_shapes.h"
-#include "surface/curvature.h"
-#include "volume/kernels.h"
-#include "volume/phantoms.h"
 
 namespace isoink {
 namespace {
@@ -32,30 +32,39 @@ Stats measure(const Volume& v, Kernel k, bool prefilter, const std::vector<Surfa
         s.k2_max = std::max(s.k2_max, std::abs(c.k2 - t.k2) / scale);
         s.k1_mean += std::abs(c.k1 - t.k1) / scale / truth.size();
         if (glm::length(t.e1) > 0 && std::abs(std::abs(t.k1) - std::abs(t.k2)) > 0.2 * scale)
-            s.angle_max = std::max(s.angle_max, glm::degrees(std::acos(std::min(1.0, std::abs(glm::dot(c.e1, t.e1))))));
+            s.angle_max =
+                std::max(s.angle_max,
+                         glm::degrees(std::acos(std::min(1.0, std::abs(glm::dot(c.e1, t.e1))))));
     }
     return s;
 }
 
-Volume sphere(int n) { return make_phantom("sphere", {{"size", double(n)}, {"extent_mm", 64}, {"radius_mm", 24}}); }
+Volume sphere(int n) {
+    return make_phantom("sphere", {{"size", double(n)}, {"extent_mm", 64}, {"radius_mm", 24}});
+}
 Volume torus(int n) {
-    return make_phantom("torus", {{"size", double(n)}, {"extent_mm", 64}, {"major_mm", 18}, {"minor_mm", 7}});
+    return make_phantom(
+        "torus", {{"size", double(n)}, {"extent_mm", 64}, {"major_mm", 18}, {"minor_mm", 7}});
 }
 Volume ellipsoid(int n) {
-    return make_phantom("ellipsoid", {{"size", double(n)}, {"extent_mm", 64}, {"a_mm", 26}, {"b_mm", 18}, {"c_mm", 12}});
+    return make_phantom(
+        "ellipsoid",
+        {{"size", double(n)}, {"extent_mm", 64}, {"a_mm", 26}, {"b_mm", 18}, {"c_mm", 12}});
 }
 
 TEST(Curvature, SignsAndDirectionsOnAnalyticDerivatives) {
     // φ = R − |p| at p = (R, 0, 0): g = (−1, 0, 0), H = −(I − x xᵀ)/R. Both curvatures +1/R.
     const double R = 5.0;
-    const Curvature s = curvature_from_derivatives(vec3(-1, 0, 0), mat3(0, 0, 0, 0, -1 / R, 0, 0, 0, -1 / R), 1e-12);
+    const Curvature s = curvature_from_derivatives(
+        vec3(-1, 0, 0), mat3(0, 0, 0, 0, -1 / R, 0, 0, 0, -1 / R), 1e-12);
     EXPECT_NEAR(s.k1, 1 / R, 1e-15);
     EXPECT_NEAR(s.k2, 1 / R, 1e-15);
     EXPECT_TRUE(s.umbilic);
     EXPECT_NEAR(glm::dot(s.normal, vec3(1, 0, 0)), 1.0, 1e-15);
     EXPECT_NEAR(glm::dot(glm::cross(s.e1, s.e2), s.normal), 1.0, 1e-12);
     // A cylinder of radius R along z: curvatures 1/R and 0, with the zero direction along the axis.
-    const Curvature c = curvature_from_derivatives(vec3(-1, 0, 0), mat3(0, 0, 0, 0, -1 / R, 0, 0, 0, 0), 1e-12);
+    const Curvature c =
+        curvature_from_derivatives(vec3(-1, 0, 0), mat3(0, 0, 0, 0, -1 / R, 0, 0, 0, 0), 1e-12);
     EXPECT_NEAR(c.k1, 1 / R, 1e-15);
     EXPECT_NEAR(c.k2, 0.0, 1e-15);
     EXPECT_NEAR(std::abs(c.e1.y), 1.0, 1e-12);
@@ -73,7 +82,8 @@ TEST(Curvature, EllipsoidTruthMatchesClosedFormGaussianAndMeanCurvature) {
         const vec3 q = t.p / (ax * ax);
         const double s = glm::dot(q, q), abc = ax.x * ax.y * ax.z;
         const double K = 1.0 / (abc * abc * s * s);
-        const double H = (glm::dot(t.p, t.p) - glm::dot(ax, ax)) / (2.0 * abc * abc * std::pow(s, 1.5));
+        const double H =
+            (glm::dot(t.p, t.p) - glm::dot(ax, ax)) / (2.0 * abc * abc * std::pow(s, 1.5));
         EXPECT_NEAR(t.k1 * t.k2, K, 1e-12 * std::abs(K) + 1e-15);
         EXPECT_NEAR(0.5 * (t.k1 + t.k2), std::abs(H), 1e-10);
     }
@@ -84,21 +94,33 @@ TEST(Curvature, SphereTorusEllipsoidWithinMeasuredBounds) {
         const char* name;
         Volume (*make)(int);
         std::vector<SurfaceTruth> truth;
-        // Max relative error of k1 at 64³ for trilinear, Catmull–Rom, B-spline, B-spline prefiltered;
-        // max e1 angle (degrees) at 64³ for the same.
+        // Max relative error of k1 at 64³ for trilinear, Catmull–Rom, B-spline, B-spline
+        // prefiltered; max e1 angle (degrees) at 64³ for the same.
         double k1[4], angle[4];
     };
     const Case cases[] = {
         {"sphere", sphere, sphere_truth(24, 900), {0.045, 0.06, 6.5e-4, 6.5e-4}, {0, 0, 0, 0}},
-        {"torus", torus, torus_truth(18, 7, 900), {0.09, 0.16, 0.013, 0.0075}, {3.0, 3.6, 0.17, 0.1}},
-        {"ellipsoid", ellipsoid, ellipsoid_truth(vec3(26, 18, 12), 900), {0.07, 0.11, 0.0032, 0.002}, {6.5, 9.7, 0.16, 0.05}},
+        {"torus",
+         torus,
+         torus_truth(18, 7, 900),
+         {0.09, 0.16, 0.013, 0.0075},
+         {3.0, 3.6, 0.17, 0.1}},
+        {"ellipsoid",
+         ellipsoid,
+         ellipsoid_truth(vec3(26, 18, 12), 900),
+         {0.07, 0.11, 0.0032, 0.002},
+         {6.5, 9.7, 0.16, 0.05}},
     };
     for (const Case& c : cases) {
         const Volume v64 = c.make(64), v128 = c.make(128);
         for (int kk = 0; kk < 4; ++kk) {
-            const Kernel k = kk == 0 ? Kernel::trilinear : kk == 1 ? Kernel::catmull_rom : Kernel::bspline3;
-            SCOPED_TRACE(std::string(c.name) + " " + kernel_name(k) + (kk == 3 ? " prefiltered" : ""));
-            const Stats a = measure(v64, k, kk == 3, c.truth), b = measure(v128, k, kk == 3, c.truth);
+            const Kernel k = kk == 0   ? Kernel::trilinear
+                             : kk == 1 ? Kernel::catmull_rom
+                                       : Kernel::bspline3;
+            SCOPED_TRACE(std::string(c.name) + " " + kernel_name(k) +
+                         (kk == 3 ? " prefiltered" : ""));
+            const Stats a = measure(v64, k, kk == 3, c.truth),
+                        b = measure(v128, k, kk == 3, c.truth);
             EXPECT_LT(a.k1_max, c.k1[kk]);
             if (c.angle[kk] > 0) EXPECT_LT(a.angle_max, c.angle[kk]);
             // Halving the spacing at least halves the mean error (second order for the cubics).
@@ -126,7 +148,8 @@ TEST(Curvature, AgreesWithTeemGageOnTheSameKernel) {
         gageContext* ctx = gageContextNew();
         gageParmSet(ctx, gageParmRenormalize, AIR_FALSE);
         gageParmSet(ctx, gageParmCheckIntegrals, AIR_FALSE);
-        gageParmSet(ctx, gageParmOrientationFromSpacing, AIR_TRUE);  // else gage maps the lattice to [−1, 1]
+        gageParmSet(ctx, gageParmOrientationFromSpacing,
+                    AIR_TRUE);  // else gage maps the lattice to [−1, 1]
         gagePerVolume* pvl = gagePerVolumeNew(ctx, nrrd.get(), gageKindScl);
         ASSERT_TRUE(pvl) << biffGetDone(GAGE);
         ASSERT_EQ(gagePerVolumeAttach(ctx, pvl), 0) << biffGetDone(GAGE);
@@ -134,7 +157,8 @@ TEST(Curvature, AgreesWithTeemGageOnTheSameKernel) {
         ASSERT_EQ(gageKernelSet(ctx, gageKernel00, nrrdKernelBCCubic, parm), 0);
         ASSERT_EQ(gageKernelSet(ctx, gageKernel11, nrrdKernelBCCubicD, parm), 0);
         ASSERT_EQ(gageKernelSet(ctx, gageKernel22, nrrdKernelBCCubicDD, parm), 0);
-        for (int item : {gageSclValue, gageSclGradVec, gageSclK1, gageSclK2}) gageQueryItemOn(ctx, pvl, item);
+        for (int item : {gageSclValue, gageSclGradVec, gageSclK1, gageSclK2})
+            gageQueryItemOn(ctx, pvl, item);
         ASSERT_EQ(gageUpdate(ctx), 0);
         const double* val = gageAnswerPointer(ctx, pvl, gageSclValue);
         const double* grad = gageAnswerPointer(ctx, pvl, gageSclGradVec);
@@ -150,7 +174,9 @@ TEST(Curvature, AgreesWithTeemGageOnTheSameKernel) {
             const Derivatives d = probe.at_index(pi);
             const Curvature c = curvature_from_derivatives(d.gradient, d.hessian, 1e-12);
             EXPECT_NEAR(d.value, *val, 1e-5);
-            EXPECT_NEAR(glm::length(d.gradient - vec3(grad[0], grad[1], grad[2])), 0.0, 1e-5) << d.gradient.x << " " << d.gradient.y << " " << d.gradient.z << " vs " << grad[0] << " " << grad[1] << " " << grad[2];
+            EXPECT_NEAR(glm::length(d.gradient - vec3(grad[0], grad[1], grad[2])), 0.0, 1e-5)
+                << d.gradient.x << " " << d.gradient.y << " " << d.gradient.z << " vs " << grad[0]
+                << " " << grad[1] << " " << grad[2];
             // Gage orders k1 ≥ k2 by value, with the same sign convention here (convex +).
             const double hi = std::max(c.k1, c.k2), lo = std::min(c.k1, c.k2);
             worst = std::max({worst, std::abs(hi - k1[0]), std::abs(lo - k2[0])});

@@ -1,12 +1,12 @@
 // Marching cubes: the case table is a set of closed loops for every sign pattern; a sphere's
 // mesh is closed, faces outward, and has the sphere's area and volume; only active blocks run.
+#include "surface/marching_cubes.h"
+#include "volume/phantoms.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <random>
-
-#include "surface/marching_cubes.h"
-#include "volume/phantoms.h"
 
 namespace isoink {
 namespace {
@@ -35,7 +35,8 @@ TEST(MarchingCubes, EveryRandomVolumeGivesAClosedConsistentlyWoundMesh) {
 TEST(MarchingCubes, SphereIsClosedWithTheSphereAreaAndVolume) {
     const double R = 24.0;
     for (int n : {64, 128}) {
-        const Volume v = make_phantom("sphere", {{"size", double(n)}, {"extent_mm", 64}, {"radius_mm", R}});
+        const Volume v =
+            make_phantom("sphere", {{"size", double(n)}, {"extent_mm", 64}, {"radius_mm", R}});
         const Macrocells blocks(v);
         MarchingCubesCounters c;
         const TriangleMesh mesh = marching_cubes(v, blocks, 0.0, &c, true);
@@ -50,7 +51,8 @@ TEST(MarchingCubes, SphereIsClosedWithTheSphereAreaAndVolume) {
         EXPECT_LT(c.blocks_active, c.blocks_total / 2) << "blocks away from the sphere are skipped";
         // Every vertex lies on the trilinear surface's edge crossings: within h²/(8R) of radius R.
         double worst = 0;
-        for (const fvec3& p : mesh.vertices) worst = std::max(worst, std::abs(glm::length(vec3(p)) - R));
+        for (const fvec3& p : mesh.vertices)
+            worst = std::max(worst, std::abs(glm::length(vec3(p)) - R));
         EXPECT_LT(worst, 0.02) << n;
     }
 }
@@ -58,7 +60,8 @@ TEST(MarchingCubes, SphereIsClosedWithTheSphereAreaAndVolume) {
 TEST(MarchingCubes, RunsTheSameTrianglesEveryTime) {
     const Volume v = make_phantom("torus", {{"size", 48}});
     const Macrocells blocks(v);
-    const TriangleMesh a = marching_cubes(v, blocks, 0.0, nullptr, true), b = marching_cubes(v, blocks, 0.0, nullptr, true);
+    const TriangleMesh a = marching_cubes(v, blocks, 0.0, nullptr, true),
+                       b = marching_cubes(v, blocks, 0.0, nullptr, true);
     ASSERT_EQ(a.vertices.size(), b.vertices.size());
     EXPECT_EQ(a.vertex_edges, b.vertex_edges);
 }

@@ -1,15 +1,15 @@
 // Exact trilinear roots against a dense brute-force search, on random cells and on the cases
 // that break naive code: grazing rays, axis-parallel rays, rays along faces and edges, roots on
 // corners and faces, isovalues equal to sample values.
+#include "surface/crossings.h"
+#include "surface/trilinear_roots.h"
+#include "volume/voxel_view.h"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <random>
 #include <vector>
-
-#include "surface/crossings.h"
-#include "surface/trilinear_roots.h"
-#include "volume/voxel_view.h"
 
 namespace isoink {
 namespace {
@@ -91,7 +91,8 @@ TEST(TrilinearRoots, AxisParallelFaceAndEdgeRays) {
         for (double& v : s.v) v = u(rng);
         const int axis = trial % 3;
         vec3 p(w(rng), w(rng), w(rng));
-        // A third of the rays run along a face (one other coordinate 0 or 1), a third along an edge.
+        // A third of the rays run along a face (one other coordinate 0 or 1), a third along an
+        // edge.
         const int kind = (trial / 3) % 3;
         if (kind >= 1) p[(axis + 1) % 3] = double(trial & 1);
         if (kind == 2) p[(axis + 2) % 3] = double((trial >> 1) & 1);

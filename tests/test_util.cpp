@@ -29,8 +29,8 @@ ScratchFolders scratch_folders;
 
 std::string scratch_dir(const std::string& name) {
     static std::atomic<int> counter{0};
-    const fs::path p = fs::temp_directory_path() /
-                       ("isoink_test_" + std::to_string(getpid()) + "_" + std::to_string(counter++) + "_" + name);
+    const fs::path p = fs::temp_directory_path() / ("isoink_test_" + std::to_string(getpid()) +
+                                                    "_" + std::to_string(counter++) + "_" + name);
     fs::remove_all(p);
     fs::create_directories(p);
     scratch_folders.paths.push_back(p);
@@ -39,7 +39,8 @@ std::string scratch_dir(const std::string& name) {
 
 std::string shared_data_dir() {
     const char* env = std::getenv("ISOINK_DATA");
-    const fs::path p = env && *env ? fs::path(env) : fs::path(ISOINK_SOURCE_DIR) / ".." / "shared" / "data";
+    const fs::path p =
+        env && *env ? fs::path(env) : fs::path(ISOINK_SOURCE_DIR) / ".." / "shared" / "data";
     return fs::is_directory(p) ? fs::canonical(p).string() : std::string();
 }
 
@@ -53,7 +54,8 @@ static std::string slurp(const std::string& path) {
 CommandResult run_isoink(const std::string& args) {
     const std::string dir = scratch_dir("cmd");
     const std::string out = dir + "/out.txt", err = dir + "/err.txt";
-    const std::string cmd = std::string(ISOINK_BINARY) + " " + args + " >" + out + " 2>" + err + " </dev/null";
+    const std::string cmd =
+        std::string(ISOINK_BINARY) + " " + args + " >" + out + " 2>" + err + " </dev/null";
     const int status = std::system(cmd.c_str());
     CommandResult r;
     r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
@@ -72,7 +74,9 @@ bool film_is_finite(const Film& film) {
     return true;
 }
 
-void write_text(const std::string& path, const std::string& text) { write_bytes(path, text.data(), text.size()); }
+void write_text(const std::string& path, const std::string& text) {
+    write_bytes(path, text.data(), text.size());
+}
 
 void write_bytes(const std::string& path, const void* data, std::size_t n) {
     std::ofstream f(path, std::ios::binary);

@@ -1,9 +1,9 @@
 // Helpers shared by the tests: scratch folders, the shared data folder, running the CLI.
 #pragma once
 
-#include <string>
-
 #include "render/film.h"
+
+#include <string>
 
 namespace isoink::test {
 
@@ -28,8 +28,8 @@ void write_bytes(const std::string& path, const void* data, std::size_t n);
 }  // namespace isoink::test
 
 // Skips the current test with a message naming what is missing.
-#define ISOINK_REQUIRE_DATA(dir)                                                        \
-    do {                                                                                \
-        if ((dir).empty())                                                              \
+#define ISOINK_REQUIRE_DATA(dir)                                                         \
+    do {                                                                                 \
+        if ((dir).empty())                                                               \
             GTEST_SKIP() << "shared data not found: set ISOINK_DATA to the data folder"; \
     } while (0)

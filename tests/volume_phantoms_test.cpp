@@ -1,9 +1,9 @@
 // Phantoms hold the fields they claim, and the dose phantom behaves like a treatment plan.
-#include <gtest/gtest.h>
-
 #include "core/error.h"
 #include "volume/phantoms.h"
 #include "volume/voxel_view.h"
+
+#include <gtest/gtest.h>
 
 namespace isoink {
 namespace {
@@ -14,7 +14,8 @@ TEST(Phantoms, AnalyticFieldsAtVoxels) {
     EXPECT_NEAR(glm::length(s.grid().index_to_world(vec3(16))), 0.0, 1e-12);  // centred
     EXPECT_NEAR(s.value(16, 16, 16), 10.0, 1e-6);
     EXPECT_NEAR(s.value(0, 16, 16), 10.0 - 16.0, 1e-5);
-    const Volume t = make_phantom("torus", {{"size", 33}, {"extent_mm", 64}, {"major_mm", 18}, {"minor_mm", 6}});
+    const Volume t =
+        make_phantom("torus", {{"size", 33}, {"extent_mm", 64}, {"major_mm", 18}, {"minor_mm", 6}});
     // Voxel 16 + 9 along x is at 18 mm: the centre of the tube.
     EXPECT_NEAR(t.value(16 + 9, 16, 16), 6.0, 1e-5);
     const Volume ml = make_phantom("marschner_lobb", {{"size", 41}});
@@ -29,7 +30,9 @@ TEST(Phantoms, DoseCoversTheTargetAndFallsOffOutside) {
     const Volume target = make_phantom("dose_target", {{"size", 81}});
     const VoxelView<float> d(dose), t(target);
     const mat3 w2i = glm::inverse(dose.grid().index_to_world_linear());
-    auto at = [&](const VoxelView<float>& v, const vec3& p) { return v.value(w2i * (p - dose.grid().origin)); };
+    auto at = [&](const VoxelView<float>& v, const vec3& p) {
+        return v.value(w2i * (p - dose.grid().origin));
+    };
     const vec3 centre(4, -6, 0);
     EXPECT_NEAR(at(d, centre), 60.0, 0.6);  // normalised to the prescription at the isocentre
     EXPECT_GT(at(t, centre), 0.0);
@@ -38,7 +41,8 @@ TEST(Phantoms, DoseCoversTheTargetAndFallsOffOutside) {
     for (int a = 0; a < 24; ++a)
         for (int b = 1; b < 12; ++b) {
             const double th = M_PI * b / 12, ph = 2 * M_PI * a / 24;
-            const vec3 p = centre + vec3(30 * std::sin(th) * std::cos(ph), 22 * std::sin(th) * std::sin(ph), 26 * std::cos(th));
+            const vec3 p = centre + vec3(30 * std::sin(th) * std::cos(ph),
+                                         22 * std::sin(th) * std::sin(ph), 26 * std::cos(th));
             min_on_target = std::min(min_on_target, at(d, p));
         }
     EXPECT_GT(min_on_target, 0.8 * 60.0);

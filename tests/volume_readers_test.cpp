@@ -1,5 +1,10 @@
 // Readers against the samples and geometry that were written, for every type and encoding, and
 // the errors malformed, truncated and oversized files give.
+#include "core/error.h"
+#include "core/memory.h"
+#include "test_util.h"
+#include "volume/load_volume.h"
+
 #include <gtest/gtest.h>
 #include <nifti1_io.h>
 
@@ -8,16 +13,11 @@
 #include <filesystem>
 #include <limits>
 
-#include "core/error.h"
-#include "core/memory.h"
-#include "test_util.h"
-#include "volume/load_volume.h"
-
 namespace isoink {
 namespace {
 
-const SampleType all_types[] = {SampleType::uint8,  SampleType::int8,  SampleType::uint16,
-                                SampleType::int16,  SampleType::uint32, SampleType::int32,
+const SampleType all_types[] = {SampleType::uint8,   SampleType::int8,   SampleType::uint16,
+                                SampleType::int16,   SampleType::uint32, SampleType::int32,
                                 SampleType::float32, SampleType::float64};
 
 // A 5×4×3 volume whose samples use each type's range: negatives, large values, fractions.
@@ -35,7 +35,9 @@ Volume test_volume(SampleType type) {
         for (int j = 0; j < 4; ++j)
             for (int i = 0; i < 5; ++i, ++n) {
                 double x = n * 7 % 60;
-                if (type == SampleType::int8 || type == SampleType::int16 || type == SampleType::int32) x -= 30;
+                if (type == SampleType::int8 || type == SampleType::int16 ||
+                    type == SampleType::int32)
+                    x -= 30;
                 if (type == SampleType::uint16) x *= 1000;
                 if (type == SampleType::uint32) x *= 70000000.0;
                 if (type == SampleType::int32) x *= 7000000.0;
@@ -52,7 +54,8 @@ void expect_same(const Volume& a, const Volume& b) {
     for (int c = 0; c < 3; ++c) {
         EXPECT_NEAR(a.grid().spacing[c], b.grid().spacing[c], 1e-9);
         EXPECT_NEAR(a.grid().origin[c], b.grid().origin[c], 1e-9);
-        for (int r = 0; r < 3; ++r) EXPECT_NEAR(a.grid().direction[c][r], b.grid().direction[c][r], 1e-9);
+        for (int r = 0; r < 3; ++r)
+            EXPECT_NEAR(a.grid().direction[c][r], b.grid().direction[c][r], 1e-9);
     }
 }
 
@@ -61,7 +64,8 @@ TEST(NrrdReader, RoundTripsEveryTypeEncodingAndByteOrder) {
     for (SampleType type : all_types)
         for (bool gzip : {false, true})
             for (bool big : {false, true}) {
-                SCOPED_TRACE(std::string(sample_type_name(type)) + (gzip ? " gzip" : " raw") + (big ? " big" : " little"));
+                SCOPED_TRACE(std::string(sample_type_name(type)) + (gzip ? " gzip" : " raw") +
+                             (big ? " big" : " little"));
                 const Volume v = test_volume(type);
                 const std::string path = dir + "/v.nrrd";
                 write_nrrd(v, path, {gzip, big});
@@ -102,10 +106,11 @@ TEST(NrrdReader, RasSpaceBecomesLps) {
     const std::string dir = test::scratch_dir("ras");
     const unsigned char data[8] = {0, 1, 2, 3, 4, 5, 6, 7};
     test::write_bytes(dir + "/d.raw", data, 8);
-    test::write_text(dir + "/v.nhdr",
-                     "NRRD0004\ntype: uchar\ndimension: 3\nspace: right-anterior-superior\nsizes: 2 2 2\n"
-                     "space directions: (1,0,0) (0,1,0) (0,0,1)\nspace origin: (10,20,30)\n"
-                     "encoding: raw\ndata file: d.raw\n");
+    test::write_text(
+        dir + "/v.nhdr",
+        "NRRD0004\ntype: uchar\ndimension: 3\nspace: right-anterior-superior\nsizes: 2 2 2\n"
+        "space directions: (1,0,0) (0,1,0) (0,0,1)\nspace origin: (10,20,30)\n"
+        "encoding: raw\ndata file: d.raw\n");
     const Volume v = read_nrrd(dir + "/v.nhdr");
     const vec3 w = v.grid().index_to_world(vec3(1, 1, 1));
     EXPECT_NEAR(w.x, -11, 1e-12);  // RAS x = 11 is LPS x = −11
@@ -117,8 +122,9 @@ TEST(NrrdReader, TruncatedRawDataIsRefusedBeforeReading) {
     const std::string dir = test::scratch_dir("trunc");
     const std::vector<unsigned char> data(100, 1);
     test::write_bytes(dir + "/d.raw", data.data(), data.size());
-    test::write_text(dir + "/v.nhdr", "NRRD0004\ntype: ushort\ndimension: 3\nsizes: 10 10 10\n"
-                                      "endian: little\nencoding: raw\ndata file: d.raw\n");
+    test::write_text(dir + "/v.nhdr",
+                     "NRRD0004\ntype: ushort\ndimension: 3\nsizes: 10 10 10\n"
+                     "endian: little\nencoding: raw\ndata file: d.raw\n");
     try {
         read_nrrd(dir + "/v.nhdr");
         FAIL() << "expected an error";
@@ -141,8 +147,9 @@ TEST(NrrdReader, TruncatedGzipDataIsAnError) {
 
 TEST(NrrdReader, HugeClaimsAreRefusedBeforeAllocating) {
     const std::string dir = test::scratch_dir("huge");
-    test::write_text(dir + "/v.nrrd", "NRRD0004\ntype: float\ndimension: 3\nsizes: 100000 100000 100000\n"
-                                      "endian: little\nencoding: raw\n\n0123456789");
+    test::write_text(dir + "/v.nrrd",
+                     "NRRD0004\ntype: float\ndimension: 3\nsizes: 100000 100000 100000\n"
+                     "endian: little\nencoding: raw\n\n0123456789");
     try {
         read_nrrd(dir + "/v.nrrd");
         FAIL() << "expected an error";
@@ -150,8 +157,9 @@ TEST(NrrdReader, HugeClaimsAreRefusedBeforeAllocating) {
         EXPECT_NE(std::string(e.what()).find("memory limit"), std::string::npos) << e.what();
     }
     // Under the limit but far more than the file: the size check names both.
-    test::write_text(dir + "/w.nrrd", "NRRD0004\ntype: float\ndimension: 3\nsizes: 200 200 200\n"
-                                      "endian: little\nencoding: gzip\n\nxxxxxxxxxxxx");
+    test::write_text(dir + "/w.nrrd",
+                     "NRRD0004\ntype: float\ndimension: 3\nsizes: 200 200 200\n"
+                     "endian: little\nencoding: gzip\n\nxxxxxxxxxxxx");
     try {
         read_nrrd(dir + "/w.nrrd");
         FAIL() << "expected an error";
@@ -175,7 +183,8 @@ TEST(NrrdReader, MalformedHeadersNameTheFile) {
             ADD_FAILURE() << name << ": expected an error";
         } catch (const InputError& e) {
             EXPECT_NE(std::string(e.what()).find(name), std::string::npos) << e.what();
-            EXPECT_EQ(std::string(e.what()).find('\n'), std::string::npos) << "one line: " << e.what();
+            EXPECT_EQ(std::string(e.what()).find('\n'), std::string::npos)
+                << "one line: " << e.what();
         }
     }
 }
@@ -184,8 +193,9 @@ TEST(NrrdReader, MalformedHeadersNameTheFile) {
 TEST(NiftiReader, RoundTripsTypesAndPlacement) {
     const std::string dir = test::scratch_dir("nifti");
     const std::pair<SampleType, int> types[] = {
-        {SampleType::uint8, DT_UINT8},   {SampleType::int8, DT_INT8},     {SampleType::uint16, DT_UINT16},
-        {SampleType::int16, DT_INT16},   {SampleType::uint32, DT_UINT32}, {SampleType::int32, DT_INT32},
+        {SampleType::uint8, DT_UINT8},     {SampleType::int8, DT_INT8},
+        {SampleType::uint16, DT_UINT16},   {SampleType::int16, DT_INT16},
+        {SampleType::uint32, DT_UINT32},   {SampleType::int32, DT_INT32},
         {SampleType::float32, DT_FLOAT32}, {SampleType::float64, DT_FLOAT64}};
     for (const auto& [type, dt] : types)
         for (const char* ext : {".nii", ".nii.gz"}) {
@@ -247,19 +257,23 @@ TEST(MetaImageReader, ReadsAttachedDetachedAndCompressed) {
             for (int a = 0; a < 3; ++a)
                 for (int c = 0; c < 3; ++c) s += std::to_string(v.grid().direction[a][c]) + " ";
             return s;
-        }() + "\nElementType = MET_SHORT\n";
+        }() +
+        "\nElementType = MET_SHORT\n";
     // Attached, little-endian.
     std::string mha = geom + "BinaryDataByteOrderMSB = False\nElementDataFile = LOCAL\n";
     std::string bytes(static_cast<const char*>(v.data()), v.byte_count());
     test::write_text(dir + "/a.mha", mha + bytes);
     const Volume a = load_volume(dir + "/a.mha");
     EXPECT_EQ(std::memcmp(a.data(), v.data(), v.byte_count()), 0);
-    EXPECT_NEAR(glm::length(a.grid().index_to_world(vec3(4, 3, 2)) - v.grid().index_to_world(vec3(4, 3, 2))), 0, 1e-5);
+    EXPECT_NEAR(glm::length(a.grid().index_to_world(vec3(4, 3, 2)) -
+                            v.grid().index_to_world(vec3(4, 3, 2))),
+                0, 1e-5);
     // Detached, big-endian.
     std::string swapped = bytes;
     for (std::size_t i = 0; i + 1 < swapped.size(); i += 2) std::swap(swapped[i], swapped[i + 1]);
     test::write_text(dir + "/b.raw", swapped);
-    test::write_text(dir + "/b.mhd", geom + "ElementByteOrderMSB = True\nElementDataFile = b.raw\n");
+    test::write_text(dir + "/b.mhd",
+                     geom + "ElementByteOrderMSB = True\nElementDataFile = b.raw\n");
     const Volume b = load_volume(dir + "/b.mhd");
     EXPECT_EQ(std::memcmp(b.data(), v.data(), v.byte_count()), 0);
     // Truncated detached data.
@@ -278,7 +292,8 @@ TEST(RawReader, ReadsTheGivenLayoutAndRefusesShortFiles) {
     bytes += std::string(static_cast<const char*>(v.data()), v.byte_count());
     test::write_text(dir + "/v.raw", bytes);
     LoadOptions opt;
-    opt.raw = RawLayout{ivec3(5, 4, 3), SampleType::uint16, vec3(0.5, 1.25, 3), vec3(1, 2, 3), false, 7};
+    opt.raw =
+        RawLayout{ivec3(5, 4, 3), SampleType::uint16, vec3(0.5, 1.25, 3), vec3(1, 2, 3), false, 7};
     const Volume r = load_volume(dir + "/v.raw", opt);
     EXPECT_EQ(std::memcmp(r.data(), v.data(), v.byte_count()), 0);
     EXPECT_NEAR(r.grid().index_to_world(vec3(1, 1, 1)).z, 3 + 3, 1e-12);

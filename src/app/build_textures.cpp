@@ -1,12 +1,12 @@
 #include "app/build_textures.h"
 
-#include <tbb/parallel_for.h>
-
-#include <algorithm>
-
 #include "strokes/centres.h"
 #include "surface/curvature.h"
 #include "surface/marching_cubes.h"
+
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
 
 namespace isoink {
 namespace {
@@ -14,7 +14,9 @@ namespace {
 bool uses_mesh(TextureType t) {
     return t == TextureType::strokes || t == TextureType::random_strokes || t == TextureType::spots;
 }
-bool uses_slabs(TextureType t) { return t == TextureType::strokes || t == TextureType::random_strokes; }
+bool uses_slabs(TextureType t) {
+    return t == TextureType::strokes || t == TextureType::random_strokes;
+}
 
 // Gradients shorter than a millionth of the data range per voxel count as zero (plateaus).
 double gradient_floor(const Volume& v, const Macrocells& blocks) {
@@ -32,7 +34,8 @@ double gradient_floor(const Volume& v, const Macrocells& blocks) {
 
 }  // namespace
 
-std::vector<std::unique_ptr<SurfaceTexture>> build_textures(const Scene& scene, const std::vector<SurfaceLayer>& layers,
+std::vector<std::unique_ptr<SurfaceTexture>> build_textures(const Scene& scene,
+                                                            const std::vector<SurfaceLayer>& layers,
                                                             Report& report) {
     const std::size_t n = scene.surfaces.size();
     std::vector<std::unique_ptr<SurfaceTexture>> out(n);
@@ -57,7 +60,8 @@ std::vector<std::unique_ptr<SurfaceTexture>> build_textures(const Scene& scene, 
         for (std::size_t i = 0; i < n; ++i) {
             if (!out[i] || !uses_mesh(out[i]->type)) continue;
             MarchingCubesCounters c;
-            const TriangleMesh mesh = marching_cubes(*layers[i].volume, *layers[i].blocks, layers[i].isovalue, &c);
+            const TriangleMesh mesh =
+                marching_cubes(*layers[i].volume, *layers[i].blocks, layers[i].isovalue, &c);
             triangles += mesh.triangle_count();
             active += c.blocks_active;
             total += c.blocks_total;
@@ -76,7 +80,8 @@ std::vector<std::unique_ptr<SurfaceTexture>> build_textures(const Scene& scene, 
             centres[i] = select_centres(candidates[i], t.spacing_mm, t.seed);
             candidates[i] = {};
             count += centres[i].size();
-            if (t.type == TextureType::spots) out[i]->spots = std::make_unique<SpotGrid>(centres[i], 0.5 * t.radius_mm);
+            if (t.type == TextureType::spots)
+                out[i]->spots = std::make_unique<SpotGrid>(centres[i], 0.5 * t.radius_mm);
         }
         report.end_stage()["centres"] = count;
     } else {
@@ -114,12 +119,15 @@ std::vector<std::unique_ptr<SurfaceTexture>> build_textures(const Scene& scene, 
             const TextureEntry& t = scene.surfaces[i].texture;
             if (out[i]->type == TextureType::strokes) {
                 SlabStats st;
-                out[i]->slabs = std::make_unique<Slabs>(curvature_slabs(centres[i], curvature[i], t.stroke, &st));
+                out[i]->slabs = std::make_unique<Slabs>(
+                    curvature_slabs(centres[i], curvature[i], t.stroke, &st));
                 out[i]->centres = centres[i];
                 out[i]->curvature = std::move(curvature[i]);
                 invalid += st.skipped_invalid;
                 umbilic += st.umbilic;
-                kmax.push_back({{"surface", i}, {"k_max_per_mm", st.k_max}, {"mean_length_mm", st.mean_length_mm}});
+                kmax.push_back({{"surface", i},
+                                {"k_max_per_mm", st.k_max},
+                                {"mean_length_mm", st.mean_length_mm}});
             } else {
                 // Random strokes need only the normal at each centre.
                 const FieldProbe probe(*layers[i].volume, Kernel::trilinear);
@@ -129,7 +137,8 @@ std::vector<std::unique_ptr<SurfaceTexture>> build_textures(const Scene& scene, 
                     const double len = glm::length(g);
                     normals[k] = len > 0.0 ? -g / len : vec3(0.0);
                 }
-                out[i]->slabs = std::make_unique<Slabs>(random_slabs(centres[i], normals, t.stroke, t.seed));
+                out[i]->slabs =
+                    std::make_unique<Slabs>(random_slabs(centres[i], normals, t.stroke, t.seed));
             }
             out[i]->bvh = std::make_unique<SlabBvh>(*out[i]->slabs);
             strokes += out[i]->slabs->size();

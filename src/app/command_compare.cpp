@@ -1,16 +1,16 @@
 // `isoink compare SCENE.json -o MONTAGE.png`: the same view once per texture on one surface,
 // laid out and labelled, as in the strokes paper's figures 3–5.
-#include <unistd.h>
-
-#include <filesystem>
-#include <memory>
-#include <sstream>
-
 #include "app/commands.h"
 #include "app/render_pipeline.h"
 #include "app/scene_overrides.h"
 #include "core/error.h"
 #include "io/montage.h"
+
+#include <unistd.h>
+
+#include <filesystem>
+#include <memory>
+#include <sstream>
 
 namespace isoink {
 namespace {
@@ -33,7 +33,8 @@ const char* label(const std::string& t) {
 void run_compare(const CompareArgs& a) {
     json doc = read_scene_json(a.scene);
     for (const std::string& s : a.sets) apply_override(doc, s);
-    const Scene base = parse_scene(doc, a.scene, std::filesystem::path(a.scene).parent_path().string());
+    const Scene base =
+        parse_scene(doc, a.scene, std::filesystem::path(a.scene).parent_path().string());
     int surface = a.surface;
     if (surface < 0) {
         // The first transparent surface is the one the textures are for.
@@ -54,8 +55,9 @@ void run_compare(const CompareArgs& a) {
         while (std::getline(s, t, ',')) {
             TextureType type;
             if (t != "opaque" && !parse_texture_type(t, type))
-                throw UsageError("compare: --textures: unknown '" + t +
-                                 "'; expected none, opaque, strokes, random_strokes, spots, contours");
+                throw UsageError(
+                    "compare: --textures: unknown '" + t +
+                    "'; expected none, opaque, strokes, random_strokes, spots, contours");
             names.push_back(t);
         }
     }
@@ -98,12 +100,15 @@ void run_compare(const CompareArgs& a) {
 
 void add_compare_command(CLI::App& root) {
     auto args = std::make_shared<CompareArgs>();
-    CLI::App* cmd = root.add_subcommand("compare", "Render one view per texture and lay them out, labelled");
+    CLI::App* cmd =
+        root.add_subcommand("compare", "Render one view per texture and lay them out, labelled");
     cmd->add_option("scene", args->scene, "Scene file")->required();
     cmd->add_option("-o,--output", args->output, "Montage image (.png)")->required();
     cmd->add_option("--textures", args->textures,
-                    "Comma list of none, opaque, strokes, random_strokes, spots, contours (default none,opaque,strokes,random_strokes)");
-    cmd->add_option("--surface", args->surface, "Index of the surface to texture (default: the first transparent one)");
+                    "Comma list of none, opaque, strokes, random_strokes, spots, contours (default "
+                    "none,opaque,strokes,random_strokes)");
+    cmd->add_option("--surface", args->surface,
+                    "Index of the surface to texture (default: the first transparent one)");
     cmd->add_option("--columns", args->columns, "Images per row");
     cmd->add_option("--set", args->sets, "Override a scene key: key.path=value (repeatable)");
     cmd->add_option("--report", args->report, "JSON with the report of each render");

@@ -1,15 +1,15 @@
 // `isoink phantom NAME -o FILE.nrrd`: the synthetic volumes with known answers, written as NRRD.
-#include <algorithm>
-#include <cmath>
-#include <cstdio>
-#include <limits>
-#include <filesystem>
-#include <memory>
-
 #include "app/commands.h"
 #include "core/error.h"
 #include "volume/load_volume.h"
 #include "volume/phantoms.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <limits>
+#include <memory>
 
 namespace isoink {
 namespace {
@@ -33,7 +33,8 @@ Volume convert(Volume v, SampleType type, double scale) {
         for (std::uint64_t i = 0; i < v.grid().voxel_count(); ++i) {
             double x = double(in[i]) * scale;
             if constexpr (std::is_integral_v<T>)
-                x = std::clamp(std::round(x), double(std::numeric_limits<T>::lowest()), double(std::numeric_limits<T>::max()));
+                x = std::clamp(std::round(x), double(std::numeric_limits<T>::lowest()),
+                               double(std::numeric_limits<T>::max()));
             o[i] = T(x);
         }
         return 0;
@@ -62,7 +63,9 @@ void run_phantom(const PhantomArgs& a) {
     }
     SampleType type;
     if (!parse_sample_type(a.type, type))
-        throw UsageError("phantom: --type " + a.type + ": expected uint8, int8, uint16, int16, uint32, int32, float32 or float64");
+        throw UsageError(
+            "phantom: --type " + a.type +
+            ": expected uint8, int8, uint16, int16, uint32, int32, float32 or float64");
     NrrdWriteOptions w;
     w.gzip = !a.raw;
     const Volume v = convert(make_phantom(a.name, params), type, a.scale);
@@ -87,14 +90,18 @@ void run_phantom(const PhantomArgs& a) {
 
 void add_phantom_command(CLI::App& root) {
     auto args = std::make_shared<PhantomArgs>();
-    CLI::App* cmd = root.add_subcommand("phantom", "Write a synthetic volume with known answers (NRRD)");
-    cmd->add_option("name", args->name, "sphere, torus, ellipsoid, marschner_lobb, dose, dose_target");
+    CLI::App* cmd =
+        root.add_subcommand("phantom", "Write a synthetic volume with known answers (NRRD)");
+    cmd->add_option("name", args->name,
+                    "sphere, torus, ellipsoid, marschner_lobb, dose, dose_target");
     cmd->add_option("-o,--output", args->output, "Output .nrrd");
     cmd->add_option("-p,--param", args->params, "Parameter name=value (repeatable; see --list)");
-    cmd->add_option("--target-output", args->target_output, "dose only: where the target goes (default NAME_target.nrrd)");
+    cmd->add_option("--target-output", args->target_output,
+                    "dose only: where the target goes (default NAME_target.nrrd)");
     cmd->add_flag("--raw", args->raw, "Write raw samples instead of gzip");
     cmd->add_option("--type", args->type, "Sample type to store (default float32)");
-    cmd->add_option("--scale", args->scale, "Multiply values by this before storing (e.g. 100: Gy to cGy)");
+    cmd->add_option("--scale", args->scale,
+                    "Multiply values by this before storing (e.g. 100: Gy to cGy)");
     cmd->add_flag("--list", args->list, "List phantoms, their parameters and defaults");
     cmd->callback([args] { run_phantom(*args); });
 }

@@ -1,5 +1,12 @@
 // `isoink probe VOLUME --points P.csv`: values, derivatives and curvature at world points, with
 // a chosen kernel, as CSV (as Teem's gprobe does for one point at a time).
+#include "app/commands.h"
+#include "core/atomic_file.h"
+#include "core/error.h"
+#include "surface/curvature.h"
+#include "volume/kernels.h"
+#include "volume/load_volume.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -9,18 +16,12 @@
 #include <memory>
 #include <sstream>
 
-#include "app/commands.h"
-#include "core/atomic_file.h"
-#include "core/error.h"
-#include "surface/curvature.h"
-#include "volume/kernels.h"
-#include "volume/load_volume.h"
-
 namespace isoink {
 namespace {
 
 struct ProbeArgs {
-    std::string volume, points, output, kernel = "catmull-rom", quantities = "value,gradient,k1,k2,e1";
+    std::string volume, points, output, kernel = "catmull-rom",
+                                        quantities = "value,gradient,k1,k2,e1";
     bool prefilter = false;
 };
 
@@ -41,7 +42,8 @@ std::vector<vec3> read_points(const std::string& path) {
         std::istringstream s(line);
         vec3 p;
         char c1 = 0, c2 = 0;
-        if (!(s >> p.x >> c1 >> p.y >> c2 >> p.z) || c1 != ',' || c2 != ',' || !std::isfinite(p.x + p.y + p.z))
+        if (!(s >> p.x >> c1 >> p.y >> c2 >> p.z) || c1 != ',' || c2 != ',' ||
+            !std::isfinite(p.x + p.y + p.z))
             throw InputError(path + ": line " + std::to_string(number) + " is '" + line +
                              "'; expected three finite numbers x,y,z in mm");
         points.push_back(p);
@@ -52,7 +54,8 @@ std::vector<vec3> read_points(const std::string& path) {
 void run_probe(const ProbeArgs& a) {
     Kernel kernel;
     if (!parse_kernel(a.kernel, kernel))
-        throw UsageError("probe: --kernel " + a.kernel + ": expected trilinear, catmull-rom or bspline3");
+        throw UsageError("probe: --kernel " + a.kernel +
+                         ": expected trilinear, catmull-rom or bspline3");
     std::vector<std::string> qs;
     {
         std::stringstream s(a.quantities);
@@ -89,7 +92,10 @@ void run_probe(const ProbeArgs& a) {
         }
         return 0;
     });
-    const double floor = 1e-6 * (hi - lo) / std::max({volume.grid().spacing.x, volume.grid().spacing.y, volume.grid().spacing.z}) + 1e-300;
+    const double floor =
+        1e-6 * (hi - lo) /
+            std::max({volume.grid().spacing.x, volume.grid().spacing.y, volume.grid().spacing.z}) +
+        1e-300;
     std::ostringstream out;
     out.precision(10);
     out << "x,y,z";
@@ -103,10 +109,12 @@ void run_probe(const ProbeArgs& a) {
         const mat3& h = d.hessian;
         for (const std::string& q : qs) {
             if (q == "value") out << "," << d.value;
-            if (q == "gradient") out << "," << d.gradient.x << "," << d.gradient.y << "," << d.gradient.z;
+            if (q == "gradient")
+                out << "," << d.gradient.x << "," << d.gradient.y << "," << d.gradient.z;
             if (q == "normal") out << "," << c.normal.x << "," << c.normal.y << "," << c.normal.z;
             if (q == "hessian")
-                out << "," << h[0][0] << "," << h[1][0] << "," << h[2][0] << "," << h[1][1] << "," << h[2][1] << "," << h[2][2];
+                out << "," << h[0][0] << "," << h[1][0] << "," << h[2][0] << "," << h[1][1] << ","
+                    << h[2][1] << "," << h[2][2];
             if (q == "k1") out << "," << c.k1;
             if (q == "k2") out << "," << c.k2;
             if (q == "e1") out << "," << c.e1.x << "," << c.e1.y << "," << c.e1.z;
@@ -126,13 +134,16 @@ void run_probe(const ProbeArgs& a) {
 
 void add_probe_command(CLI::App& root) {
     auto args = std::make_shared<ProbeArgs>();
-    CLI::App* cmd = root.add_subcommand("probe", "Values, derivatives and curvature of a volume at world points (CSV)");
+    CLI::App* cmd = root.add_subcommand(
+        "probe", "Values, derivatives and curvature of a volume at world points (CSV)");
     cmd->add_option("volume", args->volume, "Volume file")->required();
-    cmd->add_option("--points", args->points, "CSV with header x,y,z (world mm), one point per row")->required();
+    cmd->add_option("--points", args->points, "CSV with header x,y,z (world mm), one point per row")
+        ->required();
     cmd->add_option("--kernel", args->kernel, "trilinear, catmull-rom (default) or bspline3");
     cmd->add_flag("--prefilter", args->prefilter, "B-spline: prefilter so the kernel interpolates");
     cmd->add_option("--quantities", args->quantities,
-                    "Comma list of value, gradient, normal, hessian, k1, k2, e1, e2, valid (default value,gradient,k1,k2,e1)");
+                    "Comma list of value, gradient, normal, hessian, k1, k2, e1, e2, valid "
+                    "(default value,gradient,k1,k2,e1)");
     cmd->add_option("-o,--output", args->output, "Output CSV (default: standard output)");
     cmd->callback([args] { run_probe(*args); });
 }

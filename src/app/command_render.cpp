@@ -1,4 +1,12 @@
 // `isoink render`: a scene file (or the flag-only quick look) to an image and a JSON report.
+#include "app/commands.h"
+#include "app/render_pipeline.h"
+#include "app/scene_overrides.h"
+#include "core/atomic_file.h"
+#include "core/error.h"
+#include "io/image_writer.h"
+#include "io/line_drawing.h"
+
 #include <tbb/global_control.h>
 #include <tbb/info.h>
 #include <unistd.h>
@@ -8,14 +16,6 @@
 #include <filesystem>
 #include <iostream>
 #include <memory>
-
-#include "app/commands.h"
-#include "app/render_pipeline.h"
-#include "app/scene_overrides.h"
-#include "core/atomic_file.h"
-#include "core/error.h"
-#include "io/line_drawing.h"
-#include "io/image_writer.h"
 
 namespace isoink {
 namespace {
@@ -34,21 +34,25 @@ struct RenderArgs {
 json quick_look_scene(const RenderArgs& a) {
     std::vector<double> isos = a.isovalues;
     std::sort(isos.begin(), isos.end());
-    static const double palette[][3] = {{0.55, 0.7, 1.0}, {1.0, 0.8, 0.55}, {0.6, 0.9, 0.6}, {0.9, 0.6, 0.9}};
+    static const double palette[][3] = {
+        {0.55, 0.7, 1.0}, {1.0, 0.8, 0.55}, {0.6, 0.9, 0.6}, {0.9, 0.6, 0.9}};
     static const double inner_color[3] = {0.92, 0.9, 0.85};
     json surfaces = json::array();
     for (std::size_t i = 0; i < isos.size(); ++i) {
         const bool inner = i + 1 == isos.size();
         const double* c = inner ? inner_color : palette[i % 4];
-        surfaces.push_back({{"volume", "volume"}, {"isovalue", isos[i]},
-                            {"color", {c[0], c[1], c[2]}}, {"opacity", inner ? 1.0 : 0.35}});
+        surfaces.push_back({{"volume", "volume"},
+                            {"isovalue", isos[i]},
+                            {"color", {c[0], c[1], c[2]}},
+                            {"opacity", inner ? 1.0 : 0.35}});
     }
     return {{"volumes", {{"volume", {{"file", a.volume}}}}},
             {"surfaces", surfaces},
             {"image", {{"width", 800}, {"height", 800}, {"samples", 4}}}};
 }
 
-void write_products(const RenderProducts& products, const Scene& scene, const std::string& output, Report& report) {
+void write_products(const RenderProducts& products, const Scene& scene, const std::string& output,
+                    Report& report) {
     report.begin_stage("write");
     if (file_extension(output) == ".svg" || file_extension(output) == ".pdf")
         write_vector_lines(products.lines, scene.lines.style, products.camera, output);
@@ -63,16 +67,20 @@ std::pair<int, int> frame_range(const std::string& text, int frames) {
     int a = 0, b = 0;
     char colon = 0, extra = 0;
     const int n = std::sscanf(text.c_str(), "%d%c%d%c", &a, &colon, &b, &extra);
-    if (n == 1) b = a;
-    else if (n != 3 || colon != ':') throw UsageError("render: --frames " + text + ": expected A:B (inclusive) or A");
+    if (n == 1)
+        b = a;
+    else if (n != 3 || colon != ':')
+        throw UsageError("render: --frames " + text + ": expected A:B (inclusive) or A");
     if (a < 0 || b < a || b >= frames)
-        throw UsageError("render: --frames " + text + ": expected 0 ≤ A ≤ B < " + std::to_string(frames) + " (the scene's frames)");
+        throw UsageError("render: --frames " + text + ": expected 0 ≤ A ≤ B < " +
+                         std::to_string(frames) + " (the scene's frames)");
     return {a, b};
 }
 
 // Every frame of an animation from volumes loaded once, line seeds carried frame to frame; the
 // report lists each frame with its stages and line counts.
-void render_animation(const Scene& scene, const RenderArgs& a, PipelineOptions options, Report& report) {
+void render_animation(const Scene& scene, const RenderArgs& a, PipelineOptions options,
+                      Report& report) {
     const auto [first, last] = frame_range(a.frames, scene.animation.frames);
     const bool bar = options.progress;
     options.progress = false;
@@ -81,7 +89,8 @@ void render_animation(const Scene& scene, const RenderArgs& a, PipelineOptions o
     json frames = json::array();
     for (int f = first; f <= last; ++f) {
         if (bar) {
-            std::fprintf(stderr, "\rframe %d of %d (%d … %d)", f - first + 1, last - first + 1, first, last);
+            std::fprintf(stderr, "\rframe %d of %d (%d … %d)", f - first + 1, last - first + 1,
+                         first, last);
             std::fflush(stderr);
         }
         const Scene frame = scene_at_frame(scene, f);
@@ -99,14 +108,17 @@ void render_animation(const Scene& scene, const RenderArgs& a, PipelineOptions o
             j["lines_seconds"] = stats.lines_seconds;
             if (stats.reference) {
                 j["reference_segments"] = stats.reference_segments;
-                j["recall"] = stats.reference_segments ? double(stats.matched) / double(stats.reference_segments) : 1.0;
+                j["recall"] = stats.reference_segments
+                                  ? double(stats.matched) / double(stats.reference_segments)
+                                  : 1.0;
                 j["reference_seconds"] = stats.reference_seconds;
             }
         }
         frames.push_back(j);
     }
     if (bar) std::fprintf(stderr, "\r%60s\r", "");
-    report.extra()["animation"] = {{"frames", scene.animation.frames}, {"first", first}, {"last", last}};
+    report.extra()["animation"] = {
+        {"frames", scene.animation.frames}, {"first", first}, {"last", last}};
     report.extra()["frames"] = frames;
     if (!a.report.empty()) report.write(a.report);
 }
@@ -122,28 +134,33 @@ void run_render(const RenderArgs& a) {
         base_dir = std::filesystem::path(a.scene).parent_path().string();
     } else {
         if (a.volume.empty() || a.isovalues.empty())
-            throw UsageError("render: expected SCENE.json, or --volume FILE with at least one --iso VALUE");
+            throw UsageError(
+                "render: expected SCENE.json, or --volume FILE with at least one --iso VALUE");
         doc = quick_look_scene(a);
     }
     for (const std::string& s : a.sets) apply_override(doc, s);
     Scene scene = parse_scene(doc, context, base_dir);
     const std::string output = a.output.empty() ? scene.output : a.output;
-    if (output.empty()) throw UsageError("render: no output image: give -o FILE or \"output\" in the scene");
+    if (output.empty())
+        throw UsageError("render: no output image: give -o FILE or \"output\" in the scene");
 
     std::unique_ptr<tbb::global_control> threads;
     if (a.threads > 0)
-        threads = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, a.threads);
+        threads = std::make_unique<tbb::global_control>(
+            tbb::global_control::max_allowed_parallelism, a.threads);
     Report report;
     PipelineOptions options;
     options.progress = !a.quiet && isatty(STDERR_FILENO);
     const std::string ext = file_extension(output);
     options.lines_only = ext == ".svg" || ext == ".pdf";
     if (options.lines_only && !scene.lines.enabled)
-        throw InputError(context + ": an " + ext + " output holds the lines alone, and the scene has no \"lines\"");
+        throw InputError(context + ": an " + ext +
+                         " output holds the lines alone, and the scene has no \"lines\"");
     report.extra()["threads"] = a.threads > 0 ? a.threads : tbb::info::default_concurrency();
     if (scene.animation.frames > 0) {
         if (!a.output.empty() && frame_output(a.output, 0) == a.output)
-            throw UsageError("render: -o " + a.output + ": an animation needs the frame number's place, e.g. frame_%04d.png");
+            throw UsageError("render: -o " + a.output +
+                             ": an animation needs the frame number's place, e.g. frame_%04d.png");
         scene.output = output;
         render_animation(scene, a, options, report);
         return;
@@ -158,14 +175,19 @@ void run_render(const RenderArgs& a) {
 
 void add_render_command(CLI::App& root) {
     auto args = std::make_shared<RenderArgs>();
-    CLI::App* cmd = root.add_subcommand("render", "Render a scene (or a quick look at a volume) to an image");
+    CLI::App* cmd =
+        root.add_subcommand("render", "Render a scene (or a quick look at a volume) to an image");
     cmd->add_option("scene", args->scene, "Scene file (JSON; see docs/scene.md)");
-    cmd->add_option("-o,--output", args->output, "Output image: .png (sRGB), .exr (float RGBA + Z + id), .tif");
+    cmd->add_option("-o,--output", args->output,
+                    "Output image: .png (sRGB), .exr (float RGBA + Z + id), .tif");
     cmd->add_option("--set", args->sets, "Override a scene key: key.path=value (repeatable)");
-    cmd->add_option("--threads", args->threads, "Worker threads (default: all cores); the image is the same")
+    cmd->add_option("--threads", args->threads,
+                    "Worker threads (default: all cores); the image is the same")
         ->check(CLI::Range(1, 1024));
-    cmd->add_option("--report", args->report, "Write a JSON report of stages, counters and settings");
-    cmd->add_option("--frames", args->frames, "Animation: render frames A:B only (inclusive, from 0)");
+    cmd->add_option("--report", args->report,
+                    "Write a JSON report of stages, counters and settings");
+    cmd->add_option("--frames", args->frames,
+                    "Animation: render frames A:B only (inclusive, from 0)");
     cmd->add_option("--volume", args->volume, "Quick look: the volume file to render");
     cmd->add_option("--iso", args->isovalues, "Quick look: an isovalue (repeatable)");
     cmd->add_flag("-q,--quiet", args->quiet, "No progress bar");

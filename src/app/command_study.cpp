@@ -2,21 +2,21 @@
 // approximation knob, times it (median of --repeat runs), measures its image error against a
 // reference setting, and writes DIR/study.csv, DIR/study.md and DIR/study.png (error against
 // time, log–log, the Pareto front marked).
-#include <algorithm>
-#include <cmath>
-#include <filesystem>
-#include <fstream>
-#include <map>
-#include <optional>
-#include <memory>
-#include <sstream>
-
 #include "app/commands.h"
 #include "app/render_pipeline.h"
 #include "app/scene_overrides.h"
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "io/plot.h"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <memory>
+#include <optional>
+#include <sstream>
 
 namespace isoink {
 namespace {
@@ -30,7 +30,8 @@ struct StudyArgs {
 // The scene keys a knob sets. Aliases: samples, step_mm (the marcher's step; the reference is the
 // exact method unless given), method, kernel (every stroke texture's curvature kernel),
 // visibility_stride; anything else is a scene key path.
-std::vector<std::string> assignments(const json& doc, const std::string& knob, const std::string& value) {
+std::vector<std::string> assignments(const json& doc, const std::string& knob,
+                                     const std::string& value) {
     if (knob == "samples") return {"image.samples=" + value};
     if (knob == "step_mm") return {"render.method=march", "render.step_mm=" + value};
     if (knob == "method") return {"render.method=" + value};
@@ -39,8 +40,12 @@ std::vector<std::string> assignments(const json& doc, const std::string& knob, c
         std::vector<std::string> out;
         const json& s = doc.at("surfaces");
         for (std::size_t i = 0; i < s.size(); ++i)
-            if (s[i].contains("texture")) out.push_back("surfaces[" + std::to_string(i) + "].texture.kernel=" + value);
-        if (out.empty()) throw UsageError("study: --knob kernel: no surface of the scene has a texture to probe curvature for");
+            if (s[i].contains("texture"))
+                out.push_back("surfaces[" + std::to_string(i) + "].texture.kernel=" + value);
+        if (out.empty())
+            throw UsageError(
+                "study: --knob kernel: no surface of the scene has a texture to probe curvature "
+                "for");
         return out;
     }
     if (knob == "seeding") return {"lines.seeding=" + value};
@@ -79,7 +84,9 @@ CurvatureError curvature_error(const RenderProducts& ref, const RenderProducts& 
             if (!a[i].valid || !b[i].valid || a[i].umbilic || b[i].umbilic) continue;
             e.k1 += std::abs(b[i].k1 - a[i].k1) / std::max(std::abs(a[i].k1), 1e-3);
             e.k2 += std::abs(b[i].k2 - a[i].k2) / std::max(std::abs(a[i].k2), 1e-3);
-            e.e1_deg += std::atan2(glm::length(glm::cross(a[i].e1, b[i].e1)), std::abs(glm::dot(a[i].e1, b[i].e1))) * 180.0 / 3.14159265358979;
+            e.e1_deg += std::atan2(glm::length(glm::cross(a[i].e1, b[i].e1)),
+                                   std::abs(glm::dot(a[i].e1, b[i].e1))) *
+                        180.0 / 3.14159265358979;
             ++n;
         }
     }
@@ -103,12 +110,14 @@ LineError line_error(const RenderProducts& ref, const RenderProducts& p, bool sc
     e.present = scene_has_lines;
     if (!scene_has_lines) return e;
     auto key = [](const vec3& v) {
-        return std::to_string(std::llround(v.x * 1e6)) + "," + std::to_string(std::llround(v.y * 1e6)) + "," +
+        return std::to_string(std::llround(v.x * 1e6)) + "," +
+               std::to_string(std::llround(v.y * 1e6)) + "," +
                std::to_string(std::llround(v.z * 1e6));
     };
     std::map<std::string, bool> reference;
     for (const Polyline& l : ref.lines)
-        for (std::size_t i = 0; i < l.points.size(); ++i) reference[key(l.points[i])] = l.visible[i];
+        for (std::size_t i = 0; i < l.points.size(); ++i)
+            reference[key(l.points[i])] = l.visible[i];
     std::size_t found = 0, matched = 0, differ = 0;
     std::map<std::string, bool> seen;
     for (const Polyline& l : p.lines)
@@ -136,7 +145,8 @@ struct Row {
 
 void run_study(const StudyArgs& a) {
     const auto eq = a.knob.find('=');
-    if (eq == std::string::npos || eq == 0) throw UsageError("study: --knob: expected NAME=V1,V2,...");
+    if (eq == std::string::npos || eq == 0)
+        throw UsageError("study: --knob: expected NAME=V1,V2,...");
     const std::string name = a.knob.substr(0, eq);
     std::vector<std::string> values;
     {
@@ -199,15 +209,20 @@ void run_study(const StudyArgs& a) {
     for (const std::string& v : values) {
         std::vector<double> times;
         const RenderProducts p = timed(scene_for(assignments(base, name, v)), times);
-        Row row{v, times[times.size() / 2], 0, 0, curvature_error(reference, p), line_error(reference, p, has_lines)};
+        Row row{v, times[times.size() / 2],       0,
+                0, curvature_error(reference, p), line_error(reference, p, has_lines)};
         row.rmse = rmse(reference.film, p.film, &row.max_error);
         rows.push_back(row);
-        std::fprintf(stderr, "study: %s=%s  %.3f s  rmse %.3g  max %.3g\n", name.c_str(), v.c_str(), row.seconds,
-                     row.rmse, row.max_error);
+        std::fprintf(stderr, "study: %s=%s  %.3f s  rmse %.3g  max %.3g\n", name.c_str(), v.c_str(),
+                     row.seconds, row.rmse, row.max_error);
     }
     {
-        Row self{"reference (" + ref_label + ")", ref_times[ref_times.size() / 2], 0.0, 0.0,
-                 curvature_error(reference, reference), line_error(reference, reference, has_lines)};
+        Row self{"reference (" + ref_label + ")",
+                 ref_times[ref_times.size() / 2],
+                 0.0,
+                 0.0,
+                 curvature_error(reference, reference),
+                 line_error(reference, reference, has_lines)};
         rows.push_back(self);
     }
     const bool curv = rows.front().curvature.present;
@@ -215,13 +230,21 @@ void run_study(const StudyArgs& a) {
     std::ostringstream csv, md;
     csv.precision(6);
     md.precision(4);
-    csv << name << ",seconds,rmse,max_error" << (curv ? ",k1_rel_error,k2_rel_error,e1_angle_deg" : "")
+    csv << name << ",seconds,rmse,max_error"
+        << (curv ? ",k1_rel_error,k2_rel_error,e1_angle_deg" : "")
         << (has_lines ? ",recall,precision,mislabelled" : "") << "\n";
-    md << "# Study of `" << name << "` on " << a.scene << "\n\nReference: " << ref_label << ". Seconds: median of "
-       << std::max(1, a.repeat) << " renders, every stage but loading the volumes. The reference is the last row. Error: linear RGB against the reference image"
-       << (curv ? "; curvature at the stroke centres against the reference's (mean relative error of k1, k2; mean angle of e1)" : "")
-       << (has_lines ? "; line vertices against the reference's (recall, precision, share of matched vertices whose visibility differs)" : "")
-       << ".\n\n| " << name << " | seconds | RMSE | max error |" << (curv ? " k1 rel. | k2 rel. | e1 ° |" : "")
+    md << "# Study of `" << name << "` on " << a.scene << "\n\nReference: " << ref_label
+       << ". Seconds: median of " << std::max(1, a.repeat)
+       << " renders, every stage but loading the volumes. The reference is the last row. Error: "
+          "linear RGB against the reference image"
+       << (curv ? "; curvature at the stroke centres against the reference's (mean relative error "
+                  "of k1, k2; mean angle of e1)"
+                : "")
+       << (has_lines ? "; line vertices against the reference's (recall, precision, share of "
+                       "matched vertices whose visibility differs)"
+                     : "")
+       << ".\n\n| " << name << " | seconds | RMSE | max error |"
+       << (curv ? " k1 rel. | k2 rel. | e1 ° |" : "")
        << (has_lines ? " recall | precision | mislabelled |" : "") << " Pareto |\n|---|---|---|---|"
        << (curv ? "---|---|---|" : "") << (has_lines ? "---|---|---|" : "") << "---|\n";
     std::vector<PlotPoint> points;
@@ -230,37 +253,44 @@ void run_study(const StudyArgs& a) {
     for (std::size_t i = 0; i < rows.size(); ++i) {
         const Row& r = rows[i];
         csv << r.value << "," << r.seconds << "," << r.rmse << "," << r.max_error;
-        md << "| " << r.value << " | " << r.seconds << " | " << r.rmse << " | " << r.max_error << " | ";
+        md << "| " << r.value << " | " << r.seconds << " | " << r.rmse << " | " << r.max_error
+           << " | ";
         if (curv) {
             csv << "," << r.curvature.k1 << "," << r.curvature.k2 << "," << r.curvature.e1_deg;
             md << r.curvature.k1 << " | " << r.curvature.k2 << " | " << r.curvature.e1_deg << " | ";
         }
         if (has_lines) {
             csv << "," << r.lines.recall << "," << r.lines.precision << "," << r.lines.mislabelled;
-            md << r.lines.recall << " | " << r.lines.precision << " | " << r.lines.mislabelled << " | ";
+            md << r.lines.recall << " | " << r.lines.precision << " | " << r.lines.mislabelled
+               << " | ";
         }
         csv << "\n";
         md << (std::find(front.begin(), front.end(), i) != front.end() ? "yes" : "") << " |\n";
     }
     write_text_file(a.output + "/study.csv", csv.str());
     write_text_file(a.output + "/study.md", md.str());
-    write_pareto_plot(points, "seconds (median)", "RMSE against the reference", "isoink study: " + name,
-                      a.output + "/study.png");
+    write_pareto_plot(points, "seconds (median)", "RMSE against the reference",
+                      "isoink study: " + name, a.output + "/study.png");
 }
 
 }  // namespace
 
 void add_study_command(CLI::App& root) {
     auto args = std::make_shared<StudyArgs>();
-    CLI::App* cmd = root.add_subcommand("study", "Error against run time for one approximation knob");
+    CLI::App* cmd =
+        root.add_subcommand("study", "Error against run time for one approximation knob");
     cmd->add_option("scene", args->scene, "Scene file")->required();
     cmd->add_option("--knob", args->knob,
-                    "NAME=V1,V2,...: samples, step_mm, method, kernel, seeding, probes, visibility_stride, or a scene key path")
+                    "NAME=V1,V2,...: samples, step_mm, method, kernel, seeding, probes, "
+                    "visibility_stride, or a scene key path")
         ->required();
-    cmd->add_option("--reference", args->reference, "NAME=V of the reference (default: exact for step_mm, else the last value)");
-    cmd->add_option("--repeat", args->repeat, "Timed renders per setting (median)")->check(CLI::Range(1, 100));
+    cmd->add_option("--reference", args->reference,
+                    "NAME=V of the reference (default: exact for step_mm, else the last value)");
+    cmd->add_option("--repeat", args->repeat, "Timed renders per setting (median)")
+        ->check(CLI::Range(1, 100));
     cmd->add_option("--set", args->sets, "Override a scene key: key.path=value (repeatable)");
-    cmd->add_option("-o,--output", args->output, "Folder for study.csv, study.md, study.png")->required();
+    cmd->add_option("-o,--output", args->output, "Folder for study.csv, study.md, study.png")
+        ->required();
     cmd->callback([args] { run_study(*args); });
 }
 

@@ -1,19 +1,25 @@
 #include "app/json_reader.h"
 
-#include <cmath>
-
 #include "core/error.h"
+
+#include <cmath>
 
 namespace isoink {
 
 std::string describe_json(const json& j) {
     switch (j.type()) {
-        case json::value_t::null: return "null";
-        case json::value_t::boolean: return std::string("a boolean ") + (j.get<bool>() ? "true" : "false");
-        case json::value_t::string: return "a string " + j.dump();
-        case json::value_t::array: return "an array of " + std::to_string(j.size());
-        case json::value_t::object: return "an object";
-        default: return "the number " + j.dump();
+        case json::value_t::null:
+            return "null";
+        case json::value_t::boolean:
+            return std::string("a boolean ") + (j.get<bool>() ? "true" : "false");
+        case json::value_t::string:
+            return "a string " + j.dump();
+        case json::value_t::array:
+            return "an array of " + std::to_string(j.size());
+        case json::value_t::object:
+            return "an object";
+        default:
+            return "the number " + j.dump();
     }
 }
 
@@ -61,10 +67,12 @@ double JsonObject::number(const std::string& key, double fallback, double lo, do
 int JsonObject::integer(const std::string& key, int fallback, int lo, int hi) {
     if (!has(key)) return fallback;
     const json& v = raw(key);
-    if (!v.is_number_integer() && !(v.is_number() && v.get<double>() == std::floor(v.get<double>())))
+    if (!v.is_number_integer() &&
+        !(v.is_number() && v.get<double>() == std::floor(v.get<double>())))
         fail(key, "an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
     const double x = v.get<double>();
-    if (x < lo || x > hi) fail(key, "an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+    if (x < lo || x > hi)
+        fail(key, "an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
     return int(x);
 }
 
@@ -85,7 +93,8 @@ std::string JsonObject::string(const std::string& key, const std::string& fallba
     return has(key) ? string_required(key) : fallback;
 }
 
-vec4 JsonObject::numbers(const std::string& key, int n, const vec4& fallback, double lo, double hi) {
+vec4 JsonObject::numbers(const std::string& key, int n, const vec4& fallback, double lo,
+                         double hi) {
     if (!has(key)) return fallback;
     const json& v = raw(key);
     const std::string expected = "an array of " + std::to_string(n) + " numbers in [" +

@@ -2,11 +2,12 @@
 // known, and errors name the JSON path ("surfaces[1].opacity: expected a number in [0, 1]").
 #pragma once
 
+#include "core/math.h"
+
 #include <nlohmann/json.hpp>
+
 #include <set>
 #include <string>
-
-#include "core/math.h"
 
 namespace isoink {
 
@@ -30,7 +31,8 @@ public:
     std::string string(const std::string& key, const std::string& fallback);
     std::string string_required(const std::string& key);
     // Exactly `n` numbers in [lo, hi].
-    vec4 numbers(const std::string& key, int n, const vec4& fallback, double lo = -1e300, double hi = 1e300);
+    vec4 numbers(const std::string& key, int n, const vec4& fallback, double lo = -1e300,
+                 double hi = 1e300);
     JsonObject object(const std::string& key);
     const json& array(const std::string& key);  // throws when missing or not an array
 

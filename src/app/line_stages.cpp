@@ -1,12 +1,12 @@
 #include "app/line_stages.h"
 
-#include <algorithm>
-#include <chrono>
-
 #include "core/random.h"
 #include "lines/brute_force.h"
 #include "lines/seeded_search.h"
 #include "lines/visibility.h"
+
+#include <algorithm>
+#include <chrono>
 
 namespace isoink {
 namespace {
@@ -16,7 +16,8 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 }
 
 // The line functions the scene asks for, for one surface (ε scaled by the volume's size).
-std::vector<LineFunction> line_functions(const Scene& scene, const SurfaceLayer& layer, const Camera& camera) {
+std::vector<LineFunction> line_functions(const Scene& scene, const SurfaceLayer& layer,
+                                         const Camera& camera) {
     std::vector<LineFunction> out;
     if (scene.lines.contours) {
         LineFunction f;
@@ -45,12 +46,14 @@ std::vector<LineFunction> line_functions(const Scene& scene, const SurfaceLayer&
 
 }  // namespace
 
-std::vector<Polyline> run_line_stages(const Scene& scene, const std::vector<SurfaceLayer>& layers, const Camera& camera,
-                                      Report& report, LineSeeds* seeds, std::uint64_t frame, LineFrameStats* stats) {
+std::vector<Polyline> run_line_stages(const Scene& scene, const std::vector<SurfaceLayer>& layers,
+                                      const Camera& camera, Report& report, LineSeeds* seeds,
+                                      std::uint64_t frame, LineFrameStats* stats) {
     std::vector<Polyline> lines;
     const LinesEntry& le = scene.lines;
     if (!le.enabled || (!le.contours && !le.suggestive && le.planes.empty())) {
-        for (const char* s : {"lines", "lines_reference", "visibility"}) report.skip_stage(s, "the scene draws no lines");
+        for (const char* s : {"lines", "lines_reference", "visibility"})
+            report.skip_stage(s, "the scene draws no lines");
         return lines;
     }
     LineFrameStats fs;
@@ -74,9 +77,11 @@ std::vector<Polyline> run_line_stages(const Scene& scene, const std::vector<Surf
             const auto key = std::make_pair(i, int(k));
             const std::vector<std::uint64_t>* previous = nullptr;
             if (seeds && seeds->cells.count(key)) previous = &seeds->cells.at(key);
-            // Cutting planes are cheap by brute force: only the blocks the plane crosses are examined.
-            const bool use_seeds = fn.kind != LineType::plane &&
-                                   (le.seeding == LineSeeding::seeded || (le.seeding == LineSeeding::automatic && previous));
+            // Cutting planes are cheap by brute force: only the blocks the plane crosses are
+            // examined.
+            const bool use_seeds =
+                fn.kind != LineType::plane && (le.seeding == LineSeeding::seeded ||
+                                               (le.seeding == LineSeeding::automatic && previous));
             LineCounters c;
             std::vector<LineSegment> segs;
             if (use_seeds) {
@@ -85,7 +90,8 @@ std::vector<Polyline> run_line_stages(const Scene& scene, const std::vector<Surf
                 const ivec3 d = layer.volume->dims();
                 o.probes = le.probes.value_or(std::max({d.x, d.y, d.z}));
                 o.seed = hash64(frame * 0x100000001B3ull + std::uint64_t(i) * 7919 + k);
-                segs = find_segments_seeded(*layer.volume, *layer.blocks, layer.isovalue, fn, o, &c);
+                segs =
+                    find_segments_seeded(*layer.volume, *layer.blocks, layer.isovalue, fn, o, &c);
                 ++seeded_runs;
             } else {
                 segs = find_segments_brute(*layer.volume, *layer.blocks, layer.isovalue, fn, &c);
@@ -130,7 +136,8 @@ std::vector<Polyline> run_line_stages(const Scene& scene, const std::vector<Surf
         std::uint64_t reference = 0, matched = 0, found = 0;
         for (const Run& run : seeded) {
             const SurfaceLayer& layer = layers[std::size_t(run.surface)];
-            const std::vector<LineSegment> ref = find_segments_brute(*layer.volume, *layer.blocks, layer.isovalue, run.fn);
+            const std::vector<LineSegment> ref =
+                find_segments_brute(*layer.volume, *layer.blocks, layer.isovalue, run.fn);
             const SearchAgreement a = compare_segments(run.found, ref);
             reference += a.reference;
             matched += a.matched;
@@ -145,7 +152,8 @@ std::vector<Polyline> run_line_stages(const Scene& scene, const std::vector<Surf
         json& rs = report.end_stage();
         rs["reference_segments"] = fs.reference_segments;
         rs["matched"] = fs.matched;
-        rs["recall"] = fs.reference_segments ? double(fs.matched) / double(fs.reference_segments) : 1.0;
+        rs["recall"] =
+            fs.reference_segments ? double(fs.matched) / double(fs.reference_segments) : 1.0;
         rs["precision"] = total.segments ? double(fs.matched) / double(total.segments) : 1.0;
     }
     if (stats) *stats = fs;

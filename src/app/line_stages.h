@@ -3,14 +3,14 @@
 // visibility stage; each skipped when the scene does not need it.
 #pragma once
 
-#include <map>
-#include <utility>
-#include <vector>
-
 #include "app/scene.h"
 #include "io/report.h"
 #include "lines/line_types.h"
 #include "render/render.h"
+
+#include <map>
+#include <utility>
+#include <vector>
 
 namespace isoink {
 
@@ -28,8 +28,8 @@ struct LineFrameStats {
 
 // `seeds` (may be null) carries the previous frame's cells in and this frame's out; `frame`
 // varies the probes' random sequence.
-std::vector<Polyline> run_line_stages(const Scene& scene, const std::vector<SurfaceLayer>& layers, const Camera& camera,
-                                      Report& report, LineSeeds* seeds, std::uint64_t frame,
-                                      LineFrameStats* stats = nullptr);
+std::vector<Polyline> run_line_stages(const Scene& scene, const std::vector<SurfaceLayer>& layers,
+                                      const Camera& camera, Report& report, LineSeeds* seeds,
+                                      std::uint64_t frame, LineFrameStats* stats = nullptr);
 
 }  // namespace isoink

@@ -1,13 +1,14 @@
 // isoink: illustrations of volume data, rendered on the CPU.
 // Exit codes: 0 success; 1 bad input or a failed run; 2 a bad command line.
-#include <cstdio>
-
 #include "app/commands.h"
 #include "core/error.h"
 #include "core/memory.h"
 
+#include <cstdio>
+
 int main(int argc, char** argv) {
-    CLI::App app{"isoink: transparent isosurfaces with curvature-directed strokes and line drawings"};
+    CLI::App app{
+        "isoink: transparent isosurfaces with curvature-directed strokes and line drawings"};
     app.require_subcommand(1);
     app.set_help_all_flag("--help-all", "Help for every subcommand");
     app.add_option_function<std::string>(

@@ -1,18 +1,17 @@
 #include "app/render_pipeline.h"
 
 #include "app/build_textures.h"
-#include "app/scene_volumes.h"
-#include "io/line_drawing.h"
 #include "app/line_stages.h"
+#include "app/scene_volumes.h"
+#include "core/error.h"
+#include "core/memory.h"
+#include "io/line_drawing.h"
+#include "volume/macrocells.h"
 
 #include <chrono>
 #include <cstdio>
 #include <map>
 #include <mutex>
-
-#include "core/error.h"
-#include "core/memory.h"
-#include "volume/macrocells.h"
 
 namespace isoink {
 namespace {
@@ -20,14 +19,16 @@ namespace {
 // A bar on stderr that appears only for renders longer than half a second.
 class ProgressBar {
 public:
-    explicit ProgressBar(bool enabled) : enabled_(enabled), start_(std::chrono::steady_clock::now()) {}
+    explicit ProgressBar(bool enabled)
+        : enabled_(enabled), start_(std::chrono::steady_clock::now()) {}
     ~ProgressBar() {
         if (shown_) std::fprintf(stderr, "\r%60s\r", "");
     }
     void update(double fraction) {
         if (!enabled_) return;
         std::lock_guard<std::mutex> lock(mutex_);
-        const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+        const double elapsed =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
         const int percent = int(fraction * 100.0);
         if (elapsed < 0.5 || percent == last_) return;
         last_ = percent;
@@ -45,12 +46,15 @@ private:
     std::chrono::steady_clock::time_point start_;
 };
 
-const char* method_name(IntersectMethod m) { return m == IntersectMethod::exact ? "exact" : "march"; }
+const char* method_name(IntersectMethod m) {
+    return m == IntersectMethod::exact ? "exact" : "march";
+}
 
 json texture_settings(const TextureEntry& t) {
     json j = {{"type", texture_type_name(t.type)}};
     switch (t.type) {
-        case TextureType::none: break;
+        case TextureType::none:
+            break;
         case TextureType::strokes:
             j["curvature_kernel"] = kernel_name(t.kernel);
             j["prefilter"] = t.prefilter;
@@ -71,7 +75,8 @@ json texture_settings(const TextureEntry& t) {
         case TextureType::contours:
             j["spacing_mm"] = t.contours.spacing_mm;
             j["width_mm"] = t.contours.width_mm;
-            j["axes"] = std::string(t.contours.axis[0] ? "x" : "") + (t.contours.axis[1] ? "y" : "") + (t.contours.axis[2] ? "z" : "");
+            j["axes"] = std::string(t.contours.axis[0] ? "x" : "") +
+                        (t.contours.axis[1] ? "y" : "") + (t.contours.axis[2] ? "z" : "");
             break;
     }
     return j;
@@ -93,7 +98,9 @@ json scene_settings_json(const Scene& s) {
     j["memory_limit_bytes"] = memory_limit_bytes();
     json surfaces = json::array();
     for (const SurfaceEntry& e : s.surfaces)
-        surfaces.push_back({{"volume", e.volume}, {"isovalue", e.isovalue}, {"opacity", e.opacity},
+        surfaces.push_back({{"volume", e.volume},
+                            {"isovalue", e.isovalue},
+                            {"opacity", e.opacity},
                             {"first_crossing_only", e.first_crossing_only},
                             {"texture", texture_settings(e.texture)}});
     j["surfaces"] = surfaces;
@@ -106,7 +113,8 @@ Film render_scene(const Scene& scene, Report& report, const PipelineOptions& opt
 
 LoadedVolumes load_volumes(const Scene& scene, Report& report) {
     check_allocation(film_bytes(scene.image.width, scene.image.height),
-                     "image of " + std::to_string(scene.image.width) + "×" + std::to_string(scene.image.height) + " pixels");
+                     "image of " + std::to_string(scene.image.width) + "×" +
+                         std::to_string(scene.image.height) + " pixels");
     // Only the volumes a surface uses are loaded (and the grids their structures are sampled on).
     LoadedVolumes out;
     report.begin_stage("load");
@@ -116,7 +124,8 @@ LoadedVolumes load_volumes(const Scene& scene, Report& report) {
 
     report.begin_stage("macrocells");
     for (const SurfaceEntry& s : scene.surfaces)
-        if (!out.blocks.count(s.volume)) out.blocks.emplace(s.volume, Macrocells(out.volumes.at(s.volume)));
+        if (!out.blocks.count(s.volume))
+            out.blocks.emplace(s.volume, Macrocells(out.volumes.at(s.volume)));
     report.end_stage()["block_cells"] = Macrocells::block_cells;
     return out;
 }
@@ -127,7 +136,8 @@ RenderProducts render_products(const Scene& given, Report& report, const Pipelin
     return render_frame(given, loaded, report, options);
 }
 
-RenderProducts render_frame(const Scene& given, const LoadedVolumes& loaded, Report& report, const PipelineOptions& options) {
+RenderProducts render_frame(const Scene& given, const LoadedVolumes& loaded, Report& report,
+                            const PipelineOptions& options) {
     Scene scene = given;
     resolve_isovalues(scene);
     report.settings() = scene_settings_json(scene);
@@ -152,7 +162,9 @@ RenderProducts render_frame(const Scene& given, const LoadedVolumes& loaded, Rep
         }
     }
     if (bounds.lo.x > bounds.hi.x) {
-        std::fprintf(stderr, "isoink: warning: no surface: no isovalue crosses a cell of its volume; the image shows only the background\n");
+        std::fprintf(stderr,
+                     "isoink: warning: no surface: no isovalue crosses a cell of its volume; the "
+                     "image shows only the background\n");
         bounds = layers.front().volume->grid().world_bounds();
     }
     // A vector output draws no surfaces, so their textures are not built.
@@ -166,14 +178,17 @@ RenderProducts render_frame(const Scene& given, const LoadedVolumes& loaded, Rep
     }
 
     const double aspect = double(scene.image.width) / scene.image.height;
-    const Camera camera(resolve_camera(scene.camera, bounds, aspect), scene.image.width, scene.image.height);
+    const Camera camera(resolve_camera(scene.camera, bounds, aspect), scene.image.width,
+                        scene.image.height);
     report.settings()["camera"] = {
-        {"projection", camera.spec().projection == Projection::perspective ? "perspective" : "orthographic"},
+        {"projection",
+         camera.spec().projection == Projection::perspective ? "perspective" : "orthographic"},
         {"eye", {camera.spec().eye.x, camera.spec().eye.y, camera.spec().eye.z}},
         {"target", {camera.spec().target.x, camera.spec().target.y, camera.spec().target.z}},
         {"fov_deg", camera.spec().fov_deg}};
 
-    std::vector<Polyline> lines = run_line_stages(scene, layers, camera, report, options.seeds, options.frame, options.line_stats);
+    std::vector<Polyline> lines = run_line_stages(scene, layers, camera, report, options.seeds,
+                                                  options.frame, options.line_stats);
 
     if (options.lines_only) {
         report.skip_stage("raycast", "the output holds lines only");
@@ -200,7 +215,8 @@ RenderProducts render_frame(const Scene& given, const LoadedVolumes& loaded, Rep
     st["early_terminations"] = c.early_terminations;
     st["texture_queries"] = c.texture_queries;
     st["texture_covered"] = c.texture_covered;
-    st["rays_per_second"] = st["seconds"].get<double>() > 0 ? double(c.rays) / st["seconds"].get<double>() : 0.0;
+    st["rays_per_second"] =
+        st["seconds"].get<double>() > 0 ? double(c.rays) / st["seconds"].get<double>() : 0.0;
     if (scene.lines.enabled) {
         report.begin_stage("composite");
         draw_lines_on_film(lines, scene.lines.style, camera, film);
@@ -209,10 +225,13 @@ RenderProducts render_frame(const Scene& given, const LoadedVolumes& loaded, Rep
         report.skip_stage("composite", "the scene draws no lines");
     }
     if (c.zero_gradient_normals)
-        std::fprintf(stderr, "isoink: warning: %llu crossings had a zero gradient; their normals face the viewer\n",
-                     static_cast<unsigned long long>(c.zero_gradient_normals));
+        std::fprintf(
+            stderr,
+            "isoink: warning: %llu crossings had a zero gradient; their normals face the viewer\n",
+            static_cast<unsigned long long>(c.zero_gradient_normals));
     RenderProducts products{std::move(film), std::move(lines), camera, {}};
-    for (const auto& t : textures) products.curvature.push_back(t ? t->curvature : std::vector<Curvature>{});
+    for (const auto& t : textures)
+        products.curvature.push_back(t ? t->curvature : std::vector<Curvature>{});
     return products;
 }
 

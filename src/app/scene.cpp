@@ -1,13 +1,13 @@
 #include "app/scene.h"
 
+#include "core/error.h"
+
 #include <cctype>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
-
-#include "core/error.h"
 
 namespace isoink {
 namespace fs = std::filesystem;
@@ -21,8 +21,11 @@ std::string resolve(const std::string& base_dir, const std::string& p) {
         const char* env = std::getenv("ISOINK_DATA");
         const std::string root = env && *env ? env : "../shared/data";
         if (!fs::is_directory(root))
-            throw InputError(p + ": the shared data folder " + root + " does not exist; set ISOINK_DATA to it");
-        return (fs::path(root) / p.substr(std::min(p.size(), key.size() + 1))).lexically_normal().string();
+            throw InputError(p + ": the shared data folder " + root +
+                             " does not exist; set ISOINK_DATA to it");
+        return (fs::path(root) / p.substr(std::min(p.size(), key.size() + 1)))
+            .lexically_normal()
+            .string();
     }
     if (p.empty() || fs::path(p).is_absolute() || base_dir.empty()) return p;
     return (fs::path(base_dir) / p).lexically_normal().string();
@@ -67,8 +70,12 @@ VolumeEntry parse_volume(JsonObject o, const std::string& name, const std::strin
     const char* kinds[] = {"file", "phantom", "dicom_dose", "dicom_ct", "dicom_structure"};
     int count = 0;
     for (const char* k : kinds) count += o.has(k);
-    if (count != 1) o.fail("file", "exactly one of \"file\", \"phantom\", \"dicom_dose\", \"dicom_ct\", \"dicom_structure\"");
-    if (o.has("prescription_gy")) v.prescription_gy = o.number_required("prescription_gy", 1e-6, 1e6);
+    if (count != 1)
+        o.fail("file",
+               "exactly one of \"file\", \"phantom\", \"dicom_dose\", \"dicom_ct\", "
+               "\"dicom_structure\"");
+    if (o.has("prescription_gy"))
+        v.prescription_gy = o.number_required("prescription_gy", 1e-6, 1e6);
     if (o.has("plan")) v.plan = resolve(base_dir, o.string_required("plan"));
     if (o.has("file")) {
         v.file = resolve(base_dir, o.string_required("file"));
@@ -90,7 +97,9 @@ VolumeEntry parse_volume(JsonObject o, const std::string& name, const std::strin
         v.phantom = o.string_required("phantom");
         // Every other key is a phantom parameter; make_phantom rejects unknown ones.
         for (auto it = o.value().begin(); it != o.value().end(); ++it) {
-            if (it.key() == "phantom" || it.key() == "nan" || it.key() == "prescription_gy" || it.key() == "plan") continue;
+            if (it.key() == "phantom" || it.key() == "nan" || it.key() == "prescription_gy" ||
+                it.key() == "plan")
+                continue;
             v.phantom_params[it.key()] = o.number_required(it.key());
         }
     }
@@ -138,9 +147,13 @@ SurfaceEntry parse_surface(JsonObject o, const std::vector<VolumeEntry>& volumes
     }
     if (!found) o.fail("volume", "the name of a volume in \"volumes\" (" + names + ")");
     if (o.has("isovalue") == o.has("isovalue_percent"))
-        o.fail("isovalue", "exactly one of \"isovalue\" (stored units) or \"isovalue_percent\" (of the prescription)");
-    if (o.has("isovalue")) s.isovalue = o.number_required("isovalue");
-    else s.isovalue_percent = o.number_required("isovalue_percent", 0.0, 1000.0);
+        o.fail("isovalue",
+               "exactly one of \"isovalue\" (stored units) or \"isovalue_percent\" (of the "
+               "prescription)");
+    if (o.has("isovalue"))
+        s.isovalue = o.number_required("isovalue");
+    else
+        s.isovalue_percent = o.number_required("isovalue_percent", 0.0, 1000.0);
     s.color = vec3(o.numbers("color", 3, vec4(0.8), 0.0, 1.0));
     s.opacity = o.number("opacity", 1.0, 0.0, 1.0);
     s.first_crossing_only = o.boolean("first_crossing_only", false);
@@ -152,8 +165,10 @@ SurfaceEntry parse_surface(JsonObject o, const std::vector<VolumeEntry>& volumes
 CameraEntry parse_camera(JsonObject o) {
     CameraEntry c;
     const std::string projection = o.string("projection", "perspective");
-    if (projection == "orthographic") c.projection = Projection::orthographic;
-    else if (projection != "perspective") o.fail("projection", "\"perspective\" or \"orthographic\"");
+    if (projection == "orthographic")
+        c.projection = Projection::orthographic;
+    else if (projection != "perspective")
+        o.fail("projection", "\"perspective\" or \"orthographic\"");
     c.fov_deg = o.number("fov_deg", 30.0, 0.1, 170.0);
     if (o.has("height_mm")) c.height_mm = o.number_required("height_mm", 1e-6, 1e9);
     const bool orbit = o.has("orbit"), explicit_eye = o.has("eye");
@@ -188,8 +203,10 @@ void parse_image(JsonObject o, Scene& s) {
 
 void parse_render(JsonObject o, Scene& s) {
     const std::string method = o.string("method", "exact");
-    if (method == "march") s.render.method = IntersectMethod::march;
-    else if (method != "exact") o.fail("method", "\"exact\" or \"march\"");
+    if (method == "march")
+        s.render.method = IntersectMethod::march;
+    else if (method != "exact")
+        o.fail("method", "\"exact\" or \"march\"");
     s.render.step_mm = o.number("step_mm", 0.5, 1e-4, 1e6);
     s.render.max_crossings = o.integer("max_crossings", 64, 1, 4096);
     s.render.termination_alpha = o.number("termination_alpha", 0.995, 0.5, 1.0);
@@ -204,7 +221,8 @@ LineStroke parse_stroke(JsonObject o, LineStroke s) {
         const json& d = o.array("dash_px");
         s.dash_px.clear();
         for (const json& x : d) {
-            if (!x.is_number() || !(x.get<double>() > 0)) o.fail("dash_px", "an array of positive lengths in pixels");
+            if (!x.is_number() || !(x.get<double>() > 0))
+                o.fail("dash_px", "an array of positive lengths in pixels");
             s.dash_px.push_back(x.get<double>());
         }
     }
@@ -218,35 +236,44 @@ StyleRule parse_rule(JsonObject o, std::size_t surface_count, std::size_t plane_
         JsonObject w = o.object("when");
         if (w.has("type")) {
             const std::string t = w.string_required("type");
-            if (t == "contour") r.type = LineType::contour;
-            else if (t == "suggestive") r.type = LineType::suggestive;
-            else if (t == "plane") r.type = LineType::plane;
-            else w.fail("type", "\"contour\", \"suggestive\" or \"plane\"");
+            if (t == "contour")
+                r.type = LineType::contour;
+            else if (t == "suggestive")
+                r.type = LineType::suggestive;
+            else if (t == "plane")
+                r.type = LineType::plane;
+            else
+                w.fail("type", "\"contour\", \"suggestive\" or \"plane\"");
         }
         if (w.has("surface")) r.surface = w.integer("surface", 0, 0, int(surface_count) - 1);
         if (w.has("interior")) r.interior = w.boolean("interior", false);
         if (w.has("visible")) r.visible = w.boolean("visible", true);
         if (w.has("plane")) {
-            if (plane_count == 0) w.fail("plane", "the index of one of lines.planes (there are none)");
+            if (plane_count == 0)
+                w.fail("plane", "the index of one of lines.planes (there are none)");
             r.plane = w.integer("plane", 0, 0, int(plane_count) - 1);
         }
         if (w.has("side")) {
             JsonObject sd = w.object("side");
-            if (plane_count == 0) sd.fail("plane", "the index of one of lines.planes (there are none)");
+            if (plane_count == 0)
+                sd.fail("plane", "the index of one of lines.planes (there are none)");
             r.side_plane = sd.integer("plane", 0, 0, int(plane_count) - 1);
             const std::string side = sd.string_required("side");
-            if (side != "positive" && side != "negative") sd.fail("side", "\"positive\" or \"negative\"");
+            if (side != "positive" && side != "negative")
+                sd.fail("side", "\"positive\" or \"negative\"");
             r.side_positive = side == "positive";
             sd.finish();
         }
-        if (w.has("shorter_than_px")) r.shorter_than_px = w.number_required("shorter_than_px", 0.0, 1e9);
+        if (w.has("shorter_than_px"))
+            r.shorter_than_px = w.number_required("shorter_than_px", 0.0, 1e9);
         w.finish();
     }
     if (o.has("omit")) r.omit = o.boolean("omit", false);
     if (o.has("width_px")) r.width_px = o.number_required("width_px", 0.01, 1000.0);
     if (o.has("color")) r.color = vec3(o.numbers("color", 3, vec4(0.0), 0.0, 1.0));
     if (o.has("dash_px")) {
-        LineStroke dashed = parse_stroke(JsonObject(json{{"dash_px", o.raw("dash_px")}}, o.context(), o.path()), LineStroke{});
+        LineStroke dashed = parse_stroke(
+            JsonObject(json{{"dash_px", o.raw("dash_px")}}, o.context(), o.path()), LineStroke{});
         r.dash_px = dashed.dash_px;
     }
     o.finish();
@@ -259,7 +286,8 @@ LinesEntry parse_lines(JsonObject o, std::size_t surface_count) {
     if (o.has("surfaces")) {
         for (const json& s : o.array("surfaces")) {
             if (!s.is_number_integer() || s.get<int>() < 0 || s.get<std::size_t>() >= surface_count)
-                o.fail("surfaces", "indices of the scene's surfaces (0 … " + std::to_string(surface_count - 1) + ")");
+                o.fail("surfaces", "indices of the scene's surfaces (0 … " +
+                                       std::to_string(surface_count - 1) + ")");
             l.surfaces.push_back(s.get<int>());
         }
     } else {
@@ -269,9 +297,12 @@ LinesEntry parse_lines(JsonObject o, std::size_t surface_count) {
     l.suggestive = o.boolean("suggestive", false);
     l.suggestive_epsilon = o.number("suggestive_epsilon", l.suggestive_epsilon, 0.0, 1e9);
     const std::string seeding = o.string("seeding", "auto");
-    if (seeding == "brute_force") l.seeding = LineSeeding::brute_force;
-    else if (seeding == "seeded") l.seeding = LineSeeding::seeded;
-    else if (seeding != "auto") o.fail("seeding", "\"auto\", \"brute_force\" or \"seeded\"");
+    if (seeding == "brute_force")
+        l.seeding = LineSeeding::brute_force;
+    else if (seeding == "seeded")
+        l.seeding = LineSeeding::seeded;
+    else if (seeding != "auto")
+        o.fail("seeding", "\"auto\", \"brute_force\" or \"seeded\"");
     if (o.has("probes")) l.probes = o.integer("probes", 0, 0, 100000000);
     l.recall = o.boolean("recall", false);
     if (o.has("planes")) {
@@ -292,13 +323,16 @@ LinesEntry parse_lines(JsonObject o, std::size_t surface_count) {
     l.style.min_length_px = o.number("min_length_px", 0.0, 0.0, 1e6);
     if (o.has("style")) {
         JsonObject st = o.object("style");
-        if (st.has("visible")) l.style.visible = parse_stroke(st.object("visible"), l.style.visible);
+        if (st.has("visible"))
+            l.style.visible = parse_stroke(st.object("visible"), l.style.visible);
         if (st.has("hidden")) l.style.hidden = parse_stroke(st.object("hidden"), l.style.hidden);
         if (st.has("rules")) {
             const json& rules = st.array("rules");
             for (std::size_t i = 0; i < rules.size(); ++i)
-                l.style.rules.push_back(parse_rule(JsonObject(rules[i], o.context(), st.where("rules") + "[" + std::to_string(i) + "]"),
-                                                   surface_count, l.planes.size()));
+                l.style.rules.push_back(
+                    parse_rule(JsonObject(rules[i], o.context(),
+                                          st.where("rules") + "[" + std::to_string(i) + "]"),
+                               surface_count, l.planes.size()));
         }
         st.finish();
     }
@@ -311,10 +345,12 @@ Range parse_range(JsonObject& o, const std::string& key, double lo, double hi) {
     if (!o.has(key)) return std::nullopt;
     const json& a = o.array(key);
     if (a.size() != 2 || !a[0].is_number() || !a[1].is_number())
-        o.fail(key, "[first, last]: two numbers in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+        o.fail(key, "[first, last]: two numbers in [" + std::to_string(lo) + ", " +
+                        std::to_string(hi) + "]");
     const double x = a[0].get<double>(), y = a[1].get<double>();
     if (!(x >= lo && x <= hi && y >= lo && y <= hi))
-        o.fail(key, "[first, last]: two numbers in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+        o.fail(key, "[first, last]: two numbers in [" + std::to_string(lo) + ", " +
+                        std::to_string(hi) + "]");
     return std::make_pair(x, y);
 }
 
@@ -323,7 +359,8 @@ AnimationEntry parse_animation(JsonObject o, const Scene& s) {
     a.frames = o.integer("frames", 2, 1, 100000);
     if (o.has("camera")) {
         JsonObject c = o.object("camera");
-        if (!s.camera.orbit) c.fail("azimuth_deg", "an orbit camera (the scene's camera gives eye/target)");
+        if (!s.camera.orbit)
+            c.fail("azimuth_deg", "an orbit camera (the scene's camera gives eye/target)");
         a.azimuth_deg = parse_range(c, "azimuth_deg", -1e6, 1e6);
         a.elevation_deg = parse_range(c, "elevation_deg", -90.0, 90.0);
         a.distance_mm = parse_range(c, "distance_mm", 1e-6, 1e9);
@@ -332,7 +369,8 @@ AnimationEntry parse_animation(JsonObject o, const Scene& s) {
     if (o.has("surfaces")) {
         const json& list = o.array("surfaces");
         if (list.size() > s.surfaces.size())
-            o.fail("surfaces", "at most one entry per scene surface (" + std::to_string(s.surfaces.size()) + ")");
+            o.fail("surfaces", "at most one entry per scene surface (" +
+                                   std::to_string(s.surfaces.size()) + ")");
         for (std::size_t i = 0; i < list.size(); ++i) {
             JsonObject e(list[i], o.context(), o.where("surfaces") + "[" + std::to_string(i) + "]");
             a.isovalue.push_back(parse_range(e, "isovalue", -1e300, 1e300));
@@ -388,10 +426,13 @@ Scene parse_scene(const json& doc, const std::string& context, const std::string
     const json& surfaces = top.array("surfaces");
     if (surfaces.empty()) top.fail("surfaces", "at least one surface");
     for (std::size_t i = 0; i < surfaces.size(); ++i)
-        s.surfaces.push_back(parse_surface(JsonObject(surfaces[i], context, "surfaces[" + std::to_string(i) + "]"), s.volumes));
+        s.surfaces.push_back(parse_surface(
+            JsonObject(surfaces[i], context, "surfaces[" + std::to_string(i) + "]"), s.volumes));
     if (top.has("camera")) s.camera = parse_camera(top.object("camera"));
-    if (top.has("image")) parse_image(top.object("image"), s);
-    else s.render.samples = 4;
+    if (top.has("image"))
+        parse_image(top.object("image"), s);
+    else
+        s.render.samples = 4;
     if (top.has("render")) parse_render(top.object("render"), s);
     if (top.has("shading")) parse_shading(top.object("shading"), s.shading);
     if (top.has("lights")) {
@@ -400,7 +441,8 @@ Scene parse_scene(const json& doc, const std::string& context, const std::string
             JsonObject l(lights[i], context, "lights[" + std::to_string(i) + "]");
             DirectionalLight d;
             d.toward = vec3(l.numbers("direction", 3, vec4(0, -1, 1, 0)));
-            if (!(glm::length(d.toward) > 0.0)) l.fail("direction", "a non-zero vector toward the light");
+            if (!(glm::length(d.toward) > 0.0))
+                l.fail("direction", "a non-zero vector toward the light");
             d.intensity = l.number("intensity", 0.5, 0.0, 10.0);
             l.finish();
             s.shading.lights.push_back(d);
@@ -410,7 +452,9 @@ Scene parse_scene(const json& doc, const std::string& context, const std::string
     if (top.has("animation")) s.animation = parse_animation(top.object("animation"), s);
     s.output = resolve(base_dir, top.string("output", ""));
     if (s.animation.frames > 0 && !s.output.empty() && frame_output(s.output, 0) == s.output)
-        top.fail("output", "a name with the frame number's place, e.g. \"out/frame_%04d.png\", for an animation");
+        top.fail(
+            "output",
+            "a name with the frame number's place, e.g. \"out/frame_%04d.png\", for an animation");
     top.finish();
     return s;
 }
@@ -442,7 +486,8 @@ std::string frame_output(const std::string& pattern, int frame) {
             continue;
         }
         std::string digits = std::to_string(frame);
-        if (int(digits.size()) < width) digits.insert(0, std::size_t(width) - digits.size(), zero ? '0' : ' ');
+        if (int(digits.size()) < width)
+            digits.insert(0, std::size_t(width) - digits.size(), zero ? '0' : ' ');
         out += digits;
         i = j;
         done = true;

@@ -2,11 +2,6 @@
 // into settings structs. Paths are resolved relative to the scene file.
 #pragma once
 
-#include <map>
-#include <optional>
-#include <string>
-#include <vector>
-
 #include "app/json_reader.h"
 #include "core/camera.h"
 #include "io/line_drawing.h"
@@ -18,6 +13,11 @@
 #include "volume/load_volume.h"
 #include "volume/phantoms.h"
 
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
 namespace isoink {
 
 enum class VolumeSource { file, phantom, dicom_dose, dicom_ct, dicom_structure };
@@ -25,28 +25,28 @@ enum class VolumeSource { file, phantom, dicom_dose, dicom_ct, dicom_structure }
 struct VolumeEntry {
     std::string name;
     VolumeSource source = VolumeSource::file;
-    std::string file;                    // resolved path: volume file, RT Dose, CT folder, RT Structure Set
-    std::string phantom;                 // phantom name
+    std::string file;     // resolved path: volume file, RT Dose, CT folder, RT Structure Set
+    std::string phantom;  // phantom name
     PhantomParams phantom_params;
     LoadOptions load;
-    std::string roi;                     // dicom_structure: the ROI by name
-    std::string grid;                    // dicom_structure: the volume whose grid it is sampled on
-    int supersample = 1;                 // dicom_structure: grid refinement per axis
+    std::string roi;      // dicom_structure: the ROI by name
+    std::string grid;     // dicom_structure: the volume whose grid it is sampled on
+    int supersample = 1;  // dicom_structure: grid refinement per axis
     std::optional<double> prescription_gy;  // for isovalue_percent: given, or read from `plan`
-    std::string plan;                    // resolved path of an RT Plan
+    std::string plan;                       // resolved path of an RT Plan
 };
 
 // A surface's texture as the scene gives it; keys depend on the type (docs/scene.md).
 struct TextureEntry {
     TextureType type = TextureType::none;
-    std::optional<vec3> color;           // default: the surface colour at 35 % brightness
-    double spacing_mm = 4.0;             // minimum distance between centres (strokes, spots)
-    StrokeStyle stroke;                  // strokes, random strokes
-    Kernel kernel = Kernel::bspline3;    // curvature kernel (strokes)
+    std::optional<vec3> color;         // default: the surface colour at 35 % brightness
+    double spacing_mm = 4.0;           // minimum distance between centres (strokes, spots)
+    StrokeStyle stroke;                // strokes, random strokes
+    Kernel kernel = Kernel::bspline3;  // curvature kernel (strokes)
     bool prefilter = false;
     std::uint64_t seed = 1;
-    double radius_mm = 1.5;              // spots: opacity exp(−2) at this distance (σ = radius/2)
-    ContourPlanes contours;              // contours: spacing, width, axes
+    double radius_mm = 1.5;  // spots: opacity exp(−2) at this distance (σ = radius/2)
+    ContourPlanes contours;  // contours: spacing, width, axes
 };
 
 struct SurfaceEntry {
@@ -63,11 +63,11 @@ struct CameraEntry {
     Projection projection = Projection::perspective;
     bool orbit = true;
     double azimuth_deg = 30.0, elevation_deg = 20.0;
-    std::optional<double> distance_mm;   // default: fits the volumes' bounding sphere
-    std::optional<vec3> center;          // default: the centre of the volumes' bounds
+    std::optional<double> distance_mm;  // default: fits the volumes' bounding sphere
+    std::optional<vec3> center;         // default: the centre of the volumes' bounds
     vec3 eye{0.0}, target{0.0}, up{0.0, 0.0, 1.0};
     double fov_deg = 30.0;
-    std::optional<double> height_mm;     // orthographic; default fits the bounding sphere
+    std::optional<double> height_mm;  // orthographic; default fits the bounding sphere
 };
 
 // How lines are found: brute force over every candidate cell, or traced from seeds (previous
@@ -78,14 +78,14 @@ enum class LineSeeding { automatic, brute_force, seeded };
 // Line drawings extracted from the volume: which surfaces, which families, visibility, style.
 struct LinesEntry {
     bool enabled = false;
-    std::vector<int> surfaces;      // indices into the scene's surfaces; default: all
+    std::vector<int> surfaces;  // indices into the scene's surfaces; default: all
     bool contours = true;
     bool suggestive = false;
     double suggestive_epsilon = 300.0;  // D_w s threshold × (volume diagonal)², dimensionless
     std::vector<std::pair<vec3, double>> planes;  // cutting planes: unit normal, offset (mm)
     LineSeeding seeding = LineSeeding::automatic;
-    std::optional<int> probes;      // default: the volume's largest dimension n
-    bool recall = false;            // also run brute force and report recall per frame
+    std::optional<int> probes;  // default: the volume's largest dimension n
+    bool recall = false;        // also run brute force and report recall per frame
     int visibility_stride = 1;
     double depth_offset_mm = -1.0;  // < 0: one voxel diagonal of the surface's volume
     LineStyle style;

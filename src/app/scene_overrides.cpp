@@ -1,8 +1,8 @@
 #include "app/scene_overrides.h"
 
-#include <vector>
-
 #include "core/error.h"
+
+#include <vector>
 
 namespace isoink {
 namespace {
@@ -32,7 +32,8 @@ std::vector<Step> parse_path(const std::string& path, const std::string& assignm
                 throw UsageError("--set " + assignment + ": unclosed '[' in the key path");
             const std::string n = path.substr(i + 1, close - i - 1);
             if (n.find_first_not_of("0123456789") != std::string::npos)
-                throw UsageError("--set " + assignment + ": expected an array index, found '" + n + "'");
+                throw UsageError("--set " + assignment + ": expected an array index, found '" + n +
+                                 "'");
             steps.push_back(Step{"", std::stol(n)});
             i = close;
         } else {
@@ -68,7 +69,8 @@ void apply_override(json& doc, const std::string& assignment) {
         } else {
             if (node->is_null()) *node = json::object();
             if (!node->is_object())
-                throw UsageError("--set " + assignment + ": '" + s.key + "' is inside a non-object");
+                throw UsageError("--set " + assignment + ": '" + s.key +
+                                 "' is inside a non-object");
             node = &(*node)[s.key];
         }
     }

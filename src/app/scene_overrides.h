@@ -3,9 +3,9 @@
 // The value is read as JSON when it parses (25, true, [1,0,0]), otherwise as a string.
 #pragma once
 
-#include <string>
-
 #include "app/json_reader.h"
+
+#include <string>
 
 namespace isoink {
 

@@ -3,11 +3,11 @@
 // percent of a prescription turned into stored units.
 #pragma once
 
-#include <map>
-#include <string>
-
 #include "app/scene.h"
 #include "volume/volume.h"
+
+#include <map>
+#include <string>
 
 namespace isoink {
 

@@ -1,5 +1,7 @@
 #include "core/atomic_file.h"
 
+#include "core/error.h"
+
 #include <unistd.h>
 
 #include <algorithm>
@@ -8,8 +10,6 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-
-#include "core/error.h"
 
 namespace isoink {
 namespace fs = std::filesystem;
@@ -59,7 +59,8 @@ void write_text_file(const std::string& path, const std::string& text) {
 void AtomicOutput::commit() {
     std::error_code ec;
     fs::rename(temp_, final_, ec);
-    if (ec) throw InputError(final_ + ": could not move the finished file into place: " + ec.message());
+    if (ec)
+        throw InputError(final_ + ": could not move the finished file into place: " + ec.message());
     committed_ = true;
 }
 

@@ -1,8 +1,8 @@
 #include "core/camera.h"
 
-#include <cmath>
-
 #include "core/error.h"
+
+#include <cmath>
 
 namespace isoink {
 

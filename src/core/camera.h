@@ -13,8 +13,8 @@ struct CameraSpec {
     vec3 eye{0.0, -400.0, 0.0};
     vec3 target{0.0};
     vec3 up{0.0, 0.0, 1.0};
-    double fov_deg = 30.0;       // vertical field of view, perspective only
-    double height_mm = 200.0;    // height of the view, orthographic only
+    double fov_deg = 30.0;     // vertical field of view, perspective only
+    double height_mm = 200.0;  // height of the view, orthographic only
 };
 
 // Orbit about a centre: azimuth 0 looks from −y toward +y (the anterior view in LPS),

@@ -1,13 +1,13 @@
 #include "core/memory.h"
 
+#include "core/error.h"
+
 #include <sys/resource.h>
 #include <unistd.h>
 
 #include <atomic>
 #include <cmath>
 #include <cstdio>
-
-#include "core/error.h"
 
 namespace isoink {
 namespace {
@@ -41,10 +41,14 @@ std::uint64_t parse_memory_size(const std::string& text) {
     const double value = std::strtod(text.c_str(), &end);
     std::string unit(end ? end : "");
     double scale = 1.0;
-    if (unit.empty() || unit == "B") scale = 1.0;
-    else if (unit == "K" || unit == "KiB" || unit == "k") scale = 1024.0;
-    else if (unit == "M" || unit == "MiB") scale = 1024.0 * 1024.0;
-    else if (unit == "G" || unit == "GiB") scale = 1024.0 * 1024.0 * 1024.0;
+    if (unit.empty() || unit == "B")
+        scale = 1.0;
+    else if (unit == "K" || unit == "KiB" || unit == "k")
+        scale = 1024.0;
+    else if (unit == "M" || unit == "MiB")
+        scale = 1024.0 * 1024.0;
+    else if (unit == "G" || unit == "GiB")
+        scale = 1024.0 * 1024.0 * 1024.0;
     else
         throw UsageError("--max-memory: expected a size such as 512M or 8G, found '" + text + "'");
     if (!(value > 0.0) || !std::isfinite(value) || end == text.c_str())

@@ -1,12 +1,12 @@
 #include "io/image_writer.h"
 
+#include "core/atomic_file.h"
+#include "core/error.h"
+
 #include <OpenImageIO/imageio.h>
 
 #include <cmath>
 #include <vector>
-
-#include "core/atomic_file.h"
-#include "core/error.h"
 
 namespace isoink {
 namespace {
@@ -86,11 +86,15 @@ double linear_to_srgb(double v) {
 void write_image(const Film& film, const std::string& path) {
     const std::string ext = file_extension(path);
     if (ext != ".png" && ext != ".exr" && ext != ".tif" && ext != ".tiff")
-        throw InputError(path + ": unknown image format '" + ext + "'; expected .png, .exr or .tif");
+        throw InputError(path + ": unknown image format '" + ext +
+                         "'; expected .png, .exr or .tif");
     AtomicOutput out(path);
-    if (ext == ".exr") write_exr(film, out.temp_path());
-    else if (ext == ".png") write_display(film, out.temp_path(), OIIO::TypeDesc::UINT8, 255.0);
-    else write_display(film, out.temp_path(), OIIO::TypeDesc::UINT16, 65535.0);
+    if (ext == ".exr")
+        write_exr(film, out.temp_path());
+    else if (ext == ".png")
+        write_display(film, out.temp_path(), OIIO::TypeDesc::UINT8, 255.0);
+    else
+        write_display(film, out.temp_path(), OIIO::TypeDesc::UINT16, 65535.0);
     out.commit();
 }
 

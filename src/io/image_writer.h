@@ -3,9 +3,9 @@
 // .tif/.tiff → 16-bit sRGB RGBA.
 #pragma once
 
-#include <string>
-
 #include "render/film.h"
+
+#include <string>
 
 namespace isoink {
 

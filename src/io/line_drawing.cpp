@@ -1,14 +1,14 @@
 #include "io/line_drawing.h"
 
+#include "core/atomic_file.h"
+#include "core/error.h"
+#include "io/image_writer.h"
+
 #include <cairo-pdf.h>
 #include <cairo-svg.h>
 #include <cairo.h>
 
 #include <cmath>
-
-#include "core/atomic_file.h"
-#include "core/error.h"
-#include "io/image_writer.h"
 
 namespace isoink {
 namespace {
@@ -36,7 +36,8 @@ bool matches(const StyleRule& r, const Piece& p, const LineStyle& style) {
     if (r.visible && *r.visible != visible) return false;
     if (r.plane && (l.type != LineType::plane || *r.plane != l.plane)) return false;
     if (r.interior) {
-        const bool interior = l.type == LineType::contour && !l.radial.empty() && l.radial[p.i] < 0 && l.radial[p.j] < 0;
+        const bool interior = l.type == LineType::contour && !l.radial.empty() &&
+                              l.radial[p.i] < 0 && l.radial[p.j] < 0;
         if (*r.interior != interior) return false;
     }
     if (r.side_plane) {
@@ -69,7 +70,8 @@ struct ResolvedLines {
     std::vector<std::vector<Piece>> pieces;
 };
 
-ResolvedLines resolve(const std::vector<Polyline>& lines, const LineStyle& style, const Camera& camera) {
+ResolvedLines resolve(const std::vector<Polyline>& lines, const LineStyle& style,
+                      const Camera& camera) {
     ResolvedLines out;
     std::vector<bool> from_visible;
     for (const Polyline& l : lines) {
@@ -106,13 +108,14 @@ ResolvedLines resolve(const std::vector<Polyline>& lines, const LineStyle& style
 }
 
 // Strokes one stroke's pieces, joining consecutive pieces of a polyline into one path.
-void stroke_pieces(cairo_t* cr, const LineStroke& s, const std::vector<Piece>& pieces, const Camera& camera,
-                   bool srgb_colour) {
+void stroke_pieces(cairo_t* cr, const LineStroke& s, const std::vector<Piece>& pieces,
+                   const Camera& camera, bool srgb_colour) {
     cairo_set_line_width(cr, s.width_px);
     cairo_set_line_cap(cr, CAIRO_LINE_CAP_ROUND);
     cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
     cairo_set_dash(cr, s.dash_px.empty() ? nullptr : s.dash_px.data(), int(s.dash_px.size()), 0.0);
-    const vec3 c = srgb_colour ? vec3(linear_to_srgb(s.color.r), linear_to_srgb(s.color.g), linear_to_srgb(s.color.b))
+    const vec3 c = srgb_colour ? vec3(linear_to_srgb(s.color.r), linear_to_srgb(s.color.g),
+                                      linear_to_srgb(s.color.b))
                                : s.color;
     cairo_set_source_rgb(cr, c.r, c.g, c.b);
     const Polyline* line = nullptr;
@@ -145,12 +148,14 @@ bool LineStyle::uses_visibility() const {
     return false;
 }
 
-void draw_lines_on_film(const std::vector<Polyline>& lines, const LineStyle& style, const Camera& camera, Film& film) {
+void draw_lines_on_film(const std::vector<Polyline>& lines, const LineStyle& style,
+                        const Camera& camera, Film& film) {
     // Each stroke draws its coverage into its own alpha mask, composited in linear light.
     const ResolvedLines r = resolve(lines, style, camera);
     for (std::size_t k = 0; k < r.strokes.size(); ++k) {
         const LineStroke& s = r.strokes[k];
-        cairo_surface_t* mask = cairo_image_surface_create(CAIRO_FORMAT_A8, film.width(), film.height());
+        cairo_surface_t* mask =
+            cairo_image_surface_create(CAIRO_FORMAT_A8, film.width(), film.height());
         cairo_t* cr = cairo_create(mask);
         cairo_set_antialias(cr, CAIRO_ANTIALIAS_GOOD);
         stroke_pieces(cr, s, r.pieces[k], camera, false);
@@ -169,26 +174,30 @@ void draw_lines_on_film(const std::vector<Polyline>& lines, const LineStyle& sty
     }
 }
 
-void write_vector_lines(const std::vector<Polyline>& lines, const LineStyle& style, const Camera& camera,
-                        const std::string& path) {
+void write_vector_lines(const std::vector<Polyline>& lines, const LineStyle& style,
+                        const Camera& camera, const std::string& path) {
     const std::string ext = file_extension(path);
-    if (ext != ".svg" && ext != ".pdf") throw InputError(path + ": vector lines are written as .svg or .pdf");
+    if (ext != ".svg" && ext != ".pdf")
+        throw InputError(path + ": vector lines are written as .svg or .pdf");
     AtomicOutput out(path);
-    cairo_surface_t* surface = ext == ".svg"
-                                   ? cairo_svg_surface_create(out.temp_path().c_str(), camera.width(), camera.height())
-                                   : cairo_pdf_surface_create(out.temp_path().c_str(), camera.width(), camera.height());
+    cairo_surface_t* surface =
+        ext == ".svg"
+            ? cairo_svg_surface_create(out.temp_path().c_str(), camera.width(), camera.height())
+            : cairo_pdf_surface_create(out.temp_path().c_str(), camera.width(), camera.height());
     if (cairo_surface_status(surface) != CAIRO_STATUS_SUCCESS) {
         cairo_surface_destroy(surface);
         throw InputError(path + ": cairo could not create the file");
     }
     cairo_t* cr = cairo_create(surface);
     const ResolvedLines r = resolve(lines, style, camera);
-    for (std::size_t k = 0; k < r.strokes.size(); ++k) stroke_pieces(cr, r.strokes[k], r.pieces[k], camera, true);
+    for (std::size_t k = 0; k < r.strokes.size(); ++k)
+        stroke_pieces(cr, r.strokes[k], r.pieces[k], camera, true);
     cairo_destroy(cr);
     cairo_surface_finish(surface);
     const cairo_status_t st = cairo_surface_status(surface);
     cairo_surface_destroy(surface);
-    if (st != CAIRO_STATUS_SUCCESS) throw InputError(path + ": cairo failed to write: " + cairo_status_to_string(st));
+    if (st != CAIRO_STATUS_SUCCESS)
+        throw InputError(path + ": cairo failed to write: " + cairo_status_to_string(st));
     out.commit();
 }
 

@@ -1,33 +1,37 @@
 #include "io/montage.h"
 
+#include "core/atomic_file.h"
+#include "core/error.h"
+#include "io/image_writer.h"
+
 #include <OpenImageIO/imagebuf.h>
 #include <OpenImageIO/imagebufalgo.h>
 
 #include <filesystem>
 
-#include "core/atomic_file.h"
-#include "core/error.h"
-#include "io/image_writer.h"
-
 namespace isoink {
 namespace {
 
 const char* font_path() {
-    for (const char* p : {"/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf", "/usr/share/fonts/TTF/DejaVuSans.ttf"})
+    for (const char* p :
+         {"/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf", "/usr/share/fonts/TTF/DejaVuSans.ttf"})
         if (std::filesystem::exists(p)) return p;
     return nullptr;
 }
 
 }  // namespace
 
-void write_montage(const std::vector<const Film*>& films, const std::vector<std::string>& labels, int columns,
-                   const std::string& path) {
+void write_montage(const std::vector<const Film*>& films, const std::vector<std::string>& labels,
+                   int columns, const std::string& path) {
     if (films.empty()) throw InputError(path + ": nothing to lay out");
     const int w = films[0]->width(), h = films[0]->height();
     for (const Film* f : films)
-        if (f->width() != w || f->height() != h) throw InputError(path + ": the images differ in size");
+        if (f->width() != w || f->height() != h)
+            throw InputError(path + ": the images differ in size");
     const char* font = font_path();
-    if (!font) throw InputError("no DejaVu Sans font found for the labels (Debian package fonts-dejavu-core)");
+    if (!font)
+        throw InputError(
+            "no DejaVu Sans font found for the labels (Debian package fonts-dejavu-core)");
     columns = std::max(1, std::min(columns, int(films.size())));
     const int rows = (int(films.size()) + columns - 1) / columns;
     const int strip = std::max(28, h / 11), gap = std::max(4, w / 100);
@@ -48,8 +52,9 @@ void write_montage(const std::vector<const Film*>& films, const std::vector<std:
                 canvas.setpixel(x0 + x, y0 + strip + y, px);
             }
         if (n < labels.size())
-            OIIO::ImageBufAlgo::render_text(canvas, x0 + w / 2, y0 + int(strip * 0.72), labels[n], int(strip * 0.6), font,
-                                            ink, OIIO::ImageBufAlgo::TextAlignX::Center);
+            OIIO::ImageBufAlgo::render_text(canvas, x0 + w / 2, y0 + int(strip * 0.72), labels[n],
+                                            int(strip * 0.6), font, ink,
+                                            OIIO::ImageBufAlgo::TextAlignX::Center);
     }
     AtomicOutput out(path);
     OIIO::ImageBuf bytes;

@@ -2,15 +2,15 @@
 // as one sRGB PNG (atomically). Labels use DejaVu Sans through OpenImageIO's text renderer.
 #pragma once
 
+#include "render/film.h"
+
 #include <string>
 #include <vector>
-
-#include "render/film.h"
 
 namespace isoink {
 
 // Throws InputError when the films differ in size, the font is missing or the write fails.
-void write_montage(const std::vector<const Film*>& films, const std::vector<std::string>& labels, int columns,
-                   const std::string& path);
+void write_montage(const std::vector<const Film*>& films, const std::vector<std::string>& labels,
+                   int columns, const std::string& path);
 
 }  // namespace isoink

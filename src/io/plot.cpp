@@ -1,13 +1,13 @@
 #include "io/plot.h"
 
+#include "core/atomic_file.h"
+#include "core/error.h"
+
 #include <cairo.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-
-#include "core/atomic_file.h"
-#include "core/error.h"
 
 namespace isoink {
 
@@ -27,8 +27,9 @@ std::vector<std::size_t> pareto_front(const std::vector<PlotPoint>& p) {
     return front;
 }
 
-void write_pareto_plot(const std::vector<PlotPoint>& points, const std::string& x_label, const std::string& y_label,
-                       const std::string& title, const std::string& path) {
+void write_pareto_plot(const std::vector<PlotPoint>& points, const std::string& x_label,
+                       const std::string& y_label, const std::string& title,
+                       const std::string& path) {
     const int W = 720, H = 520, left = 90, right = 30, top = 50, bottom = 70;
     // Decades spanning the positive values; zero errors sit on the bottom axis.
     double xmin = 1e300, xmax = -1e300, ymin = 1e300, ymax = -1e300;
@@ -38,9 +39,13 @@ void write_pareto_plot(const std::vector<PlotPoint>& points, const std::string& 
     }
     if (xmin > xmax) xmin = 1e-3, xmax = 1;
     if (ymin > ymax) ymin = 1e-6, ymax = 1;
-    const double lx0 = std::floor(std::log10(xmin)), lx1 = std::max(lx0 + 1, std::ceil(std::log10(xmax)));
-    const double ly0 = std::floor(std::log10(ymin)) - 1, ly1 = std::max(ly0 + 1, std::ceil(std::log10(ymax)));
-    auto X = [&](double x) { return left + (W - left - right) * (std::log10(std::max(x, 1e-300)) - lx0) / (lx1 - lx0); };
+    const double lx0 = std::floor(std::log10(xmin)),
+                 lx1 = std::max(lx0 + 1, std::ceil(std::log10(xmax)));
+    const double ly0 = std::floor(std::log10(ymin)) - 1,
+                 ly1 = std::max(ly0 + 1, std::ceil(std::log10(ymax)));
+    auto X = [&](double x) {
+        return left + (W - left - right) * (std::log10(std::max(x, 1e-300)) - lx0) / (lx1 - lx0);
+    };
     auto Y = [&](double y) {
         const double ly = y > 0 ? std::log10(y) : ly0;
         return H - bottom - (H - top - bottom) * (std::max(ly, ly0) - ly0) / (ly1 - ly0);
@@ -98,7 +103,8 @@ void write_pareto_plot(const std::vector<PlotPoint>& points, const std::string& 
     for (std::size_t i = 0; i < points.size(); ++i) {
         const bool on_front = std::find(front.begin(), front.end(), i) != front.end();
         const PlotPoint& p = points[i];
-        on_front ? cairo_set_source_rgb(cr, 0.85, 0.3, 0.1) : cairo_set_source_rgb(cr, 0.2, 0.35, 0.75);
+        on_front ? cairo_set_source_rgb(cr, 0.85, 0.3, 0.1)
+                 : cairo_set_source_rgb(cr, 0.2, 0.35, 0.75);
         cairo_arc(cr, X(p.x), Y(p.y), on_front ? 5 : 4, 0, 2 * M_PI);
         cairo_fill(cr);
         cairo_set_source_rgb(cr, 0.1, 0.1, 0.1);
@@ -109,7 +115,8 @@ void write_pareto_plot(const std::vector<PlotPoint>& points, const std::string& 
     AtomicOutput out(path);
     const cairo_status_t st = cairo_surface_write_to_png(s, out.temp_path().c_str());
     cairo_surface_destroy(s);
-    if (st != CAIRO_STATUS_SUCCESS) throw InputError(path + ": could not write the plot: " + cairo_status_to_string(st));
+    if (st != CAIRO_STATUS_SUCCESS)
+        throw InputError(path + ": could not write the plot: " + cairo_status_to_string(st));
     out.commit();
 }
 

@@ -8,13 +8,14 @@
 namespace isoink {
 
 struct PlotPoint {
-    double x, y;        // both > 0 (log axes); non-positive values are drawn on the axis
+    double x, y;  // both > 0 (log axes); non-positive values are drawn on the axis
     std::string label;
 };
 
 // Throws InputError when the file cannot be written.
-void write_pareto_plot(const std::vector<PlotPoint>& points, const std::string& x_label, const std::string& y_label,
-                       const std::string& title, const std::string& path);
+void write_pareto_plot(const std::vector<PlotPoint>& points, const std::string& x_label,
+                       const std::string& y_label, const std::string& title,
+                       const std::string& path);
 
 // Indices of the Pareto-optimal points (minimal x and y), by increasing x.
 std::vector<std::size_t> pareto_front(const std::vector<PlotPoint>& points);

@@ -1,10 +1,10 @@
 #include "io/report.h"
 
-#include <fstream>
-
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/memory.h"
+
+#include <fstream>
 
 namespace isoink {
 
@@ -14,7 +14,8 @@ void Report::begin_stage(const std::string& name) {
 }
 
 nlohmann::json& Report::end_stage() {
-    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+    const double s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
     stages_.push_back({{"name", open_}, {"seconds", s}, {"skipped", false}});
     open_.clear();
     return stages_.back();

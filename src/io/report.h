@@ -2,8 +2,9 @@
 // settings used; peak memory. Written as JSON (shape in DESIGN.md).
 #pragma once
 
-#include <chrono>
 #include <nlohmann/json.hpp>
+
+#include <chrono>
 #include <string>
 #include <vector>
 

@@ -1,16 +1,17 @@
 #include "lines/brute_force.h"
 
+#include "lines/cell_lines.h"
+
 #include <tbb/parallel_for.h>
 
 #include <atomic>
-
-#include "lines/cell_lines.h"
 
 namespace isoink {
 namespace {
 
 // Whether a cutting plane passes through block b (its world corners fall on both sides).
-bool plane_crosses_block(const Volume& volume, const ivec3& lo, const ivec3& hi, const LineFunction& fn) {
+bool plane_crosses_block(const Volume& volume, const ivec3& lo, const ivec3& hi,
+                         const LineFunction& fn) {
     if (fn.kind != LineType::plane) return true;
     bool below = false, above = false;
     for (int n = 0; n < 8; ++n) {
@@ -24,8 +25,9 @@ bool plane_crosses_block(const Volume& volume, const ivec3& lo, const ivec3& hi,
 
 }  // namespace
 
-std::vector<LineSegment> find_segments_brute(const Volume& volume, const Macrocells& blocks, double iso,
-                                             const LineFunction& fn, LineCounters* counters) {
+std::vector<LineSegment> find_segments_brute(const Volume& volume, const Macrocells& blocks,
+                                             double iso, const LineFunction& fn,
+                                             LineCounters* counters) {
     const ivec3 d = volume.dims();
     if (d.x < 2 || d.y < 2 || d.z < 2) {
         if (counters) *counters = LineCounters{};
@@ -39,12 +41,14 @@ std::vector<LineSegment> find_segments_brute(const Volume& volume, const Macroce
     tbb::parallel_for(std::size_t(0), count, [&](std::size_t n) {
         const ivec3 b(int(n % nb.x), int((n / nb.x) % nb.y), int(n / (std::size_t(nb.x) * nb.y)));
         if (!blocks.spans(b, iso)) return;
-        const ivec3 lo = b * Macrocells::block_cells, hi = glm::min(lo + Macrocells::block_cells, d - 1);
+        const ivec3 lo = b * Macrocells::block_cells,
+                    hi = glm::min(lo + Macrocells::block_cells, d - 1);
         if (!plane_crosses_block(volume, lo, hi, fn)) return;
         std::uint64_t local = 0;
         for (int z = lo.z; z < hi.z; ++z)
             for (int y = lo.y; y < hi.y; ++y)
-                for (int x = lo.x; x < hi.x; ++x, ++local) cells.segments(ivec3(x, y, z), per_block[n]);
+                for (int x = lo.x; x < hi.x; ++x, ++local)
+                    cells.segments(ivec3(x, y, z), per_block[n]);
         visited += local;
     });
     std::vector<LineSegment> segs;
@@ -57,8 +61,8 @@ std::vector<LineSegment> find_segments_brute(const Volume& volume, const Macroce
     return segs;
 }
 
-std::vector<Polyline> make_polylines(const std::vector<LineSegment>& segments, const LineFunction& fn,
-                                     LineCounters* counters) {
+std::vector<Polyline> make_polylines(const std::vector<LineSegment>& segments,
+                                     const LineFunction& fn, LineCounters* counters) {
     std::uint64_t ends = 0;
     std::vector<Polyline> lines = chain_segments(segments, &ends);
     const bool radial = fn.kind == LineType::contour && fn.radial;
@@ -71,8 +75,8 @@ std::vector<Polyline> make_polylines(const std::vector<LineSegment>& segments, c
     return lines;
 }
 
-std::vector<Polyline> extract_lines(const Volume& volume, const Macrocells& blocks, double iso, const LineFunction& fn,
-                                    LineCounters* counters) {
+std::vector<Polyline> extract_lines(const Volume& volume, const Macrocells& blocks, double iso,
+                                    const LineFunction& fn, LineCounters* counters) {
     LineCounters c;
     const std::vector<LineSegment> segs = find_segments_brute(volume, blocks, iso, fn, &c);
     std::vector<Polyline> lines = make_polylines(segs, fn, &c);
@@ -80,8 +84,8 @@ std::vector<Polyline> extract_lines(const Volume& volume, const Macrocells& bloc
     return lines;
 }
 
-std::vector<Polyline> extract_contours(const Volume& volume, const Macrocells& blocks, double iso, const Camera& camera,
-                                       LineCounters* counters) {
+std::vector<Polyline> extract_contours(const Volume& volume, const Macrocells& blocks, double iso,
+                                       const Camera& camera, LineCounters* counters) {
     LineFunction fn;
     fn.camera = &camera;
     return extract_lines(volume, blocks, iso, fn, counters);

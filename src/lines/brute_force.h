@@ -10,17 +10,20 @@
 
 namespace isoink {
 
-std::vector<LineSegment> find_segments_brute(const Volume& volume, const Macrocells& blocks, double isovalue,
-                                             const LineFunction& function, LineCounters* counters = nullptr);
+std::vector<LineSegment> find_segments_brute(const Volume& volume, const Macrocells& blocks,
+                                             double isovalue, const LineFunction& function,
+                                             LineCounters* counters = nullptr);
 
 // Brute-force search, then chaining; the polylines carry the function's type and plane.
 std::vector<Polyline> extract_lines(const Volume& volume, const Macrocells& blocks, double isovalue,
                                     const LineFunction& function, LineCounters* counters = nullptr);
-std::vector<Polyline> extract_contours(const Volume& volume, const Macrocells& blocks, double isovalue,
-                                       const Camera& camera, LineCounters* counters = nullptr);
+std::vector<Polyline> extract_contours(const Volume& volume, const Macrocells& blocks,
+                                       double isovalue, const Camera& camera,
+                                       LineCounters* counters = nullptr);
 
 // Chains segments found by any search into typed polylines (counts open ends into counters).
-std::vector<Polyline> make_polylines(const std::vector<LineSegment>& segments, const LineFunction& function,
+std::vector<Polyline> make_polylines(const std::vector<LineSegment>& segments,
+                                     const LineFunction& function,
                                      LineCounters* counters = nullptr);
 
 }  // namespace isoink

@@ -1,18 +1,21 @@
 #include "lines/cell_lines.h"
 
-#include <algorithm>
-#include <cmath>
-
 #include "surface/cube_cases.h"
 #include "volume/voxel_view.h"
+
+#include <algorithm>
+#include <cmath>
 
 namespace isoink {
 
 const char* line_type_name(LineType t) {
     switch (t) {
-        case LineType::contour: return "contour";
-        case LineType::suggestive: return "suggestive";
-        case LineType::plane: return "plane";
+        case LineType::contour:
+            return "contour";
+        case LineType::suggestive:
+            return "suggestive";
+        case LineType::plane:
+            return "plane";
     }
     return "?";
 }
@@ -20,7 +23,8 @@ const char* line_type_name(LineType t) {
 class CellLines::Impl {
 public:
     virtual ~Impl() = default;
-    virtual int segments(const ivec3& cell, std::vector<LineSegment>& out, bool with_rejected) const = 0;
+    virtual int segments(const ivec3& cell, std::vector<LineSegment>& out,
+                         bool with_rejected) const = 0;
     virtual bool crosses(const ivec3& cell) const = 0;
     virtual double f_at(const vec3& p, vec3& g) const = 0;
     virtual double g_value(const vec3& p) const = 0;
@@ -38,8 +42,13 @@ template <class T>
 class TypedCellLines final : public CellLines::Impl {
 public:
     TypedCellLines(const Volume& v, double iso, const LineFunction& fn)
-        : volume_(v), view_(v), iso_(iso), fn_(fn), m_(v.grid().index_to_world_linear()),
-          g_to_world_(glm::transpose(glm::inverse(m_))), origin_(v.grid().origin),
+        : volume_(v),
+          view_(v),
+          iso_(iso),
+          fn_(fn),
+          m_(v.grid().index_to_world_linear()),
+          g_to_world_(glm::transpose(glm::inverse(m_))),
+          origin_(v.grid().origin),
           want_s_(fn.kind == LineType::suggestive || (fn.kind == LineType::contour && fn.radial)) {}
 
     bool crosses(const ivec3& c) const override {
@@ -71,7 +80,9 @@ public:
                 const ivec3 qa = c + ivec3(corner_pos(ca)), qb = c + ivec3(corner_pos(cb));
                 x.p = origin_ + m_ * (vec3(qa) + t * vec3(qb - qa));
                 const int bit = ca ^ cb;
-                x.key = 3 * volume_.linear_index(qa.x, qa.y, qa.z) + std::uint64_t(bit == 1 ? 0 : bit == 2 ? 1 : 2);
+                x.key = 3 * volume_.linear_index(qa.x, qa.y, qa.z) + std::uint64_t(bit == 1   ? 0
+                                                                                   : bit == 2 ? 1
+                                                                                              : 2);
                 evaluate(x, qa, qb, t);
             }
         const std::size_t before = out.size();
@@ -92,7 +103,8 @@ public:
                 ++n;
             }
             if (n != 2 || (seg.key_a[0] == seg.key_b[0] && seg.key_a[1] == seg.key_b[1])) continue;
-            if (fn_.kind == LineType::suggestive && !passes_derivative_test(vert[tri[0]], vert[tri[1]], vert[tri[2]], seg)) {
+            if (fn_.kind == LineType::suggestive &&
+                !passes_derivative_test(vert[tri[0]], vert[tri[1]], vert[tri[2]], seg)) {
                 if (!with_rejected) continue;
                 seg.rejected = true;
             }
@@ -156,12 +168,16 @@ private:
             lo[a] = std::max(lo[a] - 1, 0);
             hi[a] = std::min(hi[a] + 1, d[a] - 1);
             if (hi[a] == lo[a]) continue;
-            h[a] = (view_.voxel_gradient(hi.x, hi.y, hi.z) - view_.voxel_gradient(lo.x, lo.y, lo.z)) / double(hi[a] - lo[a]);
+            h[a] =
+                (view_.voxel_gradient(hi.x, hi.y, hi.z) - view_.voxel_gradient(lo.x, lo.y, lo.z)) /
+                double(hi[a] - lo[a]);
         }
         return 0.5 * (h + glm::transpose(h));  // column a = ∂g/∂x_a; symmetrised
     }
 
-    mat3 to_world(const mat3& h_index) const { return g_to_world_ * h_index * glm::transpose(g_to_world_); }
+    mat3 to_world(const mat3& h_index) const {
+        return g_to_world_ * h_index * glm::transpose(g_to_world_);
+    }
 
     // Trilinear interpolation of node Hessians at an index-space point, in world units.
     mat3 hessian_at(const vec3& p) const {
@@ -169,8 +185,10 @@ private:
         const ivec3 c = view_.locate(p, u);
         mat3 h(0.0);
         for (int n = 0; n < 8; ++n) {
-            const double w = ((n & 1) ? u.x : 1.0 - u.x) * ((n & 2) ? u.y : 1.0 - u.y) * ((n & 4) ? u.z : 1.0 - u.z);
-            if (w != 0.0) h += w * node_hessian(c.x + (n & 1), c.y + ((n >> 1) & 1), c.z + ((n >> 2) & 1));
+            const double w = ((n & 1) ? u.x : 1.0 - u.x) * ((n & 2) ? u.y : 1.0 - u.y) *
+                             ((n & 4) ? u.z : 1.0 - u.z);
+            if (w != 0.0)
+                h += w * node_hessian(c.x + (n & 1), c.y + ((n >> 1) & 1), c.z + ((n >> 2) & 1));
         }
         return to_world(h);
     }
@@ -197,7 +215,8 @@ private:
 
     void evaluate(Vertex& x, const ivec3& qa, const ivec3& qb, double t) const {
         PointFields pf;
-        pf.gradient = g_to_world_ * glm::mix(view_.voxel_gradient(qa.x, qa.y, qa.z), view_.voxel_gradient(qb.x, qb.y, qb.z), t);
+        pf.gradient = g_to_world_ * glm::mix(view_.voxel_gradient(qa.x, qa.y, qa.z),
+                                             view_.voxel_gradient(qb.x, qb.y, qb.z), t);
         if (want_s_) {
             const mat3 ha = node_hessian(qa.x, qa.y, qa.z), hb = node_hessian(qb.x, qb.y, qb.z);
             pf.hessian = to_world(ha + t * (hb - ha));
@@ -211,7 +230,8 @@ private:
     // in the triangle's plane is exact for the interpolant; D_w s is that gradient along the unit
     // projection ŵ of the view vector at the piece's midpoint. Pieces on degenerate triangles or
     // where the view is along the normal (w = 0) carry no direction and are dropped.
-    bool passes_derivative_test(const Vertex& x0, const Vertex& x1, const Vertex& x2, const LineSegment& seg) const {
+    bool passes_derivative_test(const Vertex& x0, const Vertex& x1, const Vertex& x2,
+                                const LineSegment& seg) const {
         const vec3 e1 = x1.p - x0.p, e2 = x2.p - x0.p;
         const double a = glm::dot(e1, e1), b = glm::dot(e1, e2), c = glm::dot(e2, e2);
         const double det = a * c - b * b;
@@ -253,7 +273,8 @@ CellLines::CellLines(const Volume& volume, double isovalue, const LineFunction& 
 CellLines::~CellLines() = default;
 CellLines::CellLines(CellLines&&) noexcept = default;
 
-int CellLines::segments(const ivec3& cell, std::vector<LineSegment>& out, bool with_rejected) const {
+int CellLines::segments(const ivec3& cell, std::vector<LineSegment>& out,
+                        bool with_rejected) const {
     return impl_->segments(cell, out, with_rejected);
 }
 bool CellLines::crosses(const ivec3& cell) const { return impl_->crosses(cell); }
@@ -270,7 +291,8 @@ double CellLines::g_at(const vec3& p, vec3& gradient) const {
     return impl_->g_value(p);
 }
 
-int cells_sharing(const std::uint64_t k[2], const ivec3& dims, std::uint64_t cell, std::uint64_t out[2]) {
+int cells_sharing(const std::uint64_t k[2], const ivec3& dims, std::uint64_t cell,
+                  std::uint64_t out[2]) {
     const std::uint64_t sx = std::uint64_t(dims.x), sxy = sx * std::uint64_t(dims.y);
     // Cells holding lattice edge (node q, axis a): q − δ with δ ∈ {0, 1} on the two other axes.
     ivec3 q[2];
@@ -290,10 +312,12 @@ int cells_sharing(const std::uint64_t k[2], const ivec3& dims, std::uint64_t cel
                 bool ok = true;
                 for (int a = 0; a < 3; ++a) ok = ok && c[a] >= 0 && c[a] <= dims[a] - 2;
                 if (!ok) continue;
-                // Does cell c also hold the second edge? Its offset from c must be 0 along its axis, 0/1 elsewhere.
+                // Does cell c also hold the second edge? Its offset from c must be 0 along its
+                // axis, 0/1 elsewhere.
                 const ivec3 o = q[1] - c;
                 for (int a = 0; a < 3; ++a) ok = ok && o[a] >= 0 && o[a] <= (a == axis[1] ? 0 : 1);
-                const std::uint64_t id = std::uint64_t(c.x) + sx * std::uint64_t(c.y) + sxy * std::uint64_t(c.z);
+                const std::uint64_t id =
+                    std::uint64_t(c.x) + sx * std::uint64_t(c.y) + sxy * std::uint64_t(c.z);
                 if (ok && id != cell && n < 2) out[n++] = id;
             }
     return n;

@@ -6,11 +6,11 @@
 // agree on every value and their pieces join.
 #pragma once
 
-#include <memory>
-#include <vector>
-
 #include "lines/line_types.h"
 #include "volume/volume.h"
+
+#include <memory>
+#include <vector>
 
 namespace isoink {
 
@@ -24,7 +24,8 @@ public:
     // Appends the pieces of line in cell c (0 ≤ c < dims − 1); returns how many. Suggestive
     // pieces failing the derivative test are left out, or appended marked `rejected` when
     // `with_rejected` (a trace walks through them to reach the next kept stretch).
-    int segments(const ivec3& cell, std::vector<LineSegment>& out, bool with_rejected = false) const;
+    int segments(const ivec3& cell, std::vector<LineSegment>& out,
+                 bool with_rejected = false) const;
     // Whether f changes sign over the cell's corners (the cheap first test).
     bool crosses(const ivec3& cell) const;
 
@@ -47,6 +48,7 @@ private:
 
 // The cells (linear indices of their lowest corners) other than `cell` that hold the triangle
 // edge named by the lattice-edge keys k[0], k[1]: the next cells along a line through that point.
-int cells_sharing(const std::uint64_t k[2], const ivec3& dims, std::uint64_t cell, std::uint64_t out[2]);
+int cells_sharing(const std::uint64_t k[2], const ivec3& dims, std::uint64_t cell,
+                  std::uint64_t out[2]);
 
 }  // namespace isoink

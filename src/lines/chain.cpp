@@ -1,7 +1,7 @@
+#include "lines/line_types.h"
+
 #include <algorithm>
 #include <map>
-
-#include "lines/line_types.h"
 
 namespace isoink {
 namespace {
@@ -14,7 +14,8 @@ struct Key {
 
 }  // namespace
 
-std::vector<Polyline> chain_segments(const std::vector<LineSegment>& segs, std::uint64_t* open_ends) {
+std::vector<Polyline> chain_segments(const std::vector<LineSegment>& segs,
+                                     std::uint64_t* open_ends) {
     std::map<Key, std::vector<std::size_t>> at;  // endpoint → segments touching it
     for (std::size_t i = 0; i < segs.size(); ++i) {
         at[Key{segs[i].key_a[0], segs[i].key_a[1]}].push_back(i);
@@ -28,13 +29,15 @@ std::vector<Polyline> chain_segments(const std::vector<LineSegment>& segs, std::
         return key_a(s) == k ? Key{segs[s].key_b[0], segs[s].key_b[1]} : key_a(s);
     };
     // The point of segment s at endpoint k, and its s value.
-    auto append = [&](std::size_t s, const Key& k, std::vector<vec3>& pts, std::vector<float>& radial) {
+    auto append = [&](std::size_t s, const Key& k, std::vector<vec3>& pts,
+                      std::vector<float>& radial) {
         const bool a = key_a(s) == k;
         pts.push_back(a ? segs[s].a : segs[s].b);
         radial.push_back(a ? segs[s].s_a : segs[s].s_b);
     };
     // Walks from segment s out of endpoint k, appending points, until the line ends or closes.
-    auto walk = [&](std::size_t s, Key k, std::vector<vec3>& pts, std::vector<float>& radial, const Key& start) {
+    auto walk = [&](std::size_t s, Key k, std::vector<vec3>& pts, std::vector<float>& radial,
+                    const Key& start) {
         for (std::size_t steps = 0; steps <= segs.size(); ++steps) {
             const auto& list = at[k];
             std::size_t next = segs.size();

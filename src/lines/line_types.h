@@ -2,10 +2,10 @@
 // isosurface, segments as extracted from cells, and polylines as drawn.
 #pragma once
 
+#include "core/camera.h"
+
 #include <cstdint>
 #include <vector>
-
-#include "core/camera.h"
 
 namespace isoink {
 
@@ -45,13 +45,13 @@ struct LineSegment {
 };
 
 struct Polyline {
-    std::vector<vec3> points;    // world mm
-    std::vector<bool> visible;   // per point, filled by the visibility pass (all true before)
-    std::vector<float> radial;   // per point s (contours with radial evaluation), else empty
-    bool closed = false;         // a loop: the last point joins the first
-    int surface = -1;            // the scene surface it was extracted from (set by the caller)
+    std::vector<vec3> points;   // world mm
+    std::vector<bool> visible;  // per point, filled by the visibility pass (all true before)
+    std::vector<float> radial;  // per point s (contours with radial evaluation), else empty
+    bool closed = false;        // a loop: the last point joins the first
+    int surface = -1;           // the scene surface it was extracted from (set by the caller)
     LineType type = LineType::contour;
-    int plane = -1;              // cutting-plane lines: the plane's index
+    int plane = -1;  // cutting-plane lines: the plane's index
 };
 
 struct LineCounters {
@@ -62,6 +62,7 @@ struct LineCounters {
 // Chains segments into polylines (loops, or open curves whose ends lie on the volume boundary or,
 // for suggestive contours, where the derivative test stops them). Deterministic for a given
 // segment order.
-std::vector<Polyline> chain_segments(const std::vector<LineSegment>& segments, std::uint64_t* open_ends = nullptr);
+std::vector<Polyline> chain_segments(const std::vector<LineSegment>& segments,
+                                     std::uint64_t* open_ends = nullptr);
 
 }  // namespace isoink

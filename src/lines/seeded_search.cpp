@@ -1,19 +1,21 @@
 #include "lines/seeded_search.h"
 
+#include "core/random.h"
+#include "lines/cell_lines.h"
+
 #include <algorithm>
 #include <cmath>
 #include <deque>
 #include <unordered_set>
-
-#include "core/random.h"
-#include "lines/cell_lines.h"
 
 namespace isoink {
 namespace {
 
 struct PairKey {
     std::uint64_t a0, a1, b0, b1;
-    bool operator==(const PairKey& o) const { return a0 == o.a0 && a1 == o.a1 && b0 == o.b0 && b1 == o.b1; }
+    bool operator==(const PairKey& o) const {
+        return a0 == o.a0 && a1 == o.a1 && b0 == o.b0 && b1 == o.b1;
+    }
 };
 struct PairHash {
     std::size_t operator()(const PairKey& k) const {
@@ -22,8 +24,10 @@ struct PairHash {
 };
 // A segment's name, independent of which end was found first.
 PairKey segment_key(const LineSegment& s) {
-    const bool swap = s.key_a[0] > s.key_b[0] || (s.key_a[0] == s.key_b[0] && s.key_a[1] > s.key_b[1]);
-    return swap ? PairKey{s.key_b[0], s.key_b[1], s.key_a[0], s.key_a[1]} : PairKey{s.key_a[0], s.key_a[1], s.key_b[0], s.key_b[1]};
+    const bool swap =
+        s.key_a[0] > s.key_b[0] || (s.key_a[0] == s.key_b[0] && s.key_a[1] > s.key_b[1]);
+    return swap ? PairKey{s.key_b[0], s.key_b[1], s.key_a[0], s.key_a[1]}
+                : PairKey{s.key_a[0], s.key_a[1], s.key_b[0], s.key_b[1]};
 }
 
 // The largest Newton step a probe takes, in cells: a near-zero gradient would throw it far
@@ -39,7 +43,9 @@ public:
         return ivec3(int(id % sx), int((id / sx) % sy), int(id / (sx * sy)));
     }
     std::uint64_t id_of(const ivec3& c) const {
-        return std::uint64_t(c.x) + std::uint64_t(dims_.x) * (std::uint64_t(c.y) + std::uint64_t(dims_.y) * std::uint64_t(c.z));
+        return std::uint64_t(c.x) +
+               std::uint64_t(dims_.x) *
+                   (std::uint64_t(c.y) + std::uint64_t(dims_.y) * std::uint64_t(c.z));
     }
 
     // Tests one cell; if it holds line, traces everything connected to it. True when it did.
@@ -114,8 +120,9 @@ private:
 
 }  // namespace
 
-std::vector<LineSegment> find_segments_seeded(const Volume& volume, const Macrocells& blocks, double iso,
-                                              const LineFunction& fn, const SeedingOptions& options,
+std::vector<LineSegment> find_segments_seeded(const Volume& volume, const Macrocells& blocks,
+                                              double iso, const LineFunction& fn,
+                                              const SeedingOptions& options,
                                               LineCounters* counters) {
     LineCounters c;
     const ivec3 d = volume.dims();
@@ -133,7 +140,8 @@ std::vector<LineSegment> find_segments_seeded(const Volume& volume, const Macroc
             if (q.x > d.x - 2 || q.y > d.y - 2 || q.z > d.z - 2 || cell_count == 0) continue;
             if (tracer.seed(id)) {
                 ++c.seed_cells;
-            } else if (options.previous_descent_stride > 0 && lost++ % std::size_t(options.previous_descent_stride) == 0) {
+            } else if (options.previous_descent_stride > 0 &&
+                       lost++ % std::size_t(options.previous_descent_stride) == 0) {
                 // The line moved off this cell (a new view or isovalue): walk toward where it went.
                 ++c.probes;
                 if (tracer.descend(vec3(q) + 0.5, options.descent_iterations)) ++c.probe_hits;
@@ -159,12 +167,16 @@ std::vector<LineSegment> find_segments_seeded(const Volume& volume, const Macroc
             }
             ++c.probes;
             std::uint64_t id;
-            if (tracer.cell_at(p, id) && tracer.seed(id)) ++c.probe_hits;
-            else if (tracer.descend(p, options.descent_iterations)) ++c.probe_hits;
+            if (tracer.cell_at(p, id) && tracer.seed(id))
+                ++c.probe_hits;
+            else if (tracer.descend(p, options.descent_iterations))
+                ++c.probe_hits;
         }
     }
     std::vector<LineSegment>& found = tracer.found();
-    found.erase(std::remove_if(found.begin(), found.end(), [](const LineSegment& s) { return s.rejected; }), found.end());
+    found.erase(
+        std::remove_if(found.begin(), found.end(), [](const LineSegment& s) { return s.rejected; }),
+        found.end());
     c.cells_visited = tracer.visited();
     c.segments = found.size();
     if (counters) *counters = c;
@@ -180,7 +192,8 @@ std::vector<std::uint64_t> segment_cells(const std::vector<LineSegment>& segment
     return cells;
 }
 
-SearchAgreement compare_segments(const std::vector<LineSegment>& found, const std::vector<LineSegment>& reference) {
+SearchAgreement compare_segments(const std::vector<LineSegment>& found,
+                                 const std::vector<LineSegment>& reference) {
     std::unordered_set<PairKey, PairHash> ref;
     ref.reserve(reference.size() * 2);
     for (const LineSegment& s : reference) ref.insert(segment_key(s));

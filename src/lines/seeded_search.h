@@ -14,14 +14,16 @@ namespace isoink {
 
 struct SeedingOptions {
     const std::vector<std::uint64_t>* previous_cells = nullptr;  // sorted cell indices, or none
-    int probes = 0;                 // random probes
-    std::uint64_t seed = 1;         // the probes' random sequence (mix in the frame number)
-    int descent_iterations = 5;     // rounds of (f step, g step)
-    int previous_descent_stride = 4;  // every k-th previous cell that lost its line also starts a descent
+    int probes = 0;                                              // random probes
+    std::uint64_t seed = 1;      // the probes' random sequence (mix in the frame number)
+    int descent_iterations = 5;  // rounds of (f step, g step)
+    int previous_descent_stride =
+        4;  // every k-th previous cell that lost its line also starts a descent
 };
 
-std::vector<LineSegment> find_segments_seeded(const Volume& volume, const Macrocells& blocks, double isovalue,
-                                              const LineFunction& function, const SeedingOptions& options,
+std::vector<LineSegment> find_segments_seeded(const Volume& volume, const Macrocells& blocks,
+                                              double isovalue, const LineFunction& function,
+                                              const SeedingOptions& options,
                                               LineCounters* counters = nullptr);
 
 // The distinct cells that hold segments, sorted: next frame's seeds.
@@ -33,6 +35,7 @@ struct SearchAgreement {
     double recall() const { return reference ? double(matched) / double(reference) : 1.0; }
     double precision() const { return found ? double(matched) / double(found) : 1.0; }
 };
-SearchAgreement compare_segments(const std::vector<LineSegment>& found, const std::vector<LineSegment>& reference);
+SearchAgreement compare_segments(const std::vector<LineSegment>& found,
+                                 const std::vector<LineSegment>& reference);
 
 }  // namespace isoink

@@ -1,21 +1,22 @@
 #include "lines/visibility.h"
 
+#include "surface/crossings.h"
+
 #include <tbb/parallel_for.h>
 
 #include <atomic>
 #include <limits>
 
-#include "surface/crossings.h"
-
 namespace isoink {
 namespace {
 
 bool visible_from_eye(const vec3& p, int surface, const std::vector<Occluder>& occluders,
-                      const std::vector<IsoTracer>& tracers, const std::vector<Box>& bounds, const Camera& camera,
-                      double offset) {
+                      const std::vector<IsoTracer>& tracers, const std::vector<Box>& bounds,
+                      const Camera& camera, double offset) {
     const vec3 to_eye = camera.view_vector(p);
-    const double t_max = camera.spec().projection == Projection::perspective ? glm::length(camera.spec().eye - p)
-                                                                             : std::numeric_limits<double>::infinity();
+    const double t_max = camera.spec().projection == Projection::perspective
+                             ? glm::length(camera.spec().eye - p)
+                             : std::numeric_limits<double>::infinity();
     const Ray ray{p, to_eye};
     SurfaceHit hit[1];
     CrossingCounters cc;
@@ -30,8 +31,9 @@ bool visible_from_eye(const vec3& p, int surface, const std::vector<Occluder>& o
 
 }  // namespace
 
-void compute_visibility(std::vector<Polyline>& lines, const std::vector<Occluder>& occluders, const Camera& camera,
-                        int stride, double offset_mm, VisibilityCounters* counters) {
+void compute_visibility(std::vector<Polyline>& lines, const std::vector<Occluder>& occluders,
+                        const Camera& camera, int stride, double offset_mm,
+                        VisibilityCounters* counters) {
     std::vector<IsoTracer> tracers;
     std::vector<Box> bounds;
     for (const Occluder& o : occluders) {
@@ -47,7 +49,10 @@ void compute_visibility(std::vector<Polyline>& lines, const std::vector<Occluder
         std::vector<signed char> known(n, -1);
         auto test = [&](std::size_t i) {
             if (known[i] < 0) {
-                known[i] = visible_from_eye(l.points[i], l.surface, occluders, tracers, bounds, camera, offset_mm) ? 1 : 0;
+                known[i] = visible_from_eye(l.points[i], l.surface, occluders, tracers, bounds,
+                                            camera, offset_mm)
+                               ? 1
+                               : 0;
                 ++tested;
             }
             return known[i] == 1;
@@ -56,8 +61,10 @@ void compute_visibility(std::vector<Polyline>& lines, const std::vector<Occluder
             const std::size_t j = std::min(i + std::size_t(stride), n - 1);
             const bool a = test(i), b = test(j);
             for (std::size_t k = i + 1; k < j; ++k) {
-                if (a == b) l.visible[k] = a;
-                else l.visible[k] = test(k);  // the answer changes in this stretch: test each
+                if (a == b)
+                    l.visible[k] = a;
+                else
+                    l.visible[k] = test(k);  // the answer changes in this stretch: test each
             }
             l.visible[i] = a;
             l.visible[j] = b;

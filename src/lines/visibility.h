@@ -5,12 +5,12 @@
 // between two tested ones that disagree.
 #pragma once
 
-#include <cstdint>
-#include <vector>
-
 #include "core/camera.h"
 #include "lines/line_types.h"
 #include "volume/macrocells.h"
+
+#include <cstdint>
+#include <vector>
 
 namespace isoink {
 
@@ -30,7 +30,8 @@ struct VisibilityCounters {
 };
 
 // Fills every polyline's `visible`. offset_mm: how far toward the eye the march starts.
-void compute_visibility(std::vector<Polyline>& lines, const std::vector<Occluder>& occluders, const Camera& camera,
-                        int stride, double offset_mm, VisibilityCounters* counters = nullptr);
+void compute_visibility(std::vector<Polyline>& lines, const std::vector<Occluder>& occluders,
+                        const Camera& camera, int stride, double offset_mm,
+                        VisibilityCounters* counters = nullptr);
 
 }  // namespace isoink

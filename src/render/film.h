@@ -1,9 +1,9 @@
 // The film: linear float RGBA (premultiplied by alpha) plus depth and surface-id channels.
 #pragma once
 
-#include <vector>
-
 #include "core/math.h"
+
+#include <vector>
 
 namespace isoink {
 
@@ -28,7 +28,9 @@ public:
     const std::vector<float>& id_data() const { return id_; }
 
 private:
-    std::size_t index(int x, int y) const { return std::size_t(y) * std::size_t(width_) + std::size_t(x); }
+    std::size_t index(int x, int y) const {
+        return std::size_t(y) * std::size_t(width_) + std::size_t(x);
+    }
     int width_, height_;
     std::vector<fvec4> rgba_;
     std::vector<float> depth_, id_;

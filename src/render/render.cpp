@@ -1,5 +1,8 @@
 #include "render/render.h"
 
+#include "core/random.h"
+#include "volume/voxel_view.h"
+
 #include <tbb/blocked_range2d.h>
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
@@ -7,9 +10,6 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
-
-#include "core/random.h"
-#include "volume/voxel_view.h"
 
 namespace isoink {
 namespace {
@@ -32,7 +32,8 @@ vec3 surface_normal(const SurfaceLayer& s, const SurfaceHit& h, const Ray& ray, 
     });
     const vec3 g = s.volume->grid().gradient_to_world(g_index);
     const double len = glm::length(g);
-    if (!(len > 0.0) || !std::isfinite(len)) {  // relative to nothing: a field scaled by 1e-30 is still a field
+    if (!(len > 0.0) ||
+        !std::isfinite(len)) {  // relative to nothing: a field scaled by 1e-30 is still a field
         ++c.zero_gradient_normals;
         return -ray.dir;
     }
@@ -45,9 +46,10 @@ struct PreparedSurface {
     Box bounds;
 };
 
-SampleResult trace(const std::vector<SurfaceLayer>& surfaces, const std::vector<PreparedSurface>& prepared,
-                   const ShadingParams& shading, const RenderSettings& settings, const Ray& ray,
-                   Scratch& scratch, RenderCounters& counters) {
+SampleResult trace(const std::vector<SurfaceLayer>& surfaces,
+                   const std::vector<PreparedSurface>& prepared, const ShadingParams& shading,
+                   const RenderSettings& settings, const Ray& ray, Scratch& scratch,
+                   RenderCounters& counters) {
     ++counters.rays;
     const int n_surf = int(surfaces.size());
     const int cap = settings.max_crossings;
@@ -141,8 +143,9 @@ vec2 sample_offset(int x, int y, int index, int samples, std::uint64_t seed) {
     if (samples <= 1) return vec2(0.5);
     const int cols = int(std::ceil(std::sqrt(double(samples))));
     const int rows = (samples + cols - 1) / cols;
-    const std::uint64_t h = hash64(hash64(hash64(seed) ^ std::uint64_t(std::uint32_t(x))) ^
-                                  (std::uint64_t(std::uint32_t(y)) << 20) ^ std::uint64_t(index) << 42);
+    const std::uint64_t h =
+        hash64(hash64(hash64(seed) ^ std::uint64_t(std::uint32_t(x))) ^
+               (std::uint64_t(std::uint32_t(y)) << 20) ^ std::uint64_t(index) << 42);
     const double jx = unit_double(h), jy = unit_double(hash64(h));
     return vec2((index % cols + jx) / cols, (index / cols + jy) / rows);
 }
@@ -152,10 +155,12 @@ RenderCounters render(const std::vector<SurfaceLayer>& surfaces, const Camera& c
                       const std::function<void(double)>& progress) {
     std::vector<PreparedSurface> prepared;
     for (const SurfaceLayer& s : surfaces)
-        prepared.push_back(PreparedSurface{IsoTracer(*s.volume, *s.blocks, s.isovalue), s.volume->grid().world_bounds()});
+        prepared.push_back(PreparedSurface{IsoTracer(*s.volume, *s.blocks, s.isovalue),
+                                           s.volume->grid().world_bounds()});
     tbb::enumerable_thread_specific<RenderCounters> counters;
     const int tile = 16;
-    const int tiles_total = ((film.width() + tile - 1) / tile) * ((film.height() + tile - 1) / tile);
+    const int tiles_total =
+        ((film.width() + tile - 1) / tile) * ((film.height() + tile - 1) / tile);
     std::atomic<int> tiles_done{0};
     const int samples = std::max(1, settings.samples);
     auto render_tile = [&](const tbb::blocked_range2d<int>& range) {
@@ -170,8 +175,8 @@ RenderCounters render(const std::vector<SurfaceLayer>& surfaces, const Camera& c
                 int id = -1;
                 for (int s = 0; s < samples; ++s) {
                     const vec2 o = sample_offset(x, y, s, samples, settings.seed);
-                    const SampleResult r =
-                        trace(surfaces, prepared, shading, settings, camera.ray(x + o.x, y + o.y), scratch, c);
+                    const SampleResult r = trace(surfaces, prepared, shading, settings,
+                                                 camera.ray(x + o.x, y + o.y), scratch, c);
                     sum += r.rgba;
                     if (r.id >= 0 && (depth < 0.0 || r.depth < depth)) {
                         depth = r.depth;

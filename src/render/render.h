@@ -2,15 +2,15 @@
 // order, shaded and composited front to back with early termination.
 #pragma once
 
-#include <cstdint>
-#include <functional>
-#include <vector>
-
 #include "core/camera.h"
 #include "render/film.h"
 #include "render/shading.h"
 #include "strokes/texture.h"
 #include "surface/crossings.h"
+
+#include <cstdint>
+#include <functional>
+#include <vector>
 
 namespace isoink {
 
@@ -19,25 +19,25 @@ struct SurfaceLayer {
     const Macrocells* blocks = nullptr;
     double isovalue = 0.0;
     vec3 color{0.8};
-    double opacity = 1.0;             // 1: opaque, ends the ray
-    bool first_crossing_only = false; // count only the first crossing (Interrante §8)
+    double opacity = 1.0;                     // 1: opaque, ends the ray
+    bool first_crossing_only = false;         // count only the first crossing (Interrante §8)
     const SurfaceTexture* texture = nullptr;  // opaque marks on the surface, or none
 };
 
 struct RenderSettings {
-    int samples = 1;                 // per pixel, stratified; 1 = the pixel centre
-    std::uint64_t seed = 1;          // jitter seed
-    fvec4 background{1, 1, 1, 1};    // straight (not premultiplied) linear RGBA
+    int samples = 1;               // per pixel, stratified; 1 = the pixel centre
+    std::uint64_t seed = 1;        // jitter seed
+    fvec4 background{1, 1, 1, 1};  // straight (not premultiplied) linear RGBA
     IntersectMethod method = IntersectMethod::exact;
-    double step_mm = 0.5;            // marcher only
+    double step_mm = 0.5;  // marcher only
     double termination_alpha = 0.995;
-    int max_crossings = 64;          // per surface per ray
-    bool serial = false;             // one thread, same bits
+    int max_crossings = 64;  // per surface per ray
+    bool serial = false;     // one thread, same bits
 };
 
 struct RenderCounters {
     std::uint64_t rays = 0;
-    std::uint64_t hits = 0;                 // crossings composited
+    std::uint64_t hits = 0;  // crossings composited
     std::uint64_t cells = 0, blocks = 0, blocks_skipped = 0, samples = 0;
     std::uint64_t zero_gradient_normals = 0;  // fell back to facing the viewer
     std::uint64_t early_terminations = 0;

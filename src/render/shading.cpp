@@ -11,10 +11,12 @@ vec3 shade(const ShadingParams& params, const vec3& color, vec3 normal, const ve
         if (ndl <= 0.0) return vec3(0.0);
         const vec3 h = glm::normalize(l + view);
         const double ndh = std::max(0.0, glm::dot(normal, h));
-        return intensity * (params.diffuse * ndl * color + vec3(params.specular * std::pow(ndh, params.shininess)));
+        return intensity * (params.diffuse * ndl * color +
+                            vec3(params.specular * std::pow(ndh, params.shininess)));
     };
     vec3 c = params.ambient * color + light(view, params.headlight);
-    for (const DirectionalLight& d : params.lights) c += light(glm::normalize(d.toward), d.intensity);
+    for (const DirectionalLight& d : params.lights)
+        c += light(glm::normalize(d.toward), d.intensity);
     return c;
 }
 

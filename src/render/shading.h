@@ -2,9 +2,9 @@
 // turned toward the viewer, so transparent surfaces look the same from either side.
 #pragma once
 
-#include <vector>
-
 #include "core/math.h"
+
+#include <vector>
 
 namespace isoink {
 

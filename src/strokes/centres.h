@@ -4,12 +4,12 @@
 // d_min of an accepted centre.
 #pragma once
 
-#include <cstdint>
-#include <vector>
-
 #include "core/math.h"
 #include "core/random.h"
 #include "surface/marching_cubes.h"
+
+#include <cstdint>
+#include <vector>
 
 namespace isoink {
 
@@ -17,6 +17,7 @@ namespace isoink {
 std::vector<vec3> triangle_centres(const TriangleMesh& mesh);
 
 // The accepted subset of `candidates`, in acceptance order. Throws InputError when d_min ≤ 0.
-std::vector<vec3> select_centres(const std::vector<vec3>& candidates, double d_min_mm, std::uint64_t seed);
+std::vector<vec3> select_centres(const std::vector<vec3>& candidates, double d_min_mm,
+                                 std::uint64_t seed);
 
 }  // namespace isoink

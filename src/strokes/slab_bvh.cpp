@@ -37,7 +37,9 @@ bool point_query(RTCPointQueryFunctionArguments* args) {
 
 void check(RTCDevice device, const char* what) {
     const RTCError e = rtcGetDeviceError(device);
-    if (e != RTC_ERROR_NONE) throw std::runtime_error(std::string("Embree: ") + what + " failed with error " + std::to_string(int(e)));
+    if (e != RTC_ERROR_NONE)
+        throw std::runtime_error(std::string("Embree: ") + what + " failed with error " +
+                                 std::to_string(int(e)));
 }
 
 }  // namespace

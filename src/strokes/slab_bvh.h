@@ -3,9 +3,9 @@
 // no parity to get wrong, so grazing rays need no special care.
 #pragma once
 
-#include <cstdint>
-
 #include "strokes/slabs.h"
+
+#include <cstdint>
 
 typedef struct RTCDeviceTy* RTCDevice;
 typedef struct RTCSceneTy* RTCScene;

@@ -1,16 +1,17 @@
 #include "strokes/slabs.h"
 
+#include "strokes/centres.h"
+
 #include <algorithm>
 #include <cmath>
 #include <numbers>
-
-#include "strokes/centres.h"
 
 namespace isoink {
 
 Box Slabs::bounds(std::size_t i) const {
     // Half extent of an oriented box along world axis a: Σ |axis_k[a]| · half_k.
-    const vec3 e = glm::abs(axis_l[i]) * half[i].x + glm::abs(axis_w[i]) * half[i].y + glm::abs(axis_h[i]) * half[i].z;
+    const vec3 e = glm::abs(axis_l[i]) * half[i].x + glm::abs(axis_w[i]) * half[i].y +
+                   glm::abs(axis_h[i]) * half[i].z;
     return Box{centre[i] - e, centre[i] + e};
 }
 
@@ -27,7 +28,8 @@ double robust_kmax(const std::vector<Curvature>& curvatures, double percentile) 
     for (const Curvature& c : curvatures)
         if (c.valid) k.push_back(std::abs(c.k1));
     if (k.empty()) return 0.0;
-    const std::size_t idx = std::min(k.size() - 1, std::size_t(std::llround(percentile / 100.0 * (k.size() - 1))));
+    const std::size_t idx =
+        std::min(k.size() - 1, std::size_t(std::llround(percentile / 100.0 * (k.size() - 1))));
     std::nth_element(k.begin(), k.begin() + idx, k.end());
     return k[idx];
 }
@@ -67,15 +69,16 @@ Slabs curvature_slabs(const std::vector<vec3>& centres, const std::vector<Curvat
     return s;
 }
 
-Slabs random_slabs(const std::vector<vec3>& centres, const std::vector<vec3>& normals, const StrokeStyle& style,
-                   std::uint64_t seed) {
+Slabs random_slabs(const std::vector<vec3>& centres, const std::vector<vec3>& normals,
+                   const StrokeStyle& style, std::uint64_t seed) {
     Slabs s;
     std::uint64_t state = seed ^ 0x5EED5EEDull;
     const double l = 0.25 * style.length_mm, w = 0.5 * style.width_mm;
     // With no curvature to hand, the half-height allows a radius of curvature down to 2l.
     const double h = 0.25 * l + style.height_margin_mm;
     for (std::size_t i = 0; i < centres.size(); ++i) {
-        const double angle = 2.0 * std::numbers::pi * double(splitmix64(state) >> 11) / 9007199254740992.0;
+        const double angle =
+            2.0 * std::numbers::pi * double(splitmix64(state) >> 11) / 9007199254740992.0;
         if (!(glm::length(normals[i]) > 0.5)) continue;
         vec3 u, v;
         tangent_basis(normals[i], u, v);

@@ -4,11 +4,11 @@
 // paper's control: strokes of random tangent direction and constant length.
 #pragma once
 
-#include <cstdint>
-#include <vector>
-
 #include "core/math.h"
 #include "surface/curvature.h"
+
+#include <cstdint>
+#include <vector>
 
 namespace isoink {
 
@@ -26,7 +26,8 @@ struct Slabs {
     std::size_t size() const { return centre.size(); }
     bool contains(std::size_t i, const vec3& p) const {
         const vec3 d = p - centre[i];
-        return std::abs(glm::dot(d, axis_l[i])) <= half[i].x && std::abs(glm::dot(d, axis_w[i])) <= half[i].y &&
+        return std::abs(glm::dot(d, axis_l[i])) <= half[i].x &&
+               std::abs(glm::dot(d, axis_w[i])) <= half[i].y &&
                std::abs(glm::dot(d, axis_h[i])) <= half[i].z;
     }
     Box bounds(std::size_t i) const;  // axis-aligned, conservative
@@ -34,10 +35,10 @@ struct Slabs {
 };
 
 struct SlabStats {
-    double k_max = 0.0;                // 1/mm; at least 1 / (bounding-box diagonal of the centres)
-    std::size_t skipped_invalid = 0;   // centres with no defined curvature (zero gradient)
-    std::size_t umbilic = 0;           // centres at umbilics (direction chosen by rule)
-    double mean_length_mm = 0.0;       // mean full length of the strokes made
+    double k_max = 0.0;               // 1/mm; at least 1 / (bounding-box diagonal of the centres)
+    std::size_t skipped_invalid = 0;  // centres with no defined curvature (zero gradient)
+    std::size_t umbilic = 0;          // centres at umbilics (direction chosen by rule)
+    double mean_length_mm = 0.0;      // mean full length of the strokes made
 };
 
 // k_max: the given percentile of |k1| over the valid curvatures (so one noisy voxel cannot

@@ -6,18 +6,23 @@ namespace isoink {
 
 const char* texture_type_name(TextureType t) {
     switch (t) {
-        case TextureType::none: return "none";
-        case TextureType::strokes: return "strokes";
-        case TextureType::random_strokes: return "random_strokes";
-        case TextureType::spots: return "spots";
-        case TextureType::contours: return "contours";
+        case TextureType::none:
+            return "none";
+        case TextureType::strokes:
+            return "strokes";
+        case TextureType::random_strokes:
+            return "random_strokes";
+        case TextureType::spots:
+            return "spots";
+        case TextureType::contours:
+            return "contours";
     }
     return "?";
 }
 
 bool parse_texture_type(const std::string& text, TextureType& out) {
-    for (TextureType t : {TextureType::none, TextureType::strokes, TextureType::random_strokes, TextureType::spots,
-                          TextureType::contours})
+    for (TextureType t : {TextureType::none, TextureType::strokes, TextureType::random_strokes,
+                          TextureType::spots, TextureType::contours})
         if (text == texture_type_name(t)) {
             out = t;
             return true;
@@ -32,7 +37,8 @@ SpotGrid::SpotGrid(std::vector<vec3> centres, double sigma_mm)
 }
 
 std::int64_t SpotGrid::key(const ivec3& c) const {
-    return (std::int64_t(c.x) & 0x1FFFFF) | ((std::int64_t(c.y) & 0x1FFFFF) << 21) | ((std::int64_t(c.z) & 0x1FFFFF) << 42);
+    return (std::int64_t(c.x) & 0x1FFFFF) | ((std::int64_t(c.y) & 0x1FFFFF) << 21) |
+           ((std::int64_t(c.z) & 0x1FFFFF) << 42);
 }
 
 double SpotGrid::coverage(const vec3& p) const {
@@ -45,7 +51,8 @@ double SpotGrid::coverage(const vec3& p) const {
                 if (it == grid_.end()) continue;
                 for (std::uint32_t i : it->second) {
                     const double d2 = glm::dot(p - centres_[i], p - centres_[i]);
-                    if (d2 < cell_ * cell_) best = std::max(best, std::exp(-0.5 * d2 / (sigma_ * sigma_)));
+                    if (d2 < cell_ * cell_)
+                        best = std::max(best, std::exp(-0.5 * d2 / (sigma_ * sigma_)));
                 }
             }
     return best;
@@ -62,11 +69,15 @@ double ContourPlanes::coverage(const vec3& p) const {
 
 double SurfaceTexture::coverage(const vec3& p) const {
     switch (type) {
-        case TextureType::none: return 0.0;
+        case TextureType::none:
+            return 0.0;
         case TextureType::strokes:
-        case TextureType::random_strokes: return bvh && bvh->find(p) >= 0 ? 1.0 : 0.0;
-        case TextureType::spots: return spots ? spots->coverage(p) : 0.0;
-        case TextureType::contours: return contours.coverage(p);
+        case TextureType::random_strokes:
+            return bvh && bvh->find(p) >= 0 ? 1.0 : 0.0;
+        case TextureType::spots:
+            return spots ? spots->coverage(p) : 0.0;
+        case TextureType::contours:
+            return contours.coverage(p);
     }
     return 0.0;
 }

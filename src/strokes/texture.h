@@ -4,13 +4,13 @@
 // (no mesh, no BVH). The renderer never knows which.
 #pragma once
 
-#include <memory>
-#include <unordered_map>
-#include <vector>
-
 #include "core/math.h"
 #include "strokes/slab_bvh.h"
 #include "surface/curvature.h"
+
+#include <memory>
+#include <unordered_map>
+#include <vector>
 
 namespace isoink {
 
@@ -42,12 +42,12 @@ struct ContourPlanes {
 struct SurfaceTexture {
     TextureType type = TextureType::none;
     vec3 color{0.1};
-    std::unique_ptr<Slabs> slabs;       // strokes, random strokes
+    std::unique_ptr<Slabs> slabs;  // strokes, random strokes
     std::unique_ptr<SlabBvh> bvh;
-    std::unique_ptr<SpotGrid> spots;    // spots
-    ContourPlanes contours;             // contours
-    std::vector<vec3> centres;          // strokes: the stroke centres, world mm
-    std::vector<Curvature> curvature;   // strokes: the curvature measured at each centre
+    std::unique_ptr<SpotGrid> spots;   // spots
+    ContourPlanes contours;            // contours
+    std::vector<vec3> centres;         // strokes: the stroke centres, world mm
+    std::vector<Curvature> curvature;  // strokes: the curvature measured at each centre
 
     // Coverage in [0, 1] at a surface point, world mm.
     double coverage(const vec3& p) const;

@@ -2,18 +2,18 @@
 // directions: the truth curvature measurements are checked against.
 #pragma once
 
+#include "core/math.h"
+
 #include <string>
 #include <vector>
-
-#include "core/math.h"
 
 namespace isoink {
 
 struct SurfaceTruth {
-    vec3 p;           // world point on the surface, mm
-    vec3 normal;      // outward unit normal (toward lower field values)
-    double k1, k2;    // |k1| ≥ |k2|, 1/mm, positive where convex
-    vec3 e1;          // unit first principal direction (zero at umbilics)
+    vec3 p;         // world point on the surface, mm
+    vec3 normal;    // outward unit normal (toward lower field values)
+    double k1, k2;  // |k1| ≥ |k2|, 1/mm, positive where convex
+    vec3 e1;        // unit first principal direction (zero at umbilics)
 };
 
 // Samples of the sphere(radius), torus(major, minor) and ellipsoid(a, b, c) of the phantoms,

@@ -1,11 +1,11 @@
 #include "surface/crossings.h"
 
+#include "surface/trilinear_roots.h"
+#include "volume/voxel_view.h"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
-
-#include "surface/trilinear_roots.h"
-#include "volume/voxel_view.h"
 
 namespace isoink {
 namespace {
@@ -41,8 +41,8 @@ void walk_grid(const vec3& o, const vec3& d, double t0, double t1, int size, con
     }
     double t = t0;
     for (;;) {
-        const int axis = t_next.x <= t_next.y ? (t_next.x <= t_next.z ? 0 : 2)
-                                              : (t_next.y <= t_next.z ? 1 : 2);
+        const int axis =
+            t_next.x <= t_next.y ? (t_next.x <= t_next.z ? 0 : 2) : (t_next.y <= t_next.z ? 1 : 2);
         const double t_exit = std::max(t, std::min(t_next[axis], t1));
         if (!visit(c, t, t_exit)) return;
         if (t_next[axis] >= t1) return;
@@ -59,8 +59,8 @@ struct IndexRay {
 };
 
 // The ray in index space (same parameter t), clipped to the sample lattice and [t_min, t_max].
-bool to_index_ray(const Volume& volume, const mat3& w2i, const Ray& ray, double t_min,
-                  double t_max, IndexRay& out) {
+bool to_index_ray(const Volume& volume, const mat3& w2i, const Ray& ray, double t_min, double t_max,
+                  IndexRay& out) {
     const ivec3 dims = volume.dims();
     if (dims.x < 2 || dims.y < 2 || dims.z < 2) return false;
     out.o = w2i * (ray.origin - volume.grid().origin);
@@ -82,34 +82,34 @@ int exact_walk(const Volume& volume, const Macrocells& blocks, double iso, const
     const int capacity = int(hits.size());
     walk_grid(r.o, r.d, r.t0, r.t1, B, ivec3(0), blocks.blocks() - 1,
               [&](const ivec3& b, double ta, double tb) {
-        ++counters.blocks;
-        if (!blocks.spans(b, iso)) {
-            ++counters.blocks_skipped;
-            positive = blocks.lo(b) > iso;
-            return true;
-        }
-        const ivec3 lo = b * B, hi = glm::min(lo + B, cells) - 1;
-        walk_grid(r.o, r.d, ta, tb, 1, lo, hi, [&](const ivec3& c, double ca, double cb) {
-            ++counters.cells;
-            CellSegment seg;
-            view.cell(c, seg.v);
-            for (double& v : seg.v) v -= iso;
-            seg.entry = r.o + ca * r.d - vec3(c);
-            seg.dir = r.d;
-            seg.s_max = cb - ca;
-            double roots[3];
-            bool rising[3];
-            const int n = cell_roots(seg, positive, roots, rising);
-            for (int i = 0; i < n && count < capacity; ++i) {
-                SurfaceHit& h = hits[count++];
-                h.t_world = ca + roots[i];
-                h.p_index = r.o + h.t_world * r.d;
-                h.rising = rising[i];
-            }
-            return count < capacity;
-        });
-        return count < capacity;
-    });
+                  ++counters.blocks;
+                  if (!blocks.spans(b, iso)) {
+                      ++counters.blocks_skipped;
+                      positive = blocks.lo(b) > iso;
+                      return true;
+                  }
+                  const ivec3 lo = b * B, hi = glm::min(lo + B, cells) - 1;
+                  walk_grid(r.o, r.d, ta, tb, 1, lo, hi, [&](const ivec3& c, double ca, double cb) {
+                      ++counters.cells;
+                      CellSegment seg;
+                      view.cell(c, seg.v);
+                      for (double& v : seg.v) v -= iso;
+                      seg.entry = r.o + ca * r.d - vec3(c);
+                      seg.dir = r.d;
+                      seg.s_max = cb - ca;
+                      double roots[3];
+                      bool rising[3];
+                      const int n = cell_roots(seg, positive, roots, rising);
+                      for (int i = 0; i < n && count < capacity; ++i) {
+                          SurfaceHit& h = hits[count++];
+                          h.t_world = ca + roots[i];
+                          h.p_index = r.o + h.t_world * r.d;
+                          h.rising = rising[i];
+                      }
+                      return count < capacity;
+                  });
+                  return count < capacity;
+              });
     return count;
 }
 
@@ -129,8 +129,10 @@ int march_walk(const Volume& volume, const Macrocells& blocks, double iso, const
             double lo = prev_t, hi = t;
             for (int it = 0; it < 30; ++it) {
                 const double mid = 0.5 * (lo + hi);
-                if ((f(mid) >= 0.0) == prev_pos) lo = mid;
-                else hi = mid;
+                if ((f(mid) >= 0.0) == prev_pos)
+                    lo = mid;
+                else
+                    hi = mid;
             }
             SurfaceHit& h = hits[count++];
             h.t_world = 0.5 * (lo + hi);
@@ -142,17 +144,18 @@ int march_walk(const Volume& volume, const Macrocells& blocks, double iso, const
     };
     walk_grid(r.o, r.d, r.t0, r.t1, Macrocells::block_cells, ivec3(0), blocks.blocks() - 1,
               [&](const ivec3& b, double ta, double tb) {
-        ++counters.blocks;
-        if (!blocks.spans(b, iso)) {
-            ++counters.blocks_skipped;
-            prev_t = tb;
-            prev_pos = blocks.lo(b) > iso;
-            return true;
-        }
-        for (double k = std::ceil(ta / step); k * step <= tb && count < capacity; k += 1.0)
-            if (k * step > prev_t) sample(k * step);
-        return count < capacity;
-    });
+                  ++counters.blocks;
+                  if (!blocks.spans(b, iso)) {
+                      ++counters.blocks_skipped;
+                      prev_t = tb;
+                      prev_pos = blocks.lo(b) > iso;
+                      return true;
+                  }
+                  for (double k = std::ceil(ta / step); k * step <= tb && count < capacity;
+                       k += 1.0)
+                      if (k * step > prev_t) sample(k * step);
+                  return count < capacity;
+              });
     if (count < capacity && r.t1 > prev_t) sample(r.t1);
     return count;
 }
@@ -160,7 +163,9 @@ int march_walk(const Volume& volume, const Macrocells& blocks, double iso, const
 }  // namespace
 
 IsoTracer::IsoTracer(const Volume& volume, const Macrocells& blocks, double isovalue)
-    : volume_(volume), blocks_(blocks), iso_(isovalue),
+    : volume_(volume),
+      blocks_(blocks),
+      iso_(isovalue),
       world_to_index_(glm::inverse(volume.grid().index_to_world_linear())) {}
 
 int IsoTracer::find_crossings(const Ray& ray, double t_min, double t_max,

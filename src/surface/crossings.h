@@ -4,12 +4,12 @@
 // bisection is the baseline it is measured against.
 #pragma once
 
-#include <cstdint>
-#include <span>
-
 #include "core/math.h"
 #include "volume/macrocells.h"
 #include "volume/volume.h"
+
+#include <cstdint>
+#include <span>
 
 namespace isoink {
 

@@ -2,10 +2,10 @@
 // shared by marching cubes and by the line extraction that walks the same triangles.
 #pragma once
 
+#include "core/math.h"
+
 #include <array>
 #include <vector>
-
-#include "core/math.h"
 
 namespace isoink {
 
@@ -20,8 +20,8 @@ const CubeEdges& cube_edges();
 inline vec3 corner_pos(int c) { return vec3(c & 1, (c >> 1) & 1, (c >> 2) & 1); }
 
 struct CaseTable {
-    // For each of the 256 sign patterns (bit c set: corner c ≥ isovalue), triangles as edge triples,
-    // counter-clockwise seen from the negative side.
+    // For each of the 256 sign patterns (bit c set: corner c ≥ isovalue), triangles as edge
+    // triples, counter-clockwise seen from the negative side.
     std::array<std::vector<std::array<int, 3>>, 256> triangles;
     CaseTable();
 

@@ -18,7 +18,8 @@ struct Curvature {
 // `gradient_floor`: gradients shorter than this count as zero (plateaus). Umbilics are points
 // where |k1 − k2| ≤ 1e-6 · max(|k1|, |k2|) + 1e-12 / mm; there e1 is the first tangent basis
 // vector (built from the axis least aligned with n), so the choice is the same every run.
-Curvature curvature_from_derivatives(const vec3& gradient, const mat3& hessian, double gradient_floor);
+Curvature curvature_from_derivatives(const vec3& gradient, const mat3& hessian,
+                                     double gradient_floor);
 
 // A tangent basis (u, v) of a unit normal: deterministic, u × v = n.
 void tangent_basis(const vec3& n, vec3& u, vec3& v);

@@ -8,18 +8,19 @@
 #include <array>
 #include <map>
 
-
 namespace isoink {
 namespace {
 
 // Walks the cells of block b row by row, sliding the corner values along x, and calls
 // emit(cell, corner values, config) for every cell the surface crosses.
 template <class T, class Emit>
-void for_crossed_cells(const Volume& volume, const ivec3& b, double iso, std::uint64_t& cells, Emit&& emit) {
+void for_crossed_cells(const Volume& volume, const ivec3& b, double iso, std::uint64_t& cells,
+                       Emit&& emit) {
     const T* s = volume.samples<T>();
     const ivec3 d = volume.dims();
     const std::size_t sy = std::size_t(d.x), sz = std::size_t(d.x) * d.y;
-    const ivec3 lo = b * Macrocells::block_cells, hi = glm::min(lo + Macrocells::block_cells, d - 1);
+    const ivec3 lo = b * Macrocells::block_cells,
+                hi = glm::min(lo + Macrocells::block_cells, d - 1);
     double v[8];
     for (int z = lo.z; z < hi.z; ++z)
         for (int y = lo.y; y < hi.y; ++y) {
@@ -27,15 +28,19 @@ void for_crossed_cells(const Volume& volume, const ivec3& b, double iso, std::ui
             const T* r10 = r00 + sy;
             const T* r01 = r00 + sz;
             const T* r11 = r01 + sy;
-            double a0 = double(r00[lo.x]), a1 = double(r10[lo.x]), a2 = double(r01[lo.x]), a3 = double(r11[lo.x]);
-            int low = int(a0 >= iso) | int(a1 >= iso) << 2 | int(a2 >= iso) << 4 | int(a3 >= iso) << 6;
+            double a0 = double(r00[lo.x]), a1 = double(r10[lo.x]), a2 = double(r01[lo.x]),
+                   a3 = double(r11[lo.x]);
+            int low =
+                int(a0 >= iso) | int(a1 >= iso) << 2 | int(a2 >= iso) << 4 | int(a3 >= iso) << 6;
             for (int x = lo.x; x < hi.x; ++x) {
-                const double b0 = double(r00[x + 1]), b1 = double(r10[x + 1]), b2 = double(r01[x + 1]),
-                             b3 = double(r11[x + 1]);
-                const int high = int(b0 >= iso) << 1 | int(b1 >= iso) << 3 | int(b2 >= iso) << 5 | int(b3 >= iso) << 7;
+                const double b0 = double(r00[x + 1]), b1 = double(r10[x + 1]),
+                             b2 = double(r01[x + 1]), b3 = double(r11[x + 1]);
+                const int high = int(b0 >= iso) << 1 | int(b1 >= iso) << 3 | int(b2 >= iso) << 5 |
+                                 int(b3 >= iso) << 7;
                 const int config = low | high;
                 if (config != 0 && config != 255) {
-                    v[0] = a0, v[1] = b0, v[2] = a1, v[3] = b1, v[4] = a2, v[5] = b2, v[6] = a3, v[7] = b3;
+                    v[0] = a0, v[1] = b0, v[2] = a1, v[3] = b1, v[4] = a2, v[5] = b2, v[6] = a3,
+                    v[7] = b3;
                     emit(ivec3(x, y, z), v, config);
                 }
                 a0 = b0, a1 = b1, a2 = b2, a3 = b3;
@@ -67,7 +72,9 @@ TriangleMesh marching_cubes(const Volume& volume, const Macrocells& blocks, doub
         tbb::parallel_for(std::size_t(0), active.size(), [&](std::size_t i) {
             std::size_t n = 0;
             for_crossed_cells<T>(volume, active[i], iso, cells[i],
-                                 [&](const ivec3&, const double*, int config) { n += table.triangles[config].size(); });
+                                 [&](const ivec3&, const double*, int config) {
+                                     n += table.triangles[config].size();
+                                 });
             first[i + 1] = n;
         });
         for (std::size_t i = 0; i < active.size(); ++i) first[i + 1] += first[i];
@@ -78,25 +85,30 @@ TriangleMesh marching_cubes(const Volume& volume, const Macrocells& blocks, doub
         tbb::parallel_for(std::size_t(0), active.size(), [&](std::size_t i) {
             std::size_t out = 3 * first[i];
             std::uint64_t unused = 0;
-            for_crossed_cells<T>(volume, active[i], iso, unused, [&](const ivec3& c, const double* v, int config) {
-                for (const auto& tri : table.triangles[config])
-                    for (int k = 0; k < 3; ++k, ++out) {
-                        // The loops keep positive corners on their right seen from outside the
-                        // cube, so triangles wind counter-clockwise seen from the negative side.
-                        const int e = tri[k], ca = edges.a[e], cb = edges.b[e];
-                        const double t = (iso - v[ca]) / (v[cb] - v[ca]);
-                        const vec3 pa = corner_pos(ca);
-                        const vec3 p_index = vec3(c) + pa + t * (corner_pos(cb) - pa);
-                        mesh.vertices[out] = fvec3(grid.origin + m * p_index);
-                        if (edge_ids) {
-                            // Lattice edge id: 3 · (voxel index of the edge's lower corner) + axis.
-                            const ivec3 q = c + ivec3(pa);
-                            const int bit = ca ^ cb;
-                            mesh.vertex_edges[out] =
-                                3 * volume.linear_index(q.x, q.y, q.z) + std::uint64_t(bit == 1 ? 0 : bit == 2 ? 1 : 2);
+            for_crossed_cells<T>(
+                volume, active[i], iso, unused, [&](const ivec3& c, const double* v, int config) {
+                    for (const auto& tri : table.triangles[config])
+                        for (int k = 0; k < 3; ++k, ++out) {
+                            // The loops keep positive corners on their right seen from outside the
+                            // cube, so triangles wind counter-clockwise seen from the negative
+                            // side.
+                            const int e = tri[k], ca = edges.a[e], cb = edges.b[e];
+                            const double t = (iso - v[ca]) / (v[cb] - v[ca]);
+                            const vec3 pa = corner_pos(ca);
+                            const vec3 p_index = vec3(c) + pa + t * (corner_pos(cb) - pa);
+                            mesh.vertices[out] = fvec3(grid.origin + m * p_index);
+                            if (edge_ids) {
+                                // Lattice edge id: 3 · (voxel index of the edge's lower corner) +
+                                // axis.
+                                const ivec3 q = c + ivec3(pa);
+                                const int bit = ca ^ cb;
+                                mesh.vertex_edges[out] = 3 * volume.linear_index(q.x, q.y, q.z) +
+                                                         std::uint64_t(bit == 1   ? 0
+                                                                       : bit == 2 ? 1
+                                                                                  : 2);
+                            }
                         }
-                    }
-            });
+                });
         });
         return 0;
     });
@@ -122,7 +134,9 @@ double mesh_enclosed_volume(const TriangleMesh& m) {
     // Triangles face outward (toward lower values), so Σ p0 · (p1 × p2) / 6 is the volume inside.
     double v = 0.0;
     for (std::size_t i = 0; i + 2 < m.vertices.size(); i += 3)
-        v += glm::dot(vec3(m.vertices[i]), glm::cross(vec3(m.vertices[i + 1]), vec3(m.vertices[i + 2]))) / 6.0;
+        v += glm::dot(vec3(m.vertices[i]),
+                      glm::cross(vec3(m.vertices[i + 1]), vec3(m.vertices[i + 2]))) /
+             6.0;
     return v;
 }
 

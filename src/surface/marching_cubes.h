@@ -5,13 +5,13 @@
 // is watertight), the pairs are chained into loops, and the loops fanned into triangles.
 #pragma once
 
-#include <cstdint>
-#include <memory>
-#include <vector>
-
 #include "core/math.h"
 #include "volume/macrocells.h"
 #include "volume/volume.h"
+
+#include <cstdint>
+#include <memory>
+#include <vector>
 
 namespace isoink {
 

@@ -1,9 +1,9 @@
 #include "surface/trilinear_roots.h"
 
+#include "volume/voxel_view.h"
+
 #include <algorithm>
 #include <cmath>
-
-#include "volume/voxel_view.h"
 
 namespace isoink {
 namespace {
@@ -48,8 +48,10 @@ double refine(const CellSegment& seg, const double c[4], double lo, double hi, b
     const double tol = 1e-12 * std::max(seg.s_max, 1e-300);
     double s = 0.5 * (lo + hi);
     for (int it = 0; it < 60 && hi - lo > tol; ++it) {
-        if ((value_at(seg, s) >= 0.0) == lo_positive) lo = s;
-        else hi = s;
+        if ((value_at(seg, s) >= 0.0) == lo_positive)
+            lo = s;
+        else
+            hi = s;
         const double slope = cubic_slope(c, s);
         const double next = slope != 0.0 ? s - cubic(c, s) / slope : lo - 1.0;
         if (!(next > lo && next < hi)) {

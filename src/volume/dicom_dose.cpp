@@ -1,16 +1,16 @@
 // RT Dose and CT series through dcmdata.
+#include "core/error.h"
+#include "core/memory.h"
+#include "volume/dicom_file.h"
+#include "volume/dicom_rt.h"
+#include "volume/load_volume.h"
+
 #include <dcmtk/config/osconfig.h>
 #include <dcmtk/dcmdata/dcdeftag.h>
 #include <dcmtk/dcmdata/dcitem.h>
 
 #include <algorithm>
 #include <cmath>
-
-#include "core/error.h"
-#include "core/memory.h"
-#include "volume/dicom_file.h"
-#include "volume/dicom_rt.h"
-#include "volume/load_volume.h"
 
 namespace isoink {
 namespace {
@@ -39,10 +39,12 @@ Plane read_plane(const DicomFile& f) {
     p.row_spacing = ps[0];
     p.col_spacing = ps[1];
     if (!(ps[0] > 0 && ps[1] > 0)) f.fail("Pixel Spacing must be positive");
-    const auto rows = f.numbers(ds, DCM_Rows, "Rows", 1), cols = f.numbers(ds, DCM_Columns, "Columns", 1);
+    const auto rows = f.numbers(ds, DCM_Rows, "Rows", 1),
+               cols = f.numbers(ds, DCM_Columns, "Columns", 1);
     p.rows = int(rows[0]);
     p.columns = int(cols[0]);
-    if (p.rows < 1 || p.columns < 1 || p.rows > 65535 || p.columns > 65535) f.fail("Rows/Columns out of range");
+    if (p.rows < 1 || p.columns < 1 || p.rows > 65535 || p.columns > 65535)
+        f.fail("Rows/Columns out of range");
     return p;
 }
 
@@ -50,17 +52,20 @@ Plane read_plane(const DicomFile& f) {
 std::vector<double> read_samples(DicomFile& f, std::size_t count) {
     DcmItem& ds = f.dataset();
     const int bits = int(f.numbers(ds, DCM_BitsAllocated, "Bits Allocated", 1)[0]);
-    const bool is_signed = f.numbers(ds, DCM_PixelRepresentation, "Pixel Representation", 1, false).size() &&
-                           f.numbers(ds, DCM_PixelRepresentation, "Pixel Representation", 1)[0] == 1;
-    if (bits != 16 && bits != 32) f.fail("Bits Allocated is " + std::to_string(bits) + "; expected 16 or 32");
+    const bool is_signed =
+        f.numbers(ds, DCM_PixelRepresentation, "Pixel Representation", 1, false).size() &&
+        f.numbers(ds, DCM_PixelRepresentation, "Pixel Representation", 1)[0] == 1;
+    if (bits != 16 && bits != 32)
+        f.fail("Bits Allocated is " + std::to_string(bits) + "; expected 16 or 32");
     f.decode_pixels();
     const Uint16* words = nullptr;
     unsigned long n = 0;
-    if (ds.findAndGetUint16Array(DCM_PixelData, words, &n).bad() || !words) f.fail("has no Pixel Data");
+    if (ds.findAndGetUint16Array(DCM_PixelData, words, &n).bad() || !words)
+        f.fail("has no Pixel Data");
     const std::size_t per = bits / 16;
     if (n < count * per)
-        f.fail("Pixel Data holds " + std::to_string(n * 2) + " bytes; expected " + std::to_string(count * per * 2) +
-               " (truncated?)");
+        f.fail("Pixel Data holds " + std::to_string(n * 2) + " bytes; expected " +
+               std::to_string(count * per * 2) + " (truncated?)");
     std::vector<double> out(count);
     for (std::size_t i = 0; i < count; ++i) {
         if (bits == 16) {
@@ -83,7 +88,9 @@ Volume read_rt_dose(const std::string& path, DoseInfo* info) {
     DicomFile f(path);
     DcmItem& ds = f.dataset();
     const std::string modality = f.modality();
-    if (modality != "RTDOSE") f.fail("is a " + (modality.empty() ? std::string("file with no Modality") : modality) + " object; expected RTDOSE");
+    if (modality != "RTDOSE")
+        f.fail("is a " + (modality.empty() ? std::string("file with no Modality") : modality) +
+               " object; expected RTDOSE");
     DoseInfo d;
     d.transfer_syntax = f.transfer_syntax();
     d.units = f.text(ds, DCM_DoseUnits).value_or("");
@@ -96,8 +103,9 @@ Volume read_rt_dose(const std::string& path, DoseInfo* info) {
     const Plane p = read_plane(f);
     const auto frames_v = f.numbers(ds, DCM_NumberOfFrames, "Number of Frames", 1, false);
     const int frames = frames_v.empty() ? 1 : int(frames_v[0]);
-    std::vector<double> offsets = frames > 1 ? f.numbers(ds, DCM_GridFrameOffsetVector, "Grid Frame Offset Vector", 0)
-                                             : std::vector<double>{0.0};
+    std::vector<double> offsets =
+        frames > 1 ? f.numbers(ds, DCM_GridFrameOffsetVector, "Grid Frame Offset Vector", 0)
+                   : std::vector<double>{0.0};
     if (int(offsets.size()) != frames)
         f.fail("Grid Frame Offset Vector has " + std::to_string(offsets.size()) + " values for " +
                std::to_string(frames) + " frames");
@@ -114,9 +122,9 @@ Volume read_rt_dose(const std::string& path, DoseInfo* info) {
     double step = frames > 1 ? (offsets.back() - offsets.front()) / (frames - 1) : 1.0;
     for (int k = 1; k < frames; ++k)
         if (std::abs(offsets[k] - k * step) > 1e-3 * std::abs(step) + 1e-4)
-            f.fail("Grid Frame Offset Vector is unevenly spaced (plane " + std::to_string(k) + " at " +
-                   std::to_string(offsets[k]) + " mm, expected " + std::to_string(k * step) +
-                   "); resampling such grids is not supported");
+            f.fail("Grid Frame Offset Vector is unevenly spaced (plane " + std::to_string(k) +
+                   " at " + std::to_string(offsets[k]) + " mm, expected " +
+                   std::to_string(k * step) + "); resampling such grids is not supported");
     if (frames > 1 && step == 0.0) f.fail("Grid Frame Offset Vector has zero spacing");
     Grid g;
     g.dims = ivec3(p.columns, p.rows, frames);
@@ -155,19 +163,24 @@ Volume read_ct_series(const std::string& folder, CtInfo* info) {
     const vec3 normal = glm::cross(first.row, first.col);
     for (Slice& s : slices) {
         const Plane& p = s.plane;
-        if (p.rows != first.rows || p.columns != first.columns || glm::length(p.row - first.row) > 1e-4 ||
-            glm::length(p.col - first.col) > 1e-4 || std::abs(p.row_spacing - first.row_spacing) > 1e-4 ||
+        if (p.rows != first.rows || p.columns != first.columns ||
+            glm::length(p.row - first.row) > 1e-4 || glm::length(p.col - first.col) > 1e-4 ||
+            std::abs(p.row_spacing - first.row_spacing) > 1e-4 ||
             std::abs(p.col_spacing - first.col_spacing) > 1e-4)
-            s.file->fail("differs in size, orientation or spacing from the rest of the series in " + folder);
+            s.file->fail("differs in size, orientation or spacing from the rest of the series in " +
+                         folder);
         s.along = glm::dot(p.position, normal);
     }
     // Sorted by position along the normal, not by file name.
-    std::sort(slices.begin(), slices.end(), [](const Slice& a, const Slice& b) { return a.along < b.along; });
+    std::sort(slices.begin(), slices.end(),
+              [](const Slice& a, const Slice& b) { return a.along < b.along; });
     const std::size_t n = slices.size();
     const double step = n > 1 ? (slices.back().along - slices.front().along) / double(n - 1) : 1.0;
     for (std::size_t k = 1; k < n; ++k)
-        if (std::abs(slices[k].along - slices[0].along - double(k) * step) > 1e-2 * std::abs(step) + 1e-3)
-            slices[k].file->fail("breaks the even slice spacing of the series (" + std::to_string(step) +
+        if (std::abs(slices[k].along - slices[0].along - double(k) * step) >
+            1e-2 * std::abs(step) + 1e-3)
+            slices[k].file->fail("breaks the even slice spacing of the series (" +
+                                 std::to_string(step) +
                                  " mm); missing slices are not interpolated");
     if (n > 1 && !(step > 0)) throw InputError(folder + ": two CT slices share a position");
     // Each slice carries its own rescale; all must be integral to keep int16.
@@ -194,8 +207,11 @@ Volume read_ct_series(const std::string& folder, CtInfo* info) {
         const std::vector<double> raw = read_samples(*slices[k].file, per);
         for (std::size_t i = 0; i < per; ++i) {
             const double hu = raw[i] * slopes[k] + intercepts[k];
-            if (integral) v.samples<std::int16_t>()[k * per + i] = std::int16_t(std::clamp(hu, -32768.0, 32767.0));
-            else v.samples<float>()[k * per + i] = float(hu);
+            if (integral)
+                v.samples<std::int16_t>()[k * per + i] =
+                    std::int16_t(std::clamp(hu, -32768.0, 32767.0));
+            else
+                v.samples<float>()[k * per + i] = float(hu);
         }
     }
     if (info) *info = CtInfo{n, slopes[0], intercepts[0]};

@@ -1,5 +1,7 @@
 #include "volume/dicom_file.h"
 
+#include "core/error.h"
+
 #include <dcmtk/config/osconfig.h>
 #include <dcmtk/dcmdata/dcdeftag.h>
 #include <dcmtk/dcmdata/dcfilefo.h>
@@ -13,8 +15,6 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
-
-#include "core/error.h"
 
 namespace isoink {
 namespace {
@@ -31,11 +31,13 @@ void quiet_dcmtk() {
 
 }  // namespace
 
-DicomFile::DicomFile(const std::string& path) : path_(path), file_(std::make_unique<DcmFileFormat>()) {
+DicomFile::DicomFile(const std::string& path)
+    : path_(path), file_(std::make_unique<DcmFileFormat>()) {
     quiet_dcmtk();
     if (!std::filesystem::is_regular_file(path)) throw InputError(path + ": no such file");
     const OFCondition st = file_->loadFile(path.c_str());
-    if (st.bad()) throw InputError(path + ": not a readable DICOM file (" + std::string(st.text()) + ")");
+    if (st.bad())
+        throw InputError(path + ": not a readable DICOM file (" + std::string(st.text()) + ")");
     const E_TransferSyntax xfer = file_->getDataset()->getOriginalXfer();
     big_endian_ = DcmXfer(xfer).getByteOrder() == EBO_BigEndian;
 }
@@ -46,13 +48,16 @@ DcmItem& DicomFile::dataset() const { return *file_->getDataset(); }
 
 std::string DicomFile::modality() const { return text(dataset(), DCM_Modality).value_or(""); }
 
-std::string DicomFile::transfer_syntax() const { return DcmXfer(file_->getDataset()->getOriginalXfer()).getXferName(); }
+std::string DicomFile::transfer_syntax() const {
+    return DcmXfer(file_->getDataset()->getOriginalXfer()).getXferName();
+}
 
 void DicomFile::decode_pixels() {
     DcmDataset* ds = file_->getDataset();
     const OFCondition st = ds->chooseRepresentation(EXS_LittleEndianExplicit, nullptr);
     if (st.bad() || !ds->canWriteXfer(EXS_LittleEndianExplicit))
-        fail("cannot decode the pixel data of transfer syntax " + transfer_syntax() + " (" + st.text() + ")");
+        fail("cannot decode the pixel data of transfer syntax " + transfer_syntax() + " (" +
+             st.text() + ")");
 }
 
 std::optional<std::string> DicomFile::text(const DcmItem& item, const DcmTagKey& tag) const {
@@ -64,14 +69,16 @@ std::optional<std::string> DicomFile::text(const DcmItem& item, const DcmTagKey&
     return out;
 }
 
-std::string DicomFile::text_required(const DcmItem& item, const DcmTagKey& tag, const char* name) const {
+std::string DicomFile::text_required(const DcmItem& item, const DcmTagKey& tag,
+                                     const char* name) const {
     const auto t = text(item, tag);
-    if (!t || t->empty()) fail(std::string("has no ") + name + "; expected it in an RT object of this kind");
+    if (!t || t->empty())
+        fail(std::string("has no ") + name + "; expected it in an RT object of this kind");
     return *t;
 }
 
-std::vector<double> DicomFile::numbers(const DcmItem& item, const DcmTagKey& tag, const char* name, std::size_t count,
-                                       bool required) const {
+std::vector<double> DicomFile::numbers(const DcmItem& item, const DcmTagKey& tag, const char* name,
+                                       std::size_t count, bool required) const {
     const auto t = text(item, tag);
     if (!t || t->empty()) {
         if (!required) return {};
@@ -83,7 +90,8 @@ std::vector<double> DicomFile::numbers(const DcmItem& item, const DcmTagKey& tag
     while (std::getline(ss, part, '\\')) {
         char* end = nullptr;
         const double x = std::strtod(part.c_str(), &end);
-        if (end == part.c_str() || !std::isfinite(x)) fail(std::string(name) + " holds '" + *t + "'; expected numbers");
+        if (end == part.c_str() || !std::isfinite(x))
+            fail(std::string(name) + " holds '" + *t + "'; expected numbers");
         v.push_back(x);
     }
     if ((count && v.size() != count) || v.empty())

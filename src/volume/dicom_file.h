@@ -4,12 +4,12 @@
 // attributes real planning systems often leave out, so isoink reads the attributes itself.
 #pragma once
 
+#include "core/math.h"
+
 #include <memory>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include "core/math.h"
 
 class DcmFileFormat;
 class DcmItem;
@@ -34,7 +34,8 @@ public:
 
     std::optional<std::string> text(const DcmItem& item, const DcmTagKey& tag) const;
     std::string text_required(const DcmItem& item, const DcmTagKey& tag, const char* name) const;
-    std::vector<double> numbers(const DcmItem& item, const DcmTagKey& tag, const char* name, std::size_t count,
+    std::vector<double> numbers(const DcmItem& item, const DcmTagKey& tag, const char* name,
+                                std::size_t count,
                                 bool required = true) const;  // exactly `count` (0: any number ≥ 1)
     [[noreturn]] void fail(const std::string& what) const;
 

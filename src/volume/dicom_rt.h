@@ -4,20 +4,20 @@
 // prescription. World space is DICOM's patient frame (LPS), millimetres.
 #pragma once
 
+#include "volume/volume.h"
+
 #include <optional>
 #include <string>
 #include <vector>
 
-#include "volume/volume.h"
-
 namespace isoink {
 
 struct DoseInfo {
-    std::string units;            // GY or RELATIVE
-    std::string type;             // PHYSICAL, EFFECTIVE, ...
-    std::string summation;        // PLAN, BEAM, ...
+    std::string units;      // GY or RELATIVE
+    std::string type;       // PHYSICAL, EFFECTIVE, ...
+    std::string summation;  // PLAN, BEAM, ...
     std::string transfer_syntax;
-    double scaling = 1.0;         // Dose Grid Scaling
+    double scaling = 1.0;  // Dose Grid Scaling
     double raw_min = 0, raw_max = 0;
     bool absolute_offsets = false;  // Grid Frame Offset Vector given as z, not from the first plane
 };
@@ -48,7 +48,8 @@ struct Roi {
 struct StructureSet {
     std::string path;
     std::vector<Roi> rois;
-    const Roi& find(const std::string& name) const;  // throws InputError listing the names there are
+    const Roi& find(
+        const std::string& name) const;  // throws InputError listing the names there are
 };
 
 StructureSet read_structure_set(const std::string& path);
@@ -59,7 +60,8 @@ StructureSet read_structure_set(const std::string& path);
 // last plane. More than 4 voxels outside every contour the value is the (negative) distance to
 // the contours' bounding box instead, a lower bound that keeps far voxels cheap. `supersample`
 // > 1 refines the grid by that factor on each axis.
-Volume structure_field(const Roi& roi, const Grid& grid, int supersample, const std::string& source);
+Volume structure_field(const Roi& roi, const Grid& grid, int supersample,
+                       const std::string& source);
 
 // The prescription in Gy of an RT Plan: its first Dose Reference's Target Prescription Dose,
 // else Delivery Maximum Dose; nullopt when it states none.

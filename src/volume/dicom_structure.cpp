@@ -1,4 +1,8 @@
 // RT Structure Sets: ROIs and contours, a signed-distance field per ROI, and RT Plan prescriptions.
+#include "core/error.h"
+#include "volume/dicom_file.h"
+#include "volume/dicom_rt.h"
+
 #include <dcmtk/config/osconfig.h>
 #include <dcmtk/dcmdata/dcdeftag.h>
 #include <dcmtk/dcmdata/dcitem.h>
@@ -8,10 +12,6 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
-
-#include "core/error.h"
-#include "volume/dicom_file.h"
-#include "volume/dicom_rt.h"
 
 namespace isoink {
 namespace {
@@ -25,7 +25,8 @@ double polygon_distance(const std::vector<std::vector<vec2>>& polys, const vec2&
         const std::size_t n = poly.size();
         for (std::size_t i = 0, j = n - 1; i < n; j = i++) {
             const vec2 a = poly[j], b = poly[i];
-            if ((b.y > p.y) != (a.y > p.y) && p.x < (a.x - b.x) * (p.y - b.y) / (a.y - b.y) + b.x) inside = !inside;
+            if ((b.y > p.y) != (a.y > p.y) && p.x < (a.x - b.x) * (p.y - b.y) / (a.y - b.y) + b.x)
+                inside = !inside;
             const vec2 ab = b - a;
             const double len2 = glm::dot(ab, ab);
             const double t = len2 > 0 ? std::clamp(glm::dot(p - a, ab) / len2, 0.0, 1.0) : 0.0;
@@ -75,9 +76,11 @@ StructureSet read_structure_set(const std::string& path) {
     if (ds.findAndGetSequence(DCM_RTROIObservationsSequence, obs).good() && obs)
         for (unsigned long i = 0; i < obs->card(); ++i) {
             DcmItem* item = obs->getItem(i);
-            const auto n = f.numbers(*item, DCM_ReferencedROINumber, "Referenced ROI Number", 1, false);
+            const auto n =
+                f.numbers(*item, DCM_ReferencedROINumber, "Referenced ROI Number", 1, false);
             if (!n.empty() && by_number.count(int(n[0])))
-                s.rois[by_number[int(n[0])]].interpreted_type = f.text(*item, DCM_RTROIInterpretedType).value_or("");
+                s.rois[by_number[int(n[0])]].interpreted_type =
+                    f.text(*item, DCM_RTROIInterpretedType).value_or("");
         }
     DcmSequenceOfItems* contours = nullptr;
     if (ds.findAndGetSequence(DCM_ROIContourSequence, contours).good() && contours)
@@ -93,8 +96,11 @@ StructureSet read_structure_set(const std::string& path) {
                 Contour contour;
                 contour.type = f.text(*c, DCM_ContourGeometricType).value_or("");
                 const auto xyz = f.numbers(*c, DCM_ContourData, "Contour Data", 0, false);
-                if (xyz.size() % 3 != 0) f.fail("a contour of " + roi.name + " has " + std::to_string(xyz.size()) + " coordinates, not a multiple of 3");
-                for (std::size_t q = 0; q + 2 < xyz.size(); q += 3) contour.points.emplace_back(xyz[q], xyz[q + 1], xyz[q + 2]);
+                if (xyz.size() % 3 != 0)
+                    f.fail("a contour of " + roi.name + " has " + std::to_string(xyz.size()) +
+                           " coordinates, not a multiple of 3");
+                for (std::size_t q = 0; q + 2 < xyz.size(); q += 3)
+                    contour.points.emplace_back(xyz[q], xyz[q + 1], xyz[q + 2]);
                 roi.contours.push_back(std::move(contour));
             }
         }
@@ -107,7 +113,8 @@ double contours_area(const std::vector<const Contour*>& contours) {
     for (const Contour* c : contours) {
         double a = 0.0;
         const auto& p = c->points;
-        for (std::size_t i = 0, j = p.size() - 1; i < p.size(); j = i++) a += p[j].x * p[i].y - p[i].x * p[j].y;
+        for (std::size_t i = 0, j = p.size() - 1; i < p.size(); j = i++)
+            a += p[j].x * p[i].y - p[i].x * p[j].y;
         int depth = 0;
         for (const Contour* o : contours) {
             if (o == c || o->points.empty()) continue;
@@ -115,7 +122,9 @@ double contours_area(const std::vector<const Contour*>& contours) {
             bool in = false;
             for (std::size_t i = 0, j = o->points.size() - 1; i < o->points.size(); j = i++) {
                 const vec3 u = o->points[j], v = o->points[i];
-                if ((v.y > q.y) != (u.y > q.y) && q.x < (u.x - v.x) * (q.y - v.y) / (u.y - v.y) + v.x) in = !in;
+                if ((v.y > q.y) != (u.y > q.y) &&
+                    q.x < (u.x - v.x) * (q.y - v.y) / (u.y - v.y) + v.x)
+                    in = !in;
             }
             depth += in;
         }
@@ -124,7 +133,8 @@ double contours_area(const std::vector<const Contour*>& contours) {
     return total;
 }
 
-Volume structure_field(const Roi& roi, const Grid& base, int supersample, const std::string& source) {
+Volume structure_field(const Roi& roi, const Grid& base, int supersample,
+                       const std::string& source) {
     // Closed planar contours grouped by plane, in the grid's frame: u, v in the plane, w along
     // its normal (the grid's third axis).
     const vec3 u = base.direction[0], v = base.direction[1], w = base.direction[2];
@@ -145,7 +155,8 @@ Volume structure_field(const Roi& roi, const Grid& base, int supersample, const 
     }
     if (planes.empty())
         throw InputError(source + ": ROI '" + roi.name + "' has no closed planar contours" +
-                         (skipped ? " (only " + std::to_string(skipped) + " point or open contours)" : std::string()));
+                         (skipped ? " (only " + std::to_string(skipped) + " point or open contours)"
+                                  : std::string()));
     std::vector<double> plane_w;
     std::vector<const std::vector<std::vector<vec2>>*> plane_polys;
     for (const auto& [key, polys] : planes) {
@@ -164,8 +175,9 @@ Volume structure_field(const Roi& roi, const Grid& base, int supersample, const 
     }
     // Beyond this distance from the contours the field is a lower bound of the distance only.
     const double band = 4.0 * std::max({base.spacing.x, base.spacing.y, base.spacing.z});
-    const double half_gap = plane_w.size() > 1 ? 0.5 * (plane_w.back() - plane_w.front()) / double(plane_w.size() - 1)
-                                               : 0.5 * base.spacing.z;
+    const double half_gap =
+        plane_w.size() > 1 ? 0.5 * (plane_w.back() - plane_w.front()) / double(plane_w.size() - 1)
+                           : 0.5 * base.spacing.z;
     Grid g = base;
     const int s = std::max(1, supersample);
     g.dims = (base.dims - 1) * s + 1;
@@ -180,15 +192,18 @@ Volume structure_field(const Roi& roi, const Grid& base, int supersample, const 
         const auto hi = std::lower_bound(plane_w.begin(), plane_w.end(), wk);
         std::size_t a = 0, b = 0;
         double t = 0.0;
-        if (hi == plane_w.begin()) a = b = 0;
-        else if (hi == plane_w.end()) a = b = plane_w.size() - 1;
+        if (hi == plane_w.begin())
+            a = b = 0;
+        else if (hi == plane_w.end())
+            a = b = plane_w.size() - 1;
         else {
             b = std::size_t(hi - plane_w.begin());
             a = b - 1;
             t = (wk - plane_w[a]) / (plane_w[b] - plane_w[a]);
         }
         // Distance inside the slab from the first to the last plane, widened by half a gap.
-        const double cap = std::min(wk - (plane_w.front() - half_gap), (plane_w.back() + half_gap) - wk);
+        const double cap =
+            std::min(wk - (plane_w.front() - half_gap), (plane_w.back() + half_gap) - wk);
         float* slice = field + std::size_t(k) * per;
         if (cap < -band) {
             std::fill(slice, slice + per, float(cap));
@@ -220,7 +235,8 @@ std::optional<double> read_prescription_gy(const std::string& path) {
     const std::string m = f.modality();
     if (m != "RTPLAN") f.fail("is a " + m + " object; expected RTPLAN");
     DcmSequenceOfItems* refs = nullptr;
-    if (f.dataset().findAndGetSequence(DCM_DoseReferenceSequence, refs).bad() || !refs) return std::nullopt;
+    if (f.dataset().findAndGetSequence(DCM_DoseReferenceSequence, refs).bad() || !refs)
+        return std::nullopt;
     for (unsigned long i = 0; i < refs->card(); ++i) {
         DcmItem* item = refs->getItem(i);
         for (const DcmTagKey& tag : {DCM_TargetPrescriptionDose, DCM_DeliveryMaximumDose}) {

@@ -1,10 +1,10 @@
 #include "volume/kernels.h"
 
+#include "core/memory.h"
+
 #include <algorithm>
 #include <cmath>
 #include <vector>
-
-#include "core/memory.h"
 
 namespace isoink {
 namespace {
@@ -17,8 +17,10 @@ struct CubicWeights {
 
 CubicWeights catmull_rom(double t) {
     const double t2 = t * t, t3 = t2 * t;
-    return {{0.5 * (-t3 + 2 * t2 - t), 0.5 * (3 * t3 - 5 * t2 + 2), 0.5 * (-3 * t3 + 4 * t2 + t), 0.5 * (t3 - t2)},
-            {0.5 * (-3 * t2 + 4 * t - 1), 0.5 * (9 * t2 - 10 * t), 0.5 * (-9 * t2 + 8 * t + 1), 0.5 * (3 * t2 - 2 * t)},
+    return {{0.5 * (-t3 + 2 * t2 - t), 0.5 * (3 * t3 - 5 * t2 + 2), 0.5 * (-3 * t3 + 4 * t2 + t),
+             0.5 * (t3 - t2)},
+            {0.5 * (-3 * t2 + 4 * t - 1), 0.5 * (9 * t2 - 10 * t), 0.5 * (-9 * t2 + 8 * t + 1),
+             0.5 * (3 * t2 - 2 * t)},
             {0.5 * (-6 * t + 4), 0.5 * (18 * t - 10), 0.5 * (-18 * t + 8), 0.5 * (6 * t - 2)}};
 }
 
@@ -91,7 +93,9 @@ Derivatives trilinear_at(const Sample& sample, const ivec3& dims, const vec3& p)
             ivec3 lo = q, hi = q;
             lo[a] = std::max(q[a] - 1, 0);
             hi[a] = std::min(q[a] + 1, dims[a] - 1);
-            g[a] = hi[a] == lo[a] ? 0.0 : (sample(hi.x, hi.y, hi.z) - sample(lo.x, lo.y, lo.z)) / (hi[a] - lo[a]);
+            g[a] = hi[a] == lo[a]
+                       ? 0.0
+                       : (sample(hi.x, hi.y, hi.z) - sample(lo.x, lo.y, lo.z)) / (hi[a] - lo[a]);
         }
         return g;
     };
@@ -122,18 +126,25 @@ Derivatives trilinear_at(const Sample& sample, const ivec3& dims, const vec3& p)
 
 const char* kernel_name(Kernel k) {
     switch (k) {
-        case Kernel::trilinear: return "trilinear";
-        case Kernel::catmull_rom: return "catmull-rom";
-        case Kernel::bspline3: return "bspline3";
+        case Kernel::trilinear:
+            return "trilinear";
+        case Kernel::catmull_rom:
+            return "catmull-rom";
+        case Kernel::bspline3:
+            return "bspline3";
     }
     return "?";
 }
 
 bool parse_kernel(const std::string& text, Kernel& out) {
-    if (text == "trilinear") out = Kernel::trilinear;
-    else if (text == "catmull-rom" || text == "catmull_rom") out = Kernel::catmull_rom;
-    else if (text == "bspline3") out = Kernel::bspline3;
-    else return false;
+    if (text == "trilinear")
+        out = Kernel::trilinear;
+    else if (text == "catmull-rom" || text == "catmull_rom")
+        out = Kernel::catmull_rom;
+    else if (text == "bspline3")
+        out = Kernel::bspline3;
+    else
+        return false;
     return true;
 }
 
@@ -143,7 +154,9 @@ void bspline_prefilter(double* data, const ivec3& dims) {
     for (int axis = 0; axis < 3; ++axis) {
         const int n = dims[axis];
         if (n < 2) continue;
-        const std::size_t stride = axis == 0 ? 1 : axis == 1 ? std::size_t(dims.x) : std::size_t(dims.x) * dims.y;
+        const std::size_t stride = axis == 0   ? 1
+                                   : axis == 1 ? std::size_t(dims.x)
+                                               : std::size_t(dims.x) * dims.y;
         const int u = (axis + 1) % 3, v = (axis + 2) % 3;
         line.resize(std::size_t(n));
         for (int b = 0; b < dims[v]; ++b)
@@ -154,7 +167,8 @@ void bspline_prefilter(double* data, const ivec3& dims) {
                 double* base = data + q.x + std::size_t(dims.x) * (q.y + std::size_t(dims.y) * q.z);
                 for (int k = 0; k < n; ++k) line[k] = base[k * stride] * gain;
                 // Causal initialisation for mirror boundaries, truncated where z^k is negligible.
-                const int horizon = std::min(n, int(std::ceil(std::log(1e-15) / std::log(std::abs(z)))));
+                const int horizon =
+                    std::min(n, int(std::ceil(std::log(1e-15) / std::log(std::abs(z)))));
                 double sum = line[0], zk = z;
                 for (int k = 1; k < horizon; ++k, zk *= z) sum += zk * line[k];
                 line[0] = sum;
@@ -167,7 +181,9 @@ void bspline_prefilter(double* data, const ivec3& dims) {
 }
 
 FieldProbe::FieldProbe(const Volume& volume, Kernel kernel, bool prefilter)
-    : volume_(volume), kernel_(kernel), world_to_index_(glm::inverse(volume.grid().index_to_world_linear())) {
+    : volume_(volume),
+      kernel_(kernel),
+      world_to_index_(glm::inverse(volume.grid().index_to_world_linear())) {
     if (!(prefilter && kernel == Kernel::bspline3)) return;
     const std::uint64_t n = volume.grid().voxel_count();
     check_allocation(n * sizeof(double), volume.source + " B-spline coefficients");
@@ -196,7 +212,8 @@ Derivatives FieldProbe::at_index(const vec3& p) const {
         using T = std::remove_const_t<std::remove_pointer_t<decltype(tag)>>;
         const T* s = volume_.samples<T>();
         auto sample = [&](int x, int y, int z) { return double(s[x + sy * y + sz * z]); };
-        return kernel_ == Kernel::trilinear ? trilinear_at(sample, dims, p) : cubic_at(sample, dims, p, kernel_);
+        return kernel_ == Kernel::trilinear ? trilinear_at(sample, dims, p)
+                                            : cubic_at(sample, dims, p, kernel_);
     });
 }
 

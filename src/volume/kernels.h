@@ -3,11 +3,11 @@
 // B-spline (C2; approximating, or interpolating after the recursive prefilter of Unser et al.).
 #pragma once
 
-#include <memory>
-#include <string>
-
 #include "core/math.h"
 #include "volume/volume.h"
+
+#include <memory>
+#include <string>
 
 namespace isoink {
 
@@ -42,7 +42,7 @@ public:
 private:
     const Volume& volume_;
     Kernel kernel_;
-    mat3 world_to_index_;  // (D S)^{-1}
+    mat3 world_to_index_;                     // (D S)^{-1}
     std::unique_ptr<double[]> coefficients_;  // prefiltered B-spline coefficients, or empty
 };
 

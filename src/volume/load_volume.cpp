@@ -1,18 +1,17 @@
 // Reader dispatch by extension, plus the checks every reader shares.
 #include "volume/load_volume.h"
 
-#include <cmath>
-#include <filesystem>
-
 #include "core/atomic_file.h"
 #include "core/error.h"
+
+#include <cmath>
+#include <filesystem>
 
 namespace isoink {
 
 std::uint64_t file_size_or_throw(const std::string& path) {
     std::error_code ec;
-    if (!std::filesystem::is_regular_file(path, ec))
-        throw InputError(path + ": no such file");
+    if (!std::filesystem::is_regular_file(path, ec)) throw InputError(path + ": no such file");
     const auto size = std::filesystem::file_size(path, ec);
     if (ec) throw InputError(path + ": cannot read its size: " + ec.message());
     return size;
@@ -26,8 +25,7 @@ void check_grid(const Grid& grid, const std::string& source) {
         if (!(std::isfinite(grid.spacing[a]) && grid.spacing[a] > 0.0))
             throw InputError(source + ": spacing of axis " + std::to_string(a) + " is " +
                              std::to_string(grid.spacing[a]) + "; expected a positive number");
-        if (!std::isfinite(grid.origin[a]))
-            throw InputError(source + ": the origin is not finite");
+        if (!std::isfinite(grid.origin[a])) throw InputError(source + ": the origin is not finite");
     }
     const double det = glm::determinant(grid.direction);
     if (!(std::abs(det) > 1e-6))

@@ -3,10 +3,10 @@
 // into LPS; so is an NRRD in right-anterior-superior), otherwise the file's own frame.
 #pragma once
 
+#include "volume/volume.h"
+
 #include <optional>
 #include <string>
-
-#include "volume/volume.h"
 
 namespace isoink {
 
@@ -46,7 +46,8 @@ struct NrrdWriteOptions {
     bool big_endian = false;
 };
 // Writes an attached-header .nrrd atomically. Throws InputError on failure.
-void write_nrrd(const Volume& volume, const std::string& path, const NrrdWriteOptions& options = {});
+void write_nrrd(const Volume& volume, const std::string& path,
+                const NrrdWriteOptions& options = {});
 
 // Applies the policy; throws InputError naming the count and the first bad voxel when refused.
 // Returns how many samples were replaced.

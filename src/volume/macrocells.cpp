@@ -1,11 +1,11 @@
 #include "volume/macrocells.h"
 
+#include "core/memory.h"
+
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
 #include <limits>
-
-#include "core/memory.h"
 
 namespace isoink {
 
@@ -67,9 +67,12 @@ bool Macrocells::surface_bounds(const Volume& volume, double iso, Box& world) co
                                 const bool above = double(s[volume.linear_index(i, j, k)]) >= iso;
                                 // An edge to a neighbour on the other side holds a crossing.
                                 const bool crossed =
-                                    (i < e.x && (double(s[volume.linear_index(i + 1, j, k)]) >= iso) != above) ||
-                                    (j < e.y && (double(s[volume.linear_index(i, j + 1, k)]) >= iso) != above) ||
-                                    (k < e.z && (double(s[volume.linear_index(i, j, k + 1)]) >= iso) != above);
+                                    (i < e.x && (double(s[volume.linear_index(i + 1, j, k)]) >=
+                                                 iso) != above) ||
+                                    (j < e.y && (double(s[volume.linear_index(i, j + 1, k)]) >=
+                                                 iso) != above) ||
+                                    (k < e.z &&
+                                     (double(s[volume.linear_index(i, j, k + 1)]) >= iso) != above);
                                 if (!crossed) continue;
                                 lo = glm::min(lo, ivec3(i, j, k));
                                 hi = glm::max(hi, ivec3(i, j, k) + 1);
@@ -81,7 +84,8 @@ bool Macrocells::surface_bounds(const Volume& volume, double iso, Box& world) co
     const vec3 a = vec3(lo), b = glm::min(vec3(hi), vec3(d - 1));
     world = Box{vec3(1e300), vec3(-1e300)};
     for (int c = 0; c < 8; ++c) {
-        const vec3 w = volume.grid().index_to_world(vec3((c & 1) ? b.x : a.x, (c & 2) ? b.y : a.y, (c & 4) ? b.z : a.z));
+        const vec3 w = volume.grid().index_to_world(
+            vec3((c & 1) ? b.x : a.x, (c & 2) ? b.y : a.y, (c & 4) ? b.z : a.z));
         world.lo = glm::min(world.lo, w);
         world.hi = glm::max(world.hi, w);
     }

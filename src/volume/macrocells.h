@@ -2,9 +2,9 @@
 // excludes the isovalue. A block of B³ cells spans (B+1)³ samples (shared faces included).
 #pragma once
 
-#include <vector>
-
 #include "volume/volume.h"
+
+#include <vector>
 
 namespace isoink {
 
@@ -29,7 +29,8 @@ public:
 
 private:
     std::size_t index(const ivec3& b) const {
-        return std::size_t(b.x) + std::size_t(blocks_.x) * (std::size_t(b.y) + std::size_t(blocks_.y) * b.z);
+        return std::size_t(b.x) +
+               std::size_t(blocks_.x) * (std::size_t(b.y) + std::size_t(blocks_.y) * b.z);
     }
     ivec3 blocks_{0};
     std::vector<double> lo_, hi_;

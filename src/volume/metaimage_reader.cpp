@@ -1,16 +1,16 @@
 // MetaImage (.mha with the samples attached, .mhd naming a data file): the ITK text header,
 // parsed here since Debian has no small MetaIO library. World space is LPS, as ITK writes it.
+#include "core/error.h"
+#include "core/memory.h"
+#include "volume/load_volume.h"
+#include "volume/raw_samples.h"
+
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <map>
 #include <sstream>
 #include <vector>
-
-#include "core/error.h"
-#include "core/memory.h"
-#include "volume/load_volume.h"
-#include "volume/raw_samples.h"
 
 namespace isoink {
 namespace {
@@ -41,7 +41,8 @@ bool is_true(const std::string& v) { return v == "True" || v == "true" || v == "
 // A byte count from the header: a whole number in [0, 2⁶²), checked before the conversion.
 static std::uint64_t byte_count(const std::string& path, const char* key, double v) {
     if (!(v >= 0.0 && v < 4.6e18 && v == std::floor(v)))
-        throw InputError(path + ": " + key + " = " + std::to_string(v) + "; expected a whole number of bytes ≥ 0 (or -1 for HeaderSize)");
+        throw InputError(path + ": " + key + " = " + std::to_string(v) +
+                         "; expected a whole number of bytes ≥ 0 (or -1 for HeaderSize)");
     return std::uint64_t(v);
 }
 
@@ -55,7 +56,8 @@ Volume read_metaimage(const std::string& path) {
     int line_count = 0;
     while (std::getline(in, line)) {
         if (++line_count > 200 || line.size() > 4096)
-            throw InputError(path + ": no ElementDataFile within the first 200 header lines; "
+            throw InputError(path +
+                             ": no ElementDataFile within the first 200 header lines; "
                              "expected a MetaImage header");
         const auto eq = line.find('=');
         if (eq == std::string::npos) {
@@ -71,13 +73,15 @@ Volume read_metaimage(const std::string& path) {
             break;
         }
     }
-    if (!found_data_key) throw InputError(path + ": no ElementDataFile key; expected a MetaImage header");
+    if (!found_data_key)
+        throw InputError(path + ": no ElementDataFile key; expected a MetaImage header");
     auto get = [&](const std::string& k) -> std::string {
         const auto it = keys.find(k);
         return it == keys.end() ? std::string() : it->second;
     };
     const std::string ndims_text = get("NDims");
-    // Compared as a double: a huge NDims must not be converted to int (undefined; found by fuzzing).
+    // Compared as a double: a huge NDims must not be converted to int (undefined; found by
+    // fuzzing).
     const double ndims_value = ndims_text.empty() ? 0.0 : numbers(path, "NDims", ndims_text, 1)[0];
     const int ndims = ndims_value == 2.0 ? 2 : ndims_value == 3.0 ? 3 : 0;
     if (ndims != 2 && ndims != 3)
@@ -89,7 +93,8 @@ Volume read_metaimage(const std::string& path) {
     const auto dims = numbers(path, "DimSize", get("DimSize"), ndims);
     for (int a = 0; a < ndims; ++a) {
         if (!(dims[a] >= 1 && dims[a] < double(1 << 30) && dims[a] == std::floor(dims[a])))
-            throw InputError(path + ": DimSize = '" + get("DimSize") + "'; expected positive integers");
+            throw InputError(path + ": DimSize = '" + get("DimSize") +
+                             "'; expected positive integers");
         grid.dims[a] = int(dims[a]);
     }
     if (ndims == 2) grid.dims[2] = 1;
@@ -125,8 +130,9 @@ Volume read_metaimage(const std::string& path) {
         {"FLOAT", SampleType::float32}, {"DOUBLE", SampleType::float64}};
     const auto t = met.find(et);
     if (t == met.end())
-        throw InputError(path + ": ElementType = '" + get("ElementType") +
-                         "'; expected MET_UCHAR, MET_CHAR, MET_(U)SHORT, MET_(U)INT, MET_FLOAT or MET_DOUBLE");
+        throw InputError(
+            path + ": ElementType = '" + get("ElementType") +
+            "'; expected MET_UCHAR, MET_CHAR, MET_(U)SHORT, MET_(U)INT, MET_FLOAT or MET_DOUBLE");
     type = t->second;
     const bool big = is_true(get("BinaryDataByteOrderMSB")) || is_true(get("ElementByteOrderMSB"));
     const bool compressed = is_true(get("CompressedData"));
@@ -146,8 +152,8 @@ Volume read_metaimage(const std::string& path) {
         if (hs == -1) {
             const std::uint64_t size = file_size_or_throw(data_path);
             if (size < needed)
-                throw InputError(data_path + ": holds " + std::to_string(size) + " bytes; expected at least " +
-                                 std::to_string(needed));
+                throw InputError(data_path + ": holds " + std::to_string(size) +
+                                 " bytes; expected at least " + std::to_string(needed));
             data_offset = size - needed;
         } else {
             data_offset += byte_count(path, "HeaderSize", hs);
@@ -157,7 +163,10 @@ Volume read_metaimage(const std::string& path) {
     volume.source = path;
     if (compressed) {
         const std::string cds = get("CompressedDataSize");
-        const std::uint64_t cbytes = cds.empty() ? 0 : byte_count(path, "CompressedDataSize", numbers(path, "CompressedDataSize", cds, 1)[0]);
+        const std::uint64_t cbytes =
+            cds.empty() ? 0
+                        : byte_count(path, "CompressedDataSize",
+                                     numbers(path, "CompressedDataSize", cds, 1)[0]);
         read_compressed_samples(data_path, data_offset, cbytes, big, volume);
     } else {
         read_raw_samples(data_path, data_offset, big, volume);

@@ -1,8 +1,8 @@
 // Non-finite samples: refused by default, or replaced by a value the user names.
-#include <cmath>
-
 #include "core/error.h"
 #include "volume/load_volume.h"
+
+#include <cmath>
 
 namespace isoink {
 namespace {
@@ -19,10 +19,11 @@ std::uint64_t scan(Volume& volume, const NanPolicy& policy) {
     }
     if (bad && !policy.replace) {
         const ivec3 d = volume.dims();
-        const std::uint64_t i = first % d.x, j = (first / d.x) % d.y, k = first / (std::uint64_t(d.x) * d.y);
+        const std::uint64_t i = first % d.x, j = (first / d.x) % d.y,
+                            k = first / (std::uint64_t(d.x) * d.y);
         throw InputError(volume.source + ": " + std::to_string(bad) +
-                         " samples are NaN or infinite (first at voxel " + std::to_string(i) +
-                         "," + std::to_string(j) + "," + std::to_string(k) +
+                         " samples are NaN or infinite (first at voxel " + std::to_string(i) + "," +
+                         std::to_string(j) + "," + std::to_string(k) +
                          "); expected finite values, or set \"nan\": <value> on the volume to "
                          "replace them");
     }

@@ -1,27 +1,44 @@
 // NIfTI-1 (.nii, .nii.gz, .hdr/.img) through nifticlib. The header is read alone first and its
 // size checked; placement comes from the sform, else the qform, else pixdim, and RAS becomes LPS.
-#include <nifti1_io.h>
-
-#include <cmath>
-
 #include "core/error.h"
 #include "core/memory.h"
 #include "volume/load_volume.h"
+
+#include <nifti1_io.h>
+
+#include <cmath>
 
 namespace isoink {
 namespace {
 
 bool nifti_to_sample_type(int datatype, SampleType& out) {
     switch (datatype) {
-        case DT_UINT8: out = SampleType::uint8; return true;
-        case DT_INT8: out = SampleType::int8; return true;
-        case DT_UINT16: out = SampleType::uint16; return true;
-        case DT_INT16: out = SampleType::int16; return true;
-        case DT_UINT32: out = SampleType::uint32; return true;
-        case DT_INT32: out = SampleType::int32; return true;
-        case DT_FLOAT32: out = SampleType::float32; return true;
-        case DT_FLOAT64: out = SampleType::float64; return true;
-        default: return false;
+        case DT_UINT8:
+            out = SampleType::uint8;
+            return true;
+        case DT_INT8:
+            out = SampleType::int8;
+            return true;
+        case DT_UINT16:
+            out = SampleType::uint16;
+            return true;
+        case DT_INT16:
+            out = SampleType::int16;
+            return true;
+        case DT_UINT32:
+            out = SampleType::uint32;
+            return true;
+        case DT_INT32:
+            out = SampleType::int32;
+            return true;
+        case DT_FLOAT32:
+            out = SampleType::float32;
+            return true;
+        case DT_FLOAT64:
+            out = SampleType::float64;
+            return true;
+        default:
+            return false;
     }
 }
 
@@ -32,18 +49,22 @@ struct NiftiDeleter {
 Grid nifti_grid(const nifti_image* nim, const std::string& path) {
     for (int d = 4; d <= nim->dim[0] && d < 8; ++d)
         if (nim->dim[d] > 1)
-            throw InputError(path + ": has " + std::to_string(nim->dim[0]) +
-                             " dimensions with extent > 1 beyond the third; expected a 3D scalar volume");
+            throw InputError(
+                path + ": has " + std::to_string(nim->dim[0]) +
+                " dimensions with extent > 1 beyond the third; expected a 3D scalar volume");
     Grid grid;
     grid.dims = ivec3(nim->nx, std::max(nim->ny, 1), std::max(nim->nz, 1));
-    const mat44* m = nim->sform_code > 0 ? &nim->sto_xyz : nim->qform_code > 0 ? &nim->qto_xyz : nullptr;
+    const mat44* m = nim->sform_code > 0   ? &nim->sto_xyz
+                     : nim->qform_code > 0 ? &nim->qto_xyz
+                                           : nullptr;
     if (m) {
         for (int a = 0; a < 3; ++a) {
             // RAS → LPS: negate the x and y rows.
             const vec3 col(-m->m[0][a], -m->m[1][a], m->m[2][a]);
             grid.spacing[a] = glm::length(col);
             if (!(grid.spacing[a] > 0.0))
-                throw InputError(path + ": the " + std::string(nim->sform_code > 0 ? "sform" : "qform") +
+                throw InputError(path + ": the " +
+                                 std::string(nim->sform_code > 0 ? "sform" : "qform") +
                                  " gives axis " + std::to_string(a) + " zero length");
             grid.direction[a] = col / grid.spacing[a];
         }
@@ -66,8 +87,9 @@ Volume read_nifti(const std::string& path) {
     if (!nim) throw InputError(path + ": not a readable NIfTI-1 header");
     SampleType type;
     if (!nifti_to_sample_type(nim->datatype, type))
-        throw InputError(path + ": NIfTI datatype " + std::to_string(nim->datatype) +
-                         " is not supported; expected an 8/16/32-bit integer or float/double scalar");
+        throw InputError(
+            path + ": NIfTI datatype " + std::to_string(nim->datatype) +
+            " is not supported; expected an 8/16/32-bit integer or float/double scalar");
     const Grid grid = nifti_grid(nim.get(), path);
     const std::uint64_t needed = grid.voxel_count() * sample_size(type);
     check_allocation(needed, path);
@@ -103,7 +125,8 @@ Volume read_nifti(const std::string& path) {
     dispatch_sample_type(type, [&](auto tag) {
         using T = std::remove_const_t<std::remove_pointer_t<decltype(tag)>>;
         const T* in = static_cast<const T*>(nim->data);
-        for (std::uint64_t i = 0; i < grid.voxel_count(); ++i) out[i] = float(in[i] * slope + inter);
+        for (std::uint64_t i = 0; i < grid.voxel_count(); ++i)
+            out[i] = float(in[i] * slope + inter);
         return 0;
     });
     return volume;

@@ -1,20 +1,19 @@
 // NRRD through Teem's nrrd: a header-only pass checks the claimed size against the file and the
 // memory limit before any sample is allocated; then the full load, whose buffer the Volume keeps.
-#include <teem/nrrd.h>
-
-#include <algorithm>
-#include <cmath>
-#include <zlib.h>
-
-#include <cstdio>
-#include <cstring>
-#include <memory>
-#include <vector>
-
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/memory.h"
 #include "volume/load_volume.h"
+
+#include <teem/nrrd.h>
+#include <zlib.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <memory>
+#include <vector>
 
 namespace isoink {
 namespace {
@@ -54,28 +53,53 @@ struct NioDeleter {
 
 bool nrrd_to_sample_type(int type, SampleType& out) {
     switch (type) {
-        case nrrdTypeUChar: out = SampleType::uint8; return true;
-        case nrrdTypeChar: out = SampleType::int8; return true;
-        case nrrdTypeUShort: out = SampleType::uint16; return true;
-        case nrrdTypeShort: out = SampleType::int16; return true;
-        case nrrdTypeUInt: out = SampleType::uint32; return true;
-        case nrrdTypeInt: out = SampleType::int32; return true;
-        case nrrdTypeFloat: out = SampleType::float32; return true;
-        case nrrdTypeDouble: out = SampleType::float64; return true;
-        default: return false;
+        case nrrdTypeUChar:
+            out = SampleType::uint8;
+            return true;
+        case nrrdTypeChar:
+            out = SampleType::int8;
+            return true;
+        case nrrdTypeUShort:
+            out = SampleType::uint16;
+            return true;
+        case nrrdTypeShort:
+            out = SampleType::int16;
+            return true;
+        case nrrdTypeUInt:
+            out = SampleType::uint32;
+            return true;
+        case nrrdTypeInt:
+            out = SampleType::int32;
+            return true;
+        case nrrdTypeFloat:
+            out = SampleType::float32;
+            return true;
+        case nrrdTypeDouble:
+            out = SampleType::float64;
+            return true;
+        default:
+            return false;
     }
 }
 
 int sample_type_to_nrrd(SampleType type) {
     switch (type) {
-        case SampleType::uint8: return nrrdTypeUChar;
-        case SampleType::int8: return nrrdTypeChar;
-        case SampleType::uint16: return nrrdTypeUShort;
-        case SampleType::int16: return nrrdTypeShort;
-        case SampleType::uint32: return nrrdTypeUInt;
-        case SampleType::int32: return nrrdTypeInt;
-        case SampleType::float32: return nrrdTypeFloat;
-        case SampleType::float64: return nrrdTypeDouble;
+        case SampleType::uint8:
+            return nrrdTypeUChar;
+        case SampleType::int8:
+            return nrrdTypeChar;
+        case SampleType::uint16:
+            return nrrdTypeUShort;
+        case SampleType::int16:
+            return nrrdTypeShort;
+        case SampleType::uint32:
+            return nrrdTypeUInt;
+        case SampleType::int32:
+            return nrrdTypeInt;
+        case SampleType::float32:
+            return nrrdTypeFloat;
+        case SampleType::float64:
+            return nrrdTypeDouble;
     }
     return nrrdTypeDouble;
 }
@@ -89,7 +113,8 @@ Grid nrrd_grid(const Nrrd* nrrd, const std::string& path) {
     for (unsigned a = 0; a < nrrd->dim; ++a) {
         if (nrrd->axis[a].size > size_t(1) << 30)
             throw InputError(path + ": axis " + std::to_string(a) + " claims " +
-                             std::to_string(nrrd->axis[a].size) + " samples; expected fewer than 2^30");
+                             std::to_string(nrrd->axis[a].size) +
+                             " samples; expected fewer than 2^30");
         grid.dims[a] = int(nrrd->axis[a].size);
     }
     if (nrrd->dim == 2) grid.dims[2] = 1;
@@ -109,7 +134,8 @@ Grid nrrd_grid(const Nrrd* nrrd, const std::string& path) {
                                  " has a zero space direction");
             grid.direction[a] = d / grid.spacing[a];
         }
-        if (nrrd->dim == 2) grid.direction[2] = glm::normalize(glm::cross(grid.direction[0], grid.direction[1]));
+        if (nrrd->dim == 2)
+            grid.direction[2] = glm::normalize(glm::cross(grid.direction[0], grid.direction[1]));
         for (int c = 0; c < 3; ++c)
             grid.origin[c] = std::isfinite(nrrd->spaceOrigin[c]) ? nrrd->spaceOrigin[c] : 0.0;
         // Patient spaces other than LPS are turned into LPS, so volumes from DICOM and NIfTI meet.
@@ -137,7 +163,8 @@ Grid nrrd_grid(const Nrrd* nrrd, const std::string& path) {
 // cost is one extra inflate of the samples.
 void check_gzip_stream(std::FILE* f, std::uint64_t needed, const std::string& path) {
     z_stream zs{};
-    if (inflateInit2(&zs, 16 + MAX_WBITS) != Z_OK) throw InputError(path + ": zlib could not start");
+    if (inflateInit2(&zs, 16 + MAX_WBITS) != Z_OK)
+        throw InputError(path + ": zlib could not start");
     std::vector<unsigned char> in(1 << 16), out(1 << 16);
     std::uint64_t produced = 0;
     int rc = Z_OK;
@@ -154,7 +181,8 @@ void check_gzip_stream(std::FILE* f, std::uint64_t needed, const std::string& pa
         rc = inflate(&zs, Z_NO_FLUSH);
         produced += out.size() - zs.avail_out;
         if (rc == Z_STREAM_END) {
-            if (produced < needed && inflateReset(&zs) != Z_OK) failed = true;  // another gzip member may follow
+            if (produced < needed && inflateReset(&zs) != Z_OK)
+                failed = true;  // another gzip member may follow
         } else if (rc != Z_OK && rc != Z_BUF_ERROR) {
             failed = true;
         }
@@ -162,8 +190,8 @@ void check_gzip_stream(std::FILE* f, std::uint64_t needed, const std::string& pa
     inflateEnd(&zs);
     if (produced < needed)
         throw InputError(path + ": could not read the samples: the gzip data " +
-                         (failed ? std::string("are corrupt") : "end early") + " after " + std::to_string(produced) +
-                         " of " + std::to_string(needed) + " bytes");
+                         (failed ? std::string("are corrupt") : "end early") + " after " +
+                         std::to_string(produced) + " of " + std::to_string(needed) + " bytes");
 }
 
 // Refuses a header whose data cannot be in the file, before Teem allocates it.
@@ -190,7 +218,8 @@ void check_claimed_size(const Nrrd* nrrd, const NrrdIoState* nio, const std::str
             throw InputError(path + ": header declares " + std::to_string(needed) +
                              " bytes of samples, more than " + std::to_string(available) +
                              " compressed bytes can hold");
-        if (enc == nrrdEncodingGzip && std::fseek(nio->dataFile, pos, SEEK_SET) == 0) check_gzip_stream(nio->dataFile, needed, path);
+        if (enc == nrrdEncodingGzip && std::fseek(nio->dataFile, pos, SEEK_SET) == 0)
+            check_gzip_stream(nio->dataFile, needed, path);
     }
 }
 
@@ -210,7 +239,8 @@ Volume read_nrrd(const std::string& path) {
                              std::string(airEnumStr(nrrdType, header->type)) +
                              "' is not supported; expected (u)int8/16/32, float or double");
         nrrd_grid(header.get(), path);
-        const std::uint64_t needed = std::uint64_t(nrrdElementNumber(header.get())) * sample_size(type);
+        const std::uint64_t needed =
+            std::uint64_t(nrrdElementNumber(header.get())) * sample_size(type);
         check_claimed_size(header.get(), nio.get(), path, needed);
     }
     std::unique_ptr<Nrrd, NrrdDeleter> nrrd(nrrdNew());
@@ -229,12 +259,14 @@ Volume read_nrrd(const std::string& path) {
 
 void write_nrrd(const Volume& volume, const std::string& path, const NrrdWriteOptions& options) {
     if (file_extension(path) != ".nrrd")
-        throw InputError(path + ": volumes are written as attached-header NRRD; expected a .nrrd name");
+        throw InputError(path +
+                         ": volumes are written as attached-header NRRD; expected a .nrrd name");
     AtomicOutput out(path);
     std::unique_ptr<Nrrd, NrrdDeleter> nrrd(nrrdNew());
     const Grid& g = volume.grid();
     // Teem labels the byte order it is told but writes memory order: swap a copy ourselves.
-    const bool swap = options.big_endian != (airMyEndian() == airEndianBig) && sample_size(volume.type()) > 1;
+    const bool swap =
+        options.big_endian != (airMyEndian() == airEndianBig) && sample_size(volume.type()) > 1;
     std::vector<unsigned char> swapped;
     const void* samples = volume.data();
     if (swap) {
@@ -242,13 +274,14 @@ void write_nrrd(const Volume& volume, const std::string& path, const NrrdWriteOp
         check_allocation(volume.byte_count(), path + " (byte-swapped copy)");
         const auto* src = static_cast<const unsigned char*>(volume.data());
         swapped.assign(src, src + volume.byte_count());
-        for (std::size_t i = 0; i < swapped.size(); i += size) std::reverse(&swapped[i], &swapped[i] + size);
+        for (std::size_t i = 0; i < swapped.size(); i += size)
+            std::reverse(&swapped[i], &swapped[i] + size);
         samples = swapped.data();
     }
     // nrrdWrap_nva does not copy; the nrrd must not free our buffer, so it is cleared below.
     size_t sizes[3] = {size_t(g.dims.x), size_t(g.dims.y), size_t(g.dims.z)};
-    if (nrrdWrap_nva(nrrd.get(), const_cast<void*>(samples), sample_type_to_nrrd(volume.type()),
-                     3, sizes) ||
+    if (nrrdWrap_nva(nrrd.get(), const_cast<void*>(samples), sample_type_to_nrrd(volume.type()), 3,
+                     sizes) ||
         nrrdSpaceDimensionSet(nrrd.get(), 3)) {
         nrrd->data = nullptr;
         throw InputError(path + ": " + biff_message());

@@ -1,11 +1,11 @@
 #include "volume/phantoms.h"
 
+#include "core/error.h"
+
 #include <tbb/parallel_for.h>
 
 #include <cmath>
 #include <numbers>
-
-#include "core/error.h"
 
 namespace isoink {
 namespace {
@@ -31,7 +31,8 @@ struct DosePlan {
     void beam_frame(int i, vec3& b, vec3& u, vec3& w) const {
         const double gantry = 2.0 * pi * i / beams + 0.3;
         const double couch = glm::radians(i % 2 ? 22.0 : -14.0) * (beams > 2 ? 1.0 : 0.0);
-        b = vec3(std::sin(gantry) * std::cos(couch), -std::cos(gantry) * std::cos(couch), std::sin(couch));
+        b = vec3(std::sin(gantry) * std::cos(couch), -std::cos(gantry) * std::cos(couch),
+                 std::sin(couch));
         u = glm::normalize(glm::cross(b, vec3(0.0, 0.0, 1.0)));
         w = glm::cross(u, b);
     }
@@ -58,10 +59,12 @@ struct DosePlan {
         // (The body is infinite along z, so only the in-plane part of the beam matters.)
         const double ax = p.x / body_a_mm, ay = p.y / body_b_mm;
         const double bx = b.x / body_a_mm, by = b.y / body_b_mm;
-        const double A = bx * bx + by * by, B = -2.0 * (ax * bx + ay * by), C = ax * ax + ay * ay - 1.0;
+        const double A = bx * bx + by * by, B = -2.0 * (ax * bx + ay * by),
+                     C = ax * ax + ay * ay - 1.0;
         const double disc = B * B - 4.0 * A * C;
         const double depth = disc > 0.0 ? std::max(0.0, (-B + std::sqrt(disc)) / (2.0 * A)) : 0.0;
-        const double pdd = (1.0 - 0.7 * std::exp(-depth / buildup_mm)) * std::exp(-mu_per_mm * depth);
+        const double pdd =
+            (1.0 - 0.7 * std::exp(-depth / buildup_mm)) * std::exp(-mu_per_mm * depth);
         return profile(s_u, hw_u) * profile(s_z, hw_z) * pdd / (scale * scale);
     }
     double raw_dose(const vec3& p) const {
@@ -78,10 +81,13 @@ PhantomParams with_defaults(const std::string& name, const PhantomInfo& info,
     for (const auto& [k, v] : given) {
         if (!out.count(k)) {
             std::string known;
-            for (const auto& [kk, vv] : info.defaults) known += std::string(known.empty() ? "" : ", ") + kk;
-            throw InputError("phantom " + name + ": unknown parameter '" + k + "'; expected one of " + known);
+            for (const auto& [kk, vv] : info.defaults)
+                known += std::string(known.empty() ? "" : ", ") + kk;
+            throw InputError("phantom " + name + ": unknown parameter '" + k +
+                             "'; expected one of " + known);
         }
-        if (!std::isfinite(v)) throw InputError("phantom " + name + ": parameter '" + k + "' is not finite");
+        if (!std::isfinite(v))
+            throw InputError("phantom " + name + ": parameter '" + k + "' is not finite");
         out[k] = v;
     }
     const double size = out["size"];
@@ -131,18 +137,30 @@ double marschner_lobb(const vec3& p, double f_m, double alpha) {
 
 const std::vector<PhantomInfo>& phantom_catalogue() {
     static const std::vector<PhantomInfo> list = {
-        {"sphere", "radius_mm − |p|: the sphere of radius_mm at isovalue 0",
-         {{"size", 64}, {"extent_mm", 64}, {"radius_mm", 24}}, 0.0},
-        {"torus", "tube of radius minor_mm about a circle of radius major_mm in the xy plane, isovalue 0",
-         {{"size", 64}, {"extent_mm", 64}, {"major_mm", 18}, {"minor_mm", 7}}, 0.0},
-        {"ellipsoid", "ellipsoid with semi-axes a_mm, b_mm, c_mm at isovalue 0",
-         {{"size", 64}, {"extent_mm", 64}, {"a_mm", 26}, {"b_mm", 18}, {"c_mm", 12}}, 0.0},
-        {"marschner_lobb", "Marschner–Lobb test signal on [−1, 1]³ (extent 2), isovalue 0.5",
-         {{"size", 41}, {"f_m", 6}, {"alpha", 0.25}}, 0.5},
-        {"dose", "synthetic 5-field plan: dose in Gy, 60 Gy at the isocentre; try 30 (50%) and 57 (95%)",
-         {{"size", 128}, {"extent_mm", 160}, {"prescription_gy", 60}, {"beams", 5}}, 30.0},
-        {"dose_target", "the dose phantom's ellipsoidal target (≈ signed distance, mm), isovalue 0",
-         {{"size", 128}, {"extent_mm", 160}}, 0.0},
+        {"sphere",
+         "radius_mm − |p|: the sphere of radius_mm at isovalue 0",
+         {{"size", 64}, {"extent_mm", 64}, {"radius_mm", 24}},
+         0.0},
+        {"torus",
+         "tube of radius minor_mm about a circle of radius major_mm in the xy plane, isovalue 0",
+         {{"size", 64}, {"extent_mm", 64}, {"major_mm", 18}, {"minor_mm", 7}},
+         0.0},
+        {"ellipsoid",
+         "ellipsoid with semi-axes a_mm, b_mm, c_mm at isovalue 0",
+         {{"size", 64}, {"extent_mm", 64}, {"a_mm", 26}, {"b_mm", 18}, {"c_mm", 12}},
+         0.0},
+        {"marschner_lobb",
+         "Marschner–Lobb test signal on [−1, 1]³ (extent 2), isovalue 0.5",
+         {{"size", 41}, {"f_m", 6}, {"alpha", 0.25}},
+         0.5},
+        {"dose",
+         "synthetic 5-field plan: dose in Gy, 60 Gy at the isocentre; try 30 (50%) and 57 (95%)",
+         {{"size", 128}, {"extent_mm", 160}, {"prescription_gy", 60}, {"beams", 5}},
+         30.0},
+        {"dose_target",
+         "the dose phantom's ellipsoidal target (≈ signed distance, mm), isovalue 0",
+         {{"size", 128}, {"extent_mm", 160}},
+         0.0},
     };
     return list;
 }
@@ -153,24 +171,29 @@ Volume make_phantom(const std::string& name, const PhantomParams& params) {
         if (name == p.name) info = &p;
     if (!info) {
         std::string known;
-        for (const PhantomInfo& p : phantom_catalogue()) known += std::string(known.empty() ? "" : ", ") + p.name;
+        for (const PhantomInfo& p : phantom_catalogue())
+            known += std::string(known.empty() ? "" : ", ") + p.name;
         throw InputError("unknown phantom '" + name + "'; expected one of " + known);
     }
     PhantomParams p = with_defaults(name, *info, params);
     const int n = int(p["size"]);
     const std::string what = "phantom " + name;
     if (name == "sphere")
-        return sample_field(n, p["extent_mm"], what, [r = p["radius_mm"]](const vec3& x) { return sphere_field(x, r); });
-    if (name == "torus")
         return sample_field(n, p["extent_mm"], what,
-                            [R = p["major_mm"], r = p["minor_mm"]](const vec3& x) { return torus_field(x, R, r); });
+                            [r = p["radius_mm"]](const vec3& x) { return sphere_field(x, r); });
+    if (name == "torus")
+        return sample_field(
+            n, p["extent_mm"], what,
+            [R = p["major_mm"], r = p["minor_mm"]](const vec3& x) { return torus_field(x, R, r); });
     if (name == "ellipsoid")
-        return sample_field(n, p["extent_mm"], what, [ax = vec3(p["a_mm"], p["b_mm"], p["c_mm"])](const vec3& x) {
-            return ellipsoid_field(x, ax);
-        });
+        return sample_field(n, p["extent_mm"], what,
+                            [ax = vec3(p["a_mm"], p["b_mm"], p["c_mm"])](const vec3& x) {
+                                return ellipsoid_field(x, ax);
+                            });
     if (name == "marschner_lobb")
-        return sample_field(n, 2.0, what,
-                            [f = p["f_m"], a = p["alpha"]](const vec3& x) { return marschner_lobb(x, f, a); });
+        return sample_field(n, 2.0, what, [f = p["f_m"], a = p["alpha"]](const vec3& x) {
+            return marschner_lobb(x, f, a);
+        });
     DosePlan plan;
     if (name == "dose_target")
         return sample_field(n, p["extent_mm"], what, [&](const vec3& x) {
@@ -178,9 +201,11 @@ Volume make_phantom(const std::string& name, const PhantomParams& params) {
         });
     plan.prescription_gy = p["prescription_gy"];
     plan.beams = int(p["beams"]);
-    if (plan.beams < 1 || plan.beams > 36) throw InputError("phantom dose: beams must be in [1, 36]");
+    if (plan.beams < 1 || plan.beams > 36)
+        throw InputError("phantom dose: beams must be in [1, 36]");
     const double norm = plan.prescription_gy / plan.raw_dose(plan.target_center);
-    return sample_field(n, p["extent_mm"], what, [&](const vec3& x) { return norm * plan.raw_dose(x); });
+    return sample_field(n, p["extent_mm"], what,
+                        [&](const vec3& x) { return norm * plan.raw_dose(x); });
 }
 
 }  // namespace isoink

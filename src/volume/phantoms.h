@@ -3,11 +3,11 @@
 // (an ellipsoidal target and the dose of crossing beams around it).
 #pragma once
 
+#include "volume/volume.h"
+
 #include <map>
 #include <string>
 #include <vector>
-
-#include "volume/volume.h"
 
 namespace isoink {
 

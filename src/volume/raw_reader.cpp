@@ -1,4 +1,9 @@
 // Headerless raw volumes (layout from the scene) and the sample-block reading MetaImage shares.
+#include "core/error.h"
+#include "core/memory.h"
+#include "volume/load_volume.h"
+#include "volume/raw_samples.h"
+
 #include <zlib.h>
 
 #include <algorithm>
@@ -6,11 +11,6 @@
 #include <cstdio>
 #include <memory>
 #include <vector>
-
-#include "core/error.h"
-#include "core/memory.h"
-#include "volume/load_volume.h"
-#include "volume/raw_samples.h"
 
 namespace isoink {
 namespace {

@@ -2,10 +2,10 @@
 // zlib/gzip-compressed: shared by the raw and MetaImage readers.
 #pragma once
 
+#include "volume/volume.h"
+
 #include <cstdint>
 #include <string>
-
-#include "volume/volume.h"
 
 namespace isoink {
 

@@ -21,14 +21,22 @@ bool parse_sample_type(const std::string& text, SampleType& type);
 template <class F>
 decltype(auto) dispatch_sample_type(SampleType type, F&& f) {
     switch (type) {
-        case SampleType::uint8: return f(static_cast<const std::uint8_t*>(nullptr));
-        case SampleType::int8: return f(static_cast<const std::int8_t*>(nullptr));
-        case SampleType::uint16: return f(static_cast<const std::uint16_t*>(nullptr));
-        case SampleType::int16: return f(static_cast<const std::int16_t*>(nullptr));
-        case SampleType::uint32: return f(static_cast<const std::uint32_t*>(nullptr));
-        case SampleType::int32: return f(static_cast<const std::int32_t*>(nullptr));
-        case SampleType::float32: return f(static_cast<const float*>(nullptr));
-        case SampleType::float64: break;
+        case SampleType::uint8:
+            return f(static_cast<const std::uint8_t*>(nullptr));
+        case SampleType::int8:
+            return f(static_cast<const std::int8_t*>(nullptr));
+        case SampleType::uint16:
+            return f(static_cast<const std::uint16_t*>(nullptr));
+        case SampleType::int16:
+            return f(static_cast<const std::int16_t*>(nullptr));
+        case SampleType::uint32:
+            return f(static_cast<const std::uint32_t*>(nullptr));
+        case SampleType::int32:
+            return f(static_cast<const std::int32_t*>(nullptr));
+        case SampleType::float32:
+            return f(static_cast<const float*>(nullptr));
+        case SampleType::float64:
+            break;
     }
     return f(static_cast<const double*>(nullptr));
 }

@@ -2,21 +2,21 @@
 // origin + direction · (spacing ⊙ index). Voxel (i, j, k) holds sample φ(i, j, k); i is fastest.
 #pragma once
 
+#include "core/math.h"
+#include "volume/sample_type.h"
+
 #include <cstdint>
 #include <cstdlib>
 #include <memory>
 #include <string>
 
-#include "core/math.h"
-#include "volume/sample_type.h"
-
 namespace isoink {
 
 struct Grid {
     ivec3 dims{0};
-    vec3 spacing{1.0};     // mm between samples along each index axis, > 0
-    vec3 origin{0.0};      // world position of voxel (0, 0, 0), mm
-    mat3 direction{1.0};   // columns: unit world directions of the i, j, k axes
+    vec3 spacing{1.0};    // mm between samples along each index axis, > 0
+    vec3 origin{0.0};     // world position of voxel (0, 0, 0), mm
+    mat3 direction{1.0};  // columns: unit world directions of the i, j, k axes
 
     std::uint64_t voxel_count() const {
         return std::uint64_t(dims.x) * std::uint64_t(dims.y) * std::uint64_t(dims.z);

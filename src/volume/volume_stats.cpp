@@ -32,7 +32,8 @@ VolumeStats compute_stats(const Volume& volume) {
     std::sort(subset.begin(), subset.end());
     st.percentile_samples = subset.size();
     for (double p : {1.0, 5.0, 25.0, 50.0, 75.0, 95.0, 99.0}) {
-        const std::size_t idx = std::min(subset.size() - 1, std::size_t(std::llround(p / 100.0 * (subset.size() - 1))));
+        const std::size_t idx =
+            std::min(subset.size() - 1, std::size_t(std::llround(p / 100.0 * (subset.size() - 1))));
         st.percentiles.emplace_back(p, subset[idx]);
     }
     return st;

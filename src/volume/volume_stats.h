@@ -1,9 +1,9 @@
 // Summary statistics of a volume for `isoink info`: range, mean, percentiles.
 #pragma once
 
-#include <vector>
-
 #include "volume/volume.h"
+
+#include <vector>
 
 namespace isoink {
 

@@ -2,10 +2,10 @@
 // trilinear values and central-difference gradients in index space.
 #pragma once
 
+#include "volume/volume.h"
+
 #include <cmath>
 #include <cstddef>
-
-#include "volume/volume.h"
 
 namespace isoink {
 

@@ -1,18 +1,18 @@
 // The stiff and extreme cases of DESIGN.md, one test each, through the whole pipeline (strokes,
 // contours and suggestive contours with visibility, over the raycast image). Each asserts its
 // documented behaviour (docs/stability.md) and that the image and the lines hold no NaN or Inf.
-#include <gtest/gtest.h>
-
-#include <cmath>
-#include <functional>
-#include <limits>
-
 #include "app/render_pipeline.h"
 #include "core/error.h"
 #include "core/memory.h"
 #include "test_util.h"
 #include "volume/load_volume.h"
 #include "volume/phantoms.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <functional>
+#include <limits>
 
 namespace isoink {
 namespace {
@@ -32,7 +32,9 @@ json case_doc(double iso, double opacity = 0.6) {
     doc["surfaces"][0]["opacity"] = opacity;
     return doc;
 }
-Scene case_scene(double iso, double opacity = 0.6) { return parse_scene(case_doc(iso, opacity), "stability", ""); }
+Scene case_scene(double iso, double opacity = 0.6) {
+    return parse_scene(case_doc(iso, opacity), "stability", "");
+}
 
 struct Outcome {
     Film film{1, 1};
@@ -65,7 +67,8 @@ void expect_finite(const Outcome& o) {
         for (const vec3& p : l.points) ASSERT_TRUE(std::isfinite(p.x + p.y + p.z));
 }
 
-Volume field(const ivec3& dims, const vec3& spacing, SampleType type, const std::function<double(const vec3&)>& f) {
+Volume field(const ivec3& dims, const vec3& spacing, SampleType type,
+             const std::function<double(const vec3&)>& f) {
     Grid g;
     g.dims = dims;
     g.spacing = spacing;
@@ -73,13 +76,15 @@ Volume field(const ivec3& dims, const vec3& spacing, SampleType type, const std:
     Volume v(g, type);
     for (int k = 0; k < dims.z; ++k)
         for (int j = 0; j < dims.y; ++j)
-            for (int i = 0; i < dims.x; ++i) v.set_value(i, j, k, f(g.index_to_world(vec3(i, j, k))));
+            for (int i = 0; i < dims.x; ++i)
+                v.set_value(i, j, k, f(g.index_to_world(vec3(i, j, k))));
     return v;
 }
 
 Volume sphere(int n, double radius, double scale = 1.0, SampleType type = SampleType::float32,
               const vec3& spacing = vec3(1.0)) {
-    return field(ivec3(n), spacing, type, [=](const vec3& p) { return scale * (radius - glm::length(p)); });
+    return field(ivec3(n), spacing, type,
+                 [=](const vec3& p) { return scale * (radius - glm::length(p)); });
 }
 
 double rmse(const Film& a, const Film& b) {
@@ -95,9 +100,10 @@ double rmse(const Film& a, const Film& b) {
 TEST(Stability, PlateauAtTheIsovalueCountsAsInside) {
     // A slab of samples exactly at τ between 100 and 0: samples ≥ τ are inside, so the plateau
     // holds no crossing and the surface is its far face.
-    const Outcome o = run_case(field(ivec3(16), vec3(1.0), SampleType::uint8,
-                                     [](const vec3& p) { return p.x < -3 ? 100 : (p.x < 3 ? 50 : 0); }),
-                               case_scene(50.0));
+    const Outcome o =
+        run_case(field(ivec3(16), vec3(1.0), SampleType::uint8,
+                       [](const vec3& p) { return p.x < -3 ? 100 : (p.x < 3 ? 50 : 0); }),
+                 case_scene(50.0));
     expect_finite(o);
     EXPECT_GT(counter(o, "raycast", "hits"), 0);
 }
@@ -106,8 +112,9 @@ TEST(Stability, ZeroGradientOnTheSurfaceFacesTheViewer) {
     // φ = −x² touches τ = 0 along the plane x = 0 (a saturated ridge): the central-difference
     // gradient there is exactly 0. Documented: such crossings are shaded with the normal facing
     // the viewer and counted; strokes skip those centres; lines get no vertex from them.
-    const Outcome o = run_case(field(ivec3(17), vec3(1.0), SampleType::float32, [](const vec3& p) { return -p.x * p.x; }),
-                               case_scene(0.0));
+    const Outcome o = run_case(
+        field(ivec3(17), vec3(1.0), SampleType::float32, [](const vec3& p) { return -p.x * p.x; }),
+        case_scene(0.0));
     expect_finite(o);
     EXPECT_GT(counter(o, "raycast", "zero_gradient_normals"), 0);
     EXPECT_GT(counter(o, "bvh", "skipped_zero_gradient"), 0);
@@ -134,25 +141,29 @@ TEST(Stability, UmbilicSphereStrokesEveryCentre) {
 }
 
 TEST(Stability, OneVoxelTubeStaysFiniteAndVisible) {
-    const Outcome o = run_case(field(ivec3(20), vec3(1.0), SampleType::float32,
-                                     [](const vec3& p) { return std::abs(p.x) < 0.6 && std::abs(p.y) < 0.6 ? 1.0 : 0.0; }),
-                               case_scene(0.5, 1.0));
+    const Outcome o = run_case(
+        field(ivec3(20), vec3(1.0), SampleType::float32,
+              [](const vec3& p) { return std::abs(p.x) < 0.6 && std::abs(p.y) < 0.6 ? 1.0 : 0.0; }),
+        case_scene(0.5, 1.0));
     expect_finite(o);
     EXPECT_GT(counter(o, "raycast", "hits"), 0);
     EXPECT_GT(counter(o, "lines", "segments"), 0);
 }
 
 TEST(Stability, HighFrequencyMarschnerLobbStaysFinite) {
-    const Outcome o = run_case(make_phantom("marschner_lobb", {{"size", 24}, {"f_m", 12}}), case_scene(0.5));
+    const Outcome o =
+        run_case(make_phantom("marschner_lobb", {{"size", 24}, {"f_m", 12}}), case_scene(0.5));
     expect_finite(o);
     EXPECT_GT(counter(o, "raycast", "hits"), 0);
 }
 
 TEST(Stability, Uint8TerracesStayFinite) {
     // A sphere quantised to 8 bits in steps of 16: flat terraces with cliffs between.
-    const Outcome o = run_case(field(ivec3(24), vec3(1.0), SampleType::uint8,
-                                     [](const vec3& p) { return 16.0 * std::floor(std::max(0.0, 10.0 - glm::length(p))); }),
-                               case_scene(40.0));
+    const Outcome o = run_case(
+        field(
+            ivec3(24), vec3(1.0), SampleType::uint8,
+            [](const vec3& p) { return 16.0 * std::floor(std::max(0.0, 10.0 - glm::length(p))); }),
+        case_scene(40.0));
     expect_finite(o);
     EXPECT_GT(counter(o, "raycast", "hits"), 0);
 }
@@ -191,8 +202,9 @@ TEST(Stability, RaysAlongAxesFacesAndEdges) {
     // Orthographic views straight down an axis put rays exactly on lattice planes and edges.
     for (const char* eye : {"[0, -50, 0]", "[0, 0, 50]", "[50, 0, 0]"}) {
         json doc = case_doc(0.0);
-        doc["camera"] = json::parse(std::string(R"({"projection": "orthographic", "eye": )") + eye +
-                                    R"(, "target": [0, 0, 0], "up": [0.0, 1.0, 1.0], "height_mm": 20})");
+        doc["camera"] =
+            json::parse(std::string(R"({"projection": "orthographic", "eye": )") + eye +
+                        R"(, "target": [0, 0, 0], "up": [0.0, 1.0, 1.0], "height_mm": 20})");
         const Outcome o = run_case(sphere(16, 5.0), parse_scene(doc, "stability", ""));
         expect_finite(o);
         EXPECT_GT(counter(o, "raycast", "hits"), 0) << eye;
@@ -200,9 +212,11 @@ TEST(Stability, RaysAlongAxesFacesAndEdges) {
 }
 
 TEST(Stability, EyeInsideTheVolumeAndInsideTheSurface) {
-    for (const char* eye : {"[0, 0, 0]", "[0, -7, 0]"}) {  // inside the sphere; inside the grid, outside it
+    for (const char* eye :
+         {"[0, 0, 0]", "[0, -7, 0]"}) {  // inside the sphere; inside the grid, outside it
         json doc = case_doc(0.0);
-        doc["camera"] = json::parse(std::string(R"({"eye": )") + eye + R"(, "target": [0, 1, 0], "fov_deg": 90})");
+        doc["camera"] = json::parse(std::string(R"({"eye": )") + eye +
+                                    R"(, "target": [0, 1, 0], "fov_deg": 90})");
         const Outcome o = run_case(sphere(20, 5.0), parse_scene(doc, "stability", ""));
         expect_finite(o);
         EXPECT_GT(counter(o, "raycast", "hits"), 0) << eye;
@@ -213,14 +227,16 @@ TEST(Stability, GrazingRaysAlongAFlatSurface) {
     // A plane z = 0.3 seen exactly edge-on: every ray grazes it.
     json doc = case_doc(0.0);
     doc["camera"] = json::parse(R"({"eye": [0, -60, 0.3], "target": [0, 0, 0.3]})");
-    const Outcome o = run_case(field(ivec3(16), vec3(1.0), SampleType::float32, [](const vec3& p) { return 0.3 - p.z; }),
-                               parse_scene(doc, "stability", ""));
+    const Outcome o = run_case(
+        field(ivec3(16), vec3(1.0), SampleType::float32, [](const vec3& p) { return 0.3 - p.z; }),
+        parse_scene(doc, "stability", ""));
     expect_finite(o);
 }
 
 TEST(Stability, StronglyAnisotropicSpacing) {
     for (const vec3 spacing : {vec3(2.5, 2.5, 3.0), vec3(0.5, 0.5, 5.0)}) {
-        const Outcome o = run_case(sphere(24, 20.0, 1.0, SampleType::float32, spacing), case_scene(0.0));
+        const Outcome o =
+            run_case(sphere(24, 20.0, 1.0, SampleType::float32, spacing), case_scene(0.0));
         expect_finite(o);
         EXPECT_GT(counter(o, "raycast", "hits"), 0);
         EXPECT_GT(counter(o, "lines", "segments"), 0);
@@ -228,17 +244,19 @@ TEST(Stability, StronglyAnisotropicSpacing) {
 }
 
 TEST(Stability, TwoByTwoByTwoVolume) {
-    const Outcome o = run_case(field(ivec3(2), vec3(1.0), SampleType::float32,
-                                     [](const vec3& p) { return 1.0 - glm::length(p + vec3(0.5)); }),
-                               case_scene(0.2));  // a sphere cap of radius 0.8 about one corner
+    const Outcome o =
+        run_case(field(ivec3(2), vec3(1.0), SampleType::float32,
+                       [](const vec3& p) { return 1.0 - glm::length(p + vec3(0.5)); }),
+                 case_scene(0.2));  // a sphere cap of radius 0.8 about one corner
     expect_finite(o);
     EXPECT_GT(counter(o, "raycast", "hits"), 0);
 }
 
 TEST(Stability, SingleSliceHasNoSurfaceAndSaysSo) {
     // One slice holds no cells: documented, an image of the background and no lines.
-    const Outcome o = run_case(field(ivec3(16, 16, 1), vec3(1.0), SampleType::float32, [](const vec3& p) { return p.x; }),
-                               case_scene(0.0));
+    const Outcome o = run_case(
+        field(ivec3(16, 16, 1), vec3(1.0), SampleType::float32, [](const vec3& p) { return p.x; }),
+        case_scene(0.0));
     expect_finite(o);
     EXPECT_EQ(counter(o, "raycast", "hits"), 0);
     EXPECT_EQ(counter(o, "lines", "segments"), 0);
@@ -246,8 +264,11 @@ TEST(Stability, SingleSliceHasNoSurfaceAndSaysSo) {
 
 TEST(Stability, AbsurdHeaderSizesAreRefusedBeforeAllocating) {
     const std::string dir = test::scratch_dir("stability_huge");
-    test::write_text(dir + "/huge.nrrd", "NRRD0004\ntype: float\ndimension: 3\nsizes: 100000 100000 100000\nencoding: raw\n\n1234");
-    const auto r = test::run_isoink("render --volume " + dir + "/huge.nrrd --iso 1 -o " + dir + "/x.png");
+    test::write_text(
+        dir + "/huge.nrrd",
+        "NRRD0004\ntype: float\ndimension: 3\nsizes: 100000 100000 100000\nencoding: raw\n\n1234");
+    const auto r =
+        test::run_isoink("render --volume " + dir + "/huge.nrrd --iso 1 -o " + dir + "/x.png");
     EXPECT_EQ(r.exit_code, 1);
     EXPECT_NE(r.err.find("huge.nrrd"), std::string::npos) << r.err;
     EXPECT_FALSE(std::filesystem::exists(dir + "/x.png"));
