@@ -79,7 +79,10 @@ add_library(isoink_core STATIC
     src/strokes/centres.cpp
     src/strokes/slabs.cpp
     src/strokes/slab_bvh.cpp
-    src/strokes/texture.cpp
+    src/strokes/contour_planes.cpp
+    src/strokes/spots.cpp
+    src/strokes/hatch.cpp
+    src/strokes/texture_table.cpp
     src/lines/brute_force.cpp
     src/lines/cell_lines.cpp
     src/lines/chain.cpp

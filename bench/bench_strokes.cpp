@@ -107,7 +107,7 @@ int main(int argc, char** argv) {
     std::printf("| **total** | **%.1f** |\n\n", 1e3 * total);
 
     SurfaceTexture texture;
-    texture.type = TextureType::strokes;
+    texture.kind = &texture_kind(TextureType::strokes);
     texture.color = vec3(0.05, 0.12, 0.35);
     texture.bvh = std::move(bvh);
     std::vector<SurfaceLayer> layers(2);

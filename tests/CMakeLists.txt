@@ -14,6 +14,8 @@ add_executable(isoink_tests
     surface_marching_cubes_test.cpp
     strokes_test.cpp
     strokes_stiff_test.cpp
+    strokes_hatch_test.cpp
+    docs_tables_test.cpp
     dicom_rt_test.cpp
     lines_contours_test.cpp
     lines_search_test.cpp

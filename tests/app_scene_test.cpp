@@ -197,10 +197,11 @@ TEST(Scene, TextureKeysAreChecked) {
     d["surfaces"][0]["texture"] = {{"type", "contours"}, {"contour_axes", "xw"}};
     EXPECT_NE(error_of(d).find("letters from xyz"), std::string::npos) << error_of(d);
     d["surfaces"][0]["texture"] = {{"type", "hatching"}};
-    EXPECT_NE(error_of(d).find("one of none, strokes, random_strokes, spots, contours"),
-              std::string::npos);
+    EXPECT_NE(error_of(d).find("one of none, strokes, random_strokes, spots, contours, hatch"),
+              std::string::npos)
+        << error_of(d);
     d["surfaces"][0]["texture"] = {{"type", "strokes"}, {"kernel", "cubic"}};
-    EXPECT_NE(error_of(d).find("texture.kernel: expected trilinear, catmull-rom or bspline3"),
+    EXPECT_NE(error_of(d).find("texture.kernel: expected one of trilinear, catmull-rom, bspline3"),
               std::string::npos);
 }
 

@@ -1,5 +1,6 @@
 #include "app/build_textures.h"
 
+#include "core/error.h"
 #include "strokes/centres.h"
 #include "surface/curvature.h"
 #include "surface/marching_cubes.h"
@@ -10,13 +11,6 @@
 
 namespace isoink {
 namespace {
-
-bool uses_mesh(TextureType t) {
-    return t == TextureType::strokes || t == TextureType::random_strokes || t == TextureType::spots;
-}
-bool uses_slabs(TextureType t) {
-    return t == TextureType::strokes || t == TextureType::random_strokes;
-}
 
 // Gradients shorter than a millionth of the data range per voxel count as zero (plateaus).
 double gradient_floor(const Volume& v, const Macrocells& blocks) {
@@ -39,26 +33,28 @@ std::vector<std::unique_ptr<SurfaceTexture>> build_textures(const Scene& scene,
                                                             Report& report) {
     const std::size_t n = scene.surfaces.size();
     std::vector<std::unique_ptr<SurfaceTexture>> out(n);
+    std::vector<const TextureKind*> kinds(n);
     bool any_mesh = false, any_curvature = false, any_slabs = false;
     for (std::size_t i = 0; i < n; ++i) {
         const TextureEntry& t = scene.surfaces[i].texture;
-        if (t.type == TextureType::none) continue;
+        kinds[i] = &texture_kind(t.type);
+        if (!kinds[i]->marks()) continue;
         out[i] = std::make_unique<SurfaceTexture>();
-        out[i]->type = t.type;
-        out[i]->color = t.color.value_or(0.35 * scene.surfaces[i].color);
-        out[i]->contours = t.contours;
-        any_mesh |= uses_mesh(t.type);
-        any_curvature |= t.type == TextureType::strokes;
-        any_slabs |= uses_slabs(t.type);
+        out[i]->kind = kinds[i];
+        out[i]->color = t.params.color.value_or(0.35 * scene.surfaces[i].color);
+        any_mesh |= kinds[i]->needs.mesh;
+        any_curvature |= kinds[i]->needs.curvature;
+        any_slabs |= kinds[i]->needs.slabs;
     }
     const std::string why = "no surface's texture needs it";
 
-    std::vector<std::vector<vec3>> candidates(n), centres(n);
+    std::vector<std::vector<vec3>> centres(n);
     if (any_mesh) {
         report.begin_stage("marching_cubes");
+        std::vector<std::vector<vec3>> candidates(n);
         std::uint64_t triangles = 0, active = 0, total = 0;
         for (std::size_t i = 0; i < n; ++i) {
-            if (!out[i] || !uses_mesh(out[i]->type)) continue;
+            if (!kinds[i]->needs.mesh) continue;
             MarchingCubesCounters c;
             const TriangleMesh mesh =
                 marching_cubes(*layers[i].volume, *layers[i].blocks, layers[i].isovalue, &c);
@@ -66,6 +62,7 @@ std::vector<std::unique_ptr<SurfaceTexture>> build_textures(const Scene& scene,
             active += c.blocks_active;
             total += c.blocks_total;
             candidates[i] = triangle_centres(mesh);
+            ISOINK_CHECK(candidates[i].size() == mesh.triangle_count());
         }
         json& st = report.end_stage();
         st["triangles"] = triangles;
@@ -75,13 +72,10 @@ std::vector<std::unique_ptr<SurfaceTexture>> build_textures(const Scene& scene,
         report.begin_stage("centres");
         std::uint64_t count = 0;
         for (std::size_t i = 0; i < n; ++i) {
-            if (candidates[i].empty()) continue;
-            const TextureEntry& t = scene.surfaces[i].texture;
+            if (!kinds[i]->needs.centres) continue;
+            const TextureParams& t = scene.surfaces[i].texture.params;
             centres[i] = select_centres(candidates[i], t.spacing_mm, t.seed);
-            candidates[i] = {};
             count += centres[i].size();
-            if (t.type == TextureType::spots)
-                out[i]->spots = std::make_unique<SpotGrid>(centres[i], 0.5 * t.radius_mm);
         }
         report.end_stage()["centres"] = count;
     } else {
@@ -94,8 +88,8 @@ std::vector<std::unique_ptr<SurfaceTexture>> build_textures(const Scene& scene,
         report.begin_stage("curvature");
         std::uint64_t probes = 0;
         for (std::size_t i = 0; i < n; ++i) {
-            if (!out[i] || out[i]->type != TextureType::strokes) continue;
-            const TextureEntry& t = scene.surfaces[i].texture;
+            if (!kinds[i]->needs.curvature) continue;
+            const TextureParams& t = scene.surfaces[i].texture.params;
             const FieldProbe probe(*layers[i].volume, t.kernel, t.prefilter);
             const double floor = gradient_floor(*layers[i].volume, *layers[i].blocks);
             curvature[i].resize(centres[i].size());
@@ -110,39 +104,37 @@ std::vector<std::unique_ptr<SurfaceTexture>> build_textures(const Scene& scene,
         report.skip_stage("curvature", why);
     }
 
-    if (any_slabs) {
-        report.begin_stage("bvh");
-        std::uint64_t strokes = 0, invalid = 0, umbilic = 0;
-        json kmax = json::array();
-        for (std::size_t i = 0; i < n; ++i) {
-            if (!out[i] || !uses_slabs(out[i]->type)) continue;
-            const TextureEntry& t = scene.surfaces[i].texture;
-            if (out[i]->type == TextureType::strokes) {
-                SlabStats st;
-                out[i]->slabs = std::make_unique<Slabs>(
-                    curvature_slabs(centres[i], curvature[i], t.stroke, &st));
-                out[i]->centres = centres[i];
-                out[i]->curvature = std::move(curvature[i]);
+    // Slab textures build their slabs and BVH here; the others their coverage, untimed (cheap).
+    std::uint64_t strokes = 0, invalid = 0, umbilic = 0;
+    json kmax = json::array();
+    if (any_slabs) report.begin_stage("bvh");
+    for (std::size_t i = 0; i < n; ++i) {
+        if (!out[i]) continue;
+        const TextureInputs inputs{scene.surfaces[i].texture.params, *layers[i].volume, centres[i],
+                                   curvature[i]};
+        if (kinds[i]->make_slabs) {
+            SlabStats st;
+            auto slabs = std::make_shared<const Slabs>(kinds[i]->make_slabs(inputs, &st));
+            out[i]->bvh = std::make_shared<const SlabBvh>(*slabs);
+            out[i]->slabs = std::move(slabs);
+            strokes += out[i]->slabs->size();
+            if (kinds[i]->needs.curvature) {
                 invalid += st.skipped_invalid;
                 umbilic += st.umbilic;
                 kmax.push_back({{"surface", i},
                                 {"k_max_per_mm", st.k_max},
                                 {"mean_length_mm", st.mean_length_mm}});
-            } else {
-                // Random strokes need only the normal at each centre.
-                const FieldProbe probe(*layers[i].volume, Kernel::trilinear);
-                std::vector<vec3> normals(centres[i].size());
-                for (std::size_t k = 0; k < centres[i].size(); ++k) {
-                    const vec3 g = probe.at_world(centres[i][k]).gradient;
-                    const double len = glm::length(g);
-                    normals[k] = len > 0.0 ? -g / len : vec3(0.0);
-                }
-                out[i]->slabs =
-                    std::make_unique<Slabs>(random_slabs(centres[i], normals, t.stroke, t.seed));
             }
-            out[i]->bvh = std::make_unique<SlabBvh>(*out[i]->slabs);
-            strokes += out[i]->slabs->size();
+        } else {
+            out[i]->cover = kinds[i]->make_coverage(inputs);
         }
+        if (kinds[i]->needs.centres)
+            out[i]->centres = std::make_shared<const std::vector<vec3>>(std::move(centres[i]));
+        if (kinds[i]->needs.curvature)
+            out[i]->curvature =
+                std::make_shared<const std::vector<Curvature>>(std::move(curvature[i]));
+    }
+    if (any_slabs) {
         json& st = report.end_stage();
         st["strokes"] = strokes;
         st["skipped_zero_gradient"] = invalid;

@@ -21,13 +21,10 @@ struct CompareArgs {
     int surface = -1, columns = 0;
 };
 
+// A panel: a texture of the table, or "opaque" (the surface made opaque, untextured).
 const char* label(const std::string& t) {
-    if (t == "none") return "plain transparent";
-    if (t == "opaque") return "opaque";
-    if (t == "strokes") return "principal-direction strokes";
-    if (t == "random_strokes") return "random strokes";
-    if (t == "spots") return "spots";
-    return "contour lines";
+    const TextureKind* kind = find_texture_kind(t);
+    return kind ? kind->label : "opaque";
 }
 
 void run_compare(const CompareArgs& a) {
@@ -53,11 +50,9 @@ void run_compare(const CompareArgs& a) {
         std::stringstream s(a.textures);
         std::string t;
         while (std::getline(s, t, ',')) {
-            TextureType type;
-            if (t != "opaque" && !parse_texture_type(t, type))
-                throw UsageError(
-                    "compare: --textures: unknown '" + t +
-                    "'; expected none, opaque, strokes, random_strokes, spots, contours");
+            if (t != "opaque" && !find_texture_kind(t))
+                throw UsageError("compare: --textures: unknown '" + t + "'; expected opaque or " +
+                                 texture_type_names());
             names.push_back(t);
         }
     }
@@ -71,7 +66,7 @@ void run_compare(const CompareArgs& a) {
             s.opacity = 1.0;
             s.texture.type = TextureType::none;
         } else {
-            parse_texture_type(t, s.texture.type);
+            s.texture.type = find_texture_kind(t)->type;
         }
         Report report;
         PipelineOptions options;
@@ -105,8 +100,8 @@ void add_compare_command(CLI::App& root) {
     cmd->add_option("scene", args->scene, "Scene file")->required();
     cmd->add_option("-o,--output", args->output, "Montage image (.png)")->required();
     cmd->add_option("--textures", args->textures,
-                    "Comma list of none, opaque, strokes, random_strokes, spots, contours (default "
-                    "none,opaque,strokes,random_strokes)");
+                    "Comma list of opaque, " + texture_type_names() +
+                        " (default none,opaque,strokes,random_strokes)");
     cmd->add_option("--surface", args->surface,
                     "Index of the surface to texture (default: the first transparent one)");
     cmd->add_option("--columns", args->columns, "Images per row");

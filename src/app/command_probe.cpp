@@ -54,8 +54,7 @@ std::vector<vec3> read_points(const std::string& path) {
 void run_probe(const ProbeArgs& a) {
     Kernel kernel;
     if (!parse_kernel(a.kernel, kernel))
-        throw UsageError("probe: --kernel " + a.kernel +
-                         ": expected trilinear, catmull-rom or bspline3");
+        throw UsageError("probe: --kernel " + a.kernel + ": expected one of " + kernel_names());
     std::vector<std::string> qs;
     {
         std::stringstream s(a.quantities);

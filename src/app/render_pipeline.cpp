@@ -50,34 +50,15 @@ const char* method_name(IntersectMethod m) {
     return m == IntersectMethod::exact ? "exact" : "march";
 }
 
+// The texture's type and every key it reads, as the texture table lists them.
 json texture_settings(const TextureEntry& t) {
-    json j = {{"type", texture_type_name(t.type)}};
-    switch (t.type) {
-        case TextureType::none:
-            break;
-        case TextureType::strokes:
-            j["curvature_kernel"] = kernel_name(t.kernel);
-            j["prefilter"] = t.prefilter;
-            j["kmax_percentile"] = t.stroke.kmax_percentile;
-            [[fallthrough]];
-        case TextureType::random_strokes:
-            j["spacing_mm"] = t.spacing_mm;
-            j["length_mm"] = t.stroke.length_mm;
-            j["width_mm"] = t.stroke.width_mm;
-            j["height_margin_mm"] = t.stroke.height_margin_mm;
-            j["seed"] = t.seed;
-            break;
-        case TextureType::spots:
-            j["spacing_mm"] = t.spacing_mm;
-            j["radius_mm"] = t.radius_mm;
-            j["seed"] = t.seed;
-            break;
-        case TextureType::contours:
-            j["spacing_mm"] = t.contours.spacing_mm;
-            j["width_mm"] = t.contours.width_mm;
-            j["axes"] = std::string(t.contours.axis[0] ? "x" : "") +
-                        (t.contours.axis[1] ? "y" : "") + (t.contours.axis[2] ? "z" : "");
-            break;
+    const TextureKind& kind = texture_kind(t.type);
+    json j = {{"type", kind.name}};
+    for (const TextureKey& key : texture_keys()) {
+        if (!key.used_by_type(t.type)) continue;
+        const std::string v = key.value_text(t.params);
+        // Numbers, booleans and colours are JSON already; strings are quoted.
+        j[key.name] = key.member.index() == 3 && !t.params.color ? json(v) : json::parse(v);
     }
     return j;
 }
@@ -231,7 +212,7 @@ RenderProducts render_frame(const Scene& given, const LoadedVolumes& loaded, Rep
             static_cast<unsigned long long>(c.zero_gradient_normals));
     RenderProducts products{std::move(film), std::move(lines), camera, {}};
     for (const auto& t : textures)
-        products.curvature.push_back(t ? t->curvature : std::vector<Curvature>{});
+        products.curvature.push_back(t && t->curvature ? *t->curvature : std::vector<Curvature>{});
     return products;
 }
 

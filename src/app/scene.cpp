@@ -107,31 +107,46 @@ VolumeEntry parse_volume(JsonObject o, const std::string& name, const std::strin
     return v;
 }
 
+// One key of a texture object, read as its entry in the texture table says.
+void read_texture_key(JsonObject& t, const TextureKey& key, TextureParams& p) {
+    using P = TextureParams;
+    struct Reader {
+        JsonObject& t;
+        const TextureKey& key;
+        TextureParams& p;
+        void operator()(double P::*m) const { p.*m = t.number(key.name, p.*m, key.lo, key.hi); }
+        void operator()(std::uint64_t P::*m) const {
+            const double x = t.number(key.name, double(p.*m), key.lo, key.hi);
+            if (x != std::floor(x)) t.fail(key.name, "an integer in [0, 2^53]");
+            p.*m = std::uint64_t(x);
+        }
+        void operator()(bool P::*m) const { p.*m = t.boolean(key.name, p.*m); }
+        void operator()(std::optional<vec3> P::*m) const {
+            p.*m = vec3(t.numbers(key.name, 3, vec4(0.0), key.lo, key.hi));
+        }
+        void operator()(Kernel P::*m) const {
+            if (!parse_kernel(t.string_required(key.name), p.*m))
+                t.fail(key.name, "one of " + kernel_names());
+        }
+        void operator()(std::string P::*m) const {
+            const std::string axes = t.string_required(key.name);
+            if (axes.empty() || axes.find_first_not_of("xyz") != std::string::npos)
+                t.fail(key.name, "letters from xyz, e.g. \"xz\"");
+            p.*m = axes;
+        }
+    };
+    std::visit(Reader{t, key, p}, key.member);
+}
+
 // Every texture key is accepted with every texture type, so `isoink compare` can switch the
 // type of one scene and keep the parameters of each; a type uses the keys that concern it.
 TextureEntry parse_texture(JsonObject t) {
     TextureEntry e;
-    if (!parse_texture_type(t.string_required("type"), e.type))
-        t.fail("type", "one of none, strokes, random_strokes, spots, contours");
-    if (t.has("color")) e.color = vec3(t.numbers("color", 3, vec4(0.0), 0.0, 1.0));
-    e.spacing_mm = t.number("spacing_mm", 4.0, 1e-3, 1e6);
-    e.seed = std::uint64_t(t.number("seed", 1, 0, 9007199254740992.0));
-    e.stroke.length_mm = t.number("length_mm", 6.0, 0.0, 1e6);
-    e.stroke.width_mm = t.number("width_mm", 0.6, 1e-4, 1e6);
-    e.stroke.height_margin_mm = t.number("height_margin_mm", 0.5, 0.0, 1e6);
-    e.stroke.kmax_percentile = t.number("kmax_percentile", 95.0, 1.0, 100.0);
-    if (t.has("kernel") && !parse_kernel(t.string_required("kernel"), e.kernel))
-        t.fail("kernel", "trilinear, catmull-rom or bspline3");
-    e.prefilter = t.boolean("prefilter", false);
-    e.radius_mm = t.number("radius_mm", 1.5, 1e-3, 1e6);
-    e.contours.spacing_mm = t.number("contour_spacing_mm", 5.0, 1e-3, 1e6);
-    e.contours.width_mm = t.number("contour_width_mm", 0.6, 1e-4, 1e6);
-    if (t.has("contour_axes")) {
-        const std::string axes = t.string_required("contour_axes");
-        if (axes.empty() || axes.find_first_not_of("xyz") != std::string::npos)
-            t.fail("contour_axes", "letters from xyz, e.g. \"xz\"");
-        for (int a = 0; a < 3; ++a) e.contours.axis[a] = axes.find("xyz"[a]) != std::string::npos;
-    }
+    const TextureKind* kind = find_texture_kind(t.string_required("type"));
+    if (!kind) t.fail("type", "one of " + texture_type_names());
+    e.type = kind->type;
+    for (const TextureKey& key : texture_keys())
+        if (t.has(key.name)) read_texture_key(t, key, e.params);
     t.finish();
     return e;
 }

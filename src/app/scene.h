@@ -36,17 +36,11 @@ struct VolumeEntry {
     std::string plan;                       // resolved path of an RT Plan
 };
 
-// A surface's texture as the scene gives it; keys depend on the type (docs/scene.md).
+// A surface's texture as the scene gives it: a type from the texture table and the parameters
+// of every type (strokes/texture_table.h; docs/scene.md's table is generated from it).
 struct TextureEntry {
     TextureType type = TextureType::none;
-    std::optional<vec3> color;         // default: the surface colour at 35 % brightness
-    double spacing_mm = 4.0;           // minimum distance between centres (strokes, spots)
-    StrokeStyle stroke;                // strokes, random strokes
-    Kernel kernel = Kernel::bspline3;  // curvature kernel (strokes)
-    bool prefilter = false;
-    std::uint64_t seed = 1;
-    double radius_mm = 1.5;  // spots: opacity exp(−2) at this distance (σ = radius/2)
-    ContourPlanes contours;  // contours: spacing, width, axes
+    TextureParams params;
 };
 
 struct SurfaceEntry {

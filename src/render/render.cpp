@@ -98,7 +98,7 @@ SampleResult trace(const std::vector<SurfaceLayer>& surfaces,
         const vec3 n = surface_normal(s, h, ray, counters);
         vec3 c = shade(shading, s.color, n, -ray.dir);
         double a = std::clamp(s.opacity, 0.0, 1.0);
-        if (s.texture && s.texture->type != TextureType::none) {
+        if (s.texture && s.texture->marks()) {
             // A covered point takes the mark's colour and becomes opaque in proportion.
             ++counters.texture_queries;
             const double cover = s.texture->coverage(ray.at(h.t_world));

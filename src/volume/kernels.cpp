@@ -136,6 +136,13 @@ const char* kernel_name(Kernel k) {
     return "?";
 }
 
+std::string kernel_names() {
+    std::string out;
+    for (Kernel k : {Kernel::trilinear, Kernel::catmull_rom, Kernel::bspline3})
+        out += (out.empty() ? "" : ", ") + std::string(kernel_name(k));
+    return out;
+}
+
 bool parse_kernel(const std::string& text, Kernel& out) {
     if (text == "trilinear")
         out = Kernel::trilinear;

@@ -16,6 +16,8 @@ enum class Kernel { trilinear, catmull_rom, bspline3 };
 const char* kernel_name(Kernel k);
 // Accepts "trilinear", "catmull-rom" (or catmull_rom), "bspline3". False for anything else.
 bool parse_kernel(const std::string& text, Kernel& out);
+// "trilinear, catmull-rom, bspline3": every kernel's name, for messages.
+std::string kernel_names();
 
 // Value, gradient and Hessian in world units (mm), at one point.
 struct Derivatives {
