@@ -88,6 +88,8 @@ add_library(isoink_core STATIC
     src/lines/chain.cpp
     src/lines/seeded_search.cpp
     src/lines/visibility.cpp
+    src/lines/line_families.cpp
+    src/lines/style.cpp
     src/render/film.cpp
     src/render/shading.cpp
     src/render/render.cpp

@@ -19,6 +19,7 @@ add_executable(isoink_tests
     dicom_rt_test.cpp
     lines_contours_test.cpp
     lines_search_test.cpp
+    lines_style_test.cpp
     stability/stability_test.cpp
     app_scene_test.cpp
     app_cli_test.cpp

@@ -1,15 +1,16 @@
 // The key tables of docs/scene.md are generated from the descriptor tables in src/: each lies
 // between "<!-- generated: NAME" and "<!-- end: NAME -->". This test fails when a table drifts
 // from its source, and with ISOINK_UPDATE_DOCS=1 rewrites the file instead.
+#include "core/atomic_file.h"
+#include "lines/line_families.h"
+#include "strokes/texture_table.h"
+
 #include <gtest/gtest.h>
 
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
 #include <string>
-
-#include "core/atomic_file.h"
-#include "strokes/texture_table.h"
 
 namespace isoink {
 namespace {
@@ -47,6 +48,10 @@ void check_block(const std::string& name, const std::string& table) {
 TEST(Docs, TextureTablesAreGeneratedFromTheTextureTable) {
     check_block("texture_kinds", texture_kinds_markdown());
     check_block("texture_keys", texture_keys_markdown());
+}
+
+TEST(Docs, LineFamilyTableIsGeneratedFromTheFamilyTable) {
+    check_block("line_families", line_families_markdown());
 }
 
 TEST(Docs, EveryTextureKeyNamesADefaultAndAType) {

@@ -1,9 +1,5 @@
 // Cross-hatching against the torus's closed-form curvatures: the e1 strokes are exactly the
 // principal-direction strokes, and a second stroke along e2 appears where |k2| ≥ ratio·|k1|.
-#include <gtest/gtest.h>
-
-#include <cmath>
-
 #include "strokes/centres.h"
 #include "strokes/hatch.h"
 #include "strokes/texture_table.h"
@@ -11,6 +7,10 @@
 #include "volume/kernels.h"
 #include "volume/macrocells.h"
 #include "volume/phantoms.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
 
 namespace isoink {
 namespace {
@@ -61,8 +61,9 @@ TEST(Hatch, CrossesWhereTheTorusSecondCurvatureIsComparable) {
         crossed[c] = 1;
         const double u = std::atan2(p.y, p.x);
         const vec3 around(-std::sin(u), std::cos(u), 0.0);
-        worst_deg = std::max(worst_deg, glm::degrees(std::acos(std::min(
-                                            1.0, std::abs(glm::dot(h.axis_l[i], around))))));
+        worst_deg = std::max(
+            worst_deg,
+            glm::degrees(std::acos(std::min(1.0, std::abs(glm::dot(h.axis_l[i], around))))));
         EXPECT_NEAR(glm::dot(h.axis_l[i], h.axis_w[i]), 0.0, 1e-9);
     }
     EXPECT_LT(worst_deg, 1.0);
@@ -73,8 +74,8 @@ TEST(Hatch, CrossesWhereTheTorusSecondCurvatureIsComparable) {
         const double analytic = std::abs(cos_v / (R + r * cos_v)) * r;  // |k2| / |k1|
         if (std::abs(analytic - ratio) < 0.03) continue;
         ++checked;
-        EXPECT_EQ(crossed[c], analytic > ratio ? 1 : 0) << "at " << p.x << ", " << p.y << ", "
-                                                        << p.z << ": |k2|/|k1| = " << analytic;
+        EXPECT_EQ(crossed[c], analytic > ratio ? 1 : 0)
+            << "at " << p.x << ", " << p.y << ", " << p.z << ": |k2|/|k1| = " << analytic;
     }
     EXPECT_GT(checked, int(m.centres.size() * 8 / 10));
 }

@@ -2,6 +2,7 @@
 
 #include "core/random.h"
 #include "lines/brute_force.h"
+#include "lines/line_families.h"
 #include "lines/seeded_search.h"
 #include "lines/visibility.h"
 
@@ -79,9 +80,9 @@ std::vector<Polyline> run_line_stages(const Scene& scene, const std::vector<Surf
             if (seeds && seeds->cells.count(key)) previous = &seeds->cells.at(key);
             // Cutting planes are cheap by brute force: only the blocks the plane crosses are
             // examined.
-            const bool use_seeds =
-                fn.kind != LineType::plane && (le.seeding == LineSeeding::seeded ||
-                                               (le.seeding == LineSeeding::automatic && previous));
+            const bool use_seeds = line_family(fn.kind).seedable &&
+                                   (le.seeding == LineSeeding::seeded ||
+                                    (le.seeding == LineSeeding::automatic && previous));
             LineCounters c;
             std::vector<LineSegment> segs;
             if (use_seeds) {

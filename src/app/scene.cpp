@@ -1,6 +1,7 @@
 #include "app/scene.h"
 
 #include "core/error.h"
+#include "lines/line_families.h"
 
 #include <cctype>
 #include <cmath>
@@ -250,15 +251,9 @@ StyleRule parse_rule(JsonObject o, std::size_t surface_count, std::size_t plane_
     if (o.has("when")) {
         JsonObject w = o.object("when");
         if (w.has("type")) {
-            const std::string t = w.string_required("type");
-            if (t == "contour")
-                r.type = LineType::contour;
-            else if (t == "suggestive")
-                r.type = LineType::suggestive;
-            else if (t == "plane")
-                r.type = LineType::plane;
-            else
-                w.fail("type", "\"contour\", \"suggestive\" or \"plane\"");
+            const LineFamily* family = find_line_family(w.string_required("type"));
+            if (!family) w.fail("type", line_family_names());
+            r.type = family->type;
         }
         if (w.has("surface")) r.surface = w.integer("surface", 0, 0, int(surface_count) - 1);
         if (w.has("interior")) r.interior = w.boolean("interior", false);

@@ -20,48 +20,7 @@ double screen_length(const Polyline& l, const Camera& camera) {
     return len;
 }
 
-// The piece of polyline from point i to point j, as the rules see it.
-struct Piece {
-    const Polyline* line;
-    std::size_t i, j;
-    double length_px;
-};
-
-bool matches(const StyleRule& r, const Piece& p, const LineStyle& style) {
-    const Polyline& l = *p.line;
-    // A piece whose ends disagree counts as visible (a line is not cut short at the change).
-    const bool visible = l.visible[p.i] || l.visible[p.j];
-    if (r.type && *r.type != l.type) return false;
-    if (r.surface && *r.surface != l.surface) return false;
-    if (r.visible && *r.visible != visible) return false;
-    if (r.plane && (l.type != LineType::plane || *r.plane != l.plane)) return false;
-    if (r.interior) {
-        const bool interior = l.type == LineType::contour && !l.radial.empty() &&
-                              l.radial[p.i] < 0 && l.radial[p.j] < 0;
-        if (*r.interior != interior) return false;
-    }
-    if (r.side_plane) {
-        if (*r.side_plane < 0 || std::size_t(*r.side_plane) >= style.planes.size()) return false;
-        const auto& [n, offset] = style.planes[std::size_t(*r.side_plane)];
-        const double d = glm::dot(0.5 * (l.points[p.i] + l.points[p.j]), n) - offset;
-        if ((d >= 0.0) != r.side_positive) return false;
-    }
-    if (r.shorter_than_px && !(p.length_px < *r.shorter_than_px)) return false;
-    return true;
-}
-
-LineStroke stroke_of(const Piece& p, const LineStyle& style) {
-    const bool visible = p.line->visible[p.i] || p.line->visible[p.j];
-    LineStroke s = visible ? style.visible : style.hidden;
-    for (const StyleRule& r : style.rules) {
-        if (!matches(r, p, style)) continue;
-        if (r.omit) s.omit = *r.omit;
-        if (r.width_px) s.width_px = *r.width_px;
-        if (r.color) s.color = *r.color;
-        if (r.dash_px) s.dash_px = *r.dash_px;
-    }
-    return s;
-}
+using Piece = StylePiece;
 
 // Every drawn piece resolved to one of a few distinct strokes; pieces are listed per stroke in
 // drawing order (hidden-looking strokes first, so visible lines lie on top).
@@ -82,7 +41,7 @@ ResolvedLines resolve(const std::vector<Polyline>& lines, const LineStyle& style
         const std::size_t segments = l.closed ? n : n - 1;
         for (std::size_t i = 0; i < segments; ++i) {
             const Piece p{&l, i, (i + 1) % n, length};
-            const LineStroke s = stroke_of(p, style);
+            const LineStroke s = stroke_for(p, style);
             if (s.omit) continue;
             std::size_t k = 0;
             while (k < out.strokes.size() && !(out.strokes[k] == s)) ++k;
@@ -134,19 +93,6 @@ void stroke_pieces(cairo_t* cr, const LineStroke& s, const std::vector<Piece>& p
 }
 
 }  // namespace
-
-bool LineStyle::uses_interior() const {
-    for (const StyleRule& r : rules)
-        if (r.interior) return true;
-    return false;
-}
-
-bool LineStyle::uses_visibility() const {
-    if (!(visible == hidden)) return true;
-    for (const StyleRule& r : rules)
-        if (r.visible) return true;
-    return false;
-}
 
 void draw_lines_on_film(const std::vector<Polyline>& lines, const LineStyle& style,
                         const Camera& camera, Film& film) {

@@ -65,7 +65,7 @@ std::vector<Polyline> make_polylines(const std::vector<LineSegment>& segments,
                                      const LineFunction& fn, LineCounters* counters) {
     std::uint64_t ends = 0;
     std::vector<Polyline> lines = chain_segments(segments, &ends);
-    const bool radial = fn.kind == LineType::contour && fn.radial;
+    const bool radial = fn.radial;
     for (Polyline& l : lines) {
         l.type = fn.kind;
         l.plane = fn.plane;

@@ -1,5 +1,6 @@
 #include "lines/cell_lines.h"
 
+#include "lines/line_families.h"
 #include "surface/cube_cases.h"
 #include "volume/voxel_view.h"
 
@@ -7,18 +8,6 @@
 #include <cmath>
 
 namespace isoink {
-
-const char* line_type_name(LineType t) {
-    switch (t) {
-        case LineType::contour:
-            return "contour";
-        case LineType::suggestive:
-            return "suggestive";
-        case LineType::plane:
-            return "plane";
-    }
-    return "?";
-}
 
 class CellLines::Impl {
 public:
@@ -46,10 +35,11 @@ public:
           view_(v),
           iso_(iso),
           fn_(fn),
+          family_(line_family(fn.kind)),
           m_(v.grid().index_to_world_linear()),
           g_to_world_(glm::transpose(glm::inverse(m_))),
           origin_(v.grid().origin),
-          want_s_(fn.kind == LineType::suggestive || (fn.kind == LineType::contour && fn.radial)) {}
+          want_s_(family_.needs_radial || fn.radial) {}
 
     bool crosses(const ivec3& c) const override {
         double v[8];
@@ -103,7 +93,7 @@ public:
                 ++n;
             }
             if (n != 2 || (seg.key_a[0] == seg.key_b[0] && seg.key_a[1] == seg.key_b[1])) continue;
-            if (fn_.kind == LineType::suggestive &&
+            if (family_.derivative_test &&
                 !passes_derivative_test(vert[tri[0]], vert[tri[1]], vert[tri[2]], seg)) {
                 if (!with_rejected) continue;
                 seg.rejected = true;
@@ -195,22 +185,23 @@ private:
 
     // g at a world point from the field's derivatives there; `s_out` receives s when wanted.
     double g_of(const vec3& p, const PointFields& pf, double* s_out) const {
-        if (fn_.kind == LineType::plane) return glm::dot(p, fn_.normal) - fn_.offset_mm;
-        const double len = glm::length(pf.gradient);
-        if (!(len > 0.0)) {
-            if (s_out) *s_out = 0.0;
-            return 0.0;
+        LinePoint x;
+        x.p = p;
+        if (family_.needs_normal || want_s_) {
+            const double len = glm::length(pf.gradient);
+            if (!(len > 0.0)) {
+                if (s_out) *s_out = 0.0;
+                return 0.0;
+            }
+            x.n = -pf.gradient / len;
+            if (fn_.camera) x.v = fn_.camera->view_vector(p);
+            if (want_s_) {
+                const vec3 w = x.v - glm::dot(x.n, x.v) * x.n;
+                x.s = -glm::dot(w, pf.hessian * w) / len;
+            }
         }
-        const vec3 n = -pf.gradient / len;
-        const vec3 v = fn_.camera->view_vector(p);
-        const double nv = glm::dot(n, v);
-        double s = 0.0;
-        if (want_s_) {
-            const vec3 w = v - nv * n;
-            s = -glm::dot(w, pf.hessian * w) / len;
-        }
-        if (s_out) *s_out = s;
-        return fn_.kind == LineType::suggestive ? s : nv;
+        if (s_out) *s_out = x.s;
+        return family_.g(x, fn_);
     }
 
     void evaluate(Vertex& x, const ivec3& qa, const ivec3& qb, double t) const {
@@ -256,6 +247,7 @@ private:
     VoxelView<T> view_;
     double iso_;
     LineFunction fn_;
+    const LineFamily& family_;
     mat3 m_, g_to_world_;
     vec3 origin_;
     bool want_s_;

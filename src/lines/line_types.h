@@ -12,7 +12,7 @@ namespace isoink {
 // Burns et al. §4.1: contours (n·v = 0), suggestive contours (s = 0 with the derivative test),
 // and intersections with cutting planes.
 enum class LineType { contour, suggestive, plane };
-const char* line_type_name(LineType t);
+const char* line_type_name(LineType t);  // the family table's name (line_families.h)
 
 // The second function g whose zero set meets f = φ − τ = 0:
 //   contour     g = n̂·v, n̂ = −∇φ/|∇φ|, v the unit view vector toward the eye;

@@ -1,12 +1,12 @@
 // Cross-hatching: principal-direction strokes along e1 at every centre and, where the second
-// curvature is comparable (|k2| ≥ ratio·|k1|, and at umbilics), a second stroke along e2 of length l0·|k2|/k_max.
-// Interrante's later work found that strokes in one direction break where the principal
-// directions swap (near umbilics); the crossing stroke hides the break.
+// curvature is comparable (|k2| ≥ ratio·|k1|, and at umbilics), a second stroke along e2 of length
+// l0·|k2|/k_max. Interrante's later work found that strokes in one direction break where the
+// principal directions swap (near umbilics); the crossing stroke hides the break.
 #pragma once
 
-#include <vector>
-
 #include "strokes/slabs.h"
+
+#include <vector>
 
 namespace isoink {
 

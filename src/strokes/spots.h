@@ -2,11 +2,11 @@
 // Poisson-spaced centres the strokes use, looked up in a hash grid of cell 3σ.
 #pragma once
 
+#include "core/math.h"
+
 #include <cstdint>
 #include <unordered_map>
 #include <vector>
-
-#include "core/math.h"
 
 namespace isoink {
 

@@ -1,11 +1,11 @@
 #include "strokes/texture_table.h"
 
-#include <cstdio>
-#include <sstream>
-
 #include "core/error.h"
 #include "strokes/hatch.h"
 #include "strokes/spots.h"
+
+#include <cstdio>
+#include <sstream>
 
 namespace isoink {
 namespace {
@@ -146,22 +146,33 @@ std::vector<TextureKind> make_kinds() {
 
 const char* kind_of_key(const TextureKey& k) {
     switch (k.member.index()) {
-        case 0: return "number";
-        case 1: return "integer";
-        case 2: return "boolean";
-        case 3: return "[r, g, b]";
-        default: return "string";
+        case 0:
+            return "number";
+        case 1:
+            return "integer";
+        case 2:
+            return "boolean";
+        case 3:
+            return "[r, g, b]";
+        default:
+            return "string";
     }
 }
 
 std::string range_of_key(const TextureKey& k) {
     switch (k.member.index()) {
-        case 0: return "[" + number_text(k.lo) + ", " + number_text(k.hi) + "]";
-        case 1: return "[0, 2⁵³]";
-        case 2: return "true, false";
-        case 3: return "each in [0, 1]";
-        case 4: return "`trilinear`, `catmull-rom`, `bspline3`";
-        default: return "letters of `xyz`";
+        case 0:
+            return "[" + number_text(k.lo) + ", " + number_text(k.hi) + "]";
+        case 1:
+            return "[0, 2⁵³]";
+        case 2:
+            return "true, false";
+        case 3:
+            return "each in [0, 1]";
+        case 4:
+            return "`trilinear`, `catmull-rom`, `bspline3`";
+        default:
+            return "letters of `xyz`";
     }
 }
 
@@ -236,7 +247,8 @@ const TextureKind* find_texture_kind(std::string_view name) {
 
 std::string texture_type_names() {
     std::string out;
-    for (const TextureKind& k : texture_kinds()) out += (out.empty() ? "" : ", ") + std::string(k.name);
+    for (const TextureKind& k : texture_kinds())
+        out += (out.empty() ? "" : ", ") + std::string(k.name);
     return out;
 }
 
@@ -251,7 +263,8 @@ std::string texture_keys_markdown() {
     md << "| key | type | range | used by | default | meaning |\n|---|---|---|---|---|---|\n";
     for (const TextureKey& k : texture_keys())
         md << "| `" << k.name << "` | " << kind_of_key(k) << " | " << range_of_key(k) << " | "
-           << used_by_text(k) << " | " << k.value_text(defaults) << " | " << cell(k.meaning) << " |\n";
+           << used_by_text(k) << " | " << k.value_text(defaults) << " | " << cell(k.meaning)
+           << " |\n";
     return md.str();
 }
 

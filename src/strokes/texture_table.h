@@ -4,6 +4,13 @@
 // frame plan, the report and the key table of docs/scene.md all read this table.
 #pragma once
 
+#include "core/math.h"
+#include "strokes/contour_planes.h"
+#include "strokes/slabs.h"
+#include "surface/curvature.h"
+#include "volume/kernels.h"
+#include "volume/volume.h"
+
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -11,13 +18,6 @@
 #include <string_view>
 #include <variant>
 #include <vector>
-
-#include "core/math.h"
-#include "strokes/contour_planes.h"
-#include "strokes/slabs.h"
-#include "surface/curvature.h"
-#include "volume/kernels.h"
-#include "volume/volume.h"
 
 namespace isoink {
 
@@ -53,9 +53,9 @@ struct TextureKey {
                                 Kernel TextureParams::*, std::string TextureParams::*>;
     const char* name;
     Member member;
-    double lo, hi;          // numbers: the allowed range
-    unsigned used_by;       // bit (1 << TextureType) for each type that reads it
-    const char* meaning;    // one line, for the docs
+    double lo, hi;                       // numbers: the allowed range
+    unsigned used_by;                    // bit (1 << TextureType) for each type that reads it
+    const char* meaning;                 // one line, for the docs
     const char* default_text = nullptr;  // when the default is not a value (e.g. colour)
 
     bool used_by_type(TextureType t) const { return (used_by >> int(t)) & 1u; }
@@ -90,10 +90,10 @@ public:
 
 struct TextureKind {
     TextureType type;
-    const char* name;       // scene value of "type"
-    const char* label;      // `compare`'s panel label
-    const char* built;      // how it is built, one line
-    const char* covered;    // what covers a point at a crossing, one line
+    const char* name;     // scene value of "type"
+    const char* label;    // `compare`'s panel label
+    const char* built;    // how it is built, one line
+    const char* covered;  // what covers a point at a crossing, one line
     TextureNeeds needs;
     // Exactly one of these for a texture that marks the surface (none for `none`).
     Slabs (*make_slabs)(const TextureInputs&, SlabStats*) = nullptr;
