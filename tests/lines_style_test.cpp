@@ -1,10 +1,10 @@
 // Style rules, known answers: which stroke a piece of line gets from the visible/hidden strokes
 // and the rules (each matching rule overrides the keys it sets, so the last one wins a key),
 // every `when` condition alone, and omission.
-#include <gtest/gtest.h>
-
 #include "lines/line_families.h"
 #include "lines/style.h"
+
+#include <gtest/gtest.h>
 
 namespace isoink {
 namespace {

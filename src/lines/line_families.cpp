@@ -1,8 +1,8 @@
 #include "lines/line_families.h"
 
-#include <sstream>
+#include "core/descriptor_table.h"
 
-#include "core/error.h"
+#include <sstream>
 
 namespace isoink {
 namespace {
@@ -16,32 +16,18 @@ double plane_g(const LinePoint& x, const LineFunction& f) {
 std::vector<LineFamily> make_families() {
     return {
         {LineType::contour, "contour", "contours", "n̂·v", true, true, false, false, true,
-         "the visible and hidden strokes of `style`; interior contours (s < 0) by rule",
-         contour_g},
-        {LineType::suggestive, "suggestive", "suggestive", "s = κ_r |w|² (radial curvature)",
-         true, true, true, true, true, "as contours", suggestive_g},
-        {LineType::plane, "plane", "planes", "x·normal − offset", false, false, false, false,
-         false, "as contours; `side` rules by the plane's side", plane_g},
+         "the visible and hidden strokes of `style`; interior contours (s < 0) by rule", contour_g},
+        {LineType::suggestive, "suggestive", "suggestive", "s = κ_r |w|² (radial curvature)", true,
+         true, true, true, true, "as contours", suggestive_g},
+        {LineType::plane, "plane", "planes", "x·normal − offset", false, false, false, false, false,
+         "as contours; `side` rules by the plane's side", plane_g},
     };
-}
-
-std::string cell(std::string_view text) {
-    std::string out;
-    for (char c : text) {
-        if (c == '|') out += '\\';
-        out += c;
-    }
-    return out;
 }
 
 }  // namespace
 
 const std::vector<LineFamily>& line_families() {
-    static const std::vector<LineFamily> families = [] {
-        std::vector<LineFamily> f = make_families();
-        for (std::size_t i = 0; i < f.size(); ++i) ISOINK_CHECK(std::size_t(f[i].type) == i);
-        return f;
-    }();
+    static const std::vector<LineFamily> families = checked_table(make_families);
     return families;
 }
 
@@ -50,17 +36,17 @@ const LineFamily& line_family(LineType t) { return line_families()[std::size_t(t
 const char* line_type_name(LineType t) { return line_family(t).name; }
 
 const LineFamily* find_line_family(std::string_view name) {
-    for (const LineFamily& f : line_families())
-        if (name == f.name) return &f;
-    return nullptr;
+    return find_by_name(line_families(), name);
 }
 
 std::string line_family_names() {
     std::string out;
     const auto& f = line_families();
     for (std::size_t i = 0; i < f.size(); ++i)
-        out += std::string(i == 0 ? "" : i + 1 == f.size() ? " or " : ", ") + "\"" + f[i].name +
-               "\"";
+        out += std::string(i == 0              ? ""
+                           : i + 1 == f.size() ? " or "
+                                               : ", ") +
+               "\"" + f[i].name + "\"";
     return out;
 }
 
@@ -76,9 +62,9 @@ std::string line_families_markdown() {
                                                       {f.derivative_test, "D_w s test"}};
         for (const auto& [on, name] : parts)
             if (on) needs += (needs.empty() ? "" : ", ") + std::string(name);
-        md << "| `" << f.name << "` | `lines." << f.enabled << "` | " << cell(f.g_text) << " | "
-           << (needs.empty() ? "position only" : needs) << " | " << (f.seedable ? "yes" : "no")
-           << " | " << cell(f.style) << " |\n";
+        md << "| `" << f.name << "` | `lines." << f.enabled << "` | " << markdown_cell(f.g_text)
+           << " | " << (needs.empty() ? "position only" : needs) << " | "
+           << (f.seedable ? "yes" : "no") << " | " << markdown_cell(f.style) << " |\n";
     }
     return md.str();
 }

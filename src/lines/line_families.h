@@ -4,12 +4,12 @@
 // (cell_lines), the searches, the scene parser and docs/scene.md read this table.
 #pragma once
 
+#include "core/math.h"
+#include "lines/line_types.h"
+
 #include <string>
 #include <string_view>
 #include <vector>
-
-#include "core/math.h"
-#include "lines/line_types.h"
 
 namespace isoink {
 

@@ -4,12 +4,12 @@
 // and their meaning are in docs/scene.md (`lines.style.rules`).
 #pragma once
 
+#include "core/math.h"
+#include "lines/line_types.h"
+
 #include <optional>
 #include <utility>
 #include <vector>
-
-#include "core/math.h"
-#include "lines/line_types.h"
 
 namespace isoink {
 

@@ -1,6 +1,6 @@
 #include "strokes/texture_table.h"
 
-#include "core/error.h"
+#include "core/descriptor_table.h"
 #include "strokes/hatch.h"
 #include "strokes/spots.h"
 
@@ -176,16 +176,6 @@ std::string range_of_key(const TextureKey& k) {
     }
 }
 
-// Table cells: a '|' inside would end the cell.
-std::string cell(std::string_view text) {
-    std::string out;
-    for (char c : text) {
-        if (c == '|') out += '\\';
-        out += c;
-    }
-    return out;
-}
-
 std::string used_by_text(const TextureKey& key) {
     std::string out;
     for (const TextureKind& k : texture_kinds())
@@ -228,21 +218,14 @@ std::string TextureKey::value_text(const TextureParams& p) const {
 }
 
 const std::vector<TextureKind>& texture_kinds() {
-    static const std::vector<TextureKind> kinds = [] {
-        std::vector<TextureKind> k = make_kinds();
-        // texture_kind() indexes by the enum.
-        for (std::size_t i = 0; i < k.size(); ++i) ISOINK_CHECK(std::size_t(k[i].type) == i);
-        return k;
-    }();
+    static const std::vector<TextureKind> kinds = checked_table(make_kinds);
     return kinds;
 }
 
 const TextureKind& texture_kind(TextureType t) { return texture_kinds()[std::size_t(t)]; }
 
 const TextureKind* find_texture_kind(std::string_view name) {
-    for (const TextureKind& k : texture_kinds())
-        if (name == k.name) return &k;
-    return nullptr;
+    return find_by_name(texture_kinds(), name);
 }
 
 std::string texture_type_names() {
@@ -263,8 +246,8 @@ std::string texture_keys_markdown() {
     md << "| key | type | range | used by | default | meaning |\n|---|---|---|---|---|---|\n";
     for (const TextureKey& k : texture_keys())
         md << "| `" << k.name << "` | " << kind_of_key(k) << " | " << range_of_key(k) << " | "
-           << used_by_text(k) << " | " << k.value_text(defaults) << " | " << cell(k.meaning)
-           << " |\n";
+           << used_by_text(k) << " | " << k.value_text(defaults) << " | "
+           << markdown_cell(k.meaning) << " |\n";
     return md.str();
 }
 
@@ -280,7 +263,7 @@ std::string texture_kinds_markdown() {
         for (const auto& [on, name] : parts)
             if (on) needs += (needs.empty() ? "" : ", ") + std::string(name);
         md << "| `" << k.name << "` | " << (needs.empty() ? "nothing" : needs) << " | "
-           << cell(k.built) << " | " << cell(k.covered) << " |\n";
+           << markdown_cell(k.built) << " | " << markdown_cell(k.covered) << " |\n";
     }
     return md.str();
 }
