@@ -5,7 +5,7 @@
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 cd "$root"
-mapfile -t files < <(git ls-files 'src/*.h' 'src/*.cpp' 'tests/*.h' 'tests/*.cpp' 'bench/*.h' 'bench/*.cpp' \
+mapfile -t files < <(git ls-files --cached --others --exclude-standard 'src/*.h' 'src/*.cpp' 'tests/*.h' 'tests/*.cpp' 'bench/*.h' 'bench/*.cpp' \
                                   'fuzz/*.h' 'fuzz/*.cpp' 2>/dev/null || find src tests bench fuzz -name '*.h' -o -name '*.cpp')
 if [ "${1:-}" != "--check" ]; then
     clang-format -i "${files[@]}"
