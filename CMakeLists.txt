@@ -94,6 +94,9 @@ add_library(isoink_core STATIC
     src/render/shading.cpp
     src/render/render.cpp
     src/core/atomic_file.cpp
+    src/metrics/image_error.cpp
+    src/metrics/curvature_error.cpp
+    src/metrics/line_agreement.cpp
     src/io/image_writer.cpp
     src/io/report.cpp
     src/io/montage.cpp

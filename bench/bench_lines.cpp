@@ -12,6 +12,7 @@
 #include "lines/cell_lines.h"
 #include "lines/seeded_search.h"
 #include "lines/visibility.h"
+#include "metrics/line_agreement.h"
 #include "volume/kernels.h"
 #include "volume/load_volume.h"
 
@@ -211,7 +212,7 @@ Row run_size(const Volume& v, double iso0, double iso1, int frames) {
                 prev_ms.push_back(
                     1e3 * seconds([&] { found = find_segments_seeded(v, blocks, iso, fn, o); }));
             }
-            recall_prev.push_back(compare_segments(found, reference).recall());
+            recall_prev.push_back(compare_lines(found, reference).recall());
             cells_prev = segment_cells(found);
         }
         // Previous-frame seeds, descents from the cells lines left, and n probes: the default.
@@ -230,7 +231,7 @@ Row run_size(const Volume& v, double iso0, double iso1, int frames) {
         }
         seeded_ms.push_back(t_search);
         row.probes = double(sc.probes);
-        const SearchAgreement a = compare_segments(found, reference);
+        const LineAgreement a = compare_lines(found, reference);
         recall.push_back(a.recall());
         precision.push_back(a.precision());
         cells_with = segment_cells(found);

@@ -16,6 +16,7 @@ add_executable(isoink_tests
     strokes_stiff_test.cpp
     strokes_hatch_test.cpp
     docs_tables_test.cpp
+    metrics_test.cpp
     dicom_rt_test.cpp
     lines_contours_test.cpp
     lines_search_test.cpp

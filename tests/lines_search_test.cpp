@@ -3,6 +3,7 @@
 // once probes or previous-frame cells reach every loop, and keeps most of them over an orbit.
 #include "lines/brute_force.h"
 #include "lines/seeded_search.h"
+#include "metrics/line_agreement.h"
 #include "volume/phantoms.h"
 
 #include <gtest/gtest.h>
@@ -144,8 +145,7 @@ TEST(SeededSearch, FindsWhatBruteForceFindsOnAStaticFrame) {
         const std::vector<std::uint64_t> cells = segment_cells(reference);
         SeedingOptions from_cells;
         from_cells.previous_cells = &cells;
-        SearchAgreement a =
-            compare_segments(find_segments_seeded(v, b, 0.0, fn, from_cells), reference);
+        LineAgreement a = compare_lines(find_segments_seeded(v, b, 0.0, fn, from_cells), reference);
         EXPECT_EQ(a.matched, a.reference) << line_type_name(type);
         EXPECT_EQ(a.found, a.reference) << line_type_name(type);
         // From probes alone: enough of them reach every loop; the visited cells stay a small
@@ -153,7 +153,7 @@ TEST(SeededSearch, FindsWhatBruteForceFindsOnAStaticFrame) {
         SeedingOptions probes;
         probes.probes = 400;
         LineCounters sc;
-        a = compare_segments(find_segments_seeded(v, b, 0.0, fn, probes, &sc), reference);
+        a = compare_lines(find_segments_seeded(v, b, 0.0, fn, probes, &sc), reference);
         EXPECT_EQ(a.recall(), 1.0)
             << line_type_name(type) << ": " << a.matched << " of " << a.reference;
         EXPECT_EQ(a.precision(), 1.0) << line_type_name(type);
@@ -180,7 +180,7 @@ TEST(SeededSearch, PreviousFrameSeedsFollowAnOrbitAndAnIsovalueSweep) {
             o.previous_cells = &cells;
             o.seed = std::uint64_t(f);
             found = find_segments_seeded(v, b, iso, fn, o);
-            const SearchAgreement a = compare_segments(found, reference);
+            const LineAgreement a = compare_lines(found, reference);
             EXPECT_EQ(a.precision(), 1.0);
             worst = std::min(worst, a.recall());
             total += a.recall();
@@ -214,7 +214,7 @@ TEST(SeededSearch, ShortStepsAndFlatFieldsEndProbesWithoutNaN) {
     for (const LineSegment& seg : found)
         for (const vec3& p : {seg.a, seg.b}) EXPECT_TRUE(std::isfinite(p.x + p.y + p.z));
     EXPECT_EQ(c.probes, 200u);
-    EXPECT_LE(compare_segments(found, find_segments_brute(v, b, 2.0, fn)).matched, found.size());
+    EXPECT_LE(compare_lines(found, find_segments_brute(v, b, 2.0, fn)).matched, found.size());
 }
 
 // Every open polyline must end within a cell of the volume's boundary (or, for suggestive
@@ -257,7 +257,7 @@ TEST(LinesStiff, BothFunctionsVanishingAtLatticeNodesStillCloseTheLoop) {
     SeedingOptions o;
     o.probes = 100;
     const std::vector<LineSegment> ref = find_segments_brute(v, b, 0.0, fn);
-    EXPECT_EQ(compare_segments(find_segments_seeded(v, b, 0.0, fn, o), ref).recall(), 1.0);
+    EXPECT_EQ(compare_lines(find_segments_seeded(v, b, 0.0, fn, o), ref).recall(), 1.0);
 }
 
 TEST(LinesStiff, ATangentCuttingPlaneAndSaddleCellsGiveFiniteLines) {
@@ -282,8 +282,8 @@ TEST(LinesStiff, ATangentCuttingPlaneAndSaddleCellsGiveFiniteLines) {
         expect_ends_on_boundary(lines, ml);
         SeedingOptions o;
         o.probes = 2000;
-        const SearchAgreement a = compare_segments(find_segments_seeded(ml, mb, 0.5, fn, o),
-                                                   find_segments_brute(ml, mb, 0.5, fn));
+        const LineAgreement a = compare_lines(find_segments_seeded(ml, mb, 0.5, fn, o),
+                                              find_segments_brute(ml, mb, 0.5, fn));
         EXPECT_EQ(a.precision(), 1.0) << line_type_name(t);
     }
 }

@@ -108,9 +108,7 @@ void render_animation(const Scene& scene, const RenderArgs& a, PipelineOptions o
             j["lines_seconds"] = stats.lines_seconds;
             if (stats.reference) {
                 j["reference_segments"] = stats.reference_segments;
-                j["recall"] = stats.reference_segments
-                                  ? double(stats.matched) / double(stats.reference_segments)
-                                  : 1.0;
+                j["recall"] = stats.agreement.recall();
                 j["reference_seconds"] = stats.reference_seconds;
             }
         }

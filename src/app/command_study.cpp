@@ -8,6 +8,9 @@
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "io/plot.h"
+#include "metrics/curvature_error.h"
+#include "metrics/image_error.h"
+#include "metrics/line_agreement.h"
 
 #include <algorithm>
 #include <cmath>
@@ -53,95 +56,20 @@ std::vector<std::string> assignments(const json& doc, const std::string& knob,
     return {knob + "=" + value};
 }
 
-double rmse(const Film& a, const Film& b, double* max_error) {
-    double se = 0, mx = 0;
-    for (std::size_t i = 0; i < a.rgba_data().size(); ++i)
-        for (int c = 0; c < 3; ++c) {
-            const double d = std::abs(double(a.rgba_data()[i][c]) - b.rgba_data()[i][c]);
-            se += d * d;
-            mx = std::max(mx, d);
-        }
-    if (max_error) *max_error = mx;
-    return std::sqrt(se / (3.0 * a.rgba_data().size()));
-}
-
-// Curvature at the stroke centres against the reference's (the centres do not depend on the
-// curvature kernel): mean relative error of k1 and k2 (relative to max(|k_ref|, 1e-3 / mm)) and
-// mean angle of e1 (degrees, sign-free), over centres valid and non-umbilic in both.
-struct CurvatureError {
-    bool present = false;
-    double k1 = 0, k2 = 0, e1_deg = 0;
-};
-CurvatureError curvature_error(const RenderProducts& ref, const RenderProducts& p) {
-    CurvatureError e;
-    std::size_t n = 0;
-    for (std::size_t s = 0; s < ref.curvature.size() && s < p.curvature.size(); ++s) {
-        const auto& a = ref.curvature[s];
-        const auto& b = p.curvature[s];
-        if (a.empty() || a.size() != b.size()) continue;
-        e.present = true;
-        for (std::size_t i = 0; i < a.size(); ++i) {
-            if (!a[i].valid || !b[i].valid || a[i].umbilic || b[i].umbilic) continue;
-            e.k1 += std::abs(b[i].k1 - a[i].k1) / std::max(std::abs(a[i].k1), 1e-3);
-            e.k2 += std::abs(b[i].k2 - a[i].k2) / std::max(std::abs(a[i].k2), 1e-3);
-            e.e1_deg += std::atan2(glm::length(glm::cross(a[i].e1, b[i].e1)),
-                                   std::abs(glm::dot(a[i].e1, b[i].e1))) *
-                        180.0 / 3.14159265358979;
-            ++n;
-        }
-    }
-    if (n) {
-        e.k1 /= double(n);
-        e.k2 /= double(n);
-        e.e1_deg /= double(n);
-    }
-    return e;
-}
-
-// Lines against the reference's, matched point by point (searches find the same vertices, so a
-// point matches when its coordinates agree to 1e-6 mm): recall, precision, and the share of
-// matched points whose visibility differs.
-struct LineError {
-    bool present = false;
-    double recall = 1, precision = 1, mislabelled = 0;
-};
-LineError line_error(const RenderProducts& ref, const RenderProducts& p, bool scene_has_lines) {
-    LineError e;
-    e.present = scene_has_lines;
-    if (!scene_has_lines) return e;
-    auto key = [](const vec3& v) {
-        return std::to_string(std::llround(v.x * 1e6)) + "," +
-               std::to_string(std::llround(v.y * 1e6)) + "," +
-               std::to_string(std::llround(v.z * 1e6));
-    };
-    std::map<std::string, bool> reference;
-    for (const Polyline& l : ref.lines)
-        for (std::size_t i = 0; i < l.points.size(); ++i)
-            reference[key(l.points[i])] = l.visible[i];
-    std::size_t found = 0, matched = 0, differ = 0;
-    std::map<std::string, bool> seen;
-    for (const Polyline& l : p.lines)
-        for (std::size_t i = 0; i < l.points.size(); ++i) {
-            const std::string k = key(l.points[i]);
-            if (!seen.emplace(k, true).second) continue;
-            ++found;
-            const auto it = reference.find(k);
-            if (it == reference.end()) continue;
-            ++matched;
-            differ += it->second != l.visible[i];
-        }
-    e.recall = reference.empty() ? 1.0 : double(matched) / double(reference.size());
-    e.precision = found ? double(matched) / double(found) : 1.0;
-    e.mislabelled = matched ? double(differ) / double(matched) : 0.0;
-    return e;
-}
-
 struct Row {
     std::string value;
-    double seconds, rmse, max_error;
+    double seconds;
+    ImageError image;
     CurvatureError curvature;
-    LineError lines;
+    LineAgreement lines;
 };
+
+Row measure(std::string value, double seconds, const RenderProducts& p,
+            const RenderProducts& reference) {
+    return Row{std::move(value), seconds, image_error(p.film, reference.film),
+               curvature_error(p.curvature, reference.curvature),
+               compare_lines(p.lines, reference.lines)};
+}
 
 void run_study(const StudyArgs& a) {
     const auto eq = a.knob.find('=');
@@ -209,23 +137,15 @@ void run_study(const StudyArgs& a) {
     for (const std::string& v : values) {
         std::vector<double> times;
         const RenderProducts p = timed(scene_for(assignments(base, name, v)), times);
-        Row row{v, times[times.size() / 2],       0,
-                0, curvature_error(reference, p), line_error(reference, p, has_lines)};
-        row.rmse = rmse(reference.film, p.film, &row.max_error);
+        const Row row = measure(v, times[times.size() / 2], p, reference);
         rows.push_back(row);
         std::fprintf(stderr, "study: %s=%s  %.3f s  rmse %.3g  max %.3g\n", name.c_str(), v.c_str(),
-                     row.seconds, row.rmse, row.max_error);
+                     row.seconds, row.image.rmse, row.image.max);
     }
-    {
-        Row self{"reference (" + ref_label + ")",
-                 ref_times[ref_times.size() / 2],
-                 0.0,
-                 0.0,
-                 curvature_error(reference, reference),
-                 line_error(reference, reference, has_lines)};
-        rows.push_back(self);
-    }
-    const bool curv = rows.front().curvature.present;
+    rows.push_back(measure("reference (" + ref_label + ")", ref_times[ref_times.size() / 2],
+                           reference, reference));
+    bool curv = false;
+    for (const auto& c : reference.curvature) curv |= !c.empty();
     std::filesystem::create_directories(a.output);
     std::ostringstream csv, md;
     csv.precision(6);
@@ -248,21 +168,22 @@ void run_study(const StudyArgs& a) {
        << (has_lines ? " recall | precision | mislabelled |" : "") << " Pareto |\n|---|---|---|---|"
        << (curv ? "---|---|---|" : "") << (has_lines ? "---|---|---|" : "") << "---|\n";
     std::vector<PlotPoint> points;
-    for (const Row& r : rows) points.push_back(PlotPoint{r.seconds, r.rmse, name + "=" + r.value});
+    for (const Row& r : rows)
+        points.push_back(PlotPoint{r.seconds, r.image.rmse, name + "=" + r.value});
     const std::vector<std::size_t> front = pareto_front(points);
     for (std::size_t i = 0; i < rows.size(); ++i) {
         const Row& r = rows[i];
-        csv << r.value << "," << r.seconds << "," << r.rmse << "," << r.max_error;
-        md << "| " << r.value << " | " << r.seconds << " | " << r.rmse << " | " << r.max_error
+        csv << r.value << "," << r.seconds << "," << r.image.rmse << "," << r.image.max;
+        md << "| " << r.value << " | " << r.seconds << " | " << r.image.rmse << " | " << r.image.max
            << " | ";
         if (curv) {
             csv << "," << r.curvature.k1 << "," << r.curvature.k2 << "," << r.curvature.e1_deg;
             md << r.curvature.k1 << " | " << r.curvature.k2 << " | " << r.curvature.e1_deg << " | ";
         }
         if (has_lines) {
-            csv << "," << r.lines.recall << "," << r.lines.precision << "," << r.lines.mislabelled;
-            md << r.lines.recall << " | " << r.lines.precision << " | " << r.lines.mislabelled
-               << " | ";
+            const LineAgreement& l = r.lines;
+            csv << "," << l.recall() << "," << l.precision() << "," << l.mislabelled_share();
+            md << l.recall() << " | " << l.precision() << " | " << l.mislabelled_share() << " | ";
         }
         csv << "\n";
         md << (std::find(front.begin(), front.end(), i) != front.end() ? "yes" : "") << " |\n";

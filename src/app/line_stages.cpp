@@ -5,6 +5,7 @@
 #include "lines/line_families.h"
 #include "lines/seeded_search.h"
 #include "lines/visibility.h"
+#include "metrics/line_agreement.h"
 
 #include <algorithm>
 #include <chrono>
@@ -67,8 +68,9 @@ std::vector<Polyline> run_line_stages(const Scene& scene, const std::vector<Surf
         int surface;
         LineFunction fn;
         std::vector<LineSegment> found;
+        bool seeded;
     };
-    std::vector<Run> seeded;
+    std::vector<Run> runs;
     LineSeeds next;
     for (int i : le.surfaces) {
         const SurfaceLayer& layer = layers[std::size_t(i)];
@@ -110,7 +112,7 @@ std::vector<Polyline> run_line_stages(const Scene& scene, const std::vector<Surf
                 p.surface = i;
                 lines.push_back(std::move(p));
             }
-            if (use_seeds && le.recall) seeded.push_back(Run{i, fn, std::move(segs)});
+            if (le.recall) runs.push_back(Run{i, fn, std::move(segs), use_seeds});
         }
     }
     fs.lines_seconds = seconds_since(t0);
@@ -134,28 +136,31 @@ std::vector<Polyline> run_line_stages(const Scene& scene, const std::vector<Surf
     } else {
         report.begin_stage("lines_reference");
         const auto r0 = std::chrono::steady_clock::now();
-        std::uint64_t reference = 0, matched = 0, found = 0;
-        for (const Run& run : seeded) {
+        LineAgreement agreement;
+        std::uint64_t reference_segments = 0;
+        for (const Run& run : runs) {
             const SurfaceLayer& layer = layers[std::size_t(run.surface)];
+            if (!run.seeded) {
+                // A brute-force search is its own reference.
+                agreement.add(compare_lines(run.found, run.found));
+                reference_segments += run.found.size();
+                continue;
+            }
             const std::vector<LineSegment> ref =
                 find_segments_brute(*layer.volume, *layer.blocks, layer.isovalue, run.fn);
-            const SearchAgreement a = compare_segments(run.found, ref);
-            reference += a.reference;
-            matched += a.matched;
-            found += a.found;
+            agreement.add(compare_lines(run.found, ref));
+            reference_segments += ref.size();
         }
-        // Brute-force searches agree with themselves.
-        const std::uint64_t self = total.segments - found;
         fs.reference = true;
-        fs.reference_segments = reference + self;
-        fs.matched = matched + self;
+        fs.reference_segments = reference_segments;
+        fs.agreement = agreement;
         fs.reference_seconds = seconds_since(r0);
         json& rs = report.end_stage();
-        rs["reference_segments"] = fs.reference_segments;
-        rs["matched"] = fs.matched;
-        rs["recall"] =
-            fs.reference_segments ? double(fs.matched) / double(fs.reference_segments) : 1.0;
-        rs["precision"] = total.segments ? double(fs.matched) / double(total.segments) : 1.0;
+        rs["reference_segments"] = reference_segments;
+        rs["reference_vertices"] = agreement.reference;
+        rs["matched_vertices"] = agreement.matched;
+        rs["recall"] = agreement.recall();
+        rs["precision"] = agreement.precision();
     }
     if (stats) *stats = fs;
 

@@ -6,6 +6,7 @@
 #include "app/scene.h"
 #include "io/report.h"
 #include "lines/line_types.h"
+#include "metrics/line_agreement.h"
 #include "render/render.h"
 
 #include <map>
@@ -21,7 +22,8 @@ struct LineSeeds {
 };
 
 struct LineFrameStats {
-    std::uint64_t segments = 0, reference_segments = 0, matched = 0;
+    std::uint64_t segments = 0, reference_segments = 0;
+    LineAgreement agreement;  // line vertices against brute force (metrics/line_agreement.h)
     double lines_seconds = 0.0, reference_seconds = 0.0;
     bool reference = false;  // the reference was run
 };

@@ -11,25 +11,6 @@
 namespace isoink {
 namespace {
 
-struct PairKey {
-    std::uint64_t a0, a1, b0, b1;
-    bool operator==(const PairKey& o) const {
-        return a0 == o.a0 && a1 == o.a1 && b0 == o.b0 && b1 == o.b1;
-    }
-};
-struct PairHash {
-    std::size_t operator()(const PairKey& k) const {
-        return std::size_t(hash64(hash64(hash64(k.a0 ^ (k.a1 << 1)) ^ k.b0) ^ (k.b1 << 3)));
-    }
-};
-// A segment's name, independent of which end was found first.
-PairKey segment_key(const LineSegment& s) {
-    const bool swap =
-        s.key_a[0] > s.key_b[0] || (s.key_a[0] == s.key_b[0] && s.key_a[1] > s.key_b[1]);
-    return swap ? PairKey{s.key_b[0], s.key_b[1], s.key_a[0], s.key_a[1]}
-                : PairKey{s.key_a[0], s.key_a[1], s.key_b[0], s.key_b[1]};
-}
-
 // The largest Newton step a probe takes, in cells: a near-zero gradient would throw it far
 // from anything its linearisation describes.
 constexpr double max_step_cells = 4.0;
@@ -190,22 +171,6 @@ std::vector<std::uint64_t> segment_cells(const std::vector<LineSegment>& segment
     std::sort(cells.begin(), cells.end());
     cells.erase(std::unique(cells.begin(), cells.end()), cells.end());
     return cells;
-}
-
-SearchAgreement compare_segments(const std::vector<LineSegment>& found,
-                                 const std::vector<LineSegment>& reference) {
-    std::unordered_set<PairKey, PairHash> ref;
-    ref.reserve(reference.size() * 2);
-    for (const LineSegment& s : reference) ref.insert(segment_key(s));
-    SearchAgreement a;
-    a.found = found.size();
-    a.reference = ref.size();
-    std::unordered_set<PairKey, PairHash> seen;
-    for (const LineSegment& s : found) {
-        const PairKey k = segment_key(s);
-        if (ref.count(k) && seen.insert(k).second) ++a.matched;
-    }
-    return a;
 }
 
 }  // namespace isoink

@@ -29,13 +29,4 @@ std::vector<LineSegment> find_segments_seeded(const Volume& volume, const Macroc
 // The distinct cells that hold segments, sorted: next frame's seeds.
 std::vector<std::uint64_t> segment_cells(const std::vector<LineSegment>& segments);
 
-// Recall and precision of `found` against `reference`, segments matched by their endpoint keys.
-struct SearchAgreement {
-    std::uint64_t found = 0, reference = 0, matched = 0;
-    double recall() const { return reference ? double(matched) / double(reference) : 1.0; }
-    double precision() const { return found ? double(matched) / double(found) : 1.0; }
-};
-SearchAgreement compare_segments(const std::vector<LineSegment>& found,
-                                 const std::vector<LineSegment>& reference);
-
 }  // namespace isoink
