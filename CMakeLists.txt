@@ -113,6 +113,7 @@ add_library(isoink_app STATIC
     src/app/scene.cpp
     src/app/scene_overrides.cpp
     src/app/scene_volumes.cpp
+    src/app/frame_plan.cpp
     src/app/build_textures.cpp
     src/app/line_stages.cpp
     src/app/render_pipeline.cpp

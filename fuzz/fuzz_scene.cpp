@@ -1,5 +1,6 @@
 // The scene parser: any JSON document either parses into a scene or is refused with an
 // InputError naming its path; a parsed scene's frames and camera resolve without trouble.
+#include "app/frame_plan.h"
 #include "app/scene.h"
 #include "core/error.h"
 #include "fuzz_input.h"
@@ -16,7 +17,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
             parse_scene_text(std::string(reinterpret_cast<const char*>(data), size), "fuzz.json");
         const Scene s = parse_scene(doc, "fuzz.json", "/base");
         const int frames = std::min(s.animation.frames, 4);
-        for (int f = 0; f < frames; ++f) (void)scene_at_frame(s, f);
+        // Plans with every volume known and no prescription: percent isovalues are refused.
+        std::map<std::string, VolumeFacts> facts;
+        for (const VolumeEntry& v : s.volumes) facts[v.name] = VolumeFacts{v.name, std::nullopt};
+        for (int f = 0; f < std::max(frames, 1); ++f) (void)plan_frame(s, facts, f);
         Box b{vec3(-10.0), vec3(10.0)};
         try {
             const CameraSpec spec =

@@ -23,6 +23,7 @@ add_executable(isoink_tests
     lines_style_test.cpp
     stability/stability_test.cpp
     app_scene_test.cpp
+    app_frame_plan_test.cpp
     app_cli_test.cpp
     atomic_output_test.cpp
     fuzz_inputs_test.cpp

@@ -223,14 +223,17 @@ TEST(Animation, FramesInterpolateTheOrbitAndTheIsovalues) {
                                        "surfaces": [{"isovalue": [-1, 2]}]})");
     const Scene s = parse_scene(doc, "scene.json", "/base");
     ASSERT_EQ(s.animation.frames, 4);
-    const Scene f2 = scene_at_frame(s, 2);
+    const std::map<std::string, VolumeFacts> facts = {{"s", VolumeFacts{"s", std::nullopt}}};
+    const FramePlan f2 = plan_frame(s, facts, 2);
     EXPECT_DOUBLE_EQ(f2.camera.azimuth_deg, 60.0);
     EXPECT_DOUBLE_EQ(*f2.camera.distance_mm, 120.0);
     EXPECT_DOUBLE_EQ(f2.surfaces[0].isovalue, 1.0);
     EXPECT_DOUBLE_EQ(f2.surfaces[1].isovalue, 4.0);  // not animated
     EXPECT_DOUBLE_EQ(f2.camera.elevation_deg, 5.0);
-    EXPECT_EQ(f2.output, "/base/out/f_002.png");
-    EXPECT_EQ(f2.animation.frames, 0);
+    EXPECT_EQ(frame_output(s.output, 2), "/base/out/f_002.png");
+    // The parsed scene is not modified: its own values stay.
+    EXPECT_DOUBLE_EQ(s.camera.azimuth_deg, 10.0);
+    EXPECT_DOUBLE_EQ(s.surfaces[0].isovalue, 0.0);
 }
 
 TEST(Animation, BadKeysNameTheirPath) {

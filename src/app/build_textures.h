@@ -1,21 +1,34 @@
-// The texture stages of a render, run only for the surfaces whose texture needs them:
-// marching_cubes (strokes, random strokes, spots), centres, curvature (strokes), bvh (strokes,
-// random strokes). Each is timed in the report; a stage no texture needs is listed as skipped.
+// The texture stages of a frame, as its plan says: marching_cubes and centres (textures with
+// centres), curvature (strokes, hatch), bvh (slab textures); the texture table says what each
+// texture needs. Products are kept by their stage keys, so a later frame or view whose keys did
+// not change takes them from the cache and the report lists the stage as reused.
 #pragma once
 
-#include "app/scene.h"
+#include "app/frame_plan.h"
 #include "io/report.h"
 #include "render/render.h"
+#include "strokes/texture.h"
 
+#include <cstdint>
+#include <map>
 #include <memory>
 #include <vector>
 
 namespace isoink {
 
-// One entry per surface (null where the texture is none or a texture needs no preprocessing
-// is still returned, e.g. contours). `layers` gives each surface's volume and macrocells.
-std::vector<std::unique_ptr<SurfaceTexture>> build_textures(const Scene& scene,
-                                                            const std::vector<SurfaceLayer>& layers,
-                                                            Report& report);
+// View-independent texture products by key (FramePlan's centres, curvature and texture keys).
+struct TextureCache {
+    std::map<std::uint64_t, std::shared_ptr<const std::vector<vec3>>> centres;
+    std::map<std::uint64_t, std::shared_ptr<const std::vector<Curvature>>> curvature;
+    std::map<std::uint64_t, std::shared_ptr<const SurfaceTexture>> textures;
+    // Drops every entry the plan does not name: an animation holds one frame's products.
+    void keep_only(const FramePlan& plan);
+};
+
+// One entry per planned surface (null where the texture marks nothing). layers[i] gives surface
+// i's volume and macrocells.
+std::vector<std::shared_ptr<const SurfaceTexture>> build_textures(
+    const FramePlan& plan, const std::vector<SurfaceLayer>& layers, TextureCache& cache,
+    Report& report);
 
 }  // namespace isoink

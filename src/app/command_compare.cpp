@@ -57,6 +57,11 @@ void run_compare(const CompareArgs& a) {
         }
     }
     if (names.empty()) throw UsageError("compare: --textures lists nothing");
+    // The volumes load once; panels share the texture products their keys share (strokes,
+    // random strokes and spots of one surface share its marching cubes and centres).
+    Report load_report;
+    const LoadedVolumes loaded = load_volumes(base, load_report);
+    TextureCache cache;
     std::vector<Film> films;
     json reports = json::array();
     for (const std::string& t : names) {
@@ -71,7 +76,8 @@ void run_compare(const CompareArgs& a) {
         Report report;
         PipelineOptions options;
         options.progress = isatty(STDERR_FILENO);
-        films.push_back(render_scene(scene, report, options));
+        const FramePlan plan = plan_frame(scene, loaded.facts);
+        films.push_back(std::move(render_frame(scene, loaded, plan, report, options, &cache).film));
         json r = report.to_json();
         r["texture"] = t;
         reports.push_back(r);
@@ -86,6 +92,7 @@ void run_compare(const CompareArgs& a) {
     write_montage(ptrs, labels, columns, a.output);
     if (!a.report.empty()) {
         Report r;
+        r.extra()["load"] = load_report.to_json()["stages"];
         r.extra()["renders"] = reports;
         r.write(a.report);
     }

@@ -84,8 +84,9 @@ void render_animation(const Scene& scene, const RenderArgs& a, PipelineOptions o
     const auto [first, last] = frame_range(a.frames, scene.animation.frames);
     const bool bar = options.progress;
     options.progress = false;
-    const LoadedVolumes loaded = load_volumes(scene_at_frame(scene, first), report);
+    const LoadedVolumes loaded = load_volumes(scene, report);
     LineSeeds seeds;
+    TextureCache cache;
     json frames = json::array();
     for (int f = first; f <= last; ++f) {
         if (bar) {
@@ -93,17 +94,19 @@ void render_animation(const Scene& scene, const RenderArgs& a, PipelineOptions o
                          first, last);
             std::fflush(stderr);
         }
-        const Scene frame = scene_at_frame(scene, f);
+        const FramePlan plan = plan_frame(scene, loaded.facts, f, options.lines_only);
+        const std::string output = frame_output(scene.output, f);
         Report fr;
         LineFrameStats stats;
         options.seeds = &seeds;
-        options.frame = std::uint64_t(f);
         options.line_stats = &stats;
-        const RenderProducts products = render_frame(frame, loaded, fr, options);
-        write_products(products, frame, frame.output, fr);
+        const RenderProducts products = render_frame(scene, loaded, plan, fr, options, &cache);
+        // Products no later frame can reuse are dropped (the cache holds one frame's).
+        cache.keep_only(plan);
+        write_products(products, scene, output, fr);
         if (f == first) report.settings() = fr.settings();
-        json j = {{"index", f}, {"output", frame.output}, {"stages", fr.to_json()["stages"]}};
-        if (frame.lines.enabled) {
+        json j = {{"index", f}, {"output", output}, {"stages", fr.to_json()["stages"]}};
+        if (!plan.line_surfaces.empty()) {
             j["segments"] = stats.segments;
             j["lines_seconds"] = stats.lines_seconds;
             if (stats.reference) {

@@ -18,28 +18,28 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 }
 
 // The line functions the scene asks for, for one surface (ε scaled by the volume's size).
-std::vector<LineFunction> line_functions(const Scene& scene, const SurfaceLayer& layer,
+std::vector<LineFunction> line_functions(const LinesEntry& lines, const SurfaceLayer& layer,
                                          const Camera& camera) {
     std::vector<LineFunction> out;
-    if (scene.lines.contours) {
+    if (lines.contours) {
         LineFunction f;
         f.camera = &camera;
-        f.radial = scene.lines.style.uses_interior();
+        f.radial = lines.style.uses_interior();
         out.push_back(f);
     }
-    if (scene.lines.suggestive) {
+    if (lines.suggestive) {
         LineFunction f;
         f.kind = LineType::suggestive;
         f.camera = &camera;
         const double diagonal = glm::length(layer.volume->grid().world_bounds().extent());
-        f.epsilon = scene.lines.suggestive_epsilon / (diagonal * diagonal);
+        f.epsilon = lines.suggestive_epsilon / (diagonal * diagonal);
         out.push_back(f);
     }
-    for (std::size_t k = 0; k < scene.lines.planes.size(); ++k) {
+    for (std::size_t k = 0; k < lines.planes.size(); ++k) {
         LineFunction f;
         f.kind = LineType::plane;
-        f.normal = scene.lines.planes[k].first;
-        f.offset_mm = scene.lines.planes[k].second;
+        f.normal = lines.planes[k].first;
+        f.offset_mm = lines.planes[k].second;
         f.plane = int(k);
         out.push_back(f);
     }
@@ -48,16 +48,16 @@ std::vector<LineFunction> line_functions(const Scene& scene, const SurfaceLayer&
 
 }  // namespace
 
-std::vector<Polyline> run_line_stages(const Scene& scene, const std::vector<SurfaceLayer>& layers,
-                                      const Camera& camera, Report& report, LineSeeds* seeds,
-                                      std::uint64_t frame, LineFrameStats* stats) {
+std::vector<Polyline> run_line_stages(const LinesEntry& le, const FramePlan& plan,
+                                      const std::vector<SurfaceLayer>& layers, const Camera& camera,
+                                      Report& report, LineSeeds* seeds, LineFrameStats* stats) {
     std::vector<Polyline> lines;
-    const LinesEntry& le = scene.lines;
-    if (!le.enabled || (!le.contours && !le.suggestive && le.planes.empty())) {
+    if (!plan.runs("lines")) {
         for (const char* s : {"lines", "lines_reference", "visibility"})
-            report.skip_stage(s, "the scene draws no lines");
+            report.skip_stage(s, plan.stage(s).reason);
         return lines;
     }
+    const std::uint64_t frame = std::uint64_t(plan.frame);
     LineFrameStats fs;
     report.begin_stage("lines");
     const auto t0 = std::chrono::steady_clock::now();
@@ -72,9 +72,9 @@ std::vector<Polyline> run_line_stages(const Scene& scene, const std::vector<Surf
     };
     std::vector<Run> runs;
     LineSeeds next;
-    for (int i : le.surfaces) {
+    for (int i : plan.line_surfaces) {
         const SurfaceLayer& layer = layers[std::size_t(i)];
-        const std::vector<LineFunction> functions = line_functions(scene, layer, camera);
+        const std::vector<LineFunction> functions = line_functions(le, layer, camera);
         for (std::size_t k = 0; k < functions.size(); ++k) {
             const LineFunction& fn = functions[k];
             const auto key = std::make_pair(i, int(k));
@@ -131,8 +131,8 @@ std::vector<Polyline> run_line_stages(const Scene& scene, const std::vector<Surf
     if (seeds) seeds->cells = std::move(next.cells);
 
     // The reference: brute force for every seeded search (a brute-force search is its own).
-    if (!le.recall) {
-        report.skip_stage("lines_reference", "the scene does not ask for recall");
+    if (!plan.runs("lines_reference")) {
+        report.skip_stage("lines_reference", plan.stage("lines_reference").reason);
     } else {
         report.begin_stage("lines_reference");
         const auto r0 = std::chrono::steady_clock::now();
@@ -164,8 +164,8 @@ std::vector<Polyline> run_line_stages(const Scene& scene, const std::vector<Surf
     }
     if (stats) *stats = fs;
 
-    if (!le.style.uses_visibility()) {
-        report.skip_stage("visibility", "hidden and visible lines are drawn alike");
+    if (!plan.runs("visibility")) {
+        report.skip_stage("visibility", plan.stage("visibility").reason);
         return lines;
     }
     report.begin_stage("visibility");

@@ -3,6 +3,7 @@
 // visibility stage; each skipped when the scene does not need it.
 #pragma once
 
+#include "app/frame_plan.h"
 #include "app/scene.h"
 #include "io/report.h"
 #include "lines/line_types.h"
@@ -28,10 +29,12 @@ struct LineFrameStats {
     bool reference = false;  // the reference was run
 };
 
-// `seeds` (may be null) carries the previous frame's cells in and this frame's out; `frame`
-// varies the probes' random sequence.
-std::vector<Polyline> run_line_stages(const Scene& scene, const std::vector<SurfaceLayer>& layers,
-                                      const Camera& camera, Report& report, LineSeeds* seeds,
-                                      std::uint64_t frame, LineFrameStats* stats = nullptr);
+// The lines, lines_reference and visibility stages as the plan says, for plan.line_surfaces.
+// `seeds` (may be null) carries the previous frame's cells in and this frame's out; the plan's
+// frame number varies the probes' random sequence.
+std::vector<Polyline> run_line_stages(const LinesEntry& lines, const FramePlan& plan,
+                                      const std::vector<SurfaceLayer>& layers, const Camera& camera,
+                                      Report& report, LineSeeds* seeds,
+                                      LineFrameStats* stats = nullptr);
 
 }  // namespace isoink

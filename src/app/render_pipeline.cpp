@@ -65,7 +65,7 @@ json texture_settings(const TextureEntry& t) {
 
 }  // namespace
 
-json scene_settings_json(const Scene& s) {
+json scene_settings_json(const Scene& s, const FramePlan& plan) {
     json j;
     j["image"] = {{"width", s.image.width}, {"height", s.image.height}};
     j["samples"] = s.render.samples;
@@ -78,12 +78,14 @@ json scene_settings_json(const Scene& s) {
     j["macrocell_cells"] = Macrocells::block_cells;
     j["memory_limit_bytes"] = memory_limit_bytes();
     json surfaces = json::array();
-    for (const SurfaceEntry& e : s.surfaces)
+    for (const PlannedSurface& p : plan.surfaces) {
+        const SurfaceEntry& e = s.surfaces[std::size_t(p.index)];
         surfaces.push_back({{"volume", e.volume},
-                            {"isovalue", e.isovalue},
+                            {"isovalue", p.isovalue},
                             {"opacity", e.opacity},
                             {"first_crossing_only", e.first_crossing_only},
                             {"texture", texture_settings(e.texture)}});
+    }
     j["surfaces"] = surfaces;
     return j;
 }
@@ -101,6 +103,7 @@ LoadedVolumes load_volumes(const Scene& scene, Report& report) {
     report.begin_stage("load");
     json loaded = json::array();
     out.volumes = load_scene_volumes(scene, &loaded);
+    out.facts = volume_facts(scene);
     report.end_stage()["volumes"] = loaded;
 
     report.begin_stage("macrocells");
@@ -111,25 +114,21 @@ LoadedVolumes load_volumes(const Scene& scene, Report& report) {
     return out;
 }
 
-RenderProducts render_products(const Scene& given, Report& report, const PipelineOptions& options) {
-    // render_frame resolves the isovalues; loading does not need them.
-    const LoadedVolumes loaded = load_volumes(given, report);
-    return render_frame(given, loaded, report, options);
+RenderProducts render_products(const Scene& scene, Report& report, const PipelineOptions& options) {
+    const LoadedVolumes loaded = load_volumes(scene, report);
+    const FramePlan plan = plan_frame(scene, loaded.facts, 0, options.lines_only);
+    return render_frame(scene, loaded, plan, report, options);
 }
 
-RenderProducts render_frame(const Scene& given, const LoadedVolumes& loaded, Report& report,
-                            const PipelineOptions& options) {
-    Scene scene = given;
-    resolve_isovalues(scene);
-    report.settings() = scene_settings_json(scene);
-    const auto& volumes = loaded.volumes;
-    const auto& blocks = loaded.blocks;
+RenderProducts render_frame(const Scene& scene, const LoadedVolumes& loaded, const FramePlan& plan,
+                            Report& report, const PipelineOptions& options, TextureCache* cache) {
+    report.settings() = scene_settings_json(scene, plan);
     std::vector<SurfaceLayer> layers;
     Box bounds{vec3(1e300), vec3(-1e300)};
-    for (const SurfaceEntry& s : scene.surfaces) {
+    for (const PlannedSurface& s : plan.surfaces) {
         SurfaceLayer l;
-        l.volume = &volumes.at(s.volume);
-        l.blocks = &blocks.at(s.volume);
+        l.volume = &loaded.volumes.at(s.volume);
+        l.blocks = &loaded.blocks.at(s.volume);
         l.isovalue = s.isovalue;
         l.color = s.color;
         l.opacity = s.opacity;
@@ -148,18 +147,13 @@ RenderProducts render_frame(const Scene& given, const LoadedVolumes& loaded, Rep
                      "image shows only the background\n");
         bounds = layers.front().volume->grid().world_bounds();
     }
-    // A vector output draws no surfaces, so their textures are not built.
-    std::vector<std::unique_ptr<SurfaceTexture>> textures;
-    if (options.lines_only) {
-        for (const char* stage : {"marching_cubes", "centres", "curvature", "bvh"})
-            report.skip_stage(stage, "the output holds lines only");
-    } else {
-        textures = build_textures(scene, layers, report);
-        for (std::size_t i = 0; i < layers.size(); ++i) layers[i].texture = textures[i].get();
-    }
+    TextureCache local;
+    const std::vector<std::shared_ptr<const SurfaceTexture>> textures =
+        build_textures(plan, layers, cache ? *cache : local, report);
+    for (std::size_t i = 0; i < layers.size(); ++i) layers[i].texture = textures[i].get();
 
     const double aspect = double(scene.image.width) / scene.image.height;
-    const Camera camera(resolve_camera(scene.camera, bounds, aspect), scene.image.width,
+    const Camera camera(resolve_camera(plan.camera, bounds, aspect), scene.image.width,
                         scene.image.height);
     report.settings()["camera"] = {
         {"projection",
@@ -168,15 +162,21 @@ RenderProducts render_frame(const Scene& given, const LoadedVolumes& loaded, Rep
         {"target", {camera.spec().target.x, camera.spec().target.y, camera.spec().target.z}},
         {"fov_deg", camera.spec().fov_deg}};
 
-    std::vector<Polyline> lines = run_line_stages(scene, layers, camera, report, options.seeds,
-                                                  options.frame, options.line_stats);
+    std::vector<Polyline> lines = run_line_stages(scene.lines, plan, layers, camera, report,
+                                                  options.seeds, options.line_stats);
 
-    if (options.lines_only) {
-        report.skip_stage("raycast", "the output holds lines only");
-        report.skip_stage("composite", "the output holds lines only");
-        return RenderProducts{Film(1, 1), std::move(lines), camera, {}};
+    RenderProducts products{Film(1, 1), {}, camera, {}};
+    for (const auto& t : textures)
+        products.curvature.push_back(t && t->curvature ? *t->curvature : std::vector<Curvature>{});
+    const PlannedStage& raycast = plan.stage("raycast");
+    if (!raycast.runs) {
+        report.skip_stage("raycast", raycast.reason);
+        report.skip_stage("composite", plan.stage("composite").reason);
+        products.lines = std::move(lines);
+        return products;
     }
-    Film film(scene.image.width, scene.image.height);
+    products.film = Film(scene.image.width, scene.image.height);
+    Film& film = products.film;
     RenderSettings settings = scene.render;
     settings.serial = options.serial;
     report.begin_stage("raycast");
@@ -198,21 +198,20 @@ RenderProducts render_frame(const Scene& given, const LoadedVolumes& loaded, Rep
     st["texture_covered"] = c.texture_covered;
     st["rays_per_second"] =
         st["seconds"].get<double>() > 0 ? double(c.rays) / st["seconds"].get<double>() : 0.0;
-    if (scene.lines.enabled) {
+    const PlannedStage& composite = plan.stage("composite");
+    if (composite.runs) {
         report.begin_stage("composite");
         draw_lines_on_film(lines, scene.lines.style, camera, film);
         report.end_stage();
     } else {
-        report.skip_stage("composite", "the scene draws no lines");
+        report.skip_stage("composite", composite.reason);
     }
     if (c.zero_gradient_normals)
-        std::fprintf(
-            stderr,
-            "isoink: warning: %llu crossings had a zero gradient; their normals face the viewer\n",
-            static_cast<unsigned long long>(c.zero_gradient_normals));
-    RenderProducts products{std::move(film), std::move(lines), camera, {}};
-    for (const auto& t : textures)
-        products.curvature.push_back(t && t->curvature ? *t->curvature : std::vector<Curvature>{});
+        std::fprintf(stderr,
+                     "isoink: warning: %llu crossings had a zero gradient; their normals face the "
+                     "viewer\n",
+                     static_cast<unsigned long long>(c.zero_gradient_normals));
+    products.lines = std::move(lines);
     return products;
 }
 

@@ -1,8 +1,10 @@
-// A scene turned into an image: plan the stages it needs, load its volumes, build what the
-// raycaster walks, render. Each stage is timed in the report; stages the scene does not need
-// are listed as skipped.
+// A scene turned into an image: load its volumes once, plan each frame (app/frame_plan.h: which
+// stages run, with what), build what the raycaster walks, render. Each stage is timed in the
+// report; stages the plan leaves out are listed as skipped, with the reason.
 #pragma once
 
+#include "app/build_textures.h"
+#include "app/frame_plan.h"
 #include "app/line_stages.h"
 #include "app/scene.h"
 #include "io/report.h"
@@ -20,36 +22,40 @@ struct PipelineOptions {
     bool serial = false;
     bool lines_only = false;               // extract lines but raycast nothing (vector outputs)
     LineSeeds* seeds = nullptr;            // an animation's line seeds, carried frame to frame
-    std::uint64_t frame = 0;               // the frame number (varies the line probes)
     LineFrameStats* line_stats = nullptr;  // receives the frame's line counts and recall
 };
 
-// A scene's volumes and their macrocells, loaded once for all of an animation's frames.
+// A scene's volumes, their macrocells and what loading resolved (identities, prescriptions),
+// loaded once for all of an animation's frames or a comparison's panels.
 struct LoadedVolumes {
     std::map<std::string, Volume> volumes;
     std::map<std::string, Macrocells> blocks;
+    std::map<std::string, VolumeFacts> facts;
 };
 
 struct RenderProducts {
-    Film film;                    // 1×1 when lines_only
+    Film film;                    // 1×1 when the plan raycasts nothing (lines only)
     std::vector<Polyline> lines;  // with visibility, when the scene draws lines
     Camera camera;
-    std::vector<std::vector<Curvature>>
-        curvature;  // per surface: at its stroke centres (strokes only)
+    // Per surface: the curvature at its texture's centres (textures that measure it), else empty.
+    std::vector<std::vector<Curvature>> curvature;
 };
 
-// Throws InputError for missing files, bad volumes or sizes over the memory limit.
+// A still: load, plan frame 0, render. Throws InputError for missing files, bad volumes or
+// sizes over the memory limit.
 RenderProducts render_products(const Scene& scene, Report& report,
                                const PipelineOptions& options = {});
 // The stages load and macrocells (checks the image size against the memory limit first).
 LoadedVolumes load_volumes(const Scene& scene, Report& report);
-// One frame from loaded volumes (the scene's isovalues resolved here).
-RenderProducts render_frame(const Scene& scene, const LoadedVolumes& loaded, Report& report,
-                            const PipelineOptions& options = {});
+// One planned frame from loaded volumes. `cache` (may be null) keeps the view-independent
+// texture products by key, for later frames and views.
+RenderProducts render_frame(const Scene& scene, const LoadedVolumes& loaded, const FramePlan& plan,
+                            Report& report, const PipelineOptions& options = {},
+                            TextureCache* cache = nullptr);
 // The image alone (lines, if any, drawn over it).
 Film render_scene(const Scene& scene, Report& report, const PipelineOptions& options = {});
 
-// The error-relevant settings of a scene as the report states them.
-json scene_settings_json(const Scene& scene);
+// The error-relevant settings of a scene, with the frame's resolved isovalues.
+json scene_settings_json(const Scene& scene, const FramePlan& plan);
 
 }  // namespace isoink

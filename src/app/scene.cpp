@@ -505,27 +505,6 @@ std::string frame_output(const std::string& pattern, int frame) {
     return out;
 }
 
-Scene scene_at_frame(const Scene& scene, int frame) {
-    Scene s = scene;
-    const AnimationEntry& a = scene.animation;
-    if (a.frames <= 0) return s;
-    const double t = a.frames > 1 ? double(frame) / double(a.frames - 1) : 0.0;
-    auto at = [t](const Range& r) { return r->first + t * (r->second - r->first); };
-    if (a.azimuth_deg) s.camera.azimuth_deg = at(a.azimuth_deg);
-    if (a.elevation_deg) s.camera.elevation_deg = at(a.elevation_deg);
-    if (a.distance_mm) s.camera.distance_mm = at(a.distance_mm);
-    for (std::size_t i = 0; i < a.isovalue.size() && i < s.surfaces.size(); ++i) {
-        if (a.isovalue[i]) {
-            s.surfaces[i].isovalue = at(a.isovalue[i]);
-            s.surfaces[i].isovalue_percent.reset();
-        }
-        if (a.isovalue_percent[i]) s.surfaces[i].isovalue_percent = at(a.isovalue_percent[i]);
-    }
-    s.animation.frames = 0;
-    if (!s.output.empty()) s.output = frame_output(scene.output, frame);
-    return s;
-}
-
 CameraSpec resolve_camera(const CameraEntry& c, const Box& bounds, double aspect) {
     CameraSpec spec;
     spec.projection = c.projection;

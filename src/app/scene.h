@@ -110,8 +110,6 @@ struct Scene {
     std::string output;  // resolved path; may be empty (an animation's holds a %d pattern)
 };
 
-// The still scene of frame f (0 ≤ f < frames): camera and isovalues interpolated linearly.
-Scene scene_at_frame(const Scene& scene, int frame);
 // An animation's output name for frame f: the printf pattern (%d, %04d, …) filled in.
 std::string frame_output(const std::string& pattern, int frame);
 

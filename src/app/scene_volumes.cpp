@@ -1,8 +1,11 @@
 #include "app/scene_volumes.h"
 
+#include "app/frame_plan.h"
 #include "core/error.h"
+#include "core/stage_key.h"
 #include "volume/dicom_rt.h"
 
+#include <filesystem>
 #include <set>
 
 namespace isoink {
@@ -30,6 +33,17 @@ Volume load_one(const VolumeEntry& e, const std::map<std::string, Volume>& loade
         }
     }
     throw InputError("unknown volume source");
+}
+
+// A file's (or folder's) path, size and modification time: a changed file is another volume.
+std::string file_identity(const std::string& path) {
+    namespace fs = std::filesystem;
+    std::error_code ec;
+    const bool folder = fs::is_directory(path, ec);
+    const std::uintmax_t size = folder ? 0 : fs::file_size(path, ec);
+    const auto mtime = fs::last_write_time(path, ec);
+    return path + " size=" + std::to_string(ec ? 0 : size) +
+           " mtime=" + std::to_string(ec ? 0 : mtime.time_since_epoch().count());
 }
 
 }  // namespace
@@ -63,20 +77,48 @@ std::map<std::string, Volume> load_scene_volumes(const Scene& scene, nlohmann::j
     return out;
 }
 
-void resolve_isovalues(Scene& scene) {
-    for (std::size_t i = 0; i < scene.surfaces.size(); ++i) {
-        SurfaceEntry& s = scene.surfaces[i];
-        if (!s.isovalue_percent) continue;
-        const VolumeEntry& v = entry(scene, s.volume);
-        std::optional<double> rx = v.prescription_gy;
-        if (!rx && !v.plan.empty()) rx = read_prescription_gy(v.plan);
-        if (!rx)
-            throw InputError(scene.path + ": surfaces[" + std::to_string(i) +
-                             "].isovalue_percent: volume '" + v.name +
-                             "' states no prescription; give \"prescription_gy\" or an RT \"plan\" "
-                             "that has one");
-        s.isovalue = *s.isovalue_percent / 100.0 * *rx;
+namespace {
+
+std::string volume_identity(const Scene& scene, const VolumeEntry& e) {
+    StageKey options;
+    options.add(e.load.nan.replace).add(e.load.nan.replacement);
+    if (e.load.raw) {
+        const RawLayout& r = *e.load.raw;
+        options.add(std::uint64_t(r.type)).add(r.big_endian).add(std::uint64_t(r.header_bytes));
+        for (int a = 0; a < 3; ++a)
+            options.add(std::uint64_t(r.dims[a])).add(r.spacing[a]).add(r.origin[a]);
     }
+    switch (e.source) {
+        case VolumeSource::phantom: {
+            std::string id = "phantom " + e.phantom;
+            for (const auto& [k, v] : e.phantom_params) id += " " + k + "=" + std::to_string(v);
+            return id;
+        }
+        case VolumeSource::dicom_structure:
+            return "structure " + file_identity(e.file) + " roi=" + e.roi +
+                   " supersample=" + std::to_string(e.supersample) + " on " +
+                   volume_identity(scene, entry(scene, e.grid));
+        default:
+            return file_identity(e.file) + " options=" + std::to_string(options.value());
+    }
+}
+
+}  // namespace
+
+std::map<std::string, VolumeFacts> volume_facts(const Scene& scene) {
+    std::map<std::string, VolumeFacts> out;
+    for (const SurfaceEntry& s : scene.surfaces) {
+        if (out.count(s.volume)) continue;
+        const VolumeEntry& v = entry(scene, s.volume);
+        VolumeFacts f;
+        f.identity = volume_identity(scene, v);
+        f.prescription_gy = v.prescription_gy;
+        // The RT Plan is read once, and only when an isovalue is given in percent.
+        if (!f.prescription_gy && !v.plan.empty() && uses_percent(scene, v.name))
+            f.prescription_gy = read_prescription_gy(v.plan);
+        out.emplace(s.volume, std::move(f));
+    }
+    return out;
 }
 
 }  // namespace isoink

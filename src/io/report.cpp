@@ -25,6 +25,14 @@ void Report::skip_stage(const std::string& name, const std::string& reason) {
     stages_.push_back({{"name", name}, {"seconds", 0.0}, {"skipped", true}, {"reason", reason}});
 }
 
+void Report::reuse_stage(const std::string& name, const std::string& reason) {
+    stages_.push_back({{"name", name},
+                       {"seconds", 0.0},
+                       {"skipped", false},
+                       {"reused", true},
+                       {"reason", reason}});
+}
+
 double Report::stage_seconds(const std::string& name) const {
     for (const auto& s : stages_)
         if (s["name"] == name) return s["seconds"].get<double>();

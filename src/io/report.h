@@ -16,6 +16,8 @@ public:
     void begin_stage(const std::string& name);
     nlohmann::json& end_stage();
     void skip_stage(const std::string& name, const std::string& reason);
+    // A stage whose products were all taken from an earlier frame or view (key unchanged).
+    void reuse_stage(const std::string& name, const std::string& reason);
 
     nlohmann::json& settings() { return settings_; }
     nlohmann::json& extra() { return extra_; }

@@ -46,8 +46,9 @@ Outcome run_case(Volume v, const Scene& scene) {
     LoadedVolumes loaded;
     loaded.volumes.emplace("v", std::move(v));
     loaded.blocks.emplace("v", Macrocells(loaded.volumes.at("v")));
+    loaded.facts["v"] = VolumeFacts{"stability case", std::nullopt};
     Report report;
-    RenderProducts p = render_frame(scene, loaded, report);
+    RenderProducts p = render_frame(scene, loaded, plan_frame(scene, loaded.facts), report);
     return Outcome{std::move(p.film), std::move(p.lines), report.to_json()};
 }
 
