@@ -98,6 +98,7 @@ add_library(isoink_core STATIC
     src/metrics/curvature_error.cpp
     src/metrics/line_agreement.cpp
     src/io/image_writer.cpp
+    src/io/image_reader.cpp
     src/io/report.cpp
     src/io/montage.cpp
     src/io/line_drawing.cpp

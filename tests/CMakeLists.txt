@@ -17,6 +17,7 @@ add_executable(isoink_tests
     strokes_hatch_test.cpp
     docs_tables_test.cpp
     metrics_test.cpp
+    reference_images_test.cpp
     dicom_rt_test.cpp
     lines_contours_test.cpp
     lines_search_test.cpp
@@ -33,6 +34,7 @@ target_link_libraries(isoink_tests PRIVATE isoink_app GTest::gtest GTest::gtest_
 target_include_directories(isoink_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(isoink_tests PRIVATE
     ISOINK_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    ISOINK_BUILD_DIR="${PROJECT_BINARY_DIR}"
     ISOINK_BINARY="$<TARGET_FILE:isoink>")
 add_dependencies(isoink_tests isoink)
 gtest_discover_tests(isoink_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)

@@ -88,6 +88,28 @@ Volume sphere(int n, double radius, double scale = 1.0, SampleType type = Sample
                  [=](const vec3& p) { return scale * (radius - glm::length(p)); });
 }
 
+// Contours close into loops or end on the volume's boundary (suggestive contours may also end
+// where their derivative test stops them).
+void expect_contours_closed_or_on_boundary(const Outcome& o, const Box& bounds) {
+    for (const Polyline& l : o.lines) {
+        if (l.type != LineType::contour || l.closed) continue;
+        for (const vec3& p : {l.points.front(), l.points.back()}) {
+            const vec3 d = glm::min(glm::abs(p - bounds.lo), glm::abs(bounds.hi - p));
+            EXPECT_LT(std::min({d.x, d.y, d.z}), 1e-6)
+                << "an open contour ends inside the volume at " << p.x << ", " << p.y << ", "
+                << p.z;
+        }
+    }
+}
+
+// Pixels where a ray met a surface.
+int hit_pixels(const Film& f) {
+    int n = 0;
+    for (int y = 0; y < f.height(); ++y)
+        for (int x = 0; x < f.width(); ++x) n += f.surface_id(x, y) >= 0;
+    return n;
+}
+
 double rmse(const Film& a, const Film& b) {
     double s = 0;
     for (int y = 0; y < a.height(); ++y)
@@ -142,31 +164,41 @@ TEST(Stability, UmbilicSphereStrokesEveryCentre) {
 }
 
 TEST(Stability, OneVoxelTubeStaysFiniteAndVisible) {
-    const Outcome o = run_case(
-        field(ivec3(20), vec3(1.0), SampleType::float32,
-              [](const vec3& p) { return std::abs(p.x) < 0.6 && std::abs(p.y) < 0.6 ? 1.0 : 0.0; }),
-        case_scene(0.5, 1.0));
+    Volume tube = field(ivec3(20), vec3(1.0), SampleType::float32, [](const vec3& p) {
+        return std::abs(p.x) < 0.6 && std::abs(p.y) < 0.6 ? 1.0 : 0.0;
+    });
+    const Box bounds = tube.grid().world_bounds();
+    const Outcome o = run_case(std::move(tube), case_scene(0.5, 1.0));
     expect_finite(o);
+    expect_contours_closed_or_on_boundary(o, bounds);
     EXPECT_GT(counter(o, "raycast", "hits"), 0);
     EXPECT_GT(counter(o, "lines", "segments"), 0);
 }
 
 TEST(Stability, HighFrequencyMarschnerLobbStaysFinite) {
-    const Outcome o =
-        run_case(make_phantom("marschner_lobb", {{"size", 24}, {"f_m", 12}}), case_scene(0.5));
+    Volume ml = make_phantom("marschner_lobb", {{"size", 24}, {"f_m", 12}});
+    const Box bounds = ml.grid().world_bounds();
+    const Outcome o = run_case(std::move(ml), case_scene(0.5));
     expect_finite(o);
+    expect_contours_closed_or_on_boundary(o, bounds);
+    EXPECT_GT(counter(o, "lines", "segments"), 0);
     EXPECT_GT(counter(o, "raycast", "hits"), 0);
 }
 
-TEST(Stability, Uint8TerracesStayFinite) {
-    // A sphere quantised to 8 bits in steps of 16: flat terraces with cliffs between.
-    const Outcome o = run_case(
-        field(
-            ivec3(24), vec3(1.0), SampleType::uint8,
-            [](const vec3& p) { return 16.0 * std::floor(std::max(0.0, 10.0 - glm::length(p))); }),
-        case_scene(40.0));
+TEST(Stability, Uint8TerracesStayFiniteAndMatchTheirFloatCopy) {
+    // A sphere quantised to 8 bits in steps of 16: flat terraces with cliffs between. Samples
+    // are converted exactly, so the same values stored as float32 give the same bits.
+    auto terraces = [](const vec3& p) {
+        return 16.0 * std::floor(std::max(0.0, 10.0 - glm::length(p)));
+    };
+    const Outcome o =
+        run_case(field(ivec3(24), vec3(1.0), SampleType::uint8, terraces), case_scene(40.0));
     expect_finite(o);
     EXPECT_GT(counter(o, "raycast", "hits"), 0);
+    const Outcome f =
+        run_case(field(ivec3(24), vec3(1.0), SampleType::float32, terraces), case_scene(40.0));
+    EXPECT_TRUE(o.film.rgba_data() == f.film.rgba_data());
+    EXPECT_EQ(counter(o, "lines", "segments"), counter(f, "lines", "segments"));
 }
 
 TEST(Stability, HugeAndTinyMagnitudesGiveTheSameImage) {
@@ -208,7 +240,14 @@ TEST(Stability, RaysAlongAxesFacesAndEdges) {
                         R"(, "target": [0, 0, 0], "up": [0.0, 1.0, 1.0], "height_mm": 20})");
         const Outcome o = run_case(sphere(16, 5.0), parse_scene(doc, "stability", ""));
         expect_finite(o);
-        EXPECT_GT(counter(o, "raycast", "hits"), 0) << eye;
+        // The silhouette is the circle of radius 5 mm = 10 px (0.5 mm pixels) about the centre:
+        // pixels whose centre is a pixel inside it are hit, a pixel outside it are not.
+        for (int y = 0; y < o.film.height(); ++y)
+            for (int x = 0; x < o.film.width(); ++x) {
+                const double r = std::hypot(x + 0.5 - 24.0, y + 0.5 - 20.0);
+                if (r < 9.0) EXPECT_GE(o.film.surface_id(x, y), 0) << eye << " " << x << "," << y;
+                if (r > 11.0) EXPECT_LT(o.film.surface_id(x, y), 0) << eye << " " << x << "," << y;
+            }
     }
 }
 
@@ -232,13 +271,28 @@ TEST(Stability, GrazingRaysAlongAFlatSurface) {
         field(ivec3(16), vec3(1.0), SampleType::float32, [](const vec3& p) { return 0.3 - p.z; }),
         parse_scene(doc, "stability", ""));
     expect_finite(o);
+    // Edge-on, the plane covers at most the two rows about the horizon (y = 19.5 of 40).
+    for (int y = 0; y < o.film.height(); ++y)
+        for (int x = 0; x < o.film.width(); ++x)
+            if (o.film.surface_id(x, y) >= 0) EXPECT_TRUE(y == 19 || y == 20) << x << "," << y;
 }
 
 TEST(Stability, StronglyAnisotropicSpacing) {
+    // The same sphere (radius 20 mm) on anisotropic grids covers the same pixels as on a fine
+    // isotropic one, to 2 %, seen by one fixed camera.
+    json doc = case_doc(0.0);
+    doc["camera"]["orbit"]["distance_mm"] = 150.0;
+    doc["camera"]["orbit"]["center"] = {0, 0, 0};
+    const Scene scene = parse_scene(doc, "stability", "");
+    const Outcome iso = run_case(sphere(48, 20.0, 1.0), scene);
     for (const vec3 spacing : {vec3(2.5, 2.5, 3.0), vec3(0.5, 0.5, 5.0)}) {
-        const Outcome o =
-            run_case(sphere(24, 20.0, 1.0, SampleType::float32, spacing), case_scene(0.0));
+        const ivec3 dims = ivec3(glm::ceil(vec3(48.0) / spacing)) | 1;
+        const Outcome o = run_case(field(dims, spacing, SampleType::float32,
+                                         [](const vec3& p) { return 20.0 - glm::length(p); }),
+                                   scene);
         expect_finite(o);
+        EXPECT_NEAR(hit_pixels(o.film), hit_pixels(iso.film), 0.02 * hit_pixels(iso.film))
+            << spacing.x << " × " << spacing.y << " × " << spacing.z;
         EXPECT_GT(counter(o, "raycast", "hits"), 0);
         EXPECT_GT(counter(o, "lines", "segments"), 0);
     }
