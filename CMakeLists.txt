@@ -79,6 +79,7 @@ add_library(isoink_core STATIC
     src/strokes/centres.cpp
     src/strokes/slabs.cpp
     src/strokes/slab_bvh.cpp
+    src/strokes/embree_device.cpp
     src/strokes/contour_planes.cpp
     src/strokes/spots.cpp
     src/strokes/hatch.cpp

@@ -6,6 +6,7 @@ add_executable(isoink_tests
     core_camera_test.cpp
     volume_readers_test.cpp
     volume_phantoms_test.cpp
+    volume_voxel_view_test.cpp
     surface_roots_test.cpp
     surface_crossings_test.cpp
     render_test.cpp

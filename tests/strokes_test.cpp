@@ -1,6 +1,7 @@
 // Stroke centres are maximal and d_min apart; the slab BVH agrees with a brute-force point-in-box
 // test; strokes on a torus follow its tube and stay short where the surface is flat.
 #include "strokes/centres.h"
+#include "strokes/embree_device.h"
 #include "strokes/slab_bvh.h"
 #include "strokes/slabs.h"
 #include "surface/curvature.h"
@@ -8,6 +9,7 @@
 #include "volume/kernels.h"
 #include "volume/phantoms.h"
 
+#include <embree3/rtcore.h>
 #include <gtest/gtest.h>
 
 #include <random>
@@ -110,6 +112,28 @@ TEST(Strokes, FollowTheTorusTubeAndStayShortWhereFlat) {
     }
     const Slabs ps = curvature_slabs(pc, pcurv, StrokeStyle{});
     for (std::size_t i = 0; i < ps.size(); ++i) EXPECT_LT(ps.half[i].x, 1e-6);
+}
+
+}  // namespace
+}  // namespace isoink
+
+namespace isoink {
+namespace {
+
+TEST(EmbreeDevice, ErrorsBecomeExceptionsWithEmbreesMessageOnce) {
+    RTCDevice device = embree_device();
+    ASSERT_EQ(embree_device(), device);  // one device per process
+    EXPECT_NO_THROW(check_embree("nothing"));
+    EXPECT_EQ(rtcNewGeometry(device, RTCGeometryType(999)), nullptr);
+    try {
+        check_embree("a bad geometry type");
+        ADD_FAILURE() << "no exception";
+    } catch (const std::runtime_error& e) {
+        const std::string what = e.what();
+        EXPECT_NE(what.find("a bad geometry type failed"), std::string::npos) << what;
+        EXPECT_NE(what.find("invalid geometry type"), std::string::npos) << what;  // Embree's
+    }
+    EXPECT_NO_THROW(check_embree("the next call"));
 }
 
 }  // namespace

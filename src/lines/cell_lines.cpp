@@ -105,7 +105,7 @@ public:
     }
 
     double f_at(const vec3& p, vec3& g) const override {
-        return trilinear_with_gradient(p, g) - iso_;
+        return view_.value_and_gradient(p, g) - iso_;
     }
 
     // Probes only need a direction to walk: the gradient of the trilinear interpolant (8 samples)
@@ -115,11 +115,11 @@ public:
         const vec3 q = glm::clamp(p, vec3(0.0), vec3(d - 1));
         PointFields pf;
         vec3 g;
-        trilinear_with_gradient(q, g);
+        view_.value_and_gradient(q, g);
         pf.gradient = g_to_world_ * g;
         if (want_s_) {
             pf.gradient = g_to_world_ * view_.gradient(q);
-            pf.hessian = hessian_at(q);
+            pf.hessian = to_world(view_.hessian(q));
         }
         return g_of(origin_ + m_ * q, pf, nullptr);
     }
@@ -133,54 +133,8 @@ private:
         bool done = false;
     };
 
-    // The trilinear value at an index-space point and its exact gradient (index units).
-    double trilinear_with_gradient(const vec3& p, vec3& g) const {
-        vec3 u;
-        double v[8];
-        view_.cell(view_.locate(p, u), v);
-        const double x00 = v[0] + (v[1] - v[0]) * u.x, x10 = v[2] + (v[3] - v[2]) * u.x;
-        const double x01 = v[4] + (v[5] - v[4]) * u.x, x11 = v[6] + (v[7] - v[6]) * u.x;
-        const double y0 = x00 + (x10 - x00) * u.y, y1 = x01 + (x11 - x01) * u.y;
-        const double dx00 = v[1] - v[0], dx10 = v[3] - v[2], dx01 = v[5] - v[4], dx11 = v[7] - v[6];
-        const double dx0 = dx00 + (dx10 - dx00) * u.y, dx1 = dx01 + (dx11 - dx01) * u.y;
-        g.x = dx0 + (dx1 - dx0) * u.z;
-        g.y = (x10 - x00) + ((x11 - x01) - (x10 - x00)) * u.z;
-        g.z = y1 - y0;
-        return y0 + (y1 - y0) * u.z;
-    }
-
-    // Index-space central-difference Hessian at a lattice node (one-sided at the border).
-    mat3 node_hessian(int i, int j, int k) const {
-        const ivec3 d = view_.dims();
-        mat3 h(0.0);
-        for (int a = 0; a < 3; ++a) {
-            ivec3 lo(i, j, k), hi(i, j, k);
-            lo[a] = std::max(lo[a] - 1, 0);
-            hi[a] = std::min(hi[a] + 1, d[a] - 1);
-            if (hi[a] == lo[a]) continue;
-            h[a] =
-                (view_.voxel_gradient(hi.x, hi.y, hi.z) - view_.voxel_gradient(lo.x, lo.y, lo.z)) /
-                double(hi[a] - lo[a]);
-        }
-        return 0.5 * (h + glm::transpose(h));  // column a = ∂g/∂x_a; symmetrised
-    }
-
     mat3 to_world(const mat3& h_index) const {
         return g_to_world_ * h_index * glm::transpose(g_to_world_);
-    }
-
-    // Trilinear interpolation of node Hessians at an index-space point, in world units.
-    mat3 hessian_at(const vec3& p) const {
-        vec3 u;
-        const ivec3 c = view_.locate(p, u);
-        mat3 h(0.0);
-        for (int n = 0; n < 8; ++n) {
-            const double w = ((n & 1) ? u.x : 1.0 - u.x) * ((n & 2) ? u.y : 1.0 - u.y) *
-                             ((n & 4) ? u.z : 1.0 - u.z);
-            if (w != 0.0)
-                h += w * node_hessian(c.x + (n & 1), c.y + ((n >> 1) & 1), c.z + ((n >> 2) & 1));
-        }
-        return to_world(h);
     }
 
     // g at a world point from the field's derivatives there; `s_out` receives s when wanted.
@@ -209,7 +163,8 @@ private:
         pf.gradient = g_to_world_ * glm::mix(view_.voxel_gradient(qa.x, qa.y, qa.z),
                                              view_.voxel_gradient(qb.x, qb.y, qb.z), t);
         if (want_s_) {
-            const mat3 ha = node_hessian(qa.x, qa.y, qa.z), hb = node_hessian(qb.x, qb.y, qb.z);
+            const mat3 ha = view_.voxel_hessian(qa.x, qa.y, qa.z),
+                       hb = view_.voxel_hessian(qb.x, qb.y, qb.z);
             pf.hessian = to_world(ha + t * (hb - ha));
         }
         const double len = glm::length(pf.gradient);

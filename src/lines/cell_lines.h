@@ -2,8 +2,8 @@
 // marching-cubes triangulation; the second function g (contour, suggestive or plane) is evaluated
 // at the triangle vertices, and its zero crossings on the triangle edges give the line's pieces.
 // Gradients come from central differences at the lattice nodes and Hessians from central
-// differences of those, both interpolated along the lattice edge, so two cells sharing an edge
-// agree on every value and their pieces join.
+// differences of those (volume/voxel_view.h), both interpolated along the lattice edge, so two
+// cells sharing an edge agree on every value and their pieces join.
 #pragma once
 
 #include "lines/line_types.h"

@@ -1,5 +1,7 @@
 #include "strokes/slab_bvh.h"
 
+#include "strokes/embree_device.h"
+
 #include <embree3/rtcore.h>
 
 #include <limits>
@@ -35,21 +37,14 @@ bool point_query(RTCPointQueryFunctionArguments* args) {
     return false;  // the query radius is unchanged
 }
 
-void check(RTCDevice device, const char* what) {
-    const RTCError e = rtcGetDeviceError(device);
-    if (e != RTC_ERROR_NONE)
-        throw std::runtime_error(std::string("Embree: ") + what + " failed with error " +
-                                 std::to_string(int(e)));
-}
-
 }  // namespace
 
 SlabBvh::SlabBvh(const Slabs& slabs) : slabs_(slabs) {
-    device_ = rtcNewDevice("verbose=0");
-    if (!device_) throw std::runtime_error("Embree: could not create a device");
-    scene_ = rtcNewScene(device_);
+    RTCDevice device = embree_device();
+    scene_ = rtcNewScene(device);
+    if (!scene_) check_embree("creating the slab BVH's scene");
     rtcSetSceneBuildQuality(scene_, RTC_BUILD_QUALITY_MEDIUM);
-    RTCGeometry geom = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_USER);
+    RTCGeometry geom = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_USER);
     rtcSetGeometryUserPrimitiveCount(geom, unsigned(slabs.size()));
     rtcSetGeometryUserData(geom, const_cast<Slabs*>(&slabs));
     rtcSetGeometryBoundsFunction(geom, bounds_function, const_cast<Slabs*>(&slabs));
@@ -57,12 +52,16 @@ SlabBvh::SlabBvh(const Slabs& slabs) : slabs_(slabs) {
     rtcAttachGeometry(scene_, geom);
     rtcReleaseGeometry(geom);
     rtcCommitScene(scene_);
-    check(device_, "building the slab BVH");
+    try {
+        check_embree("building the slab BVH");
+    } catch (...) {
+        rtcReleaseScene(scene_);  // the destructor does not run for a constructor that throws
+        throw;
+    }
 }
 
 SlabBvh::~SlabBvh() {
     if (scene_) rtcReleaseScene(scene_);
-    if (device_) rtcReleaseDevice(device_);
 }
 
 int SlabBvh::find(const vec3& p) const {

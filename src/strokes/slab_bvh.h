@@ -7,14 +7,14 @@
 
 #include <cstdint>
 
-typedef struct RTCDeviceTy* RTCDevice;
 typedef struct RTCSceneTy* RTCScene;
 
 namespace isoink {
 
 class SlabBvh {
 public:
-    // The slabs must outlive the BVH. Throws std::runtime_error naming Embree's error.
+    // The slabs must outlive the BVH. Built on the process's one device (embree_device.h).
+    // Throws std::runtime_error naming Embree's error.
     explicit SlabBvh(const Slabs& slabs);
     ~SlabBvh();
     SlabBvh(const SlabBvh&) = delete;
@@ -26,7 +26,6 @@ public:
 
 private:
     const Slabs& slabs_;
-    RTCDevice device_ = nullptr;
     RTCScene scene_ = nullptr;
 };
 

@@ -1,9 +1,11 @@
 // Typed, non-owning access to a volume's samples for hot loops: corner values of a cell,
-// trilinear values and central-difference gradients in index space.
+// trilinear values, central-difference gradients and Hessians in index space (the line
+// functions' derivatives; FieldProbe in kernels.h has the smooth kernels).
 #pragma once
 
 #include "volume/volume.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 
@@ -75,6 +77,53 @@ public:
             g += w * voxel_gradient(c.x + (n & 1), c.y + ((n >> 1) & 1), c.z + ((n >> 2) & 1));
         }
         return g;
+    }
+
+    // The trilinear value at an index-space point and its exact gradient (index units): the
+    // interpolant's own derivative, for walks that must agree with the value.
+    double value_and_gradient(const vec3& p_index, vec3& g) const {
+        vec3 u;
+        double v[8];
+        cell(locate(p_index, u), v);
+        const double x00 = v[0] + (v[1] - v[0]) * u.x, x10 = v[2] + (v[3] - v[2]) * u.x;
+        const double x01 = v[4] + (v[5] - v[4]) * u.x, x11 = v[6] + (v[7] - v[6]) * u.x;
+        const double y0 = x00 + (x10 - x00) * u.y, y1 = x01 + (x11 - x01) * u.y;
+        const double dx00 = v[1] - v[0], dx10 = v[3] - v[2], dx01 = v[5] - v[4], dx11 = v[7] - v[6];
+        const double dx0 = dx00 + (dx10 - dx00) * u.y, dx1 = dx01 + (dx11 - dx01) * u.y;
+        g.x = dx0 + (dx1 - dx0) * u.z;
+        g.y = (x10 - x00) + ((x11 - x01) - (x10 - x00)) * u.z;
+        g.z = y1 - y0;
+        return y0 + (y1 - y0) * u.z;
+    }
+
+    // Central differences of the central-difference gradients at a voxel (one-sided at the
+    // border), symmetrised; index units.
+    mat3 voxel_hessian(int i, int j, int k) const {
+        mat3 h(0.0);
+        for (int a = 0; a < 3; ++a) {
+            ivec3 lo(i, j, k), hi(i, j, k);
+            lo[a] = std::max(lo[a] - 1, 0);
+            hi[a] = std::min(hi[a] + 1, d_[a] - 1);
+            if (hi[a] == lo[a]) continue;
+            h[a] = (voxel_gradient(hi.x, hi.y, hi.z) - voxel_gradient(lo.x, lo.y, lo.z)) /
+                   double(hi[a] - lo[a]);
+        }
+        return 0.5 * (h + glm::transpose(h));  // column a = ∂g/∂x_a
+    }
+
+    // Voxel Hessians interpolated trilinearly at an index-space point (index units), so two
+    // cells sharing a face agree on it.
+    mat3 hessian(const vec3& p_index) const {
+        vec3 u;
+        const ivec3 c = locate(p_index, u);
+        mat3 h(0.0);
+        for (int n = 0; n < 8; ++n) {
+            const double w = ((n & 1) ? u.x : 1.0 - u.x) * ((n & 2) ? u.y : 1.0 - u.y) *
+                             ((n & 4) ? u.z : 1.0 - u.z);
+            if (w != 0.0)
+                h += w * voxel_hessian(c.x + (n & 1), c.y + ((n >> 1) & 1), c.z + ((n >> 2) & 1));
+        }
+        return h;
     }
 
     // Trilinear interpolation of corner values v at local coordinates u ∈ [0, 1]³, written as a
