@@ -68,15 +68,22 @@ public:
 
     // Central-difference gradients at the 8 corners, interpolated trilinearly (index units).
     vec3 gradient(const vec3& p_index) const {
+        return interpolate<vec3>(p_index,
+                                 [&](int i, int j, int k) { return voxel_gradient(i, j, k); });
+    }
+
+    // Σ w_n f(corner n) over the corners of the cell holding p_index, with trilinear weights.
+    template <class R, class F>
+    R interpolate(const vec3& p_index, F f) const {
         vec3 u;
         const ivec3 c = locate(p_index, u);
-        vec3 g(0.0);
+        R sum(0.0);
         for (int n = 0; n < 8; ++n) {
             const double w = ((n & 1) ? u.x : 1.0 - u.x) * ((n & 2) ? u.y : 1.0 - u.y) *
                              ((n & 4) ? u.z : 1.0 - u.z);
-            g += w * voxel_gradient(c.x + (n & 1), c.y + ((n >> 1) & 1), c.z + ((n >> 2) & 1));
+            sum += w * f(c.x + (n & 1), c.y + ((n >> 1) & 1), c.z + ((n >> 2) & 1));
         }
-        return g;
+        return sum;
     }
 
     // The trilinear value at an index-space point and its exact gradient (index units): the
@@ -114,16 +121,8 @@ public:
     // Voxel Hessians interpolated trilinearly at an index-space point (index units), so two
     // cells sharing a face agree on it.
     mat3 hessian(const vec3& p_index) const {
-        vec3 u;
-        const ivec3 c = locate(p_index, u);
-        mat3 h(0.0);
-        for (int n = 0; n < 8; ++n) {
-            const double w = ((n & 1) ? u.x : 1.0 - u.x) * ((n & 2) ? u.y : 1.0 - u.y) *
-                             ((n & 4) ? u.z : 1.0 - u.z);
-            if (w != 0.0)
-                h += w * voxel_hessian(c.x + (n & 1), c.y + ((n >> 1) & 1), c.z + ((n >> 2) & 1));
-        }
-        return h;
+        return interpolate<mat3>(p_index,
+                                 [&](int i, int j, int k) { return voxel_hessian(i, j, k); });
     }
 
     // Trilinear interpolation of corner values v at local coordinates u ∈ [0, 1]³, written as a
