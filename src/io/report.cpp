@@ -33,12 +33,6 @@ void Report::reuse_stage(const std::string& name, const std::string& reason) {
                        {"reason", reason}});
 }
 
-double Report::stage_seconds(const std::string& name) const {
-    for (const auto& s : stages_)
-        if (s["name"] == name) return s["seconds"].get<double>();
-    return 0.0;
-}
-
 bool Report::has_stage(const std::string& name, bool* skipped) const {
     for (const auto& s : stages_)
         if (s["name"] == name) {

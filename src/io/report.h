@@ -21,7 +21,6 @@ public:
 
     nlohmann::json& settings() { return settings_; }
     nlohmann::json& extra() { return extra_; }
-    double stage_seconds(const std::string& name) const;
     bool has_stage(const std::string& name, bool* skipped = nullptr) const;
 
     nlohmann::json to_json() const;

@@ -69,14 +69,6 @@ std::optional<std::string> DicomFile::text(const DcmItem& item, const DcmTagKey&
     return out;
 }
 
-std::string DicomFile::text_required(const DcmItem& item, const DcmTagKey& tag,
-                                     const char* name) const {
-    const auto t = text(item, tag);
-    if (!t || t->empty())
-        fail(std::string("has no ") + name + "; expected it in an RT object of this kind");
-    return *t;
-}
-
 std::vector<double> DicomFile::numbers(const DcmItem& item, const DcmTagKey& tag, const char* name,
                                        std::size_t count, bool required) const {
     const auto t = text(item, tag);

@@ -33,7 +33,6 @@ public:
     void decode_pixels();
 
     std::optional<std::string> text(const DcmItem& item, const DcmTagKey& tag) const;
-    std::string text_required(const DcmItem& item, const DcmTagKey& tag, const char* name) const;
     std::vector<double> numbers(const DcmItem& item, const DcmTagKey& tag, const char* name,
                                 std::size_t count,
                                 bool required = true) const;  // exactly `count` (0: any number ≥ 1)
