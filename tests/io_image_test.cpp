@@ -31,7 +31,7 @@ TEST(ImageWriter, PngIsSrgbWithStraightAlpha) {
     const OIIO::ImageSpec& spec = in->spec();
     ASSERT_EQ(spec.nchannels, 4);
     std::vector<unsigned char> px(4 * 3 * 4);
-    ASSERT_TRUE(in->read_image(OIIO::TypeDesc::UINT8, px.data()));
+    ASSERT_TRUE(in->read_image(0, 0, 0, -1, OIIO::TypeDesc::UINT8, px.data()));
     // Linear 0.5 → sRGB 0.7354 → 188; 0.25 → 137.
     EXPECT_EQ(px[0], 188);
     EXPECT_EQ(px[1], 137);
@@ -52,7 +52,7 @@ TEST(ImageWriter, ExrHoldsLinearRgbaDepthAndId) {
     for (const char* n : {"R", "G", "B", "A", "Z", "id"})
         EXPECT_NE(std::find(names.begin(), names.end(), n), names.end()) << n;
     std::vector<float> px(6 * 4 * 3);
-    ASSERT_TRUE(in->read_image(OIIO::TypeDesc::FLOAT, px.data()));
+    ASSERT_TRUE(in->read_image(0, 0, 0, -1, OIIO::TypeDesc::FLOAT, px.data()));
     auto channel = [&](const char* n) {
         return int(std::find(names.begin(), names.end(), n) - names.begin());
     };

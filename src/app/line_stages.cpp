@@ -1,5 +1,6 @@
 #include "app/line_stages.h"
 
+#include "core/error.h"
 #include "core/random.h"
 #include "lines/brute_force.h"
 #include "lines/line_families.h"
@@ -181,6 +182,7 @@ std::vector<Polyline> run_line_stages(const LinesEntry& le, const FramePlan& pla
     }
     VisibilityCounters vc;
     compute_visibility(lines, occluders, camera, le.visibility_stride, offset, &vc);
+    for (const Polyline& l : lines) ISOINK_CHECK(l.visible.size() == l.points.size());
     json& vs = report.end_stage();
     vs["vertices"] = vc.vertices;
     vs["tested"] = vc.tested;
