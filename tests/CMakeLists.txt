@@ -38,7 +38,7 @@ target_compile_definitions(isoink_tests PRIVATE
     ISOINK_BUILD_DIR="${PROJECT_BINARY_DIR}"
     ISOINK_BINARY="$<TARGET_FILE:isoink>")
 add_dependencies(isoink_tests isoink)
-gtest_discover_tests(isoink_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+gtest_discover_tests(isoink_tests DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES PROPERTIES TIMEOUT 600)
 
 # The tree is clang-formatted; a failure names the files (scripts/format.sh rewrites them).
 add_test(NAME Format.TreeIsClangFormatted COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/format.sh --check)

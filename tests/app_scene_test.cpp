@@ -275,7 +275,8 @@ TEST(LineRules, ParseCheckAndResolve) {
     doc["lines"] = json::parse(R"({"style": {"rules": [{"when": {"kind": "contour"}}]}})");
     EXPECT_NE(error_of(doc).find("lines.style.rules[0].when"), std::string::npos) << error_of(doc);
     doc["lines"] = json::parse(R"({"style": {"rules": [{"when": {"type": "ridge"}}]}})");
-    EXPECT_NE(error_of(doc).find("\"contour\", \"suggestive\" or \"plane\""), std::string::npos)
+    EXPECT_NE(error_of(doc).find("\"contour\", \"suggestive\", \"plane\" or \"terminator\""),
+              std::string::npos)
         << error_of(doc);
     doc["lines"] = json::parse(R"({"seeding": "psychic"})");
     EXPECT_NE(error_of(doc).find("lines.seeding"), std::string::npos) << error_of(doc);

@@ -36,6 +36,32 @@ TEST(Contours, SphereOrthographicContourIsAGreatCircle) {
     EXPECT_GT(lines[0].points.size(), 100u);
 }
 
+TEST(Terminator, SphereTerminatorIsTheGreatCircleFacingTheLight) {
+    // n̂·l = 0 on a sphere is the great circle in the plane through the centre normal to l, from
+    // any viewpoint: it needs no camera.
+    const double R = 20.0;
+    const Volume v = make_phantom("sphere", {{"size", 64}, {"extent_mm", 64}, {"radius_mm", R}});
+    const Macrocells b(v);
+    LineFunction fn;
+    fn.kind = LineType::terminator;
+    fn.normal = glm::normalize(vec3(1, 2, 2));
+    LineCounters c;
+    const std::vector<Polyline> lines = extract_lines(v, b, 0.0, fn, &c);
+    ASSERT_EQ(lines.size(), 1u);
+    EXPECT_TRUE(lines[0].closed);
+    EXPECT_EQ(lines[0].type, LineType::terminator);
+    double worst_r = 0, worst_plane = 0, length = 0;
+    const auto& pts = lines[0].points;
+    for (std::size_t i = 0; i < pts.size(); ++i) {
+        worst_r = std::max(worst_r, std::abs(glm::length(pts[i]) - R));
+        worst_plane = std::max(worst_plane, std::abs(glm::dot(pts[i], fn.normal)));
+        length += glm::length(pts[(i + 1) % pts.size()] - pts[i]);
+    }
+    EXPECT_LT(worst_r, 0.026);     // as the contour: the mesh's chords
+    EXPECT_LT(worst_plane, 0.05);  // central-difference normals of a linear-in-r field
+    EXPECT_NEAR(length, 2 * 3.14159265358979 * R, 0.01 * 2 * 3.14159265358979 * R);
+}
+
 TEST(Contours, SpherePerspectiveContourIsTheCircleOfTangency) {
     const double R = 20.0, D = 80.0;
     const Volume v = make_phantom("sphere", {{"size", 64}, {"extent_mm", 64}, {"radius_mm", R}});

@@ -137,7 +137,7 @@ TEST(LineStyle, AnOmitRuleDropsAndALaterRuleCanRestore) {
 }
 
 TEST(LineFamilies, TheTableNamesEachFamilyOnce) {
-    EXPECT_EQ(line_family_names(), "\"contour\", \"suggestive\" or \"plane\"");
+    EXPECT_EQ(line_family_names(), "\"contour\", \"suggestive\", \"plane\" or \"terminator\"");
     for (const LineFamily& f : line_families()) {
         ASSERT_EQ(find_line_family(f.name), &f);
         EXPECT_STREQ(line_type_name(f.type), f.name);

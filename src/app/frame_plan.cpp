@@ -119,7 +119,7 @@ FramePlan plan_frame(const Scene& scene, const std::map<std::string, VolumeFacts
     }
 
     const LinesEntry& l = scene.lines;
-    const bool any_family = l.contours || l.suggestive || !l.planes.empty();
+    const bool any_family = l.contours || l.suggestive || !l.planes.empty() || l.terminator;
     if (l.enabled && any_family) plan.line_surfaces = l.surfaces;
     const bool lines = !plan.line_surfaces.empty();
 

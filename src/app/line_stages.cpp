@@ -36,6 +36,12 @@ std::vector<LineFunction> line_functions(const LinesEntry& lines, const SurfaceL
         f.epsilon = lines.suggestive_epsilon / (diagonal * diagonal);
         out.push_back(f);
     }
+    if (lines.terminator) {
+        LineFunction f;
+        f.kind = LineType::terminator;
+        f.normal = *lines.terminator;
+        out.push_back(f);
+    }
     for (std::size_t k = 0; k < lines.planes.size(); ++k) {
         LineFunction f;
         f.kind = LineType::plane;

@@ -328,6 +328,11 @@ LinesEntry parse_lines(JsonObject o, std::size_t surface_count) {
             p.finish();
         }
     }
+    if (o.has("terminator")) {
+        const vec3 t(o.numbers("terminator", 3, vec4(0.0)));
+        if (!(glm::length(t) > 0.0)) o.fail("terminator", "a non-zero direction toward the light");
+        l.terminator = glm::normalize(t);
+    }
     l.visibility_stride = o.integer("visibility_stride", 1, 1, 1024);
     l.depth_offset_mm = o.number("depth_offset_mm", -1.0, -1.0, 1e6);
     l.style.min_length_px = o.number("min_length_px", 0.0, 0.0, 1e6);

@@ -77,6 +77,7 @@ struct LinesEntry {
     bool suggestive = false;
     double suggestive_epsilon = 300.0;  // D_w s threshold × (volume diagonal)², dimensionless
     std::vector<std::pair<vec3, double>> planes;  // cutting planes: unit normal, offset (mm)
+    std::optional<vec3> terminator;               // unit direction toward a light: its terminator
     LineSeeding seeding = LineSeeding::automatic;
     std::optional<int> probes;  // default: the volume's largest dimension n
     bool recall = false;        // also run brute force and report recall per frame

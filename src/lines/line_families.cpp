@@ -9,6 +9,7 @@ namespace {
 
 double contour_g(const LinePoint& x, const LineFunction&) { return glm::dot(x.n, x.v); }
 double suggestive_g(const LinePoint& x, const LineFunction&) { return x.s; }
+double terminator_g(const LinePoint& x, const LineFunction& f) { return glm::dot(x.n, f.normal); }
 double plane_g(const LinePoint& x, const LineFunction& f) {
     return glm::dot(x.p, f.normal) - f.offset_mm;
 }
@@ -21,6 +22,8 @@ std::vector<LineFamily> make_families() {
          true, true, true, true, "as contours", suggestive_g},
         {LineType::plane, "plane", "planes", "x·normal − offset", false, false, false, false, false,
          "as contours; `side` rules by the plane's side", plane_g},
+        {LineType::terminator, "terminator", "terminator", "n̂·l (l toward the light)", true, false,
+         false, false, true, "as contours", terminator_g},
     };
 }
 

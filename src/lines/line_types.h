@@ -10,8 +10,9 @@
 namespace isoink {
 
 // Burns et al. §4.1: contours (n·v = 0), suggestive contours (s = 0 with the derivative test),
-// and intersections with cutting planes.
-enum class LineType { contour, suggestive, plane };
+// and intersections with cutting planes; and the terminator of a directional light (n·l = 0),
+// which parts the lit side of the surface from the unlit.
+enum class LineType { contour, suggestive, plane, terminator };
 const char* line_type_name(LineType t);  // the family table's name (line_families.h)
 
 // The second function g whose zero set meets f = φ − τ = 0:
@@ -26,7 +27,7 @@ const char* line_type_name(LineType t);  // the family table's name (line_famili
 struct LineFunction {
     LineType kind = LineType::contour;
     const Camera* camera = nullptr;  // contour, suggestive, and s for interior flags
-    vec3 normal{0, 0, 1};            // plane, unit
+    vec3 normal{0, 0, 1};            // plane: its unit normal; terminator: unit, toward the light
     double offset_mm = 0.0;          // plane
     double epsilon = 0.0;            // suggestive: threshold on |D_w s|, mm⁻²
     bool radial = false;             // contour: also evaluate s at each point (interior flags)
