@@ -61,6 +61,14 @@ TEST(Docs, EveryTextureKeyNamesADefaultAndAType) {
         EXPECT_NE(k.used_by, 0u) << k.name << " is used by no texture";
         EXPECT_FALSE(k.used_by_type(TextureType::none)) << k.name;
     }
+    // Values read back exactly (reports state what was used), and stay short in the docs.
+    TextureParams p;
+    p.spacing_mm = 0.1 + 0.2;
+    for (const TextureKey& k : texture_keys())
+        if (std::string(k.name) == "spacing_mm") {
+            EXPECT_EQ(std::strtod(k.value_text(p).c_str(), nullptr), 0.1 + 0.2);
+            EXPECT_EQ(k.value_text(defaults), "4");
+        }
 }
 
 }  // namespace

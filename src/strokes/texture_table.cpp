@@ -5,6 +5,7 @@
 #include "strokes/spots.h"
 
 #include <cstdio>
+#include <cstdlib>
 #include <sstream>
 
 namespace isoink {
@@ -17,9 +18,13 @@ constexpr unsigned curvature_types = bit(TextureType::strokes) | bit(TextureType
 constexpr unsigned centre_types = slab_types | bit(TextureType::spots);
 constexpr unsigned marking_types = centre_types | bit(TextureType::contours);
 
+// The shortest decimal that reads back as x (so reports are exact and docs short).
 std::string number_text(double x) {
     char buf[32];
-    std::snprintf(buf, sizeof buf, "%g", x);
+    for (int precision = 6; precision <= 17; ++precision) {
+        std::snprintf(buf, sizeof buf, "%.*g", precision, x);
+        if (std::strtod(buf, nullptr) == x) break;
+    }
     std::string s = buf;
     // 1e+06 → 1e6
     const std::size_t e = s.find("e+");
