@@ -57,7 +57,8 @@ json texture_settings(const TextureEntry& t) {
     for (const TextureKey& key : texture_keys()) {
         if (!key.used_by_type(t.type)) continue;
         const std::string v = key.value_text(t.params);
-        // Numbers, booleans and colours are JSON already; strings are quoted.
+        // Numbers, booleans and colours are JSON already, strings quoted; an unset colour is
+        // the default's description (the caller states the colour used).
         j[key.name] = key.member.index() == 3 && !t.params.color ? json(v) : json::parse(v);
     }
     return j;
@@ -80,11 +81,14 @@ json scene_settings_json(const Scene& s, const FramePlan& plan) {
     json surfaces = json::array();
     for (const PlannedSurface& p : plan.surfaces) {
         const SurfaceEntry& e = s.surfaces[std::size_t(p.index)];
+        json texture = texture_settings(e.texture);
+        if (texture.contains("color"))  // the colour used, also when it is the default
+            texture["color"] = {p.texture_color.r, p.texture_color.g, p.texture_color.b};
         surfaces.push_back({{"volume", e.volume},
                             {"isovalue", p.isovalue},
                             {"opacity", e.opacity},
                             {"first_crossing_only", e.first_crossing_only},
-                            {"texture", texture_settings(e.texture)}});
+                            {"texture", texture}});
     }
     j["surfaces"] = surfaces;
     return j;
