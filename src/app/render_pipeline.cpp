@@ -50,16 +50,16 @@ const char* method_name(IntersectMethod m) {
     return m == IntersectMethod::exact ? "exact" : "march";
 }
 
-// The texture's type and every key it reads, as the texture table lists them.
-json texture_settings(const TextureEntry& t) {
-    const TextureKind& kind = texture_kind(t.type);
-    json j = {{"type", kind.name}};
+// The texture's type and every key it reads, as the texture table lists them; the marks'
+// colour is the one used (the scene's or the default), which the plan resolved.
+json texture_settings(const TextureEntry& t, const PlannedSurface& p) {
+    json j = {{"type", texture_kind(t.type).name}};
     for (const TextureKey& key : texture_keys()) {
         if (!key.used_by_type(t.type)) continue;
-        const std::string v = key.value_text(t.params);
-        // Numbers, booleans and colours are JSON already, strings quoted; an unset colour is
-        // the default's description (the caller states the colour used).
-        j[key.name] = key.member.index() == 3 && !t.params.color ? json(v) : json::parse(v);
+        if (std::holds_alternative<std::optional<vec3> TextureParams::*>(key.member))
+            j[key.name] = {p.texture_color.r, p.texture_color.g, p.texture_color.b};
+        else  // numbers and booleans are JSON already, strings come quoted
+            j[key.name] = json::parse(key.value_text(t.params));
     }
     return j;
 }
@@ -81,14 +81,11 @@ json scene_settings_json(const Scene& s, const FramePlan& plan) {
     json surfaces = json::array();
     for (const PlannedSurface& p : plan.surfaces) {
         const SurfaceEntry& e = s.surfaces[std::size_t(p.index)];
-        json texture = texture_settings(e.texture);
-        if (texture.contains("color"))  // the colour used, also when it is the default
-            texture["color"] = {p.texture_color.r, p.texture_color.g, p.texture_color.b};
         surfaces.push_back({{"volume", e.volume},
                             {"isovalue", p.isovalue},
                             {"opacity", e.opacity},
                             {"first_crossing_only", e.first_crossing_only},
-                            {"texture", texture}});
+                            {"texture", texture_settings(e.texture, p)}});
     }
     j["surfaces"] = surfaces;
     return j;

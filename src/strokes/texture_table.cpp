@@ -149,37 +149,32 @@ std::vector<TextureKind> make_kinds() {
     return k;
 }
 
-const char* kind_of_key(const TextureKey& k) {
-    switch (k.member.index()) {
-        case 0:
-            return "number";
-        case 1:
-            return "integer";
-        case 2:
-            return "boolean";
-        case 3:
-            return "[r, g, b]";
-        default:
-            return "string";
+// A key's JSON kind and allowed values, for the docs, by the type of the member it sets.
+struct KeyDocs {
+    const TextureKey& k;
+    std::pair<std::string, std::string> operator()(double P::*) const {
+        return {"number", "[" + number_text(k.lo) + ", " + number_text(k.hi) + "]"};
     }
-}
-
-std::string range_of_key(const TextureKey& k) {
-    switch (k.member.index()) {
-        case 0:
-            return "[" + number_text(k.lo) + ", " + number_text(k.hi) + "]";
-        case 1:
-            return "[0, 2⁵³]";
-        case 2:
-            return "true, false";
-        case 3:
-            return "each in [0, 1]";
-        case 4:
-            return "`trilinear`, `catmull-rom`, `bspline3`";
-        default:
-            return "letters of `xyz`";
+    std::pair<std::string, std::string> operator()(std::uint64_t P::*) const {
+        return {"integer", "[0, 2⁵³]"};
     }
-}
+    std::pair<std::string, std::string> operator()(bool P::*) const {
+        return {"boolean", "true, false"};
+    }
+    std::pair<std::string, std::string> operator()(std::optional<vec3> P::*) const {
+        return {"[r, g, b]", "each in [0, 1]"};
+    }
+    std::pair<std::string, std::string> operator()(Kernel P::*) const {
+        std::string names = kernel_names();
+        for (std::size_t at = names.find(", "); at != std::string::npos;
+             at = names.find(", ", at + 4))
+            names.replace(at, 2, "`, `");
+        return {"string", "`" + names + "`"};
+    }
+    std::pair<std::string, std::string> operator()(std::string P::*) const {
+        return {"string", "letters of `xyz`"};
+    }
+};
 
 std::string used_by_text(const TextureKey& key) {
     std::string out;
@@ -249,10 +244,11 @@ std::string texture_keys_markdown() {
     std::ostringstream md;
     const TextureParams defaults;
     md << "| key | type | range | used by | default | meaning |\n|---|---|---|---|---|---|\n";
-    for (const TextureKey& k : texture_keys())
-        md << "| `" << k.name << "` | " << kind_of_key(k) << " | " << range_of_key(k) << " | "
-           << used_by_text(k) << " | " << k.value_text(defaults) << " | "
-           << markdown_cell(k.meaning) << " |\n";
+    for (const TextureKey& k : texture_keys()) {
+        const auto [kind, range] = std::visit(KeyDocs{k}, k.member);
+        md << "| `" << k.name << "` | " << kind << " | " << range << " | " << used_by_text(k)
+           << " | " << k.value_text(defaults) << " | " << markdown_cell(k.meaning) << " |\n";
+    }
     return md.str();
 }
 
