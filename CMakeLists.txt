@@ -103,6 +103,7 @@ add_library(isoink_core STATIC
     src/io/report.cpp
     src/io/montage.cpp
     src/io/line_drawing.cpp
+    src/io/annotations.cpp
     src/io/plot.cpp
 )
 target_include_directories(isoink_core PUBLIC src ${TEEM_INCLUDE_DIR} ${NIFTI_INCLUDE_DIR})
@@ -113,9 +114,11 @@ target_compile_options(isoink_core PRIVATE -Wall -Wextra)
 add_library(isoink_app STATIC
     src/app/json_reader.cpp
     src/app/scene.cpp
+    src/app/scene_figure.cpp
     src/app/scene_overrides.cpp
     src/app/scene_volumes.cpp
     src/app/frame_plan.cpp
+    src/app/figure_annotations.cpp
     src/app/build_textures.cpp
     src/app/line_stages.cpp
     src/app/render_pipeline.cpp

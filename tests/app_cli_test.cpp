@@ -99,7 +99,9 @@ TEST(Cli, VectorOutputsHoldTheLinesAlone) {
         scene + R"(, "lines": {"style": {"hidden": {"omit": false, "dash_px": [3, 2]}}}})");
     auto r = test::run_isoink("render " + dir + "/plain.json -o " + dir + "/a.svg");
     EXPECT_EQ(r.exit_code, 1);
-    EXPECT_NE(r.err.find("holds the lines alone"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("holds the lines and annotations, and the scene has neither"),
+              std::string::npos)
+        << r.err;
     r = test::run_isoink("render " + dir + "/lines.json -o " + dir + "/b.svg --report " + dir +
                          "/b.json");
     ASSERT_EQ(r.exit_code, 0) << r.err;

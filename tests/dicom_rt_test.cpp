@@ -152,19 +152,30 @@ TEST(DicomRt, StructureSlicesHaveThePolygonsAreas) {
         ivec3(int((box.hi.x - box.lo.x + 6) / 0.5) + 1, int((box.hi.y - box.lo.y + 6) / 0.5) + 1,
               int(std::round((box.hi.z - box.lo.z) / 2.0)) + 1);
     const Volume f = structure_field(ptv, g, 1, "RTstructs.dcm");
+    // The field's grid is g's lattice cropped to the ROI with a margin: its slices still lie on
+    // the contour planes, and it covers every contour.
+    const Grid& fg = f.grid();
+    EXPECT_EQ(fg.spacing, g.spacing);
+    const vec3 shift = g.world_to_index(fg.origin);
+    EXPECT_NEAR(shift.z, std::round(shift.z), 1e-9);
+    EXPECT_LE(fg.world_bounds().lo.z, box.lo.z);
+    EXPECT_GE(fg.world_bounds().hi.z, box.hi.z);
     double worst = 0;
-    for (int k = 0; k < g.dims.z; ++k) {
-        const double z = g.origin.z + 2.0 * k;
+    int planes = 0;
+    for (int k = 0; k < fg.dims.z; ++k) {
+        const double z = fg.index_to_world(vec3(0, 0, k)).z;
         std::vector<const Contour*> plane;
         for (const Contour& c : ptv.contours)
             if (std::abs(c.points[0].z - z) < 0.01) plane.push_back(&c);
-        ASSERT_FALSE(plane.empty()) << z;
+        if (plane.empty()) continue;
+        ++planes;
         std::size_t inside = 0;
-        for (int j = 0; j < g.dims.y; ++j)
-            for (int i = 0; i < g.dims.x; ++i) inside += f.value(i, j, k) >= 0.0;
+        for (int j = 0; j < fg.dims.y; ++j)
+            for (int i = 0; i < fg.dims.x; ++i) inside += f.value(i, j, k) >= 0.0;
         const double area = inside * 0.25, truth = contours_area(plane);
         worst = std::max(worst, std::abs(area - truth) / truth);
     }
+    EXPECT_EQ(planes, g.dims.z);
     // Pixel centres on a 0.5 mm grid: the error is about the perimeter × 0.5 mm / 4 / area.
     EXPECT_LT(worst, 0.01);
 }

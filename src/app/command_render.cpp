@@ -55,7 +55,9 @@ void write_products(const RenderProducts& products, const Scene& scene, const st
                     Report& report) {
     report.begin_stage("write");
     if (file_extension(output) == ".svg" || file_extension(output) == ".pdf")
-        write_vector_lines(products.lines, scene.lines.style, products.camera, output);
+        write_vector_lines(products.lines, scene.lines.style, products.camera, output,
+                           scene.image.vector_raster ? &products.film : nullptr,
+                           products.annotations ? &*products.annotations : nullptr);
     else
         write_image(products.film, output);
     report.end_stage()["output"] = output;
@@ -153,10 +155,13 @@ void run_render(const RenderArgs& a) {
     PipelineOptions options;
     options.progress = !a.quiet && isatty(STDERR_FILENO);
     const std::string ext = file_extension(output);
-    options.lines_only = ext == ".svg" || ext == ".pdf";
-    if (options.lines_only && !scene.lines.enabled)
+    const bool vector = ext == ".svg" || ext == ".pdf";
+    // A vector page holds lines and annotations; the raycast image only when asked.
+    options.lines_only = vector && !scene.image.vector_raster;
+    if (options.lines_only && !scene.lines.enabled && !scene.annotations.any())
         throw InputError(context + ": an " + ext +
-                         " output holds the lines alone, and the scene has no \"lines\"");
+                         " output holds the lines and annotations, and the scene has neither "
+                         "(\"image.vector_raster\": true embeds the rendered image)");
     report.extra()["threads"] = a.threads > 0 ? a.threads : tbb::info::default_concurrency();
     if (scene.animation.frames > 0) {
         if (!a.output.empty() && frame_output(a.output, 0) == a.output)

@@ -4,6 +4,8 @@
 #include "core/stage_key.h"
 
 #include <algorithm>
+#include <cmath>
+#include <cstdio>
 
 namespace isoink {
 namespace {
@@ -60,6 +62,20 @@ void keys_of(PlannedSurface& s, const VolumeFacts& facts) {
     s.texture_key = key.value();
 }
 
+std::string format_percent(double p) {
+    char b[32];
+    std::snprintf(b, sizeof b, std::abs(p - std::round(p)) < 1e-9 ? "%.0f %%" : "%.1f %%", p);
+    return b;
+}
+
+// An isodose level's legend: its percent of the prescription (when known) and its dose.
+std::string isodose_legend(double isovalue, const VolumeFacts& facts) {
+    char gy[32];
+    std::snprintf(gy, sizeof gy, "%.1f Gy", isovalue);
+    if (!facts.prescription_gy) return gy;
+    return format_percent(100.0 * isovalue / *facts.prescription_gy) + " · " + gy;
+}
+
 }  // namespace
 
 bool FramePlan::runs(std::string_view name) const { return stage(name).runs; }
@@ -111,6 +127,9 @@ FramePlan plan_frame(const Scene& scene, const std::map<std::string, VolumeFacts
         // A vector output draws no surfaces, so no texture is built.
         s.texture = &texture_kind(lines_only ? TextureType::none : e.texture.type);
         s.texture_color = e.texture.params.color.value_or(0.35 * e.color);
+        s.legend = e.label.empty() && e.role == SurfaceRole::isodose
+                       ? isodose_legend(s.isovalue, f->second)
+                       : e.label;
         keys_of(s, f->second);
         mesh |= s.texture->needs.mesh;
         curvature |= s.texture->needs.curvature;
@@ -140,6 +159,7 @@ FramePlan plan_frame(const Scene& scene, const std::map<std::string, VolumeFacts
         lines ? "hidden and visible lines are drawn alike" : no_lines);
     add("raycast", !lines_only, "the output holds lines only");
     add("composite", !lines_only && lines, lines_only ? "the output holds lines only" : no_lines);
+    add("annotate", scene.annotations.any(), "the scene has no annotations");
     return plan;
 }
 

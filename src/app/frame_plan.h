@@ -34,6 +34,7 @@ struct PlannedSurface {
     const TextureKind* texture = nullptr;   // never null (`none` when untextured)
     const TextureParams* params = nullptr;  // the scene's
     vec3 texture_color{0.0};                // the marks' colour, resolved
+    std::string legend;  // the legend's text ("95 % · 72.2 Gy", a ROI's name), or ""
     // Keys of the view-independent products; 0 where the texture does not need the stage.
     std::uint64_t centres_key = 0;    // marching cubes + centres
     std::uint64_t curvature_key = 0;  // curvature at the centres
@@ -53,7 +54,7 @@ struct FramePlan {
     std::vector<PlannedSurface> surfaces;
     std::vector<int> line_surfaces;  // surfaces whose lines are drawn
     // marching_cubes, centres, curvature, bvh, lines, lines_reference, visibility, raycast,
-    // composite: every frame stage, in the order they run.
+    // composite, annotate: every frame stage, in the order they run.
     std::vector<PlannedStage> stages;
 
     bool runs(std::string_view stage) const;

@@ -1,6 +1,7 @@
 #include "app/render_pipeline.h"
 
 #include "app/build_textures.h"
+#include "app/figure_annotations.h"
 #include "app/line_stages.h"
 #include "app/scene_volumes.h"
 #include "core/error.h"
@@ -64,6 +65,64 @@ json texture_settings(const TextureEntry& t, const PlannedSurface& p) {
     return j;
 }
 
+// The scene's slices as plane layers through their resolved points.
+std::vector<PlaneLayer> plane_layers(const Scene& scene, const LoadedVolumes& loaded) {
+    std::vector<PlaneLayer> out;
+    for (std::size_t i = 0; i < scene.slices.size(); ++i) {
+        const SliceEntry& s = scene.slices[i];
+        PlaneLayer p;
+        p.volume = &loaded.volumes.at(s.volume);
+        p.normal = vec3(0.0);
+        // Axial planes are normal to z (superior), coronal to y, sagittal to x (LPS).
+        p.normal[s.orientation == SliceOrientation::axial     ? 2
+                 : s.orientation == SliceOrientation::coronal ? 1
+                                                              : 0] = 1.0;
+        p.offset = glm::dot(p.normal, loaded.figure.slice_points[i]);
+        p.window_width = s.window_width;
+        p.window_level = s.window_level;
+        p.opacity = s.opacity;
+        out.push_back(p);
+    }
+    return out;
+}
+
+// A line vertex behind an opaque slice plane is hidden, as behind an opaque surface.
+void hide_behind_planes(std::vector<Polyline>& lines, const std::vector<PlaneLayer>& planes,
+                        const Camera& camera) {
+    for (Polyline& l : lines)
+        for (std::size_t i = 0; i < l.points.size(); ++i) {
+            if (!l.visible[i]) continue;
+            const vec2 px = camera.project(l.points[i]);
+            const Ray ray = camera.ray(px.x, px.y);
+            const double t_vertex = glm::dot(l.points[i] - ray.origin, ray.dir);
+            for (const PlaneLayer& p : planes) {
+                double t = 0.0, grey = 0.0;
+                if (p.opacity >= 1.0 && plane_hit(p, ray, t_vertex - 1e-6, t, grey)) {
+                    l.visible[i] = false;
+                    break;
+                }
+            }
+        }
+}
+
+json slices_json(const Scene& scene, const LoadedVolumes& loaded) {
+    json out = json::array();
+    for (std::size_t i = 0; i < scene.slices.size(); ++i) {
+        const SliceEntry& s = scene.slices[i];
+        const vec3 p = loaded.figure.slice_points[i];
+        static const char* names[] = {"axial", "coronal", "sagittal"};
+        out.push_back({{"volume", s.volume},
+                       {"orientation", names[int(s.orientation)]},
+                       {"through", {p.x, p.y, p.z}},
+                       {"through_from", loaded.figure.slice_from[i]},
+                       {"window", s.window.empty() ? "explicit" : s.window},
+                       {"window_width", s.window_width},
+                       {"window_level", s.window_level},
+                       {"opacity", s.opacity}});
+    }
+    return out;
+}
+
 }  // namespace
 
 json scene_settings_json(const Scene& s, const FramePlan& plan) {
@@ -112,6 +171,7 @@ LoadedVolumes load_volumes(const Scene& scene, Report& report) {
         if (!out.blocks.count(s.volume))
             out.blocks.emplace(s.volume, Macrocells(out.volumes.at(s.volume)));
     report.end_stage()["block_cells"] = Macrocells::block_cells;
+    out.figure = figure_facts(scene, out.volumes, out.blocks);
     return out;
 }
 
@@ -142,12 +202,27 @@ RenderProducts render_frame(const Scene& scene, const LoadedVolumes& loaded, con
             bounds.hi = glm::max(bounds.hi, b.hi);
         }
     }
+    std::vector<bool> reached;
+    for (std::size_t i = 0; i < layers.size(); ++i) {
+        Box b;
+        reached.push_back(
+            layers[i].blocks->surface_bounds(*layers[i].volume, layers[i].isovalue, b));
+        if (!reached.back() && bounds.lo.x <= bounds.hi.x) {
+            const PlannedSurface& p = plan.surfaces[i];
+            report.warn("surfaces[" + std::to_string(p.index) + "]" +
+                        (p.legend.empty() ? "" : " (" + p.legend + ")") + ": no voxel of volume '" +
+                        p.volume + "' reaches " + std::to_string(p.isovalue) +
+                        "; the surface is empty");
+        }
+    }
     if (bounds.lo.x > bounds.hi.x) {
-        std::fprintf(stderr,
-                     "isoink: warning: no surface: no isovalue crosses a cell of its volume; the "
-                     "image shows only the background\n");
+        report.warn(
+            "no surface: no isovalue crosses a cell of its volume; the image shows only "
+            "the background");
         bounds = layers.front().volume->grid().world_bounds();
     }
+    const std::vector<PlaneLayer> planes = plane_layers(scene, loaded);
+    if (!planes.empty()) report.settings()["slices"] = slices_json(scene, loaded);
     TextureCache local;
     const std::vector<std::shared_ptr<const SurfaceTexture>> textures =
         build_textures(plan, layers, cache ? *cache : local, report);
@@ -165,14 +240,20 @@ RenderProducts render_frame(const Scene& scene, const LoadedVolumes& loaded, con
 
     std::vector<Polyline> lines = run_line_stages(scene.lines, plan, layers, camera, report,
                                                   options.seeds, options.line_stats);
+    if (!planes.empty()) hide_behind_planes(lines, planes, camera);
 
-    RenderProducts products{Film(1, 1), {}, camera, {}};
+    RenderProducts products{Film(1, 1), {}, camera, {}, {}, {}};
+    if (plan.runs("annotate"))
+        products.annotations = build_annotations(scene, plan, loaded.figure, reached);
+    for (const std::string& w : scene.warnings) report.warn(w);
     for (const auto& t : textures)
         products.curvature.push_back(t && t->curvature ? *t->curvature : std::vector<Curvature>{});
     const PlannedStage& raycast = plan.stage("raycast");
     if (!raycast.runs) {
         report.skip_stage("raycast", raycast.reason);
         report.skip_stage("composite", plan.stage("composite").reason);
+        // A vector page's annotations are drawn when it is written.
+        if (!plan.runs("annotate")) report.skip_stage("annotate", plan.stage("annotate").reason);
         products.lines = std::move(lines);
         return products;
     }
@@ -184,7 +265,8 @@ RenderProducts render_frame(const Scene& scene, const LoadedVolumes& loaded, con
     RenderCounters c;
     {
         ProgressBar bar(options.progress);
-        c = render(layers, camera, scene.shading, settings, film, [&](double f) { bar.update(f); });
+        c = render(layers, planes, camera, scene.shading, settings, film,
+                   [&](double f) { bar.update(f); });
     }
     json& st = report.end_stage();
     st["rays"] = c.rays;
@@ -197,6 +279,7 @@ RenderProducts render_frame(const Scene& scene, const LoadedVolumes& loaded, con
     st["early_terminations"] = c.early_terminations;
     st["texture_queries"] = c.texture_queries;
     st["texture_covered"] = c.texture_covered;
+    if (!planes.empty()) st["plane_hits"] = c.plane_hits;
     st["rays_per_second"] =
         st["seconds"].get<double>() > 0 ? double(c.rays) / st["seconds"].get<double>() : 0.0;
     const PlannedStage& composite = plan.stage("composite");
@@ -207,11 +290,17 @@ RenderProducts render_frame(const Scene& scene, const LoadedVolumes& loaded, con
     } else {
         report.skip_stage("composite", composite.reason);
     }
+    const PlannedStage& annotate = plan.stage("annotate");
+    if (annotate.runs) {
+        report.begin_stage("annotate");
+        products.annotation_layout = draw_annotations_on_film(*products.annotations, camera, film);
+        report.end_stage()["legend_entries"] = products.annotations->legend.size();
+    } else {
+        report.skip_stage("annotate", annotate.reason);
+    }
     if (c.zero_gradient_normals)
-        std::fprintf(stderr,
-                     "isoink: warning: %llu crossings had a zero gradient; their normals face the "
-                     "viewer\n",
-                     static_cast<unsigned long long>(c.zero_gradient_normals));
+        report.warn(std::to_string(c.zero_gradient_normals) +
+                    " crossings had a zero gradient; their normals face the viewer");
     products.lines = std::move(lines);
     return products;
 }

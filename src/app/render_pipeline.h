@@ -7,12 +7,14 @@
 #include "app/frame_plan.h"
 #include "app/line_stages.h"
 #include "app/scene.h"
+#include "app/scene_volumes.h"
 #include "io/report.h"
 #include "render/film.h"
 #include "volume/macrocells.h"
 
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 
 namespace isoink {
@@ -31,6 +33,7 @@ struct LoadedVolumes {
     std::map<std::string, Volume> volumes;
     std::map<std::string, Macrocells> blocks;
     std::map<std::string, VolumeFacts> facts;
+    FigureFacts figure;  // slice points, patient position
 };
 
 struct RenderProducts {
@@ -39,6 +42,8 @@ struct RenderProducts {
     Camera camera;
     // Per surface: the curvature at its texture's centres (textures that measure it), else empty.
     std::vector<std::vector<Curvature>> curvature;
+    std::optional<Annotations> annotations;  // when the plan annotates
+    AnnotationLayout annotation_layout;      // where a raster's annotations were drawn
 };
 
 // A still: load, plan frame 0, render. Throws InputError for missing files, bad volumes or

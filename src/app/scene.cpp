@@ -1,5 +1,6 @@
 #include "app/scene.h"
 
+#include "app/scene_parse.h"
 #include "core/error.h"
 #include "lines/line_families.h"
 
@@ -12,7 +13,6 @@
 
 namespace isoink {
 namespace fs = std::filesystem;
-namespace {
 
 // "$ISOINK_DATA/..." names the shared data folder: the ISOINK_DATA environment variable, or
 // ../shared/data from the working directory. Other relative paths are the scene file's.
@@ -31,6 +31,8 @@ std::string resolve(const std::string& base_dir, const std::string& p) {
     if (p.empty() || fs::path(p).is_absolute() || base_dir.empty()) return p;
     return (fs::path(base_dir) / p).lexically_normal().string();
 }
+
+namespace {
 
 RawLayout parse_raw(JsonObject o) {
     RawLayout r;
@@ -91,7 +93,14 @@ VolumeEntry parse_volume(JsonObject o, const std::string& name, const std::strin
         v.source = VolumeSource::dicom_structure;
         v.file = resolve(base_dir, o.string_required("dicom_structure"));
         v.roi = o.string_required("roi");
-        v.grid = o.string_required("grid");
+        if (o.has("grid") == o.has("spacing_mm"))
+            o.fail("grid",
+                   "exactly one of \"grid\" (a volume whose grid the ROI is sampled on) or "
+                   "\"spacing_mm\" (an axis-aligned grid)");
+        if (o.has("grid"))
+            v.grid = o.string_required("grid");
+        else
+            v.grid_spacing_mm = o.number_required("spacing_mm", 0.05, 100.0);
         v.supersample = o.integer("supersample", 1, 1, 8);
     } else {
         v.source = VolumeSource::phantom;
@@ -139,6 +148,8 @@ void read_texture_key(JsonObject& t, const TextureKey& key, TextureParams& p) {
     std::visit(Reader{t, key, p}, key.member);
 }
 
+}  // namespace
+
 // Every texture key is accepted with every texture type, so `isoink compare` can switch the
 // type of one scene and keep the parameters of each; a type uses the keys that concern it.
 TextureEntry parse_texture(JsonObject t) {
@@ -151,6 +162,8 @@ TextureEntry parse_texture(JsonObject t) {
     t.finish();
     return e;
 }
+
+namespace {
 
 SurfaceEntry parse_surface(JsonObject o, const std::vector<VolumeEntry>& volumes) {
     SurfaceEntry s;
@@ -188,7 +201,11 @@ CameraEntry parse_camera(JsonObject o) {
     c.fov_deg = o.number("fov_deg", 30.0, 0.1, 170.0);
     if (o.has("height_mm")) c.height_mm = o.number_required("height_mm", 1e-6, 1e9);
     const bool orbit = o.has("orbit"), explicit_eye = o.has("eye");
-    c.up = vec3(o.numbers("up", 3, vec4(0, 0, 1, 0)));
+    if (o.has("view")) {
+        if (explicit_eye) o.fail("view", "either \"view\" or \"eye\"/\"target\", not both");
+        if (!apply_named_view(c, o.string_required("view"))) o.fail("view", named_view_names());
+    }
+    c.up = vec3(o.numbers("up", 3, vec4(c.up, 0.0)));
     if (!(glm::length(c.up) > 0.0)) o.fail("up", "a non-zero vector");
     if (orbit && explicit_eye) o.fail("eye", "either \"orbit\" or \"eye\"/\"target\", not both");
     if (explicit_eye) {
@@ -198,8 +215,13 @@ CameraEntry parse_camera(JsonObject o) {
         if (!o.has("target")) o.fail("target", "the point the camera looks at, [x, y, z] in mm");
     } else if (orbit) {
         JsonObject b = o.object("orbit");
-        c.azimuth_deg = b.number("azimuth_deg", 30.0, -1e6, 1e6);
-        c.elevation_deg = b.number("elevation_deg", 20.0, -90.0, 90.0);
+        if (!c.view.empty() && (b.has("azimuth_deg") || b.has("elevation_deg")))
+            b.fail(b.has("azimuth_deg") ? "azimuth_deg" : "elevation_deg",
+                   "no angle: camera.view \"" + c.view +
+                       "\" sets them (orbit may give "
+                       "distance_mm and center)");
+        c.azimuth_deg = b.number("azimuth_deg", c.azimuth_deg, -1e6, 1e6);
+        c.elevation_deg = b.number("elevation_deg", c.elevation_deg, -90.0, 90.0);
         if (b.has("distance_mm")) c.distance_mm = b.number_required("distance_mm", 1e-6, 1e9);
         if (b.has("center")) c.center = vec3(b.numbers("center", 3, vec4(0.0)));
         b.finish();
@@ -214,6 +236,7 @@ void parse_image(JsonObject o, Scene& s) {
     s.render.samples = o.integer("samples", 4, 1, 4096);
     s.render.seed = std::uint64_t(o.number("seed", 1, 0, 9007199254740992.0));
     s.render.background = fvec4(o.numbers("background", 4, vec4(1.0), 0.0, 1.0));
+    s.image.vector_raster = o.boolean("vector_raster", false);
     o.finish();
 }
 
@@ -438,11 +461,20 @@ Scene parse_scene(const json& doc, const std::string& context, const std::string
             s.volumes.push_back(parse_volume(vols.object(it.key()), it.key(), base_dir));
         vols.finish();
     }
-    const json& surfaces = top.array("surfaces");
-    if (surfaces.empty()) top.fail("surfaces", "at least one surface");
-    for (std::size_t i = 0; i < surfaces.size(); ++i)
-        s.surfaces.push_back(parse_surface(
-            JsonObject(surfaces[i], context, "surfaces[" + std::to_string(i) + "]"), s.volumes));
+    // Surfaces first, then the isodose levels and structures appended in that order (their
+    // indices follow the scene's surfaces).
+    if (top.has("surfaces")) {
+        const json& surfaces = top.array("surfaces");
+        for (std::size_t i = 0; i < surfaces.size(); ++i)
+            s.surfaces.push_back(parse_surface(
+                JsonObject(surfaces[i], context, "surfaces[" + std::to_string(i) + "]"),
+                s.volumes));
+    }
+    if (top.has("isodoses")) parse_isodoses(top.object("isodoses"), s);
+    if (top.has("structures")) parse_structures(top.object("structures"), s, base_dir);
+    if (s.surfaces.empty())
+        top.fail("surfaces",
+                 "at least one surface (in \"surfaces\", \"isodoses\" or \"structures\")");
     if (top.has("camera")) s.camera = parse_camera(top.object("camera"));
     if (top.has("image"))
         parse_image(top.object("image"), s);
@@ -464,6 +496,9 @@ Scene parse_scene(const json& doc, const std::string& context, const std::string
         }
     }
     if (top.has("lines")) s.lines = parse_lines(top.object("lines"), s.surfaces.size());
+    add_structure_outlines(s);
+    if (top.has("slices")) parse_slices(top.raw("slices"), context, s);
+    if (top.has("annotations")) s.annotations = parse_annotations(top.object("annotations"));
     if (top.has("animation")) s.animation = parse_animation(top.object("animation"), s);
     s.output = resolve(base_dir, top.string("output", ""));
     if (s.animation.frames > 0 && !s.output.empty() && frame_output(s.output, 0) == s.output)

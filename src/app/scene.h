@@ -4,6 +4,7 @@
 
 #include "app/json_reader.h"
 #include "core/camera.h"
+#include "io/annotations.h"
 #include "io/line_drawing.h"
 #include "render/render.h"
 #include "render/shading.h"
@@ -29,9 +30,10 @@ struct VolumeEntry {
     std::string phantom;  // phantom name
     PhantomParams phantom_params;
     LoadOptions load;
-    std::string roi;      // dicom_structure: the ROI by name
-    std::string grid;     // dicom_structure: the volume whose grid it is sampled on
-    int supersample = 1;  // dicom_structure: grid refinement per axis
+    std::string roi;               // dicom_structure: the ROI by name
+    std::string grid;              // dicom_structure: the volume whose grid it is sampled on, or
+    double grid_spacing_mm = 0.0;  // > 0: an axis-aligned grid of this spacing instead
+    int supersample = 1;           // dicom_structure: grid refinement per axis
     std::optional<double> prescription_gy;  // for isovalue_percent: given, or read from `plan`
     std::string plan;                       // resolved path of an RT Plan
 };
@@ -43,8 +45,15 @@ struct TextureEntry {
     TextureParams params;
 };
 
+// What a surface stands for in a figure: its legend entry and its outline.
+enum class SurfaceRole { plain, isodose, structure };
+
 struct SurfaceEntry {
     std::string volume;
+    SurfaceRole role = SurfaceRole::plain;
+    std::string label;     // the legend's text (a structure: the ROI's name); "" = not listed
+    bool outline = false;  // a structure's outline: its contours are drawn
+    bool target = false;   // a structure that is a target (PTV, CTV, GTV, ITV)
     double isovalue = 0.0;
     std::optional<double> isovalue_percent;  // of the volume's prescription, resolved at load
     vec3 color{0.8};
@@ -54,6 +63,7 @@ struct SurfaceEntry {
 };
 
 struct CameraEntry {
+    std::string view;  // a named view (anterior, …) that set the orbit's angles and up, or ""
     Projection projection = Projection::perspective;
     bool orbit = true;
     double azimuth_deg = 30.0, elevation_deg = 20.0;
@@ -96,6 +106,32 @@ struct AnimationEntry {
 
 struct ImageEntry {
     int width = 800, height = 800;
+    bool vector_raster = false;  // .svg/.pdf: the raycast image beneath the vector lines
+};
+
+// A CT slice plane through a point, windowed to greys (DESIGN.md "Figures").
+enum class SliceOrientation { axial, coronal, sagittal };
+struct SliceEntry {
+    std::string volume;  // a CT (any volume)
+    SliceOrientation orientation = SliceOrientation::axial;
+    std::optional<vec3> through;         // default: the plan's isocentre, else the target's centre
+    std::string window = "soft_tissue";  // a preset's name, or "" for explicit values
+    double window_width = 400.0, window_level = 40.0;
+    double opacity = 1.0;
+};
+
+// Annotations drawn over the image (raster) or as vector text (SVG/PDF).
+struct AnnotationsEntry {
+    bool legend = false, orientation = false, scale_bar = false;
+    Corner legend_at = Corner::top_right, orientation_at = Corner::bottom_left,
+           scale_bar_at = Corner::bottom_right;
+    std::optional<double> scale_bar_mm;  // default: a round length near a fifth of the width
+    std::string title, caption;
+    bool patient = false;           // print the patient's name and ID (off unless asked)
+    std::optional<double> font_px;  // default: the image height / 40, at least 11
+    bool any() const {
+        return legend || orientation || scale_bar || !title.empty() || !caption.empty() || patient;
+    }
 };
 
 struct Scene {
@@ -107,7 +143,10 @@ struct Scene {
     RenderSettings render;
     ShadingParams shading;
     LinesEntry lines;
+    std::vector<SliceEntry> slices;
+    AnnotationsEntry annotations;
     AnimationEntry animation;
+    std::vector<std::string> warnings;  // found while parsing (e.g. ROIs declared without contours)
     std::string output;  // resolved path; may be empty (an animation's holds a %d pattern)
 };
 

@@ -5,6 +5,7 @@
 #include "core/stage_key.h"
 #include "volume/dicom_rt.h"
 
+#include <algorithm>
 #include <filesystem>
 #include <set>
 
@@ -17,7 +18,7 @@ const VolumeEntry& entry(const Scene& scene, const std::string& name) {
     throw InputError(scene.path + ": no volume named '" + name + "' in \"volumes\"");
 }
 
-Volume load_one(const VolumeEntry& e, const std::map<std::string, Volume>& loaded) {
+Volume load_one(const VolumeEntry& e) {
     switch (e.source) {
         case VolumeSource::file:
             return load_volume(e.file, e.load);
@@ -27,12 +28,40 @@ Volume load_one(const VolumeEntry& e, const std::map<std::string, Volume>& loade
             return read_rt_dose(e.file);
         case VolumeSource::dicom_ct:
             return read_ct_series(e.file);
-        case VolumeSource::dicom_structure: {
-            const StructureSet s = read_structure_set(e.file);
-            return structure_field(s.find(e.roi), loaded.at(e.grid).grid(), e.supersample, e.file);
-        }
+        case VolumeSource::dicom_structure:
+            break;  // load_structures
     }
     throw InputError("unknown volume source");
+}
+
+// The grid a structure entry's ROI is sampled on (cropped to the ROI by structure_field).
+Grid structure_base(const VolumeEntry& e, const std::map<std::string, Volume>& loaded) {
+    if (!e.grid.empty()) return loaded.at(e.grid).grid();
+    Grid g;
+    g.spacing = vec3(e.grid_spacing_mm);
+    g.dims = ivec3(1);
+    return g;
+}
+
+// Structure entries grouped by file, grid and refinement: each file is read once and its ROIs'
+// fields computed in parallel.
+void load_structures(const std::vector<const VolumeEntry*>& entries,
+                     std::map<std::string, Volume>& out) {
+    std::map<std::string, std::vector<const VolumeEntry*>> groups;
+    for (const VolumeEntry* e : entries)
+        groups[e->file + "\n" + e->grid + "\n" + std::to_string(e->grid_spacing_mm) + "\n" +
+               std::to_string(e->supersample)]
+            .push_back(e);
+    for (const auto& [key, group] : groups) {
+        const StructureSet set = read_structure_set(group.front()->file);
+        std::vector<const Roi*> rois;
+        for (const VolumeEntry* e : group) rois.push_back(&set.find(e->roi));
+        std::vector<Volume> fields =
+            structure_fields(rois, structure_base(*group.front(), out), group.front()->supersample,
+                             group.front()->file);
+        for (std::size_t i = 0; i < group.size(); ++i)
+            out.emplace(group[i]->name, std::move(fields[i]));
+    }
 }
 
 // A file's (or folder's) path, size and modification time: a changed file is another volume.
@@ -51,8 +80,9 @@ std::string file_identity(const std::string& path) {
 std::map<std::string, Volume> load_scene_volumes(const Scene& scene, nlohmann::json* log) {
     std::set<std::string> needed;
     for (const SurfaceEntry& s : scene.surfaces) needed.insert(s.volume);
+    for (const SliceEntry& s : scene.slices) needed.insert(s.volume);
     for (const VolumeEntry& v : scene.volumes)
-        if (needed.count(v.name) && v.source == VolumeSource::dicom_structure) {
+        if (needed.count(v.name) && v.source == VolumeSource::dicom_structure && !v.grid.empty()) {
             const VolumeEntry& g = entry(scene, v.grid);
             if (g.source == VolumeSource::dicom_structure)
                 throw InputError(
@@ -61,18 +91,24 @@ std::map<std::string, Volume> load_scene_volumes(const Scene& scene, nlohmann::j
             needed.insert(v.grid);
         }
     std::map<std::string, Volume> out;
-    for (int pass = 0; pass < 2; ++pass)
+    std::vector<const VolumeEntry*> structures;
+    for (const VolumeEntry& e : scene.volumes) {
+        if (!needed.count(e.name)) continue;
+        if (e.source == VolumeSource::dicom_structure)
+            structures.push_back(&e);
+        else
+            out.emplace(e.name, load_one(e));
+    }
+    load_structures(structures, out);
+    if (log)
         for (const VolumeEntry& e : scene.volumes) {
-            if (!needed.count(e.name) || (e.source == VolumeSource::dicom_structure) != (pass == 1))
-                continue;
-            Volume v = load_one(e, out);
-            if (log)
-                log->push_back({{"name", e.name},
-                                {"source", v.source},
-                                {"dims", {v.dims().x, v.dims().y, v.dims().z}},
-                                {"type", sample_type_name(v.type())},
-                                {"bytes", v.byte_count()}});
-            out.emplace(e.name, std::move(v));
+            if (!out.count(e.name)) continue;
+            const Volume& v = out.at(e.name);
+            log->push_back({{"name", e.name},
+                            {"source", v.source},
+                            {"dims", {v.dims().x, v.dims().y, v.dims().z}},
+                            {"type", sample_type_name(v.type())},
+                            {"bytes", v.byte_count()}});
         }
     return out;
 }
@@ -97,7 +133,8 @@ std::string volume_identity(const Scene& scene, const VolumeEntry& e) {
         case VolumeSource::dicom_structure:
             return "structure " + file_identity(e.file) + " roi=" + e.roi +
                    " supersample=" + std::to_string(e.supersample) + " on " +
-                   volume_identity(scene, entry(scene, e.grid));
+                   (e.grid.empty() ? "spacing " + std::to_string(e.grid_spacing_mm)
+                                   : volume_identity(scene, entry(scene, e.grid)));
         default:
             return file_identity(e.file) + " options=" + std::to_string(options.value());
     }
@@ -113,10 +150,69 @@ std::map<std::string, VolumeFacts> volume_facts(const Scene& scene) {
         VolumeFacts f;
         f.identity = volume_identity(scene, v);
         f.prescription_gy = v.prescription_gy;
-        // The RT Plan is read once, and only when an isovalue is given in percent.
-        if (!f.prescription_gy && !v.plan.empty() && uses_percent(scene, v.name))
+        // The RT Plan is read once, and only when an isovalue is given in percent or an isodose
+        // level's legend states its percent.
+        const bool isodose =
+            std::any_of(scene.surfaces.begin(), scene.surfaces.end(), [&](const SurfaceEntry& e) {
+                return e.volume == v.name && e.role == SurfaceRole::isodose;
+            });
+        if (!f.prescription_gy && !v.plan.empty() && (isodose || uses_percent(scene, v.name)))
             f.prescription_gy = read_prescription_gy(v.plan);
         out.emplace(s.volume, std::move(f));
+    }
+    return out;
+}
+
+FigureFacts figure_facts(const Scene& scene, const std::map<std::string, Volume>& volumes,
+                         const std::map<std::string, Macrocells>& blocks) {
+    FigureFacts out;
+    if (!scene.slices.empty() || scene.annotations.any()) {
+        // The patient's position and name come from the CT, else the dose.
+        for (VolumeSource src : {VolumeSource::dicom_ct, VolumeSource::dicom_dose}) {
+            const auto v = std::find_if(scene.volumes.begin(), scene.volumes.end(),
+                                        [&](const VolumeEntry& e) { return e.source == src; });
+            if (v == scene.volumes.end()) continue;
+            const PatientFacts p = read_patient_facts(v->file);
+            out.patient_position = p.position;
+            if (scene.annotations.patient)
+                out.patient = p.name + (p.id.empty() ? "" : " (" + p.id + ")");
+            break;
+        }
+    }
+    if (scene.slices.empty()) return out;
+    // The default point: the plan's isocentre, else the first target's centre, else the CT's.
+    std::optional<vec3> isocentre;
+    std::string plan;
+    for (const VolumeEntry& v : scene.volumes)
+        if (!v.plan.empty()) {
+            isocentre = read_isocentre(v.plan);
+            plan = v.plan;
+            if (isocentre) break;
+        }
+    std::optional<vec3> target;
+    std::string target_name;
+    for (const SurfaceEntry& s : scene.surfaces) {
+        Box b;
+        if (!s.target || !blocks.at(s.volume).surface_bounds(volumes.at(s.volume), s.isovalue, b))
+            continue;
+        target = b.center();
+        target_name = s.label;
+        break;
+    }
+    for (const SliceEntry& s : scene.slices) {
+        if (s.through) {
+            out.slice_points.push_back(*s.through);
+            out.slice_from.push_back("given");
+        } else if (isocentre) {
+            out.slice_points.push_back(*isocentre);
+            out.slice_from.push_back("the isocentre of " + plan);
+        } else if (target) {
+            out.slice_points.push_back(*target);
+            out.slice_from.push_back("the centre of " + target_name);
+        } else {
+            out.slice_points.push_back(volumes.at(s.volume).grid().world_bounds().center());
+            out.slice_from.push_back("the centre of volume " + s.volume);
+        }
     }
     return out;
 }

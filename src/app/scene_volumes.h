@@ -5,10 +5,12 @@
 
 #include "app/frame_plan.h"
 #include "app/scene.h"
+#include "volume/macrocells.h"
 #include "volume/volume.h"
 
 #include <map>
 #include <string>
+#include <vector>
 
 namespace isoink {
 
@@ -19,5 +21,17 @@ std::map<std::string, Volume> load_scene_volumes(const Scene& scene, nlohmann::j
 // stage keys) and its prescription (given, or read from the RT Plan when a surface gives an
 // isovalue in percent). Throws InputError naming an unreadable plan.
 std::map<std::string, VolumeFacts> volume_facts(const Scene& scene);
+
+// What a figure needs of the files, read once.
+struct FigureFacts {
+    std::vector<vec3> slice_points;       // per slice: the point it passes through
+    std::vector<std::string> slice_from;  // and where that point came from
+    std::string patient_position;         // of the first CT, else the first dose ("" if none)
+    std::string patient;                  // "NAME (ID)", only when annotations.patient asks
+};
+
+// `blocks` holds the macrocells of every surface's volume (for a target's centre).
+FigureFacts figure_facts(const Scene& scene, const std::map<std::string, Volume>& volumes,
+                         const std::map<std::string, Macrocells>& blocks);
 
 }  // namespace isoink

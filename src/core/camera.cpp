@@ -71,4 +71,12 @@ vec3 Camera::view_vector(const vec3& p_world) const {
     return glm::normalize(spec_.eye - p_world);
 }
 
+double Camera::pixels_per_mm() const {
+    // half_h_ is tan(fov/2) (perspective) or half the view's height in mm (orthographic).
+    const double half_mm = spec_.projection == Projection::orthographic
+                               ? half_h_
+                               : half_h_ * glm::length(spec_.target - spec_.eye);
+    return 0.5 * height_ / half_mm;
+}
+
 }  // namespace isoink

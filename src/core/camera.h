@@ -35,6 +35,10 @@ public:
 
     const CameraSpec& spec() const { return spec_; }
     const vec3& forward() const { return forward_; }
+    const vec3& right() const { return right_; }  // the image's +x direction in world space
+    // Pixels per millimetre in the plane through the target normal to the view (exact
+    // everywhere for an orthographic camera, at the target's depth for a perspective one).
+    double pixels_per_mm() const;
     int width() const { return width_; }
     int height() const { return height_; }
 

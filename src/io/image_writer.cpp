@@ -79,10 +79,6 @@ void write_exr(const Film& film, const std::string& temp) {
 
 }  // namespace
 
-double linear_to_srgb(double v) {
-    return v <= 0.0031308 ? 12.92 * v : 1.055 * std::pow(v, 1.0 / 2.4) - 0.055;
-}
-
 void write_image(const Film& film, const std::string& path) {
     const std::string ext = file_extension(path);
     if (ext != ".png" && ext != ".exr" && ext != ".tif" && ext != ".tiff")

@@ -3,6 +3,7 @@
 // .tif/.tiff → 16-bit sRGB RGBA.
 #pragma once
 
+#include "core/color.h"
 #include "render/film.h"
 
 #include <string>
@@ -11,8 +12,5 @@ namespace isoink {
 
 // Throws InputError for an unknown extension or a failed write; leaves no partial file.
 void write_image(const Film& film, const std::string& path);
-
-// sRGB encoding of a linear value in [0, 1].
-double linear_to_srgb(double v);
 
 }  // namespace isoink

@@ -8,7 +8,10 @@
 #include <cairo-svg.h>
 #include <cairo.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 
 namespace isoink {
 namespace {
@@ -120,8 +123,36 @@ void draw_lines_on_film(const std::vector<Polyline>& lines, const LineStyle& sty
     }
 }
 
+namespace {
+
+// The film as a cairo image: sRGB, premultiplied 8-bit ARGB.
+cairo_surface_t* film_image(const Film& film) {
+    cairo_surface_t* img =
+        cairo_image_surface_create(CAIRO_FORMAT_ARGB32, film.width(), film.height());
+    cairo_surface_flush(img);
+    unsigned char* data = cairo_image_surface_get_data(img);
+    const int stride = cairo_image_surface_get_stride(img);
+    for (int y = 0; y < film.height(); ++y)
+        for (int x = 0; x < film.width(); ++x) {
+            const fvec4 p = film.rgba(x, y);
+            const double a = std::clamp(double(p.a), 0.0, 1.0);
+            std::uint32_t word = std::uint32_t(std::lround(255.0 * a)) << 24;
+            for (int c = 0; c < 3; ++c) {
+                const double straight = a > 0.0 ? std::clamp(p[c] / a, 0.0, 1.0) : 0.0;
+                word |= std::uint32_t(std::lround(255.0 * a * linear_to_srgb(straight)))
+                        << (16 - 8 * c);
+            }
+            std::memcpy(data + std::size_t(y) * stride + 4 * std::size_t(x), &word, 4);
+        }
+    cairo_surface_mark_dirty(img);
+    return img;
+}
+
+}  // namespace
+
 void write_vector_lines(const std::vector<Polyline>& lines, const LineStyle& style,
-                        const Camera& camera, const std::string& path) {
+                        const Camera& camera, const std::string& path, const Film* raster,
+                        const Annotations* annotations) {
     const std::string ext = file_extension(path);
     if (ext != ".svg" && ext != ".pdf")
         throw InputError(path + ": vector lines are written as .svg or .pdf");
@@ -135,9 +166,16 @@ void write_vector_lines(const std::vector<Polyline>& lines, const LineStyle& sty
         throw InputError(path + ": cairo could not create the file");
     }
     cairo_t* cr = cairo_create(surface);
+    if (raster) {
+        cairo_surface_t* img = film_image(*raster);
+        cairo_set_source_surface(cr, img, 0, 0);
+        cairo_paint(cr);
+        cairo_surface_destroy(img);
+    }
     const ResolvedLines r = resolve(lines, style, camera);
     for (std::size_t k = 0; k < r.strokes.size(); ++k)
         stroke_pieces(cr, r.strokes[k], r.pieces[k], camera, true);
+    if (annotations) draw_annotations(cr, *annotations, camera);
     cairo_destroy(cr);
     cairo_surface_finish(surface);
     const cairo_status_t st = cairo_surface_status(surface);

@@ -4,6 +4,7 @@
 #pragma once
 
 #include "core/camera.h"
+#include "io/annotations.h"
 #include "lines/line_types.h"
 #include "lines/style.h"
 #include "render/film.h"
@@ -19,8 +20,11 @@ namespace isoink {
 void draw_lines_on_film(const std::vector<Polyline>& lines, const LineStyle& style,
                         const Camera& camera, Film& film);
 
-// Writes the lines alone, atomically; the format follows the extension (.svg or .pdf).
+// Writes the lines, atomically; the format follows the extension (.svg or .pdf). `raster` (may
+// be null) is embedded beneath them as an sRGB image; `annotations` (may be null) are drawn on
+// top as vector text.
 void write_vector_lines(const std::vector<Polyline>& lines, const LineStyle& style,
-                        const Camera& camera, const std::string& path);
+                        const Camera& camera, const std::string& path, const Film* raster = nullptr,
+                        const Annotations* annotations = nullptr);
 
 }  // namespace isoink

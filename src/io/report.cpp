@@ -4,6 +4,7 @@
 #include "core/error.h"
 #include "core/memory.h"
 
+#include <cstdio>
 #include <fstream>
 
 namespace isoink {
@@ -31,6 +32,11 @@ void Report::reuse_stage(const std::string& name, const std::string& reason) {
                        {"skipped", false},
                        {"reused", true},
                        {"reason", reason}});
+}
+
+void Report::warn(const std::string& message) {
+    std::fprintf(stderr, "isoink: warning: %s\n", message.c_str());
+    extra_["warnings"].push_back(message);
 }
 
 bool Report::has_stage(const std::string& name, bool* skipped) const {

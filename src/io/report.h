@@ -19,6 +19,9 @@ public:
     // A stage whose products were all taken from an earlier frame or view (key unchanged).
     void reuse_stage(const std::string& name, const std::string& reason);
 
+    // A warning: printed to stderr ("isoink: warning: …") and listed under "warnings".
+    void warn(const std::string& message);
+
     nlohmann::json& settings() { return settings_; }
     nlohmann::json& extra() { return extra_; }
     bool has_stage(const std::string& name, bool* skipped = nullptr) const;

@@ -1,5 +1,6 @@
 #include "render/render.h"
 
+#include "core/color.h"
 #include "core/random.h"
 #include "volume/voxel_view.h"
 
@@ -40,6 +41,30 @@ vec3 surface_normal(const SurfaceLayer& s, const SurfaceHit& h, const Ray& ray, 
     return -g / len;
 }
 
+}  // namespace
+
+bool plane_hit(const PlaneLayer& p, const Ray& ray, double t_max, double& t, double& grey) {
+    const double dn = glm::dot(ray.dir, p.normal);
+    if (dn == 0.0) return false;  // parallel: a grazing ray sees no area of the plane
+    t = (p.offset - glm::dot(ray.origin, p.normal)) / dn;
+    if (!(t > 0.0) || t > t_max) return false;
+    const Grid& g = p.volume->grid();
+    const vec3 q = g.world_to_index(ray.at(t));
+    const vec3 last = vec3(g.dims - 1);
+    const double eps = 1e-9;
+    for (int a = 0; a < 3; ++a)
+        if (!(q[a] >= -eps && q[a] <= last[a] + eps)) return false;
+    const vec3 clamped = glm::clamp(q, vec3(0.0), last);
+    const double v = dispatch_sample_type(p.volume->type(), [&](auto tag) {
+        using T = std::remove_const_t<std::remove_pointer_t<decltype(tag)>>;
+        return VoxelView<T>(*p.volume).value(clamped);
+    });
+    grey = window_value(v, p.window_width, p.window_level);
+    return true;
+}
+
+namespace {
+
 // What each surface needs per ray, built once per render.
 struct PreparedSurface {
     IsoTracer tracer;
@@ -47,7 +72,8 @@ struct PreparedSurface {
 };
 
 SampleResult trace(const std::vector<SurfaceLayer>& surfaces,
-                   const std::vector<PreparedSurface>& prepared, const ShadingParams& shading,
+                   const std::vector<PreparedSurface>& prepared,
+                   const std::vector<PlaneLayer>& planes, const ShadingParams& shading,
                    const RenderSettings& settings, const Ray& ray, Scratch& scratch,
                    RenderCounters& counters) {
     ++counters.rays;
@@ -55,6 +81,17 @@ SampleResult trace(const std::vector<SurfaceLayer>& surfaces,
     const int cap = settings.max_crossings;
     scratch.merged.clear();
     double t_limit = 1e300;
+    // Opaque planes bound every search too; a plane's hit carries its grey in p_index.x.
+    for (std::size_t j = 0; j < planes.size(); ++j) {
+        double t = 0.0, grey = 0.0;
+        if (!plane_hit(planes[j], ray, t_limit, t, grey)) continue;
+        SurfaceHit h;
+        h.t_world = t;
+        h.p_index = vec3(grey, 0.0, 0.0);
+        h.surface = n_surf + int(j);
+        scratch.merged.push_back(h);
+        if (planes[j].opacity >= 1.0) t_limit = std::min(t_limit, t);
+    }
     CrossingCounters cc;
     // Opaque surfaces first: their nearest crossing bounds every other search.
     for (int pass = 0; pass < 2; ++pass)
@@ -89,12 +126,24 @@ SampleResult trace(const std::vector<SurfaceLayer>& surfaces,
     vec3 color(0.0);
     for (const SurfaceHit& h : m) {
         if (h.t_world > t_limit) break;
-        const SurfaceLayer& s = surfaces[h.surface];
         if (r.id < 0) {
             r.id = h.surface;
             r.depth = h.t_world;
         }
         ++counters.hits;
+        if (h.surface >= n_surf) {
+            // A slice plane: the window's grey is a display value, unshaded.
+            ++counters.plane_hits;
+            const double a = std::clamp(planes[std::size_t(h.surface - n_surf)].opacity, 0.0, 1.0);
+            color += (1.0 - alpha) * a * vec3(srgb_to_linear(h.p_index.x));
+            alpha += (1.0 - alpha) * a;
+            if (alpha >= settings.termination_alpha) {
+                ++counters.early_terminations;
+                break;
+            }
+            continue;
+        }
+        const SurfaceLayer& s = surfaces[h.surface];
         const vec3 n = surface_normal(s, h, ray, counters);
         vec3 c = shade(shading, s.color, n, -ray.dir);
         double a = std::clamp(s.opacity, 0.0, 1.0);
@@ -137,6 +186,11 @@ void RenderCounters::add(const RenderCounters& o) {
     early_terminations += o.early_terminations;
     texture_queries += o.texture_queries;
     texture_covered += o.texture_covered;
+    plane_hits += o.plane_hits;
+}
+
+double window_value(double v, double width, double level) {
+    return std::clamp((v - (level - 0.5 * width)) / width, 0.0, 1.0);
 }
 
 vec2 sample_offset(int x, int y, int index, int samples, std::uint64_t seed) {
@@ -150,7 +204,8 @@ vec2 sample_offset(int x, int y, int index, int samples, std::uint64_t seed) {
     return vec2((index % cols + jx) / cols, (index / cols + jy) / rows);
 }
 
-RenderCounters render(const std::vector<SurfaceLayer>& surfaces, const Camera& camera,
+RenderCounters render(const std::vector<SurfaceLayer>& surfaces,
+                      const std::vector<PlaneLayer>& planes, const Camera& camera,
                       const ShadingParams& shading, const RenderSettings& settings, Film& film,
                       const std::function<void(double)>& progress) {
     std::vector<PreparedSurface> prepared;
@@ -175,7 +230,7 @@ RenderCounters render(const std::vector<SurfaceLayer>& surfaces, const Camera& c
                 int id = -1;
                 for (int s = 0; s < samples; ++s) {
                     const vec2 o = sample_offset(x, y, s, samples, settings.seed);
-                    const SampleResult r = trace(surfaces, prepared, shading, settings,
+                    const SampleResult r = trace(surfaces, prepared, planes, shading, settings,
                                                  camera.ray(x + o.x, y + o.y), scratch, c);
                     sum += r.rgba;
                     if (r.id >= 0 && (depth < 0.0 || r.depth < depth)) {

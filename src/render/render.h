@@ -24,6 +24,24 @@ struct SurfaceLayer {
     const SurfaceTexture* texture = nullptr;  // opaque marks on the surface, or none
 };
 
+// A slice plane through a volume (a CT), drawn where it lies inside the volume's sample
+// lattice as the windowed, trilinearly interpolated value: display grey
+// clamp((v − (level − width/2)) / width, 0, 1), unshaded (DESIGN.md "Figures").
+struct PlaneLayer {
+    const Volume* volume = nullptr;
+    vec3 normal{0.0, 0.0, 1.0};  // unit
+    double offset = 0.0;         // the plane is x·normal = offset (mm)
+    double window_width = 400.0, window_level = 40.0;
+    double opacity = 1.0;  // 1: opaque, ends the ray
+};
+
+// The display grey of a windowed value (0 … 1).
+double window_value(double v, double width, double level);
+
+// Where the ray meets the plane inside its volume's lattice, at 0 < t ≤ t_max: t and the
+// windowed grey. False for a ray parallel to the plane or a point outside the lattice.
+bool plane_hit(const PlaneLayer& p, const Ray& ray, double t_max, double& t, double& grey);
+
 struct RenderSettings {
     int samples = 1;               // per pixel, stratified; 1 = the pixel centre
     std::uint64_t seed = 1;        // jitter seed
@@ -42,13 +60,23 @@ struct RenderCounters {
     std::uint64_t zero_gradient_normals = 0;  // fell back to facing the viewer
     std::uint64_t early_terminations = 0;
     std::uint64_t texture_queries = 0, texture_covered = 0;
+    std::uint64_t plane_hits = 0;
     void add(const RenderCounters& o);
 };
 
 // progress(fraction done) is called after each tile, from worker threads (serialise inside).
-RenderCounters render(const std::vector<SurfaceLayer>& surfaces, const Camera& camera,
+// Film ids: surface i is i, plane j is (surfaces) + j.
+RenderCounters render(const std::vector<SurfaceLayer>& surfaces,
+                      const std::vector<PlaneLayer>& planes, const Camera& camera,
                       const ShadingParams& shading, const RenderSettings& settings, Film& film,
                       const std::function<void(double)>& progress = {});
+
+// Surfaces alone.
+inline RenderCounters render(const std::vector<SurfaceLayer>& surfaces, const Camera& camera,
+                             const ShadingParams& shading, const RenderSettings& settings,
+                             Film& film, const std::function<void(double)>& progress = {}) {
+    return render(surfaces, {}, camera, shading, settings, film, progress);
+}
 
 // The jitter of sample `index` of pixel (x, y): a hash, so every thread count gives the same bits.
 vec2 sample_offset(int x, int y, int index, int samples, std::uint64_t seed);

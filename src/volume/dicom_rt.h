@@ -42,7 +42,9 @@ struct Contour {
 struct Roi {
     int number = 0;
     std::string name, interpreted_type;
+    std::optional<vec3> display_color;  // ROI Display Color (3006,002A): sRGB in [0, 1]
     std::vector<Contour> contours;
+    std::size_t closed_planar_count() const;
 };
 
 struct StructureSet {
@@ -54,18 +56,37 @@ struct StructureSet {
 
 StructureSet read_structure_set(const std::string& path);
 
-// The signed distance (mm, positive inside) to the ROI's surface, sampled on `grid`: exact in
-// each contour plane (distance to the polygons' edges, inside by the even–odd rule), linearly
-// interpolated between neighbouring planes, and capped half a plane spacing beyond the first and
-// last plane. More than 4 voxels outside every contour the value is the (negative) distance to
-// the contours' bounding box instead, a lower bound that keeps far voxels cheap. `supersample`
-// > 1 refines the grid by that factor on each axis.
-Volume structure_field(const Roi& roi, const Grid& grid, int supersample,
+// The grid a ROI's field is sampled on: `base`'s orientation and spacing (refined by
+// `supersample` per axis), covering the ROI's contour points plus a margin of the field's band
+// (and one sample) on every side. Its third axis must be normal to the contour planes.
+Grid roi_grid(const Roi& roi, const Grid& base, int supersample);
+
+// The signed distance (mm, positive inside) to the ROI's surface, sampled on roi_grid(roi, base,
+// supersample): exact in each contour plane (distance to the polygons' edges, inside by the
+// even–odd rule) up to a band of 4 base voxels (the largest spacing), ± the band beyond it,
+// linearly interpolated between neighbouring planes, and capped half a plane spacing beyond the
+// first and last plane. Each plane's distance image is computed once, rows in parallel.
+Volume structure_field(const Roi& roi, const Grid& base, int supersample,
                        const std::string& source);
+
+// Several ROIs' fields at once, in parallel across ROIs (and within each).
+std::vector<Volume> structure_fields(const std::vector<const Roi*>& rois, const Grid& base,
+                                     int supersample, const std::string& source);
 
 // The prescription in Gy of an RT Plan: its first Dose Reference's Target Prescription Dose,
 // else Delivery Maximum Dose; nullopt when it states none.
 std::optional<double> read_prescription_gy(const std::string& path);
+
+// The isocentre (mm, patient frame) of an RT Plan's first beam: the Isocenter Position of its
+// first control point (Beam Sequence or Ion Beam Sequence); nullopt when it states none.
+std::optional<vec3> read_isocentre(const std::string& path);
+
+// Who and how the patient lay, from a DICOM file (a CT folder: its first file); "" where absent.
+struct PatientFacts {
+    std::string position;  // Patient Position (0018,5100): HFS, FFS, HFP, FFP, …
+    std::string name, id;  // Patient's Name, Patient ID
+};
+PatientFacts read_patient_facts(const std::string& path);
 
 // Even–odd area of the closed planar contours in the plane of `contours` (mm²), by the
 // shoelace formula (a contour inside another subtracts).

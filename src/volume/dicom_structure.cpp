@@ -11,38 +11,72 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <map>
 
 namespace isoink {
 namespace {
 
-// Signed distance (positive inside, even–odd) from a point to closed polygons in one plane,
-// in 2D coordinates of that plane.
-double polygon_distance(const std::vector<std::vector<vec2>>& polys, const vec2& p) {
-    double best = 1e300;
-    bool inside = false;
-    for (const auto& poly : polys) {
-        const std::size_t n = poly.size();
-        for (std::size_t i = 0, j = n - 1; i < n; j = i++) {
-            const vec2 a = poly[j], b = poly[i];
-            if ((b.y > p.y) != (a.y > p.y) && p.x < (a.x - b.x) * (p.y - b.y) / (a.y - b.y) + b.x)
-                inside = !inside;
-            const vec2 ab = b - a;
+// The closed planar contours of one plane, in 2-D coordinates of the field's grid (u along i,
+// v along j, both from the grid's origin).
+struct PlaneContours {
+    double w = 0.0;  // position along the grid's third axis, mm from its origin
+    std::vector<std::vector<vec2>> polygons;
+};
+
+// The signed distance (positive inside, even–odd) to a plane's polygons on the grid's nx × ny
+// lattice, exact within `band` of an edge and ± band beyond it. Each row takes its inside runs
+// from the edges it crosses and its distances from the edges within the band only.
+std::vector<float> plane_distance_image(const PlaneContours& plane, int nx, int ny, double sx,
+                                        double sy, double band) {
+    struct Edge {
+        vec2 a, b;
+    };
+    std::vector<Edge> edges;
+    for (const auto& poly : plane.polygons)
+        for (std::size_t i = 0, j = poly.size() - 1; i < poly.size(); j = i++)
+            edges.push_back(Edge{poly[j], poly[i]});
+    std::vector<float> image(std::size_t(nx) * ny);
+    tbb::parallel_for(0, ny, [&](int row) {
+        const double y = row * sy;
+        std::vector<double> crossings, dist(std::size_t(nx), band);
+        for (const Edge& e : edges) {
+            if ((e.b.y > y) != (e.a.y > y))
+                crossings.push_back((e.a.x - e.b.x) * (y - e.b.y) / (e.a.y - e.b.y) + e.b.x);
+            if (std::min(e.a.y, e.b.y) - band > y || std::max(e.a.y, e.b.y) + band < y) continue;
+            const int i0 = std::max(0, int(std::floor((std::min(e.a.x, e.b.x) - band) / sx)));
+            const int i1 = std::min(nx - 1, int(std::ceil((std::max(e.a.x, e.b.x) + band) / sx)));
+            const vec2 ab = e.b - e.a;
             const double len2 = glm::dot(ab, ab);
-            const double t = len2 > 0 ? std::clamp(glm::dot(p - a, ab) / len2, 0.0, 1.0) : 0.0;
-            best = std::min(best, glm::length(p - (a + t * ab)));
+            for (int i = i0; i <= i1; ++i) {
+                const vec2 p(i * sx, y);
+                const double t =
+                    len2 > 0 ? std::clamp(glm::dot(p - e.a, ab) / len2, 0.0, 1.0) : 0.0;
+                dist[std::size_t(i)] =
+                    std::min(dist[std::size_t(i)], glm::length(p - (e.a + t * ab)));
+            }
         }
-    }
-    return inside ? best : -best;
+        std::sort(crossings.begin(), crossings.end());
+        float* out = image.data() + std::size_t(row) * nx;
+        std::size_t next = 0;
+        bool inside = false;
+        for (int i = 0; i < nx; ++i) {
+            const double x = i * sx;
+            // Even–odd: inside after an odd number of crossings left of the point.
+            while (next < crossings.size() && crossings[next] < x) {
+                inside = !inside;
+                ++next;
+            }
+            out[i] = float(inside ? dist[std::size_t(i)] : -dist[std::size_t(i)]);
+        }
+    });
+    return image;
 }
 
-struct Box2 {
-    vec2 lo{1e300}, hi{-1e300};
-    double distance(const vec2& p) const {
-        const vec2 d = glm::max(glm::max(lo - p, p - hi), vec2(0.0));
-        return glm::length(d);
-    }
-};
+// The band beyond which a field holds ± the band only: 4 voxels of the base grid.
+double field_band(const Grid& base) {
+    return 4.0 * std::max({base.spacing.x, base.spacing.y, base.spacing.z});
+}
 
 }  // namespace
 
@@ -89,6 +123,9 @@ StructureSet read_structure_set(const std::string& path) {
             const auto n = f.numbers(*item, DCM_ReferencedROINumber, "Referenced ROI Number", 1);
             if (!by_number.count(int(n[0]))) continue;
             Roi& roi = s.rois[by_number[int(n[0])]];
+            const auto rgb = f.numbers(*item, DCM_ROIDisplayColor, "ROI Display Color", 3, false);
+            if (rgb.size() == 3)
+                roi.display_color = glm::clamp(vec3(rgb[0], rgb[1], rgb[2]) / 255.0, 0.0, 1.0);
             DcmSequenceOfItems* cs = nullptr;
             if (item->findAndGetSequence(DCM_ContourSequence, cs).bad() || !cs) continue;
             for (unsigned long k = 0; k < cs->card(); ++k) {
@@ -133,12 +170,38 @@ double contours_area(const std::vector<const Contour*>& contours) {
     return total;
 }
 
+std::size_t Roi::closed_planar_count() const {
+    std::size_t n = 0;
+    for (const Contour& c : contours) n += c.type == "CLOSED_PLANAR" && c.points.size() >= 3;
+    return n;
+}
+
+Grid roi_grid(const Roi& roi, const Grid& base, int supersample) {
+    vec3 lo(1e300), hi(-1e300);
+    for (const Contour& c : roi.contours)
+        for (const vec3& p : c.points) {
+            const vec3 q = base.world_to_index(p);
+            lo = glm::min(lo, q);
+            hi = glm::max(hi, q);
+        }
+    if (lo.x > hi.x) lo = hi = vec3(0.0);
+    const int s = std::max(1, supersample);
+    const vec3 margin = field_band(base) / base.spacing + 1.0;  // in base voxels
+    const vec3 first = glm::floor(lo - margin), last = glm::ceil(hi + margin);
+    Grid g = base;
+    g.origin = base.index_to_world(first);
+    g.spacing = base.spacing / double(s);
+    g.dims = ivec3(last - first) * s + 1;
+    return g;
+}
+
 Volume structure_field(const Roi& roi, const Grid& base, int supersample,
                        const std::string& source) {
-    // Closed planar contours grouped by plane, in the grid's frame: u, v in the plane, w along
-    // its normal (the grid's third axis).
-    const vec3 u = base.direction[0], v = base.direction[1], w = base.direction[2];
-    std::map<long long, std::vector<std::vector<vec2>>> planes;  // key: w rounded to 1e-3 mm
+    const Grid g = roi_grid(roi, base, supersample);
+    // Closed planar contours grouped by plane, in the field grid's frame: u, v in the plane, w
+    // along its normal (the grid's third axis).
+    const vec3 u = g.direction[0], v = g.direction[1], w = g.direction[2];
+    std::map<long long, PlaneContours> by_plane;  // key: w rounded to 1e-3 mm
     std::size_t skipped = 0;
     for (const Contour& c : roi.contours) {
         if (c.type != "CLOSED_PLANAR" || c.points.size() < 3) {
@@ -148,40 +211,29 @@ Volume structure_field(const Roi& roi, const Grid& base, int supersample,
         std::vector<vec2> poly;
         double wsum = 0;
         for (const vec3& p : c.points) {
-            poly.emplace_back(glm::dot(p - base.origin, u), glm::dot(p - base.origin, v));
-            wsum += glm::dot(p - base.origin, w);
+            poly.emplace_back(glm::dot(p - g.origin, u), glm::dot(p - g.origin, v));
+            wsum += glm::dot(p - g.origin, w);
         }
-        planes[std::llround(1000.0 * wsum / double(c.points.size()))].push_back(std::move(poly));
+        const long long key = std::llround(1000.0 * wsum / double(c.points.size()));
+        by_plane[key].w = double(key) / 1000.0;
+        by_plane[key].polygons.push_back(std::move(poly));
     }
-    if (planes.empty())
+    if (by_plane.empty())
         throw InputError(source + ": ROI '" + roi.name + "' has no closed planar contours" +
                          (skipped ? " (only " + std::to_string(skipped) + " point or open contours)"
                                   : std::string()));
-    std::vector<double> plane_w;
-    std::vector<const std::vector<std::vector<vec2>>*> plane_polys;
-    for (const auto& [key, polys] : planes) {
-        plane_w.push_back(double(key) / 1000.0);
-        plane_polys.push_back(&polys);
-    }
-    std::vector<Box2> plane_boxes;
-    for (const auto* polys : plane_polys) {
-        Box2 b;
-        for (const auto& poly : *polys)
-            for (const vec2& q : poly) {
-                b.lo = glm::min(b.lo, q);
-                b.hi = glm::max(b.hi, q);
-            }
-        plane_boxes.push_back(b);
-    }
-    // Beyond this distance from the contours the field is a lower bound of the distance only.
-    const double band = 4.0 * std::max({base.spacing.x, base.spacing.y, base.spacing.z});
+    std::vector<const PlaneContours*> planes;
+    for (const auto& [key, plane] : by_plane) planes.push_back(&plane);
+    const double band = field_band(base);
+    // Each plane's distance image once; the slices between two planes interpolate them.
+    std::vector<std::vector<float>> images(planes.size());
+    tbb::parallel_for(std::size_t(0), planes.size(), [&](std::size_t i) {
+        images[i] =
+            plane_distance_image(*planes[i], g.dims.x, g.dims.y, g.spacing.x, g.spacing.y, band);
+    });
     const double half_gap =
-        plane_w.size() > 1 ? 0.5 * (plane_w.back() - plane_w.front()) / double(plane_w.size() - 1)
-                           : 0.5 * base.spacing.z;
-    Grid g = base;
-    const int s = std::max(1, supersample);
-    g.dims = (base.dims - 1) * s + 1;
-    g.spacing = base.spacing / double(s);
+        planes.size() > 1 ? 0.5 * (planes.back()->w - planes.front()->w) / double(planes.size() - 1)
+                          : 0.5 * base.spacing.z;
     Volume out(g, SampleType::float32, source + " field of " + roi.name);
     out.source = source + " (" + roi.name + ")";
     float* field = out.samples<float>();
@@ -189,45 +241,69 @@ Volume structure_field(const Roi& roi, const Grid& base, int supersample,
     tbb::parallel_for(0, g.dims.z, [&](int k) {
         const double wk = k * g.spacing.z;
         // The neighbouring contour planes, interpolated (shape-based interpolation).
-        const auto hi = std::lower_bound(plane_w.begin(), plane_w.end(), wk);
+        const auto hi = std::lower_bound(planes.begin(), planes.end(), wk,
+                                         [](const PlaneContours* p, double x) { return p->w < x; });
         std::size_t a = 0, b = 0;
         double t = 0.0;
-        if (hi == plane_w.begin())
+        if (hi == planes.begin())
             a = b = 0;
-        else if (hi == plane_w.end())
-            a = b = plane_w.size() - 1;
+        else if (hi == planes.end())
+            a = b = planes.size() - 1;
         else {
-            b = std::size_t(hi - plane_w.begin());
+            b = std::size_t(hi - planes.begin());
             a = b - 1;
-            t = (wk - plane_w[a]) / (plane_w[b] - plane_w[a]);
+            t = (wk - planes[a]->w) / (planes[b]->w - planes[a]->w);
         }
         // Distance inside the slab from the first to the last plane, widened by half a gap.
         const double cap =
-            std::min(wk - (plane_w.front() - half_gap), (plane_w.back() + half_gap) - wk);
+            std::min(wk - (planes.front()->w - half_gap), (planes.back()->w + half_gap) - wk);
         float* slice = field + std::size_t(k) * per;
-        if (cap < -band) {
-            std::fill(slice, slice + per, float(cap));
-            return;
+        const float* ia = images[a].data();
+        const float* ib = images[b].data();
+        for (std::size_t q = 0; q < per; ++q) {
+            const double d = (1.0 - t) * ia[q] + t * ib[q];
+            slice[q] = float(std::clamp(std::min(d, cap), -band, band));
         }
-        const Box2& box_a = plane_boxes[a];
-        const Box2& box_b = plane_boxes[b];
-        for (int j = 0; j < g.dims.y; ++j)
-            for (int i = 0; i < g.dims.x; ++i) {
-                const vec2 p(i * g.spacing.x, j * g.spacing.y);
-                // Far outside both planes' contours the exact distance does not matter: the
-                // distance to their bounding boxes (a lower bound, and outside) stands in.
-                const double outside = std::min(box_a.distance(p), box_b.distance(p));
-                double d;
-                if (outside > band) {
-                    d = -outside;
-                } else {
-                    d = polygon_distance(*plane_polys[a], p);
-                    if (b != a) d = (1.0 - t) * d + t * polygon_distance(*plane_polys[b], p);
-                }
-                slice[std::size_t(j) * g.dims.x + i] = float(std::min(d, cap));
-            }
     });
     return out;
+}
+
+std::vector<Volume> structure_fields(const std::vector<const Roi*>& rois, const Grid& base,
+                                     int supersample, const std::string& source) {
+    std::vector<Volume> out(rois.size());
+    tbb::parallel_for(std::size_t(0), rois.size(), [&](std::size_t i) {
+        out[i] = structure_field(*rois[i], base, supersample, source);
+    });
+    return out;
+}
+
+std::optional<vec3> read_isocentre(const std::string& path) {
+    DicomFile f(path);
+    if (f.modality() != "RTPLAN") f.fail("is a " + f.modality() + " object; expected RTPLAN");
+    for (const DcmTagKey& beams : {DCM_IonBeamSequence, DCM_BeamSequence}) {
+        DcmSequenceOfItems* seq = nullptr;
+        if (f.dataset().findAndGetSequence(beams, seq).bad() || !seq) continue;
+        for (unsigned long i = 0; i < seq->card(); ++i) {
+            DcmItem* beam = seq->getItem(i);
+            const DcmTagKey points = beams == DCM_IonBeamSequence ? DCM_IonControlPointSequence
+                                                                  : DCM_ControlPointSequence;
+            DcmSequenceOfItems* cps = nullptr;
+            if (beam->findAndGetSequence(points, cps).bad() || !cps || cps->card() == 0) continue;
+            const auto p =
+                f.numbers(*cps->getItem(0), DCM_IsocenterPosition, "Isocenter Position", 3, false);
+            if (p.size() == 3) return vec3(p[0], p[1], p[2]);
+        }
+    }
+    return std::nullopt;
+}
+
+PatientFacts read_patient_facts(const std::string& path) {
+    DicomFile f(std::filesystem::is_directory(path) ? dicom_files_in(path).front() : path);
+    PatientFacts p;
+    p.position = f.text(f.dataset(), DCM_PatientPosition).value_or("");
+    p.name = f.text(f.dataset(), DCM_PatientName).value_or("");
+    p.id = f.text(f.dataset(), DCM_PatientID).value_or("");
+    return p;
 }
 
 std::optional<double> read_prescription_gy(const std::string& path) {

@@ -1,0 +1,181 @@
+#include "dicom_writer.h"
+
+#include <dcmtk/config/osconfig.h>
+#include <dcmtk/dcmdata/dcdeftag.h>
+#include <dcmtk/dcmdata/dcfilefo.h>
+#include <dcmtk/dcmdata/dcuid.h>
+
+#include <cmath>
+#include <filesystem>
+#include <sstream>
+#include <stdexcept>
+
+namespace isoink::test {
+namespace {
+
+std::string join(const std::vector<double>& v) {
+    std::ostringstream s;
+    s.precision(10);
+    for (std::size_t i = 0; i < v.size(); ++i) s << (i ? "\\" : "") << v[i];
+    return s.str();
+}
+
+void check(const OFCondition& c, const std::string& what) {
+    if (c.bad()) throw std::runtime_error(what + ": " + c.text());
+}
+
+void common(DcmDataset* ds, const char* modality, const char* sop_class) {
+    char uid[100];
+    ds->putAndInsertString(DCM_SOPClassUID, sop_class);
+    ds->putAndInsertString(DCM_SOPInstanceUID, dcmGenerateUniqueIdentifier(uid));
+    ds->putAndInsertString(DCM_Modality, modality);
+    ds->putAndInsertString(DCM_PatientName, "Test^Phantom");
+    ds->putAndInsertString(DCM_PatientID, "T0001");
+    ds->putAndInsertString(DCM_FrameOfReferenceUID, "1.2.826.0.1.3680043.2.1143.999.1");
+    ds->putAndInsertString(DCM_StudyInstanceUID, "1.2.826.0.1.3680043.2.1143.999.2");
+}
+
+void save(DcmFileFormat& f, const std::string& path) {
+    check(f.saveFile(path.c_str(), EXS_LittleEndianExplicit), path);
+}
+
+void image_plane(DcmDataset* ds, const DicomGrid& g, double z) {
+    ds->putAndInsertString(DCM_ImageOrientationPatient, "1\\0\\0\\0\\1\\0");
+    ds->putAndInsertString(DCM_ImagePositionPatient, join({g.origin.x, g.origin.y, z}).c_str());
+    ds->putAndInsertString(DCM_PixelSpacing, join({g.spacing.y, g.spacing.x}).c_str());
+    ds->putAndInsertUint16(DCM_Rows, Uint16(g.dims.y));
+    ds->putAndInsertUint16(DCM_Columns, Uint16(g.dims.x));
+    ds->putAndInsertUint16(DCM_BitsAllocated, 16);
+    ds->putAndInsertUint16(DCM_BitsStored, 16);
+    ds->putAndInsertUint16(DCM_HighBit, 15);
+    ds->putAndInsertUint16(DCM_SamplesPerPixel, 1);
+    ds->putAndInsertString(DCM_PhotometricInterpretation, "MONOCHROME2");
+}
+
+vec3 world(const DicomGrid& g, int i, int j, int k) { return g.origin + g.spacing * vec3(i, j, k); }
+
+}  // namespace
+
+void write_ct_series(const std::string& folder, const DicomGrid& g,
+                     const std::function<double(const vec3&)>& hu,
+                     const std::string& patient_position) {
+    std::filesystem::create_directories(folder);
+    for (int k = 0; k < g.dims.z; ++k) {
+        DcmFileFormat f;
+        DcmDataset* ds = f.getDataset();
+        common(ds, "CT", UID_CTImageStorage);
+        ds->putAndInsertString(DCM_SeriesInstanceUID, "1.2.826.0.1.3680043.2.1143.999.3");
+        ds->putAndInsertString(DCM_PatientPosition, patient_position.c_str());
+        image_plane(ds, g, g.origin.z + k * g.spacing.z);
+        ds->putAndInsertUint16(DCM_PixelRepresentation, 1);
+        ds->putAndInsertString(DCM_RescaleIntercept, "-1024");
+        ds->putAndInsertString(DCM_RescaleSlope, "1");
+        std::vector<Uint16> px(std::size_t(g.dims.x) * g.dims.y);
+        for (int j = 0; j < g.dims.y; ++j)
+            for (int i = 0; i < g.dims.x; ++i)
+                px[std::size_t(j) * g.dims.x + i] =
+                    Uint16(std::int16_t(std::lround(hu(world(g, i, j, k)) + 1024.0)));
+        ds->putAndInsertUint16Array(DCM_PixelData, px.data(), px.size());
+        save(f, folder + "/CT_" + std::to_string(g.dims.z - k) + ".dcm");
+    }
+}
+
+void write_rt_dose(const std::string& path, const DicomGrid& g,
+                   const std::function<double(const vec3&)>& gy, double scaling) {
+    DcmFileFormat f;
+    DcmDataset* ds = f.getDataset();
+    common(ds, "RTDOSE", UID_RTDoseStorage);
+    image_plane(ds, g, g.origin.z);
+    ds->putAndInsertUint16(DCM_PixelRepresentation, 0);
+    ds->putAndInsertString(DCM_NumberOfFrames, std::to_string(g.dims.z).c_str());
+    std::vector<double> offsets;
+    for (int k = 0; k < g.dims.z; ++k) offsets.push_back(k * g.spacing.z);
+    ds->putAndInsertString(DCM_GridFrameOffsetVector, join(offsets).c_str());
+    ds->putAndInsertString(DCM_DoseGridScaling, join({scaling}).c_str());
+    ds->putAndInsertString(DCM_DoseUnits, "GY");
+    ds->putAndInsertString(DCM_DoseType, "PHYSICAL");
+    ds->putAndInsertString(DCM_DoseSummationType, "PLAN");
+    std::vector<Uint16> px(std::size_t(g.dims.x) * g.dims.y * g.dims.z);
+    std::size_t n = 0;
+    for (int k = 0; k < g.dims.z; ++k)
+        for (int j = 0; j < g.dims.y; ++j)
+            for (int i = 0; i < g.dims.x; ++i)
+                px[n++] =
+                    Uint16(std::clamp(std::lround(gy(world(g, i, j, k)) / scaling), 0L, 65535L));
+    ds->putAndInsertUint16Array(DCM_PixelData, px.data(), px.size());
+    save(f, path);
+}
+
+std::vector<std::vector<vec3>> circle_stack(vec3 centre, double radius, double z0, double dz,
+                                            int planes, int points) {
+    std::vector<std::vector<vec3>> out;
+    for (int k = 0; k < planes; ++k) {
+        const double z = z0 + k * dz, h = z - centre.z;
+        const double r2 = radius * radius - h * h;
+        if (r2 <= 0.0) continue;
+        std::vector<vec3> c;
+        for (int q = 0; q < points; ++q) {
+            const double a = 2 * M_PI * q / points;
+            c.push_back(vec3(centre.x + std::sqrt(r2) * std::cos(a),
+                             centre.y + std::sqrt(r2) * std::sin(a), z));
+        }
+        out.push_back(c);
+    }
+    return out;
+}
+
+void write_structure_set(const std::string& path, const std::vector<TestRoi>& rois) {
+    DcmFileFormat f;
+    DcmDataset* ds = f.getDataset();
+    common(ds, "RTSTRUCT", UID_RTStructureSetStorage);
+    ds->putAndInsertString(DCM_StructureSetLabel, "test");
+    for (std::size_t i = 0; i < rois.size(); ++i) {
+        const TestRoi& r = rois[i];
+        const std::string number = std::to_string(i + 1);
+        DcmItem* roi = nullptr;
+        check(ds->findOrCreateSequenceItem(DCM_StructureSetROISequence, roi, long(i)), "roi");
+        roi->putAndInsertString(DCM_ROINumber, number.c_str());
+        roi->putAndInsertString(DCM_ROIName, r.name.c_str());
+        DcmItem* obs = nullptr;
+        check(ds->findOrCreateSequenceItem(DCM_RTROIObservationsSequence, obs, long(i)), "obs");
+        obs->putAndInsertString(DCM_ObservationNumber, number.c_str());
+        obs->putAndInsertString(DCM_ReferencedROINumber, number.c_str());
+        obs->putAndInsertString(DCM_RTROIInterpretedType, r.type.c_str());
+        DcmItem* rc = nullptr;
+        check(ds->findOrCreateSequenceItem(DCM_ROIContourSequence, rc, long(i)), "contour");
+        rc->putAndInsertString(DCM_ReferencedROINumber, number.c_str());
+        if (r.has_color)
+            rc->putAndInsertString(
+                DCM_ROIDisplayColor,
+                join({double(r.color[0]), double(r.color[1]), double(r.color[2])}).c_str());
+        for (std::size_t c = 0; c < r.contours.size(); ++c) {
+            DcmItem* item = nullptr;
+            check(rc->findOrCreateSequenceItem(DCM_ContourSequence, item, long(c)), "item");
+            item->putAndInsertString(DCM_ContourGeometricType, "CLOSED_PLANAR");
+            item->putAndInsertString(DCM_NumberOfContourPoints,
+                                     std::to_string(r.contours[c].size()).c_str());
+            std::vector<double> xyz;
+            for (const vec3& p : r.contours[c]) xyz.insert(xyz.end(), {p.x, p.y, p.z});
+            item->putAndInsertString(DCM_ContourData, join(xyz).c_str());
+        }
+    }
+    save(f, path);
+}
+
+void write_rt_plan(const std::string& path, double prescription_gy, const vec3& isocentre) {
+    DcmFileFormat f;
+    DcmDataset* ds = f.getDataset();
+    common(ds, "RTPLAN", UID_RTPlanStorage);
+    DcmItem* ref = nullptr;
+    check(ds->findOrCreateSequenceItem(DCM_DoseReferenceSequence, ref, 0), "dose ref");
+    ref->putAndInsertString(DCM_TargetPrescriptionDose, join({prescription_gy}).c_str());
+    DcmItem* beam = nullptr;
+    check(ds->findOrCreateSequenceItem(DCM_BeamSequence, beam, 0), "beam");
+    DcmItem* cp = nullptr;
+    check(beam->findOrCreateSequenceItem(DCM_ControlPointSequence, cp, 0), "control point");
+    cp->putAndInsertString(DCM_IsocenterPosition,
+                           join({isocentre.x, isocentre.y, isocentre.z}).c_str());
+    save(f, path);
+}
+
+}  // namespace isoink::test

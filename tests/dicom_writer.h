@@ -1,0 +1,44 @@
+// DICOM files the tests write with DCMTK, so figure tests know every answer: a CT series, an RT
+// Dose, an RT Structure Set (ROIs as stacks of polygons, with display colours) and an RT Plan.
+#pragma once
+
+#include "core/math.h"
+
+#include <array>
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace isoink::test {
+
+struct DicomGrid {
+    ivec3 dims{16};
+    vec3 spacing{2.0};
+    vec3 origin{0.0};  // LPS, mm; axes along +x, +y, +z
+};
+
+// One CT slice file per z (CT_<k>.dcm, named in reverse so names do not give the order), int16
+// stored, Rescale Intercept −1024; `hu` is rounded to integers.
+void write_ct_series(const std::string& folder, const DicomGrid& g,
+                     const std::function<double(const vec3&)>& hu,
+                     const std::string& patient_position = "HFS");
+
+// A multi-frame RT Dose, uint16 × `scaling`.
+void write_rt_dose(const std::string& path, const DicomGrid& g,
+                   const std::function<double(const vec3&)>& gy, double scaling);
+
+struct TestRoi {
+    std::string name, type;  // type: RT ROI Interpreted Type (PTV, ORGAN, EXTERNAL, …)
+    std::array<int, 3> color{255, 0, 0};
+    bool has_color = true;
+    std::vector<std::vector<vec3>> contours;  // closed planar polygons
+};
+// A stack of circles: radius(z) (no contour where ≤ 0), centre (cx, cy), planes z0 + k·dz.
+std::vector<std::vector<vec3>> circle_stack(vec3 centre, double radius, double z0, double dz,
+                                            int planes, int points = 48);
+
+void write_structure_set(const std::string& path, const std::vector<TestRoi>& rois);
+
+void write_rt_plan(const std::string& path, double prescription_gy, const vec3& isocentre);
+
+}  // namespace isoink::test
