@@ -19,3 +19,7 @@ target_link_libraries(isoink_bench_strokes PRIVATE isoink_core)
 # Burns et al.'s Figure 7: seeded line search against brute force, 64³ … 512³ (prints Markdown).
 add_executable(isoink_bench_lines bench_lines.cpp)
 target_link_libraries(isoink_bench_lines PRIVATE isoink_core)
+
+# Structure-set rasterisation: 20 pelvis ROIs at 1 mm, 1 thread against all, exactness in the band.
+add_executable(isoink_bench_structures bench_structures.cpp)
+target_link_libraries(isoink_bench_structures PRIVATE isoink_core)

@@ -100,3 +100,11 @@ if [ -f "$data/neghip_slc/neghip.nrrd" ]; then
 else
     echo "Figure 7 skipped: $data/neghip_slc/neghip.nrrd not found (set ISOINK_DATA to the shared data folder)."
 fi
+echo
+
+# Structure sets: 20 pelvis ROIs rasterised at 1 mm, one thread against all, exact in the band.
+if [ -f "$data/rt_mcsquare_prostate/RTstructs.dcm" ]; then
+    "$bin/bench/isoink_bench_structures" "$data" "$reps" 1.0
+else
+    echo "Structure fields skipped: $data/rt_mcsquare_prostate not found (set ISOINK_DATA)."
+fi

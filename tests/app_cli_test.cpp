@@ -124,6 +124,39 @@ TEST(Cli, VectorOutputsHoldTheLinesAlone) {
     EXPECT_GT(fs::file_size(dir + "/c.pdf"), 500u);
 }
 
+TEST(Cli, VectorFiguresHoldTextAndTheRasterWhenAsked) {
+    const std::string dir = test::scratch_dir("svg_figure");
+    const std::string scene = R"({"volumes": {"s": {"phantom": "torus", "size": 32}},
+        "surfaces": [{"volume": "s", "isovalue": 0, "label": "torus"}],
+        "annotations": {"legend": true, "title": "A torus", "scale_bar": true},
+        "image": {"width": 120, "height": 90, "samples": 1)";
+    test::write_text(dir + "/text.json", scene + "}}");
+    test::write_text(dir + "/raster.json", scene + R"(, "vector_raster": true}})");
+    const auto read = [](const std::string& path) {
+        std::ifstream f(path);
+        std::stringstream ss;
+        ss << f.rdbuf();
+        return ss.str();
+    };
+    // Annotations alone (no lines, nothing raycast): glyphs as text, no image.
+    auto r = test::run_isoink("render " + dir + "/text.json -o " + dir + "/a.svg --report " + dir +
+                              "/a.json");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    std::string svg = read(dir + "/a.svg");
+    EXPECT_NE(svg.find("<symbol overflow=\"visible\" id=\"glyph"), std::string::npos);
+    EXPECT_EQ(svg.find("<image"), std::string::npos);
+    EXPECT_NE(read(dir + "/a.json").find("\"the output holds lines only\""), std::string::npos);
+    // With the raster: the raycast image embedded beneath the text.
+    r = test::run_isoink("render " + dir + "/raster.json -o " + dir + "/b.svg");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    svg = read(dir + "/b.svg");
+    EXPECT_NE(svg.find("<image"), std::string::npos);
+    EXPECT_LT(svg.find("<image"), svg.rfind("<use"));  // text drawn over the image
+    r = test::run_isoink("render " + dir + "/raster.json -o " + dir + "/c.pdf");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_NE(read(dir + "/c.pdf").find("/Font"), std::string::npos);
+}
+
 TEST(Cli, CompareLaysOutOneLabelledPanelPerTexture) {
     const std::string dir = test::scratch_dir("compare");
     test::write_text(dir + "/s.json", R"({"volumes": {"s": {"phantom": "torus", "size": 32}},

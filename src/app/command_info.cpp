@@ -7,6 +7,7 @@
 #include "volume/load_volume.h"
 #include "volume/volume_stats.h"
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -72,14 +73,22 @@ void run_dicom_info(const std::string& path) {
         for (const Roi& r : s.rois) {
             std::size_t closed = 0, other = 0;
             for (const Contour& c : r.contours) (c.type == "CLOSED_PLANAR" ? closed : other)++;
-            std::printf("  %3d  %-24s %-10s %4zu closed planar contours%s\n", r.number,
-                        r.name.c_str(), r.interpreted_type.c_str(), closed,
+            char colour[32] = "no colour";
+            if (r.display_color)
+                std::snprintf(colour, sizeof colour, "rgb %d,%d,%d",
+                              int(std::lround(255 * r.display_color->r)),
+                              int(std::lround(255 * r.display_color->g)),
+                              int(std::lround(255 * r.display_color->b)));
+            std::printf("  %3d  %-24s %-10s %-15s %4zu closed planar contours%s\n", r.number,
+                        r.name.c_str(), r.interpreted_type.c_str(), colour, closed,
                         r.contours.empty() ? "  (declared without contours)"
                         : other ? ("  (+" + std::to_string(other) + " point/open, skipped)").c_str()
                                 : "");
         }
     } else if (modality == "RTPLAN") {
         const auto rx = read_prescription_gy(path);
+        if (const auto iso = read_isocentre(path))
+            std::printf("isocentre  %g %g %g mm\n", iso->x, iso->y, iso->z);
         if (rx)
             std::printf("prescription %g Gy\n", *rx);
         else

@@ -187,6 +187,7 @@ SurfaceEntry parse_surface(JsonObject o, const std::vector<VolumeEntry>& volumes
     s.opacity = o.number("opacity", 1.0, 0.0, 1.0);
     s.first_crossing_only = o.boolean("first_crossing_only", false);
     if (o.has("texture")) s.texture = parse_texture(o.object("texture"));
+    s.label = o.string("label", "");
     o.finish();
     return s;
 }

@@ -34,15 +34,18 @@ double text_width(cairo_t* cr, const std::string& text) {
 // Text whose baseline starts at (x, y), dark on a light halo; `grey` dims it.
 void halo_text(cairo_t* cr, const std::string& text, double x, double y, double size,
                bool grey = false) {
+    // The halo is the glyphs' outline stroked; the text itself is shown as text, so a PDF's or
+    // SVG's text stays text (selectable, searchable).
     cairo_move_to(cr, x, y);
     cairo_text_path(cr, text.c_str());
     cairo_set_source_rgba(cr, 1, 1, 1, 0.9);
     cairo_set_line_width(cr, std::max(1.0, 0.22 * size));
     cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
-    cairo_stroke_preserve(cr);
+    cairo_stroke(cr);
     const double g = grey ? 0.45 : 0.0;
     cairo_set_source_rgb(cr, g, g, g);
-    cairo_fill(cr);
+    cairo_move_to(cr, x, y);
+    cairo_show_text(cr, text.c_str());
 }
 
 // Text centred on (x, y) (its ink box's middle at y).
@@ -105,8 +108,11 @@ void draw_orientation(cairo_t* cr, const Annotations& a, const Camera& camera, v
                       double radius, AnnotationLayout& out) {
     const double f = a.font_px;
     cairo_arc(cr, centre.x, centre.y, radius + 0.9 * f, 0, 2 * M_PI);
-    cairo_set_source_rgba(cr, 1, 1, 1, 0.7);
-    cairo_fill(cr);
+    cairo_set_source_rgba(cr, 1, 1, 1, 0.82);
+    cairo_fill_preserve(cr);
+    cairo_set_source_rgb(cr, 0.55, 0.55, 0.55);
+    cairo_set_line_width(cr, std::max(1.0, 0.06 * f));
+    cairo_stroke(cr);
     struct Axis {
         vec3 dir;
         const char *plus, *minus;
