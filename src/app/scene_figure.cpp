@@ -167,8 +167,9 @@ void parse_isodoses(JsonObject o, Scene& s) {
         if (levels[i].is_number()) {
             const double p = levels[i].get<double>();
             if (!(p > 0.0 && p <= 1000.0))
-                JsonObject(json::object(), o.context(), path)
-                    .fail("percent", "a level in percent in (0, 1000]");
+                throw InputError(o.context() + ": " + path +
+                                 ": expected a level in percent in (0, 1000], found " +
+                                 describe_json(levels[i]));
             e.isovalue_percent = p;
             e.color = isodose_color(p);
         } else {
@@ -197,7 +198,12 @@ void parse_isodoses(JsonObject o, Scene& s) {
 
 void parse_structures(JsonObject o, Scene& s, const std::string& base_dir) {
     const std::string file = resolve(base_dir, o.string_required("file"));
-    const StructureSet set = read_structure_set(file);
+    StructureSet set;
+    try {
+        set = read_structure_set(file);
+    } catch (const InputError& e) {
+        throw InputError(o.context() + ": " + o.where("file") + ": " + e.what());
+    }
     VolumeEntry proto;
     proto.source = VolumeSource::dicom_structure;
     proto.file = file;
@@ -316,7 +322,8 @@ void parse_structures(JsonObject o, Scene& s, const std::string& base_dir) {
 
 void parse_slices(const json& list, const std::string& context, Scene& s) {
     if (!list.is_array())
-        JsonObject(json::object(), context, "").fail("slices", "an array of slice planes");
+        throw InputError(context + ": slices: expected an array of slice planes, found " +
+                         describe_json(list));
     for (std::size_t i = 0; i < list.size(); ++i) {
         JsonObject o(list[i], context, "slices[" + std::to_string(i) + "]");
         SliceEntry e;
@@ -425,6 +432,8 @@ void add_structure_outlines(Scene& s) {
         StyleRule r;
         r.surface = i;
         r.color = 0.45 * s.surfaces[std::size_t(i)].color;
+        // 1.5 px at 800 pixels high, as thick on the page at any size.
+        r.width_px = 1.5 * std::max(1.0, s.image.height / 800.0);
         rules.push_back(r);
     }
     l.style.rules.insert(l.style.rules.begin(), rules.begin(), rules.end());
