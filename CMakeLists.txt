@@ -70,6 +70,7 @@ add_library(isoink_core STATIC
     src/volume/dicom_file.cpp
     src/volume/dicom_dose.cpp
     src/volume/dicom_structure.cpp
+    src/volume/dicom_catalog.cpp
     src/surface/trilinear_roots.cpp
     src/surface/crossings.cpp
     src/surface/curvature.cpp
@@ -128,6 +129,7 @@ add_library(isoink_app STATIC
     src/app/command_probe.cpp
     src/app/command_compare.cpp
     src/app/command_study.cpp
+    src/app/command_figure.cpp
 )
 target_link_libraries(isoink_app PUBLIC isoink_core CLI11::CLI11)
 target_compile_options(isoink_app PRIVATE -Wall -Wextra)

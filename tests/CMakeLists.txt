@@ -5,6 +5,7 @@ add_executable(isoink_tests
     test_util.cpp
     dicom_writer.cpp
     figure_layers_test.cpp
+    figure_command_test.cpp
     core_camera_test.cpp
     volume_readers_test.cpp
     volume_phantoms_test.cpp

@@ -4,6 +4,7 @@
 #include <dcmtk/dcmdata/dcdeftag.h>
 #include <dcmtk/dcmdata/dcfilefo.h>
 #include <dcmtk/dcmdata/dcuid.h>
+#include <dcmtk/dcmdata/dcvrobow.h>
 
 #include <cmath>
 #include <filesystem>
@@ -24,15 +25,23 @@ void check(const OFCondition& c, const std::string& what) {
     if (c.bad()) throw std::runtime_error(what + ": " + c.text());
 }
 
-void common(DcmDataset* ds, const char* modality, const char* sop_class) {
+const char* default_frame = "1.2.826.0.1.3680043.2.1143.999.1";
+const char* default_ct_series = "1.2.826.0.1.3680043.2.1143.999.3";
+
+void common(DcmDataset* ds, const char* modality, const char* sop_class, const DicomRefs& refs,
+            bool frame = true) {
     char uid[100];
     ds->putAndInsertString(DCM_SOPClassUID, sop_class);
-    ds->putAndInsertString(DCM_SOPInstanceUID, dcmGenerateUniqueIdentifier(uid));
+    ds->putAndInsertString(DCM_SOPInstanceUID,
+                           refs.sop.empty() ? dcmGenerateUniqueIdentifier(uid) : refs.sop.c_str());
     ds->putAndInsertString(DCM_Modality, modality);
     ds->putAndInsertString(DCM_PatientName, "Test^Phantom");
     ds->putAndInsertString(DCM_PatientID, "T0001");
-    ds->putAndInsertString(DCM_FrameOfReferenceUID, "1.2.826.0.1.3680043.2.1143.999.1");
+    if (frame)
+        ds->putAndInsertString(DCM_FrameOfReferenceUID,
+                               refs.frame.empty() ? default_frame : refs.frame.c_str());
     ds->putAndInsertString(DCM_StudyInstanceUID, "1.2.826.0.1.3680043.2.1143.999.2");
+    if (!refs.series.empty()) ds->putAndInsertString(DCM_SeriesInstanceUID, refs.series.c_str());
 }
 
 void save(DcmFileFormat& f, const std::string& path) {
@@ -58,13 +67,16 @@ vec3 world(const DicomGrid& g, int i, int j, int k) { return g.origin + g.spacin
 
 void write_ct_series(const std::string& folder, const DicomGrid& g,
                      const std::function<double(const vec3&)>& hu,
-                     const std::string& patient_position) {
+                     const std::string& patient_position, const DicomRefs& refs,
+                     const std::function<std::string(int)>& name) {
     std::filesystem::create_directories(folder);
     for (int k = 0; k < g.dims.z; ++k) {
         DcmFileFormat f;
         DcmDataset* ds = f.getDataset();
-        common(ds, "CT", UID_CTImageStorage);
-        ds->putAndInsertString(DCM_SeriesInstanceUID, "1.2.826.0.1.3680043.2.1143.999.3");
+        DicomRefs slice = refs;
+        slice.sop.clear();
+        if (slice.series.empty()) slice.series = default_ct_series;
+        common(ds, "CT", UID_CTImageStorage, slice);
         ds->putAndInsertString(DCM_PatientPosition, patient_position.c_str());
         image_plane(ds, g, g.origin.z + k * g.spacing.z);
         ds->putAndInsertUint16(DCM_PixelRepresentation, 1);
@@ -76,15 +88,22 @@ void write_ct_series(const std::string& folder, const DicomGrid& g,
                 px[std::size_t(j) * g.dims.x + i] =
                     Uint16(std::int16_t(std::lround(hu(world(g, i, j, k)) + 1024.0)));
         ds->putAndInsertUint16Array(DCM_PixelData, px.data(), px.size());
-        save(f, folder + "/CT_" + std::to_string(g.dims.z - k) + ".dcm");
+        save(f, folder + "/" + (name ? name(k) : "CT_" + std::to_string(g.dims.z - k) + ".dcm"));
     }
 }
 
 void write_rt_dose(const std::string& path, const DicomGrid& g,
-                   const std::function<double(const vec3&)>& gy, double scaling) {
+                   const std::function<double(const vec3&)>& gy, double scaling,
+                   const DicomRefs& refs) {
     DcmFileFormat f;
     DcmDataset* ds = f.getDataset();
-    common(ds, "RTDOSE", UID_RTDoseStorage);
+    common(ds, "RTDOSE", UID_RTDoseStorage, refs);
+    if (!refs.referenced_sop.empty()) {
+        DcmItem* r = nullptr;
+        check(ds->findOrCreateSequenceItem(DCM_ReferencedRTPlanSequence, r, 0), "plan ref");
+        r->putAndInsertString(DCM_ReferencedSOPClassUID, UID_RTPlanStorage);
+        r->putAndInsertString(DCM_ReferencedSOPInstanceUID, refs.referenced_sop.c_str());
+    }
     image_plane(ds, g, g.origin.z);
     ds->putAndInsertUint16(DCM_PixelRepresentation, 0);
     ds->putAndInsertString(DCM_NumberOfFrames, std::to_string(g.dims.z).c_str());
@@ -124,11 +143,25 @@ std::vector<std::vector<vec3>> circle_stack(vec3 centre, double radius, double z
     return out;
 }
 
-void write_structure_set(const std::string& path, const std::vector<TestRoi>& rois) {
+void write_structure_set(const std::string& path, const std::vector<TestRoi>& rois,
+                         const DicomRefs& refs) {
     DcmFileFormat f;
     DcmDataset* ds = f.getDataset();
-    common(ds, "RTSTRUCT", UID_RTStructureSetStorage);
+    common(ds, "RTSTRUCT", UID_RTStructureSetStorage, refs, false);
     ds->putAndInsertString(DCM_StructureSetLabel, "test");
+    // As planning systems write it: the frame and the CT series in the Referenced Frame of
+    // Reference Sequence.
+    DcmItem* fr = nullptr;
+    check(ds->findOrCreateSequenceItem(DCM_ReferencedFrameOfReferenceSequence, fr, 0), "frame");
+    fr->putAndInsertString(DCM_FrameOfReferenceUID,
+                           refs.frame.empty() ? default_frame : refs.frame.c_str());
+    DcmItem* st = nullptr;
+    check(fr->findOrCreateSequenceItem(DCM_RTReferencedStudySequence, st, 0), "study");
+    DcmItem* se = nullptr;
+    check(st->findOrCreateSequenceItem(DCM_RTReferencedSeriesSequence, se, 0), "series");
+    se->putAndInsertString(DCM_SeriesInstanceUID, refs.referenced_series.empty()
+                                                      ? default_ct_series
+                                                      : refs.referenced_series.c_str());
     for (std::size_t i = 0; i < rois.size(); ++i) {
         const TestRoi& r = rois[i];
         const std::string number = std::to_string(i + 1);
@@ -162,13 +195,23 @@ void write_structure_set(const std::string& path, const std::vector<TestRoi>& ro
     save(f, path);
 }
 
-void write_rt_plan(const std::string& path, double prescription_gy, const vec3& isocentre) {
+void write_rt_plan(const std::string& path, double prescription_gy, const vec3& isocentre,
+                   const DicomRefs& refs) {
     DcmFileFormat f;
     DcmDataset* ds = f.getDataset();
-    common(ds, "RTPLAN", UID_RTPlanStorage);
-    DcmItem* ref = nullptr;
-    check(ds->findOrCreateSequenceItem(DCM_DoseReferenceSequence, ref, 0), "dose ref");
-    ref->putAndInsertString(DCM_TargetPrescriptionDose, join({prescription_gy}).c_str());
+    common(ds, "RTPLAN", UID_RTPlanStorage, refs);
+    ds->putAndInsertString(DCM_RTPlanLabel, "TestPlan");
+    if (prescription_gy > 0) {
+        DcmItem* ref = nullptr;
+        check(ds->findOrCreateSequenceItem(DCM_DoseReferenceSequence, ref, 0), "dose ref");
+        ref->putAndInsertString(DCM_TargetPrescriptionDose, join({prescription_gy}).c_str());
+    }
+    if (!refs.referenced_sop.empty()) {
+        DcmItem* r = nullptr;
+        check(ds->findOrCreateSequenceItem(DCM_ReferencedStructureSetSequence, r, 0), "rs ref");
+        r->putAndInsertString(DCM_ReferencedSOPClassUID, UID_RTStructureSetStorage);
+        r->putAndInsertString(DCM_ReferencedSOPInstanceUID, refs.referenced_sop.c_str());
+    }
     DcmItem* beam = nullptr;
     check(ds->findOrCreateSequenceItem(DCM_BeamSequence, beam, 0), "beam");
     DcmItem* cp = nullptr;
@@ -176,6 +219,37 @@ void write_rt_plan(const std::string& path, double prescription_gy, const vec3& 
     cp->putAndInsertString(DCM_IsocenterPosition,
                            join({isocentre.x, isocentre.y, isocentre.z}).c_str());
     save(f, path);
+}
+
+void rewrite_as_unknown_vr(const std::string& path, const std::vector<std::string>& keywords) {
+    DcmFileFormat f;
+    check(f.loadFile(path.c_str()), path);
+    f.loadAllDataIntoMemory();  // large values load lazily, from the file about to be replaced
+    DcmDataset* ds = f.getDataset();
+    for (const std::string& keyword : keywords) {
+        DcmTag tag;
+        check(DcmTag::findTagFromName(keyword.c_str(), tag), keyword);
+        DcmElement* e = nullptr;
+        check(ds->findAndGetElement(tag, e), keyword);
+        // The value's bytes as implicit little endian would hold them.
+        std::vector<Uint8> value;
+        if (e->getVR() == EVR_US) {
+            Uint16 v = 0;
+            e->getUint16(v);
+            value = {Uint8(v & 255), Uint8(v >> 8)};
+        } else {
+            OFString text;
+            e->getOFStringArray(text);
+            value.assign(text.begin(), text.end());
+            if (value.size() % 2) value.push_back(' ');
+        }
+        DcmOtherByteOtherWord* un =
+            new DcmOtherByteOtherWord(DcmTag(tag.getGroup(), tag.getElement(), EVR_UN));
+        un->putUint8Array(value.data(), Uint32(value.size()));
+        delete ds->remove(e);
+        check(ds->insert(un, true), keyword);
+    }
+    check(f.saveFile(path.c_str(), EXS_LittleEndianExplicit), path);
 }
 
 }  // namespace isoink::test

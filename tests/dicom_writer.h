@@ -11,6 +11,15 @@
 
 namespace isoink::test {
 
+// The identities of a written object and what it references ("" = a default).
+struct DicomRefs {
+    std::string sop;                // SOP Instance UID (default: a new one)
+    std::string series;             // Series Instance UID
+    std::string frame;              // Frame of Reference UID
+    std::string referenced_sop;     // dose → plan, plan → structure set
+    std::string referenced_series;  // structure set → CT series
+};
+
 struct DicomGrid {
     ivec3 dims{16};
     vec3 spacing{2.0};
@@ -19,13 +28,16 @@ struct DicomGrid {
 
 // One CT slice file per z (CT_<k>.dcm, named in reverse so names do not give the order), int16
 // stored, Rescale Intercept −1024; `hu` is rounded to integers.
+// `name(k)` names slice k's file (default CT_<n − k>.dcm).
 void write_ct_series(const std::string& folder, const DicomGrid& g,
                      const std::function<double(const vec3&)>& hu,
-                     const std::string& patient_position = "HFS");
+                     const std::string& patient_position = "HFS", const DicomRefs& refs = {},
+                     const std::function<std::string(int)>& name = {});
 
 // A multi-frame RT Dose, uint16 × `scaling`.
 void write_rt_dose(const std::string& path, const DicomGrid& g,
-                   const std::function<double(const vec3&)>& gy, double scaling);
+                   const std::function<double(const vec3&)>& gy, double scaling,
+                   const DicomRefs& refs = {});
 
 struct TestRoi {
     std::string name, type;  // type: RT ROI Interpreted Type (PTV, ORGAN, EXTERNAL, …)
@@ -37,8 +49,15 @@ struct TestRoi {
 std::vector<std::vector<vec3>> circle_stack(vec3 centre, double radius, double z0, double dz,
                                             int planes, int points = 48);
 
-void write_structure_set(const std::string& path, const std::vector<TestRoi>& rois);
+void write_structure_set(const std::string& path, const std::vector<TestRoi>& rois,
+                         const DicomRefs& refs = {});
 
-void write_rt_plan(const std::string& path, double prescription_gy, const vec3& isocentre);
+// prescription_gy ≤ 0: the plan states none.
+void write_rt_plan(const std::string& path, double prescription_gy, const vec3& isocentre,
+                   const DicomRefs& refs = {});
+
+// Rewrites the file with these attributes stored as VR UN (their implicit little-endian bytes),
+// as some converters write them.
+void rewrite_as_unknown_vr(const std::string& path, const std::vector<std::string>& keywords);
 
 }  // namespace isoink::test

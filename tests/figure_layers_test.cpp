@@ -300,7 +300,9 @@ TEST(FigureLayers, StructureNamesAreCheckedAgainstTheFile) {
     ASSERT_EQ(all.surfaces.size(), 2u);
     EXPECT_EQ(all.surfaces[1].opacity, 0.35);  // an organ at risk: transparent by default
     ASSERT_EQ(all.warnings.size(), 1u);
-    EXPECT_NE(all.warnings[0].find("'Empty' is declared without contours"), std::string::npos);
+    EXPECT_NE(all.warnings[0].find("1 ROI is declared without contours and not drawn: 'Empty'"),
+              std::string::npos)
+        << all.warnings[0];
     // Outlines: each structure's contours are drawn, in a darker shade of its colour.
     EXPECT_TRUE(all.lines.enabled);
     EXPECT_EQ(all.lines.surfaces, std::vector<int>({0, 1}));

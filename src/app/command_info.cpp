@@ -23,13 +23,6 @@ struct InfoArgs {
     bool allow_nan = false;
 };
 
-bool is_dicom(const std::string& path) {
-    std::ifstream f(path, std::ios::binary);
-    char magic[4] = {};
-    f.seekg(128);
-    return f.read(magic, 4) && std::string(magic, 4) == "DICM";
-}
-
 void print_grid(const Volume& v) {
     const Grid& g = v.grid();
     const Box b = g.world_bounds();
@@ -103,7 +96,7 @@ void run_dicom_info(const std::string& path) {
 }
 
 void run_info(const InfoArgs& a) {
-    if (std::filesystem::is_directory(a.file) || is_dicom(a.file)) {
+    if (std::filesystem::is_directory(a.file) || is_dicom_file(a.file)) {
         run_dicom_info(a.file);
         return;
     }

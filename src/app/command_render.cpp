@@ -6,6 +6,7 @@
 #include "core/error.h"
 #include "io/image_writer.h"
 #include "io/line_drawing.h"
+#include "volume/dicom_file.h"
 
 #include <tbb/global_control.h>
 #include <tbb/info.h>
@@ -46,7 +47,19 @@ json quick_look_scene(const RenderArgs& a) {
                             {"color", {c[0], c[1], c[2]}},
                             {"opacity", inner ? 1.0 : 0.35}});
     }
-    return {{"volumes", {{"volume", {{"file", a.volume}}}}},
+    // A CT folder or an RT Dose file is read through DCMTK; anything else by its extension.
+    json volume = {{"file", a.volume}};
+    if (std::filesystem::is_directory(a.volume)) {
+        volume = {{"dicom_ct", a.volume}};
+    } else if (is_dicom_file(a.volume)) {
+        const std::string modality = DicomFile(a.volume, true).modality();
+        if (modality != "RTDOSE")
+            throw InputError(a.volume + ": a " + modality +
+                             " file; a quick look takes an RT Dose file, a CT folder or a volume "
+                             "file");
+        volume = {{"dicom_dose", a.volume}};
+    }
+    return {{"volumes", {{"volume", volume}}},
             {"surfaces", surfaces},
             {"image", {{"width", 800}, {"height", 800}, {"samples", 4}}}};
 }
@@ -81,7 +94,7 @@ std::pair<int, int> frame_range(const std::string& text, int frames) {
 
 // Every frame of an animation from volumes loaded once, line seeds carried frame to frame; the
 // report lists each frame with its stages and line counts.
-void render_animation(const Scene& scene, const RenderArgs& a, PipelineOptions options,
+void render_animation(const Scene& scene, const RenderRequest& a, PipelineOptions options,
                       Report& report) {
     const auto [first, last] = frame_range(a.frames, scene.animation.frames);
     const bool bar = options.progress;
@@ -142,6 +155,19 @@ void run_render(const RenderArgs& a) {
         doc = quick_look_scene(a);
     }
     for (const std::string& s : a.sets) apply_override(doc, s);
+    RenderRequest request;
+    request.output = a.output;
+    request.report = a.report;
+    request.frames = a.frames;
+    request.threads = a.threads;
+    request.quiet = a.quiet;
+    render_document(doc, context, base_dir, request);
+}
+
+}  // namespace
+
+void render_document(const json& doc, const std::string& context, const std::string& base_dir,
+                     const RenderRequest& a) {
     Scene scene = parse_scene(doc, context, base_dir);
     const std::string output = a.output.empty() ? scene.output : a.output;
     if (output.empty())
@@ -163,6 +189,7 @@ void run_render(const RenderArgs& a) {
                          " output holds the lines and annotations, and the scene has neither "
                          "(\"image.vector_raster\": true embeds the rendered image)");
     report.extra()["threads"] = a.threads > 0 ? a.threads : tbb::info::default_concurrency();
+    for (auto it = a.extra.begin(); it != a.extra.end(); ++it) report.extra()[it.key()] = *it;
     if (scene.animation.frames > 0) {
         if (!a.output.empty() && frame_output(a.output, 0) == a.output)
             throw UsageError("render: -o " + a.output +
@@ -176,8 +203,6 @@ void run_render(const RenderArgs& a) {
     write_products(products, scene, output, report);
     if (!a.report.empty()) report.write(a.report);
 }
-
-}  // namespace
 
 void add_render_command(CLI::App& root) {
     auto args = std::make_shared<RenderArgs>();

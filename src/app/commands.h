@@ -2,6 +2,9 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include <string>
 
 namespace isoink {
 
@@ -11,5 +14,19 @@ void add_phantom_command(CLI::App& root);
 void add_probe_command(CLI::App& root);
 void add_compare_command(CLI::App& root);
 void add_study_command(CLI::App& root);
+void add_figure_command(CLI::App& root);
+
+// What `render` does with a scene document once it is read: parse, render (a still or an
+// animation), write the output and the report.
+struct RenderRequest {
+    std::string output;  // overrides the scene's
+    std::string report;  // "" = none
+    std::string frames;  // "A:B" of an animation, or ""
+    int threads = 0;     // 0 = all cores
+    bool quiet = false;
+    nlohmann::json extra = nlohmann::json::object();  // added to the report's top level
+};
+void render_document(const nlohmann::json& doc, const std::string& context,
+                     const std::string& base_dir, const RenderRequest& request);
 
 }  // namespace isoink

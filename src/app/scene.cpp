@@ -89,6 +89,7 @@ VolumeEntry parse_volume(JsonObject o, const std::string& name, const std::strin
     } else if (o.has("dicom_ct")) {
         v.source = VolumeSource::dicom_ct;
         v.file = resolve(base_dir, o.string_required("dicom_ct"));
+        v.series = o.string("series", "");
     } else if (o.has("dicom_structure")) {
         v.source = VolumeSource::dicom_structure;
         v.file = resolve(base_dir, o.string_required("dicom_structure"));

@@ -36,6 +36,7 @@ struct VolumeEntry {
     int supersample = 1;           // dicom_structure: grid refinement per axis
     std::optional<double> prescription_gy;  // for isovalue_percent: given, or read from `plan`
     std::string plan;                       // resolved path of an RT Plan
+    std::string series;                     // dicom_ct: the Series Instance UID, when several
 };
 
 // A surface's texture as the scene gives it: a type from the texture table and the parameters

@@ -220,6 +220,7 @@ void parse_structures(JsonObject o, Scene& s, const std::string& base_dir) {
     }
     proto.supersample = o.integer("supersample", 1, 1, 8);
     const bool outlines = o.boolean("outlines", true);
+    const bool external = o.boolean("external", true);
     TextureEntry texture;
     if (o.has("texture")) texture = parse_texture(o.object("texture"));
 
@@ -272,16 +273,18 @@ void parse_structures(JsonObject o, Scene& s, const std::string& base_dir) {
             for (std::size_t i : m) override_key[i] = it.key();
         }
     }
+    std::vector<std::string> empty;  // ROIs declared without contours
     for (std::size_t i : chosen) {
         const Roi& roi = set.rois[i];
         if (roi.closed_planar_count() == 0) {
             if (!all)
                 o.fail("rois", "ROIs with contours; '" + roi.name + "' in " + file +
                                    " is declared without closed planar contours");
-            s.warnings.push_back(file + ": ROI '" + roi.name +
-                                 "' is declared without contours; not drawn");
+            empty.push_back(roi.name);
             continue;
         }
+        const RoiClass kind = classify(roi);
+        if (kind == RoiClass::external && !external && all) continue;
         VolumeEntry v = proto;
         v.name = "structure:" + roi.name;
         v.roi = roi.name;
@@ -290,7 +293,6 @@ void parse_structures(JsonObject o, Scene& s, const std::string& base_dir) {
             o.fail("file",
                    "ROI names unique across the scene's structure sets ('" + roi.name + "' twice)");
         s.volumes.push_back(v);
-        const RoiClass kind = classify(roi);
         SurfaceEntry e;
         e.volume = v.name;
         e.role = SurfaceRole::structure;
@@ -316,6 +318,13 @@ void parse_structures(JsonObject o, Scene& s, const std::string& base_dir) {
             r.finish();
         }
         s.surfaces.push_back(e);
+    }
+    if (!empty.empty()) {
+        std::string list;
+        for (const std::string& n : empty) list += (list.empty() ? "'" : ", '") + n + "'";
+        s.warnings.push_back(file + ": " + std::to_string(empty.size()) +
+                             (empty.size() == 1 ? " ROI is" : " ROIs are") +
+                             " declared without contours and not drawn: " + list);
     }
     o.finish();
 }

@@ -27,7 +27,7 @@ Volume load_one(const VolumeEntry& e) {
         case VolumeSource::dicom_dose:
             return read_rt_dose(e.file);
         case VolumeSource::dicom_ct:
-            return read_ct_series(e.file);
+            return read_ct_series(e.file, nullptr, e.series);
         case VolumeSource::dicom_structure:
             break;  // load_structures
     }
@@ -136,7 +136,8 @@ std::string volume_identity(const Scene& scene, const VolumeEntry& e) {
                    (e.grid.empty() ? "spacing " + std::to_string(e.grid_spacing_mm)
                                    : volume_identity(scene, entry(scene, e.grid)));
         default:
-            return file_identity(e.file) + " options=" + std::to_string(options.value());
+            return file_identity(e.file) + " options=" + std::to_string(options.value()) +
+                   (e.series.empty() ? "" : " series=" + e.series);
     }
 }
 

@@ -107,6 +107,7 @@ vec2 screen_direction(const Camera& camera, const vec3& axis) {
 void draw_orientation(cairo_t* cr, const Annotations& a, const Camera& camera, vec2 centre,
                       double radius, AnnotationLayout& out) {
     const double f = a.font_px;
+    cairo_new_path(cr);  // else the arc begins with a line from the last text's end
     cairo_arc(cr, centre.x, centre.y, radius + 0.9 * f, 0, 2 * M_PI);
     cairo_set_source_rgba(cr, 1, 1, 1, 0.82);
     cairo_fill_preserve(cr);

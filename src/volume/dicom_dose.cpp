@@ -11,6 +11,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 
 namespace isoink {
 namespace {
@@ -145,20 +146,35 @@ Volume read_rt_dose(const std::string& path, DoseInfo* info) {
     return v;
 }
 
-Volume read_ct_series(const std::string& folder, CtInfo* info) {
+Volume read_ct_series(const std::string& folder, CtInfo* info, const std::string& series) {
     struct Slice {
         std::unique_ptr<DicomFile> file;
         Plane plane;
         double along;
     };
     std::vector<Slice> slices;
+    std::map<std::string, int> series_count;  // SeriesInstanceUID → slices
     for (const std::string& path : dicom_files_in(folder)) {
         auto f = std::make_unique<DicomFile>(path);
         if (f->modality() != "CT") continue;  // a series folder may hold other objects
+        const std::string uid = f->text(f->dataset(), DCM_SeriesInstanceUID).value_or("");
+        ++series_count[uid];
+        if (!series.empty() && uid != series) continue;
         const Plane p = read_plane(*f);
         slices.push_back(Slice{std::move(f), p, 0.0});
     }
-    if (slices.empty()) throw InputError(folder + ": holds no CT images");
+    std::string listed;
+    for (const auto& [uid, n] : series_count)
+        listed += (listed.empty() ? "" : ", ") + (uid.empty() ? "(no UID)" : uid) + " (" +
+                  std::to_string(n) + " slices)";
+    if (slices.empty())
+        throw InputError(folder + (series.empty()
+                                       ? ": holds no CT images"
+                                       : ": holds no CT images of series " + series +
+                                             (listed.empty() ? "" : "; it holds " + listed)));
+    if (series.empty() && series_count.size() > 1)
+        throw InputError(folder + ": holds " + std::to_string(series_count.size()) +
+                         " CT series: " + listed + "; give \"series\" (its Series Instance UID)");
     const Plane& first = slices[0].plane;
     const vec3 normal = glm::cross(first.row, first.col);
     for (Slice& s : slices) {

@@ -19,14 +19,18 @@ namespace isoink {
 
 class DicomFile {
 public:
-    // Throws InputError when the file is not DICOM (or is truncated).
-    explicit DicomFile(const std::string& path);
+    // Throws InputError when the file is not DICOM (or is truncated). `headers_only` stops
+    // before Pixel Data. Elements of VR UN (what some converters write when they turn
+    // implicit-VR data into explicit-VR files) are re-made with the data dictionary's VR, so
+    // UN-encoded attributes read as what they are (sequences stored as UN are left alone).
+    explicit DicomFile(const std::string& path, bool headers_only = false);
     ~DicomFile();
 
     const std::string& path() const { return path_; }
     std::string modality() const;
     std::string transfer_syntax() const;  // the file's own, by name
     bool was_big_endian() const { return big_endian_; }
+    bool had_unknown_vr() const { return unknown_vr_; }
     DcmItem& dataset() const;
 
     // Converts encapsulated pixel data to native little endian; throws InputError on failure.
@@ -41,10 +45,14 @@ public:
 private:
     std::string path_;
     std::unique_ptr<DcmFileFormat> file_;
-    bool big_endian_ = false;
+    bool big_endian_ = false, unknown_vr_ = false;
 };
 
-// The DICOM files in a folder (not recursive), sorted by name; throws InputError when none.
-std::vector<std::string> dicom_files_in(const std::string& folder);
+// Whether the file is DICOM Part 10 ("DICM" at byte 128).
+bool is_dicom_file(const std::string& path);
+
+// The DICOM files in a folder (not recursive, or recursive), sorted by path; throws InputError
+// when none.
+std::vector<std::string> dicom_files_in(const std::string& folder, bool recursive = false);
 
 }  // namespace isoink

@@ -30,9 +30,12 @@ struct CtInfo {
     std::size_t slices = 0;
     double slope = 1.0, intercept = 0.0;
 };
-// Reads every CT slice in a folder, sorted along the slice normal by Image Position (Patient),
-// rescaled to HU (int16 when the rescale is integral, float32 otherwise).
-Volume read_ct_series(const std::string& folder, CtInfo* info = nullptr);
+// Reads every CT slice in a folder (of one series: `series`, a Series Instance UID, when it
+// holds several), sorted along the slice normal by Image Position (Patient), rescaled to HU
+// (int16 when the rescale is integral, float32 otherwise). A folder of several series without
+// `series` is an error that lists them.
+Volume read_ct_series(const std::string& folder, CtInfo* info = nullptr,
+                      const std::string& series = "");
 
 struct Contour {
     std::string type;          // CLOSED_PLANAR, POINT, OPEN_PLANAR, ...

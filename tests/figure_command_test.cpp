@@ -1,0 +1,241 @@
+// `isoink figure` on folders the tests write as clinics export them — random file names, two CT
+// series in one folder, a stray second structure set — and DICOM as converters write it: VR UN
+// elements, a dose grid offset from the CT by a fraction of a voxel, every patient position.
+#include "app/render_pipeline.h"
+#include "app/scene.h"
+#include "core/error.h"
+#include "dicom_writer.h"
+#include "test_util.h"
+#include "volume/dicom_file.h"
+#include "volume/dicom_rt.h"
+#include "volume/voxel_view.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+namespace isoink {
+namespace {
+
+namespace fs = std::filesystem;
+
+const test::DicomGrid grid{ivec3(40, 36, 24), vec3(2.5, 2.5, 3.0), vec3(-50.0, -45.0, -36.0)};
+const char* frame = "1.2.826.0.1.3680043.2.1143.777.1";
+const char* other_frame = "1.2.826.0.1.3680043.2.1143.777.9";
+
+double body_hu(const vec3& p) { return glm::length(p / vec3(40, 34, 80)) < 1.0 ? 30.0 : -1000.0; }
+double dose_gy(const vec3& p) { return 50.0 * std::exp(-glm::dot(p, p) / (2.0 * 14.0 * 14.0)); }
+
+test::TestRoi ptv() {
+    return {"PTV", "PTV", {230, 30, 30}, true, test::circle_stack(vec3(0.0), 9.0, -15, 3.0, 11)};
+}
+test::TestRoi organ() {
+    return {"Bladder",
+            "ORGAN",
+            {240, 200, 40},
+            true,
+            test::circle_stack(vec3(0, -14, 6), 7.0, -15, 3.0, 11)};
+}
+
+// A name no convention would guess.
+std::string scrambled(int k) {
+    std::ostringstream s;
+    s << std::hex << (0x9e3779b9u * unsigned(k + 7)) << ".dcm";
+    return s.str();
+}
+
+std::string slurp(const std::string& path) {
+    std::ifstream f(path);
+    std::stringstream ss;
+    ss << f.rdbuf();
+    return ss.str();
+}
+
+// A clinic's export: two CT series in one folder (the structure set references the first), a
+// dose that references the plan, a plan that references the first structure set, and a stray
+// second structure set (which references the other series). Every name scrambled.
+std::string export_folder(double prescription = 50.0) {
+    const std::string d = test::scratch_dir("export");
+    test::DicomRefs ct_a{"", "1.2.826.0.1.3680043.2.1143.777.100", frame, "", ""};
+    test::DicomRefs ct_b{"", "1.2.826.0.1.3680043.2.1143.777.200", frame, "", ""};
+    test::write_ct_series(d + "/images", grid, body_hu, "HFS", ct_a, scrambled);
+    test::write_ct_series(d + "/images", grid, body_hu, "HFS", ct_b,
+                          [](int k) { return scrambled(1000 + k); });
+    const std::string plan = "1.2.826.0.1.3680043.2.1143.777.300";
+    const std::string rs1 = "1.2.826.0.1.3680043.2.1143.777.401";
+    test::write_rt_dose(d + "/" + scrambled(5000), grid, dose_gy, 0.001, {"", "", frame, plan, ""});
+    test::write_rt_plan(d + "/" + scrambled(5001), prescription, vec3(1.0, -2.0, 0.5),
+                        {plan, "", frame, rs1, ""});
+    test::write_structure_set(d + "/" + scrambled(5002), {ptv(), organ()},
+                              {rs1, "", frame, "", ct_a.series});
+    test::write_structure_set(d + "/" + scrambled(5003), {organ()},
+                              {"1.2.826.0.1.3680043.2.1143.777.402", "", frame, "", ct_b.series});
+    return d;
+}
+
+TEST(FigureCommand, ChoosesTheFilesByTheirReferencesAndReportsTheChoice) {
+    const std::string d = export_folder();
+    const std::string out = test::scratch_dir("export_out");
+    const auto r = test::run_isoink("figure " + d + " -o " + out + "/fig.png --report " + out +
+                                    "/r.json --write-scene " + out +
+                                    "/scene.json --width 160 --height 120 --samples 1 -q");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const json report = json::parse(slurp(out + "/r.json"));
+    const std::string choices = report["figure"]["choices"].dump();
+    EXPECT_NE(choices.find(scrambled(5001) + ": the dose references it"), std::string::npos)
+        << choices;
+    EXPECT_NE(choices.find(scrambled(5002) + ": the plan references it"), std::string::npos)
+        << choices;
+    EXPECT_NE(choices.find("CT series 1.2.826.0.1.3680043.2.1143.777.100 (24 slices): the "
+                           "structure set references it"),
+              std::string::npos)
+        << choices;
+    // The standard figure: six isodose levels of the 50 Gy prescription, the two structures, an
+    // axial plane (the oblique view's) through the plan's isocentre, every annotation.
+    const json& settings = report["settings"];
+    EXPECT_EQ(settings["surfaces"].size(), 8u);
+    EXPECT_EQ(settings["slices"][0]["orientation"], "axial");
+    EXPECT_EQ(settings["slices"][0]["through"], json({1.0, -2.0, 0.5}));
+    bool annotated = false;
+    for (const json& s : report["stages"])
+        annotated |= s["name"] == "annotate" && !s["skipped"].get<bool>();
+    EXPECT_TRUE(annotated);
+    // The scene it wrote renders the same image again.
+    const auto again =
+        test::run_isoink("render " + out + "/scene.json -o " + out + "/again.png -q");
+    ASSERT_EQ(again.exit_code, 0) << again.err;
+    EXPECT_EQ(slurp(out + "/fig.png"), slurp(out + "/again.png"));
+    EXPECT_NE(slurp(out + "/scene.json").find("// RT Plan "), std::string::npos);
+}
+
+TEST(FigureCommand, BadFoldersNameWhatIsMissing) {
+    const auto figure = [](const std::string& dir, const std::string& extra = "") {
+        return test::run_isoink("figure " + dir + " -o " + dir +
+                                "/fig.png --width 32 "
+                                "--height 32 --samples 1 -q " +
+                                extra);
+    };
+    // An empty folder.
+    const std::string empty = test::scratch_dir("export_empty");
+    auto r = figure(empty);
+    EXPECT_EQ(r.exit_code, 1);
+    EXPECT_NE(r.err.find("holds no DICOM files"), std::string::npos) << r.err;
+    // No RT Dose.
+    const std::string nodose = test::scratch_dir("export_nodose");
+    test::write_ct_series(nodose + "/ct", grid, body_hu);
+    test::write_structure_set(nodose + "/rs.dcm", {ptv()});
+    r = figure(nodose);
+    EXPECT_EQ(r.exit_code, 1);
+    EXPECT_NE(r.err.find("holds no RT Dose (it holds 0 RT Plans, 1 RT Structure Sets and 1 CT "
+                         "series); give one with --dose FILE"),
+              std::string::npos)
+        << r.err;
+    // A structure set in another Frame of Reference: refused, naming both.
+    const std::string frames = test::scratch_dir("export_frames");
+    test::write_rt_dose(frames + "/d.dcm", grid, dose_gy, 0.001, {"", "", frame, "", ""});
+    test::write_structure_set(frames + "/s.dcm", {ptv()}, {"", "", other_frame, "", ""});
+    r = figure(frames, "--prescription-gy 50");
+    EXPECT_EQ(r.exit_code, 1);
+    EXPECT_NE(r.err.find(std::string("Frame of Reference ") + other_frame +
+                         " differs from the dose's " + frame),
+              std::string::npos)
+        << r.err;
+    // Percent levels without any prescription: the message says how to give one.
+    const std::string norx = export_folder(0.0);
+    r = figure(norx);
+    EXPECT_EQ(r.exit_code, 1);
+    EXPECT_NE(r.err.find("the RT Plan states no prescription"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("--prescription-gy GY"), std::string::npos) << r.err;
+    r = figure(norx, "--prescription-gy 50");
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    // Nothing half-written by the failures.
+    EXPECT_FALSE(fs::exists(empty + "/fig.png"));
+    EXPECT_FALSE(fs::exists(frames + "/fig.png"));
+}
+
+TEST(FigureCommand, ElementsStoredAsUnknownVrReadByTheirDictionaryVr) {
+    const std::string d = test::scratch_dir("vr_un");
+    test::write_rt_dose(d + "/plain.dcm", grid, dose_gy, 0.001);
+    fs::copy_file(d + "/plain.dcm", d + "/un.dcm");
+    test::rewrite_as_unknown_vr(d + "/un.dcm",
+                                {"DoseGridScaling", "GridFrameOffsetVector", "ImagePositionPatient",
+                                 "PixelSpacing", "Rows", "Columns", "NumberOfFrames"});
+    EXPECT_FALSE(DicomFile(d + "/plain.dcm").had_unknown_vr());
+    EXPECT_TRUE(DicomFile(d + "/un.dcm").had_unknown_vr());
+    const Volume a = read_rt_dose(d + "/plain.dcm"), b = read_rt_dose(d + "/un.dcm");
+    ASSERT_EQ(a.dims(), b.dims());
+    EXPECT_EQ(glm::length(a.grid().origin - b.grid().origin), 0.0);
+    EXPECT_EQ(a.grid().spacing, b.grid().spacing);
+    EXPECT_EQ(std::memcmp(a.data(), b.data(), a.byte_count()), 0);
+}
+
+TEST(FigureCommand, DoseOffsetByAFractionOfAVoxelIsPlacedExactly) {
+    // A dose linear in position on a grid offset from the CT's by (0.37, −0.61, 0.25) mm: its
+    // origin is exact and trilinear sampling at any world point gives the linear value.
+    test::DicomGrid g = grid;
+    g.origin += vec3(0.37, -0.61, 0.25);
+    const auto linear = [](const vec3& p) { return 20.0 + 0.1 * p.x - 0.2 * p.y + 0.05 * p.z; };
+    const std::string d = test::scratch_dir("offset");
+    test::write_rt_dose(d + "/d.dcm", g, linear, 1e-3);
+    const Volume v = read_rt_dose(d + "/d.dcm");
+    EXPECT_NEAR(glm::length(v.grid().origin - g.origin), 0.0, 1e-9);
+    const VoxelView<float> view(v);
+    double worst = 0.0;
+    for (int i = 0; i < 50; ++i) {
+        const vec3 p = g.origin + vec3(3.1 + 1.7 * i, 2.3 + 1.3 * i, 4.2 + 1.1 * i);
+        worst = std::max(worst, std::abs(view.value(v.grid().world_to_index(p)) - linear(p)));
+    }
+    EXPECT_LT(worst, 0.5e-3 + 1e-5);  // the stored values' rounding (scaling 1e-3 Gy)
+}
+
+TEST(FigureCommand, OrientationLabelsFollowThePatientInEveryPosition) {
+    // DICOM's patient frame moves with the patient: in an anterior view the patient's left is
+    // on the image's right whether they lay head or feet first, supine or prone.
+    const std::string d = test::scratch_dir("positions");
+    test::write_rt_dose(d + "/dose.dcm", grid, dose_gy, 0.001);
+    test::write_structure_set(d + "/rs.dcm", {ptv()});
+    for (const char* position : {"HFS", "FFS", "HFP", "FFP"}) {
+        SCOPED_TRACE(position);
+        test::write_ct_series(d + "/" + position, grid, body_hu, position);
+        const Scene scene = parse_scene(parse_scene_text(std::string(R"({
+            "volumes": {"ct": {"dicom_ct": ")") + position + R"("},
+                        "dose": {"dicom_dose": "dose.dcm"}},
+            "structures": {"file": "rs.dcm", "outlines": false},
+            "camera": {"view": "anterior", "projection": "orthographic"},
+            "image": {"width": 160, "height": 160, "samples": 1},
+            "annotations": {"orientation": true}})",
+                                                         "test"),
+                                        "test", d);
+        Report report;
+        const RenderProducts p = render_products(scene, report);
+        EXPECT_EQ(p.annotations->orientation_note, position);
+        const AnnotationLayout& a = p.annotation_layout;
+        for (const auto& l : a.axis_labels) {
+            if (l.text == "L") EXPECT_GT(l.at.x, a.marker_centre.x + 3);
+            if (l.text == "R") EXPECT_LT(l.at.x, a.marker_centre.x - 3);
+            if (l.text == "S") EXPECT_LT(l.at.y, a.marker_centre.y - 3);
+            if (l.text == "I") EXPECT_GT(l.at.y, a.marker_centre.y + 3);
+        }
+        EXPECT_EQ(a.axis_labels.size(), 4u);
+    }
+}
+
+TEST(FigureCommand, QuickLookTakesAnRtDoseAndACtFolder) {
+    const std::string d = test::scratch_dir("quick_dicom");
+    test::write_rt_dose(d + "/dose.dcm", grid, dose_gy, 0.001);
+    test::write_ct_series(d + "/ct", grid, body_hu);
+    auto r = test::run_isoink("render --volume " + d + "/dose.dcm --iso 25 -o " + d + "/a.png -q");
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    r = test::run_isoink("render --volume " + d + "/ct --iso -500 -o " + d + "/b.png -q");
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_TRUE(fs::exists(d + "/a.png") && fs::exists(d + "/b.png"));
+    r = test::run_isoink("info " + d + "/ct");
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+}
+
+}  // namespace
+}  // namespace isoink
