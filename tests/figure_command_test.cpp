@@ -237,5 +237,103 @@ TEST(FigureCommand, QuickLookTakesAnRtDoseAndACtFolder) {
     EXPECT_EQ(r.exit_code, 0) << r.err;
 }
 
+// Two plans of one patient: B is A's dose moved 2.5 mm (one voxel) toward +x.
+std::string two_plans() {
+    const std::string d = test::scratch_dir("two_plans");
+    test::write_rt_dose(d + "/a.dcm", grid, dose_gy, 0.001);
+    test::DicomGrid shifted = grid;
+    shifted.origin.x += grid.spacing.x;
+    test::write_rt_dose(
+        d + "/b.dcm", shifted,
+        [](const vec3& p) { return dose_gy(p - vec3(grid.spacing.x, 0.0, 0.0)); }, 0.001);
+    return d;
+}
+
+TEST(FigureCommand, ASecondPlansIsodosesAreDrawnAsDashedOutlines) {
+    const std::string d = two_plans();
+    const Scene scene = parse_scene(parse_scene_text(R"({
+        "volumes": {"a": {"dicom_dose": "a.dcm", "prescription_gy": 50},
+                    "b": {"dicom_dose": "b.dcm", "prescription_gy": 50}},
+        "isodoses": [{"volume": "a", "levels": [50]},
+                     {"volume": "b", "levels": [50], "draw": "dashed"}],
+        "camera": {"view": "superior", "projection": "orthographic"},
+        "image": {"width": 160, "height": 160, "samples": 1}})",
+                                                     "test"),
+                                    "test", d);
+    ASSERT_EQ(scene.surfaces.size(), 2u);
+    EXPECT_EQ(scene.surfaces[1].opacity, 0.0);               // B's surface itself is not drawn …
+    EXPECT_EQ(scene.lines.surfaces, std::vector<int>({1}));  // … its outline is
+    ASSERT_FALSE(scene.lines.style.rules.empty());
+    EXPECT_EQ(scene.lines.style.rules[0].surface, 1);
+    EXPECT_EQ(scene.lines.style.rules[0].color, scene.surfaces[1].color);
+    EXPECT_TRUE(scene.lines.style.rules[0].dash_px && !scene.lines.style.rules[0].dash_px->empty());
+    Report report;
+    const RenderProducts p = render_products(scene, report);
+    std::size_t points = 0;
+    for (const Polyline& l : p.lines) points += l.points.size();
+    EXPECT_GT(points, 20u);
+    // B's 25 Gy outline is A's moved 2.5 mm toward +x: its points' mean x is 2.5 mm greater.
+    vec3 mean(0.0);
+    for (const Polyline& l : p.lines)
+        for (const vec3& q : l.points) mean += q;
+    mean /= double(points);
+    EXPECT_NEAR(mean.x, 2.5, 0.3);
+}
+
+TEST(FigureCommand, PlanDifferenceIsAMinusBResampledOntoAsGrid) {
+    const std::string d = two_plans();
+    const Scene scene = parse_scene(parse_scene_text(R"({
+        "volumes": {"a": {"dicom_dose": "a.dcm"}, "b": {"dicom_dose": "b.dcm"},
+                    "a_minus_b": {"difference": ["a", "b"]}},
+        "surfaces": [{"volume": "a_minus_b", "isovalue": 3, "color": [0.9, 0.2, 0.1], "label": "A − B ≥ 3 Gy"},
+                     {"volume": "a_minus_b", "isovalue": -3, "color": [0.1, 0.3, 0.9], "label": "A − B ≤ −3 Gy"}],
+        "image": {"width": 64, "height": 64, "samples": 1},
+        "annotations": {"legend": true}})",
+                                                     "test"),
+                                    "test", d);
+    const std::map<std::string, Volume> v = load_scene_volumes(scene);
+    const Volume& diff = v.at("a_minus_b");
+    EXPECT_EQ(diff.dims(), v.at("a").dims());
+    // B's samples lie on A's lattice (one voxel over): the difference is exact but for the
+    // stored rounding, and 0 − … where A's samples leave B's grid.
+    double worst = 0.0;
+    const Grid& g = diff.grid();
+    for (int k = 0; k < g.dims.z; k += 3)
+        for (int j = 0; j < g.dims.y; j += 3)
+            for (int i = 1; i < g.dims.x; i += 3) {
+                const vec3 p = g.index_to_world(vec3(i, j, k));
+                const double truth = dose_gy(p) - dose_gy(p - vec3(grid.spacing.x, 0, 0));
+                worst = std::max(worst, std::abs(diff.value(i, j, k) - truth));
+            }
+    EXPECT_LT(worst, 1.01e-3);
+    // The ± pair: both levels are reached, on either side of the shift.
+    Report report;
+    const RenderProducts p = render_products(scene, report);
+    EXPECT_FALSE(report.to_json().contains("warnings"));
+    EXPECT_EQ(p.annotations->legend.size(), 2u);
+}
+
+TEST(FigureCommand, ComparePutsTwoPlansSideBySideThroughOneCamera) {
+    const std::string d = two_plans();
+    for (const char* plan : {"a", "b"})
+        test::write_text(d + "/" + plan + ".json",
+                         std::string(R"({"volumes": {"dose": {"dicom_dose": ")") + plan +
+                             R"(.dcm", "prescription_gy": 50}},
+            "isodoses": {"volume": "dose", "levels": [95, 50]},
+            "image": {"width": 80, "height": 60, "samples": 1},
+            "annotations": {"legend": true, "title": "Plan )" +
+                             plan + R"("}})");
+    const auto r = test::run_isoink("compare " + d + "/a.json --with " + d + "/b.json -o " + d +
+                                    "/m.png --report " + d + "/m.json");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const json report = json::parse(slurp(d + "/m.json"));
+    ASSERT_EQ(report["renders"].size(), 2u);
+    EXPECT_EQ(report["renders"][0]["settings"]["camera"]["eye"],
+              report["renders"][1]["settings"]["camera"]["eye"]);
+    EXPECT_EQ(report["renders"][0]["settings"]["camera"]["target"],
+              report["renders"][1]["settings"]["camera"]["target"]);
+    EXPECT_TRUE(fs::exists(d + "/m.png"));
+}
+
 }  // namespace
 }  // namespace isoink

@@ -10,6 +10,7 @@
 
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <sstream>
 
 namespace isoink {
@@ -17,9 +18,56 @@ namespace {
 
 struct CompareArgs {
     std::string scene, output, report, textures = "none,opaque,strokes,random_strokes";
-    std::vector<std::string> sets;
+    std::vector<std::string> sets, with;
     int surface = -1, columns = 0;
 };
+
+// Plans side by side: each scene as it is, all through the first one's camera (its resolved
+// eye, target and up), each panel with its own legend and labelled with its title or name.
+void run_compare_scenes(const CompareArgs& a) {
+    std::vector<std::string> paths{a.scene};
+    paths.insert(paths.end(), a.with.begin(), a.with.end());
+    std::vector<Film> films;
+    std::vector<std::string> labels;
+    json reports = json::array();
+    std::optional<CameraSpec> shared;
+    for (const std::string& path : paths) {
+        json doc = read_scene_json(path);
+        for (const std::string& s : a.sets) apply_override(doc, s);
+        Scene scene = parse_scene(doc, path, std::filesystem::path(path).parent_path().string());
+        if (shared) {
+            CameraEntry& c = scene.camera;
+            c.orbit = false;
+            c.view.clear();
+            c.projection = shared->projection;
+            c.eye = shared->eye;
+            c.target = shared->target;
+            c.up = shared->up;
+            c.fov_deg = shared->fov_deg;
+            c.height_mm = shared->height_mm;
+        }
+        Report report;
+        PipelineOptions options;
+        options.progress = isatty(STDERR_FILENO);
+        RenderProducts p = render_products(scene, report, options);
+        if (!shared) shared = p.camera.spec();
+        films.push_back(std::move(p.film));
+        labels.push_back(scene.annotations.title.empty()
+                             ? std::filesystem::path(path).stem().string()
+                             : scene.annotations.title);
+        json r = report.to_json();
+        r["scene"] = path;
+        reports.push_back(r);
+    }
+    std::vector<const Film*> ptrs;
+    for (const Film& f : films) ptrs.push_back(&f);
+    write_montage(ptrs, labels, a.columns > 0 ? a.columns : int(films.size()), a.output);
+    if (!a.report.empty()) {
+        Report r;
+        r.extra()["renders"] = reports;
+        r.write(a.report);
+    }
+}
 
 // A panel: a texture of the table, or "opaque" (the surface made opaque, untextured).
 const char* label(const std::string& t) {
@@ -28,6 +76,7 @@ const char* label(const std::string& t) {
 }
 
 void run_compare(const CompareArgs& a) {
+    if (!a.with.empty()) return run_compare_scenes(a);
     json doc = read_scene_json(a.scene);
     for (const std::string& s : a.sets) apply_override(doc, s);
     const Scene base =
@@ -113,6 +162,9 @@ void add_compare_command(CLI::App& root) {
                     "Index of the surface to texture (default: the first transparent one)");
     cmd->add_option("--columns", args->columns, "Images per row");
     cmd->add_option("--set", args->sets, "Override a scene key: key.path=value (repeatable)");
+    cmd->add_option("--with", args->with,
+                    "Other scenes (e.g. a second plan) side by side with SCENE, through SCENE's "
+                    "camera, each as it is (no texture panels)");
     cmd->add_option("--report", args->report, "JSON with the report of each render");
     cmd->callback([args] { run_compare(*args); });
 }

@@ -4,6 +4,7 @@
 #include "core/error.h"
 #include "lines/line_families.h"
 
+#include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <cstdlib>
@@ -70,13 +71,14 @@ VolumeEntry parse_volume(JsonObject o, const std::string& name, const std::strin
         }
     }
     // Exactly one source key.
-    const char* kinds[] = {"file", "phantom", "dicom_dose", "dicom_ct", "dicom_structure"};
+    const char* kinds[] = {"file",     "phantom",         "dicom_dose",
+                           "dicom_ct", "dicom_structure", "difference"};
     int count = 0;
     for (const char* k : kinds) count += o.has(k);
     if (count != 1)
         o.fail("file",
                "exactly one of \"file\", \"phantom\", \"dicom_dose\", \"dicom_ct\", "
-               "\"dicom_structure\"");
+               "\"dicom_structure\", \"difference\"");
     if (o.has("prescription_gy"))
         v.prescription_gy = o.number_required("prescription_gy", 1e-6, 1e6);
     if (o.has("plan")) v.plan = resolve(base_dir, o.string_required("plan"));
@@ -90,6 +92,13 @@ VolumeEntry parse_volume(JsonObject o, const std::string& name, const std::strin
         v.source = VolumeSource::dicom_ct;
         v.file = resolve(base_dir, o.string_required("dicom_ct"));
         v.series = o.string("series", "");
+    } else if (o.has("difference")) {
+        v.source = VolumeSource::difference;
+        const json& ab = o.array("difference");
+        if (ab.size() != 2 || !ab[0].is_string() || !ab[1].is_string())
+            o.fail("difference", "[\"A\", \"B\"]: the names of two volumes (A − B)");
+        v.minuend = ab[0].get<std::string>();
+        v.subtrahend = ab[1].get<std::string>();
     } else if (o.has("dicom_structure")) {
         v.source = VolumeSource::dicom_structure;
         v.file = resolve(base_dir, o.string_required("dicom_structure"));
@@ -462,6 +471,17 @@ Scene parse_scene(const json& doc, const std::string& context, const std::string
         for (auto it = vols.value().begin(); it != vols.value().end(); ++it)
             s.volumes.push_back(parse_volume(vols.object(it.key()), it.key(), base_dir));
         vols.finish();
+        for (const VolumeEntry& v : s.volumes) {
+            if (v.source != VolumeSource::difference) continue;
+            for (const std::string& n : {v.minuend, v.subtrahend}) {
+                const auto w = std::find_if(s.volumes.begin(), s.volumes.end(),
+                                            [&](const VolumeEntry& e) { return e.name == n; });
+                if (w == s.volumes.end() || w->source == VolumeSource::difference)
+                    JsonObject(vols.object(v.name))
+                        .fail("difference", "the names of two volumes that are not differences ('" +
+                                                n + "' is not one)");
+            }
+        }
     }
     // Surfaces first, then the isodose levels and structures appended in that order (their
     // indices follow the scene's surfaces).
@@ -472,7 +492,17 @@ Scene parse_scene(const json& doc, const std::string& context, const std::string
                 JsonObject(surfaces[i], context, "surfaces[" + std::to_string(i) + "]"),
                 s.volumes));
     }
-    if (top.has("isodoses")) parse_isodoses(top.object("isodoses"), s);
+    if (top.has("isodoses")) {
+        // One set, or several (two plans: the second drawn as outlines, say).
+        const json& sets = top.raw("isodoses");
+        if (sets.is_array()) {
+            for (std::size_t i = 0; i < sets.size(); ++i)
+                parse_isodoses(JsonObject(sets[i], context, "isodoses[" + std::to_string(i) + "]"),
+                               s);
+        } else {
+            parse_isodoses(top.object("isodoses"), s);
+        }
+    }
     if (top.has("structures")) parse_structures(top.object("structures"), s, base_dir);
     if (s.surfaces.empty())
         top.fail("surfaces",

@@ -21,7 +21,7 @@
 
 namespace isoink {
 
-enum class VolumeSource { file, phantom, dicom_dose, dicom_ct, dicom_structure };
+enum class VolumeSource { file, phantom, dicom_dose, dicom_ct, dicom_structure, difference };
 
 struct VolumeEntry {
     std::string name;
@@ -37,6 +37,7 @@ struct VolumeEntry {
     std::optional<double> prescription_gy;  // for isovalue_percent: given, or read from `plan`
     std::string plan;                       // resolved path of an RT Plan
     std::string series;                     // dicom_ct: the Series Instance UID, when several
+    std::string minuend, subtrahend;        // difference: A − B, B resampled onto A's grid
 };
 
 // A surface's texture as the scene gives it: a type from the texture table and the parameters
@@ -53,8 +54,10 @@ struct SurfaceEntry {
     std::string volume;
     SurfaceRole role = SurfaceRole::plain;
     std::string label;     // the legend's text (a structure: the ROI's name); "" = not listed
-    bool outline = false;  // a structure's outline: its contours are drawn
-    bool target = false;   // a structure that is a target (PTV, CTV, GTV, ITV)
+    bool outline = false;  // its contours are drawn (a structure's outline, an isodose drawn so)
+    std::optional<vec3> outline_color;    // default 0.45 × color
+    std::vector<double> outline_dash_px;  // empty: solid
+    bool target = false;                  // a structure that is a target (PTV, CTV, GTV, ITV)
     double isovalue = 0.0;
     std::optional<double> isovalue_percent;  // of the volume's prescription, resolved at load
     vec3 color{0.8};

@@ -144,6 +144,11 @@ bool parse_mark(JsonObject& o, const std::string& key, Corner& at, std::optional
 
 void parse_isodoses(JsonObject o, Scene& s) {
     const std::string volume = o.string_required("volume");
+    // How the levels are drawn: as surfaces, or by their outlines alone (solid or dashed), e.g.
+    // a second plan's over the first's.
+    const std::string draw = o.string("draw", "surface");
+    if (draw != "surface" && draw != "outline" && draw != "dashed")
+        o.fail("draw", "\"surface\", \"outline\" or \"dashed\"");
     const auto v = std::find_if(s.volumes.begin(), s.volumes.end(),
                                 [&](const VolumeEntry& e) { return e.name == volume; });
     if (v == s.volumes.end()) o.fail("volume", "the name of a dose volume in \"volumes\"");
@@ -190,6 +195,13 @@ void parse_isodoses(JsonObject o, Scene& s) {
             if (l.has("texture")) e.texture = parse_texture(l.object("texture"));
             e.label = l.string("label", "");
             l.finish();
+        }
+        if (draw != "surface") {
+            // The surface itself invisible; its contours in the level's colour.
+            e.opacity = 0.0;
+            e.outline = true;
+            e.outline_color = e.color;
+            if (draw == "dashed") e.outline_dash_px = {6.0, 4.0};
         }
         s.surfaces.push_back(e);
     }
@@ -438,11 +450,17 @@ void add_structure_outlines(Scene& s) {
         if (std::find(l.surfaces.begin(), l.surfaces.end(), i) == l.surfaces.end())
             l.surfaces.push_back(i);
         // Before the scene's rules, which may restyle them.
+        const SurfaceEntry& e = s.surfaces[std::size_t(i)];
         StyleRule r;
         r.surface = i;
-        r.color = 0.45 * s.surfaces[std::size_t(i)].color;
+        r.color = e.outline_color.value_or(0.45 * e.color);
         // 1.5 px at 800 pixels high, as thick on the page at any size.
-        r.width_px = 1.5 * std::max(1.0, s.image.height / 800.0);
+        const double scale = std::max(1.0, s.image.height / 800.0);
+        r.width_px = 1.5 * scale;
+        if (!e.outline_dash_px.empty()) {
+            r.dash_px = e.outline_dash_px;
+            for (double& d : *r.dash_px) d *= scale;
+        }
         rules.push_back(r);
     }
     l.style.rules.insert(l.style.rules.begin(), rules.begin(), rules.end());

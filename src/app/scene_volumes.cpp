@@ -4,6 +4,9 @@
 #include "core/error.h"
 #include "core/stage_key.h"
 #include "volume/dicom_rt.h"
+#include "volume/voxel_view.h"
+
+#include <tbb/parallel_for.h>
 
 #include <algorithm>
 #include <filesystem>
@@ -29,7 +32,8 @@ Volume load_one(const VolumeEntry& e) {
         case VolumeSource::dicom_ct:
             return read_ct_series(e.file, nullptr, e.series);
         case VolumeSource::dicom_structure:
-            break;  // load_structures
+        case VolumeSource::difference:
+            break;  // load_structures, difference_of
     }
     throw InputError("unknown volume source");
 }
@@ -41,6 +45,38 @@ Grid structure_base(const VolumeEntry& e, const std::map<std::string, Volume>& l
     g.spacing = vec3(e.grid_spacing_mm);
     g.dims = ivec3(1);
     return g;
+}
+
+// A − B on A's grid: B trilinear at each of A's samples, 0 outside B's lattice (no dose).
+Volume difference_of(const Volume& a, const Volume& b, const std::string& name) {
+    Volume out(a.grid(), SampleType::float32, "difference " + name);
+    out.source = "difference " + name;
+    float* d = out.samples<float>();
+    const Grid& ga = a.grid();
+    const Grid& gb = b.grid();
+    const vec3 last = vec3(gb.dims - 1);
+    dispatch_sample_type(a.type(), [&](auto ta) {
+        using A = std::remove_const_t<std::remove_pointer_t<decltype(ta)>>;
+        dispatch_sample_type(b.type(), [&](auto tb) {
+            using B = std::remove_const_t<std::remove_pointer_t<decltype(tb)>>;
+            const VoxelView<A> va(a);
+            const VoxelView<B> vb(b);
+            tbb::parallel_for(0, ga.dims.z, [&](int k) {
+                for (int j = 0; j < ga.dims.y; ++j)
+                    for (int i = 0; i < ga.dims.x; ++i) {
+                        const vec3 q = gb.world_to_index(ga.index_to_world(vec3(i, j, k)));
+                        const bool inside = glm::all(glm::greaterThanEqual(q, vec3(-1e-9))) &&
+                                            glm::all(glm::lessThanEqual(q, last + 1e-9));
+                        const double bv = inside ? vb.value(glm::clamp(q, vec3(0.0), last)) : 0.0;
+                        d[(std::size_t(k) * ga.dims.y + j) * ga.dims.x + i] =
+                            float(va.value(vec3(i, j, k)) - bv);
+                    }
+            });
+            return 0;
+        });
+        return 0;
+    });
+    return out;
 }
 
 // Structure entries grouped by file, grid and refinement: each file is read once and its ROIs'
@@ -82,6 +118,11 @@ std::map<std::string, Volume> load_scene_volumes(const Scene& scene, nlohmann::j
     for (const SurfaceEntry& s : scene.surfaces) needed.insert(s.volume);
     for (const SliceEntry& s : scene.slices) needed.insert(s.volume);
     for (const VolumeEntry& v : scene.volumes)
+        if (needed.count(v.name) && v.source == VolumeSource::difference) {
+            needed.insert(v.minuend);
+            needed.insert(v.subtrahend);
+        }
+    for (const VolumeEntry& v : scene.volumes)
         if (needed.count(v.name) && v.source == VolumeSource::dicom_structure && !v.grid.empty()) {
             const VolumeEntry& g = entry(scene, v.grid);
             if (g.source == VolumeSource::dicom_structure)
@@ -96,10 +137,14 @@ std::map<std::string, Volume> load_scene_volumes(const Scene& scene, nlohmann::j
         if (!needed.count(e.name)) continue;
         if (e.source == VolumeSource::dicom_structure)
             structures.push_back(&e);
-        else
+        else if (e.source != VolumeSource::difference)
             out.emplace(e.name, load_one(e));
     }
     load_structures(structures, out);
+    for (const VolumeEntry& e : scene.volumes)
+        if (needed.count(e.name) && e.source == VolumeSource::difference)
+            out.emplace(e.name, difference_of(out.at(e.minuend), out.at(e.subtrahend),
+                                              e.minuend + " − " + e.subtrahend));
     if (log)
         for (const VolumeEntry& e : scene.volumes) {
             if (!out.count(e.name)) continue;
@@ -130,6 +175,9 @@ std::string volume_identity(const Scene& scene, const VolumeEntry& e) {
             for (const auto& [k, v] : e.phantom_params) id += " " + k + "=" + std::to_string(v);
             return id;
         }
+        case VolumeSource::difference:
+            return "difference of " + volume_identity(scene, entry(scene, e.minuend)) + " and " +
+                   volume_identity(scene, entry(scene, e.subtrahend));
         case VolumeSource::dicom_structure:
             return "structure " + file_identity(e.file) + " roi=" + e.roi +
                    " supersample=" + std::to_string(e.supersample) + " on " +
