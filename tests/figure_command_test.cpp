@@ -335,5 +335,36 @@ TEST(FigureCommand, ComparePutsTwoPlansSideBySideThroughOneCamera) {
     EXPECT_TRUE(fs::exists(d + "/m.png"));
 }
 
+TEST(FigureCommand, AFigureRendersFromEachSharedPlan) {
+    const std::string data = test::shared_data_dir();
+    ISOINK_REQUIRE_DATA(data);
+    const std::string out = test::scratch_dir("shared_figures");
+    struct Case {
+        const char* folder;
+        std::string extra;
+        std::size_t structures;  // surfaces beyond the six isodose levels
+        bool slice;
+    };
+    const std::string eclipse = data + "/rt_slicerrt_eclipse_prostate";
+    const Case cases[] = {
+        {"rt_mcsquare_prostate", "", 6, true},  // BODY left out
+        {"rt_aptg_proton_waterphantom", "", 3, false},
+        {"rt_slicerrt_eclipse_prostate", "--dose " + eclipse + "/EclipseProstate_Dose.nrrd", 5,
+         false},
+    };
+    for (const Case& c : cases) {
+        SCOPED_TRACE(c.folder);
+        const std::string report = out + "/" + c.folder + ".json";
+        const auto r = test::run_isoink(
+            "figure " + data + "/" + c.folder + " " + c.extra + " -o " + out + "/" + c.folder +
+            ".png --width 96 --height 72 --samples 1 -q --report " + report);
+        ASSERT_EQ(r.exit_code, 0) << r.err;
+        const json j = json::parse(slurp(report));
+        EXPECT_EQ(j["settings"]["surfaces"].size(), 6 + c.structures);
+        EXPECT_EQ(j["settings"].contains("slices"), c.slice);
+        EXPECT_FALSE(j["figure"]["choices"].empty());
+    }
+}
+
 }  // namespace
 }  // namespace isoink

@@ -110,6 +110,8 @@ void run_figure(const FigureArgs& a) {
     }
     doc["camera"] = {{"view", a.view}, {"projection", "orthographic"}};
     doc["image"] = {{"width", a.width}, {"height", a.height}, {"samples", a.samples}};
+    const std::string ext = fs::path(a.output).extension().string();
+    if (ext == ".svg" || ext == ".pdf") doc["image"]["vector_raster"] = true;  // the figure whole
     doc["annotations"] = {{"legend", true},
                           {"orientation", true},
                           {"scale_bar", true},

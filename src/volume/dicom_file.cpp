@@ -164,9 +164,20 @@ void DicomFile::decode_pixels() {
 }
 
 std::optional<std::string> DicomFile::text(const DcmItem& item, const DcmTagKey& tag) const {
-    OFString s;
-    if (const_cast<DcmItem&>(item).findAndGetOFStringArray(tag, s).bad()) return std::nullopt;
-    std::string out(s.c_str());
+    DcmElement* e = nullptr;
+    if (const_cast<DcmItem&>(item).findAndGetElement(tag, e).bad() || !e) return std::nullopt;
+    std::string out;
+    char* raw = nullptr;
+    Uint32 length = 0;
+    if (e->isaString() && e->getString(raw, length).good()) {
+        // The stored text as it is: getOFStringArray normalises value by value, which costs
+        // O(values²) on a long Contour Data (1.5 s for a 2 MB structure set).
+        if (raw) out.assign(raw, length);
+    } else {
+        OFString s;
+        if (e->getOFStringArray(s).bad()) return std::nullopt;
+        out = s.c_str();
+    }
     while (!out.empty() && (out.back() == ' ' || out.back() == '\0')) out.pop_back();
     while (!out.empty() && out.front() == ' ') out.erase(out.begin());
     return out;
