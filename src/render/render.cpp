@@ -208,10 +208,16 @@ RenderCounters render(const std::vector<SurfaceLayer>& surfaces,
                       const std::vector<PlaneLayer>& planes, const Camera& camera,
                       const ShadingParams& shading, const RenderSettings& settings, Film& film,
                       const std::function<void(double)>& progress) {
+    // Each surface's rays are clipped to the box of the cells its isovalue crosses (a crossing
+    // needs corners on both sides, so no crossing lies outside it); a surface that crosses no
+    // cell gets an empty box.
     std::vector<PreparedSurface> prepared;
-    for (const SurfaceLayer& s : surfaces)
-        prepared.push_back(PreparedSurface{IsoTracer(*s.volume, *s.blocks, s.isovalue),
-                                           s.volume->grid().world_bounds()});
+    for (const SurfaceLayer& s : surfaces) {
+        Box active;
+        if (!s.blocks->surface_bounds(*s.volume, s.isovalue, active))
+            active = Box{vec3(1e300), vec3(-1e300)};
+        prepared.push_back(PreparedSurface{IsoTracer(*s.volume, *s.blocks, s.isovalue), active});
+    }
     tbb::enumerable_thread_specific<RenderCounters> counters;
     const int tile = 16;
     const int tiles_total =
