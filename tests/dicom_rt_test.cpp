@@ -221,6 +221,18 @@ TEST(DicomRt, StructureFieldIsTheInPlaneDistanceWithinItsBand) {
     }
     EXPECT_GT(checked, 11 * 40 * 40);
     EXPECT_LT(worst, 0.01 + 1e-4);
+    // On a grid tilted 30° about x the contours cross its slices: refused, not mixed.
+    Grid tilted = base;
+    const double a = glm::radians(30.0);
+    tilted.direction =
+        mat3(vec3(1, 0, 0), vec3(0, std::cos(a), std::sin(a)), vec3(0, -std::sin(a), std::cos(a)));
+    try {
+        structure_field(roi, tilted, 1, "test");
+        FAIL() << "expected an error";
+    } catch (const InputError& e) {
+        EXPECT_NE(std::string(e.what()).find("across the grid's slices"), std::string::npos)
+            << e.what();
+    }
 }
 
 TEST(DicomRt, StructureSurfacePassesThroughItsContourPoints) {

@@ -185,6 +185,7 @@ RenderProducts render_frame(const Scene& scene, const LoadedVolumes& loaded, con
                             Report& report, const PipelineOptions& options, TextureCache* cache) {
     report.settings() = scene_settings_json(scene, plan);
     std::vector<SurfaceLayer> layers;
+    std::vector<bool> reached;  // whether the surface crosses any cell
     Box bounds{vec3(1e300), vec3(-1e300)};
     for (const PlannedSurface& s : plan.surfaces) {
         SurfaceLayer l;
@@ -197,17 +198,14 @@ RenderProducts render_frame(const Scene& scene, const LoadedVolumes& loaded, con
         layers.push_back(l);
         // The camera frames where the surfaces can be, not the whole grid.
         Box b;
-        if (l.blocks->surface_bounds(*l.volume, l.isovalue, b)) {
+        reached.push_back(l.blocks->surface_bounds(*l.volume, l.isovalue, b));
+        if (reached.back()) {
             bounds.lo = glm::min(bounds.lo, b.lo);
             bounds.hi = glm::max(bounds.hi, b.hi);
         }
     }
-    std::vector<bool> reached;
     for (std::size_t i = 0; i < layers.size(); ++i) {
-        Box b;
-        reached.push_back(
-            layers[i].blocks->surface_bounds(*layers[i].volume, layers[i].isovalue, b));
-        if (!reached.back() && bounds.lo.x <= bounds.hi.x) {
+        if (!reached[i] && bounds.lo.x <= bounds.hi.x) {
             const PlannedSurface& p = plan.surfaces[i];
             report.warn("surfaces[" + std::to_string(p.index) + "]" +
                         (p.legend.empty() ? "" : " (" + p.legend + ")") + ": no voxel of volume '" +

@@ -68,7 +68,8 @@ Grid roi_grid(const Roi& roi, const Grid& base, int supersample);
 // supersample): exact in each contour plane (distance to the polygons' edges, inside by the
 // even–odd rule) up to a band of 4 base voxels (the largest spacing), ± the band beyond it,
 // linearly interpolated between neighbouring planes, and capped half a plane spacing beyond the
-// first and last plane. Each plane's distance image is computed once, rows in parallel.
+// first and last plane. Each plane's distance image is computed once, rows in parallel. A
+// contour that does not lie in one of the grid's slice planes (to 0.01 mm) is an InputError.
 Volume structure_field(const Roi& roi, const Grid& base, int supersample,
                        const std::string& source);
 

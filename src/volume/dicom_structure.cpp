@@ -209,11 +209,20 @@ Volume structure_field(const Roi& roi, const Grid& base, int supersample,
             continue;
         }
         std::vector<vec2> poly;
-        double wsum = 0;
+        double wsum = 0, wlo = 1e300, whi = -1e300;
         for (const vec3& p : c.points) {
             poly.emplace_back(glm::dot(p - g.origin, u), glm::dot(p - g.origin, v));
-            wsum += glm::dot(p - g.origin, w);
+            const double wp = glm::dot(p - g.origin, w);
+            wsum += wp;
+            wlo = std::min(wlo, wp);
+            whi = std::max(whi, wp);
         }
+        // Planar contours must lie in the grid's slice planes (a tilted grid would mix them).
+        if (whi - wlo > 0.01)
+            throw InputError(source + ": ROI '" + roi.name + "': a contour spans " +
+                             std::to_string(whi - wlo) +
+                             " mm across the grid's slices; its planes are not the grid's (sample "
+                             "it on an axis-aligned grid: \"spacing_mm\")");
         const long long key = std::llround(1000.0 * wsum / double(c.points.size()));
         by_plane[key].w = double(key) / 1000.0;
         by_plane[key].polygons.push_back(std::move(poly));
