@@ -8,6 +8,7 @@
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "volume/dicom_catalog.h"
+#include "volume/dicom_file.h"
 #include "volume/dicom_rt.h"
 
 #include <cstdio>
@@ -84,7 +85,8 @@ void run_figure(const FigureArgs& a) {
                              "--prescription-gy GY");
     }
     json dose;
-    const bool dicom_dose = a.dose.empty() || fs::path(a.dose).extension() == ".dcm";
+    // By its header, not its name: clinics' exports often have no extension.
+    const bool dicom_dose = a.dose.empty() || is_dicom_file(a.dose);
     dose[dicom_dose ? "dicom_dose" : "file"] = path(files.dose);
     if (a.prescription_gy > 0.0)
         dose["prescription_gy"] = a.prescription_gy;
