@@ -238,7 +238,8 @@ RenderProducts render_frame(const Scene& scene, const LoadedVolumes& loaded, con
 
     std::vector<Polyline> lines = run_line_stages(scene.lines, plan, layers, camera, report,
                                                   options.seeds, options.line_stats);
-    if (!planes.empty()) hide_behind_planes(lines, planes, camera);
+    // Only when visible and hidden pieces are drawn differently (the visibility stage runs).
+    if (!planes.empty() && plan.runs("visibility")) hide_behind_planes(lines, planes, camera);
 
     RenderProducts products{Film(1, 1), {}, camera, {}, {}, {}};
     if (plan.runs("annotate"))
