@@ -9,9 +9,7 @@
 #include <vector>
 
 namespace isoink {
-namespace {
 
-// Straight-alpha sRGB of a premultiplied linear pixel, each channel in [0, 1].
 fvec4 display_pixel(const fvec4& p) {
     const double a = std::clamp(double(p.a), 0.0, 1.0);
     fvec4 out(0.0f);
@@ -20,6 +18,8 @@ fvec4 display_pixel(const fvec4& p) {
     out.a = float(a);
     return out;
 }
+
+namespace {
 
 void write_display(const Film& film, const std::string& temp, OIIO::TypeDesc type, double scale) {
     const int w = film.width(), h = film.height();

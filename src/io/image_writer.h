@@ -10,6 +10,10 @@
 
 namespace isoink {
 
+// Straight-alpha sRGB of a premultiplied linear film pixel, each channel in [0, 1]: what a PNG
+// holds.
+fvec4 display_pixel(const fvec4& p);
+
 // Throws InputError for an unknown extension or a failed write; leaves no partial file.
 void write_image(const Film& film, const std::string& path);
 

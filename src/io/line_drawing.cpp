@@ -134,14 +134,10 @@ cairo_surface_t* film_image(const Film& film) {
     const int stride = cairo_image_surface_get_stride(img);
     for (int y = 0; y < film.height(); ++y)
         for (int x = 0; x < film.width(); ++x) {
-            const fvec4 p = film.rgba(x, y);
-            const double a = std::clamp(double(p.a), 0.0, 1.0);
-            std::uint32_t word = std::uint32_t(std::lround(255.0 * a)) << 24;
-            for (int c = 0; c < 3; ++c) {
-                const double straight = a > 0.0 ? std::clamp(p[c] / a, 0.0, 1.0) : 0.0;
-                word |= std::uint32_t(std::lround(255.0 * a * linear_to_srgb(straight)))
-                        << (16 - 8 * c);
-            }
+            const fvec4 d = display_pixel(film.rgba(x, y));
+            std::uint32_t word = std::uint32_t(std::lround(255.0 * d.a)) << 24;
+            for (int c = 0; c < 3; ++c)
+                word |= std::uint32_t(std::lround(255.0 * d.a * d[c])) << (16 - 8 * c);
             std::memcpy(data + std::size_t(y) * stride + 4 * std::size_t(x), &word, 4);
         }
     cairo_surface_mark_dirty(img);
