@@ -8,6 +8,7 @@
 // differently). Prints Markdown.
 //
 // usage: isoink_bench_lines VOLUME.nrrd ISO_FIRST ISO_LAST [FRAMES] [SIZES...]
+#include "bench_timing.h"
 #include "lines/brute_force.h"
 #include "lines/cell_lines.h"
 #include "lines/seeded_search.h"
@@ -35,13 +36,10 @@ using namespace isoink;
 
 namespace {
 
-int probe_factor = 1, descent_stride = 4;
+using bench::median;
+using bench::seconds;
 
-double seconds(const std::function<void()>& f) {
-    const auto t0 = std::chrono::steady_clock::now();
-    f();
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
+int probe_factor = 1, descent_stride = 4;
 
 constexpr double extent_mm = 63.0;
 
@@ -130,10 +128,6 @@ Camera frame_camera(int f, int frames) {
     return Camera(spec, 512, 512);
 }
 
-double median(std::vector<double> v) {
-    std::sort(v.begin(), v.end());
-    return v.empty() ? 0.0 : v[v.size() / 2];
-}
 double mean(const std::vector<double>& v) {
     double s = 0;
     for (double x : v) s += x;

@@ -1,6 +1,7 @@
 // Whole-render benchmarks, run side by side in one process: the dose phantom at 256³ into
 // 1024² with two surfaces at 1 and 2 threads (alternating, medians), and the fixed-step marcher
 // against the exact intersection — time and image error at each step. Prints a Markdown table.
+#include "bench_timing.h"
 #include "render/render.h"
 #include "volume/phantoms.h"
 
@@ -18,10 +19,8 @@ using namespace isoink;
 
 namespace {
 
-double median(std::vector<double> v) {
-    std::sort(v.begin(), v.end());
-    return v[v.size() / 2];
-}
+using bench::median;
+using bench::seconds;
 
 struct Errors {
     double rmse = 0, max = 0;

@@ -5,6 +5,7 @@
 //
 // usage: isoink_bench_strokes [N] [REPS]            the pipeline at N³ (default 256)
 //        isoink_bench_strokes --mc FILE ISO [REPS]  marching cubes on FILE, JSON timings
+#include "bench_timing.h"
 #include "render/render.h"
 #include "strokes/centres.h"
 #include "strokes/slab_bvh.h"
@@ -29,16 +30,8 @@ using namespace isoink;
 
 namespace {
 
-double seconds(const std::function<void()>& f) {
-    const auto t0 = std::chrono::steady_clock::now();
-    f();
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
-
-double median(std::vector<double> v) {
-    std::sort(v.begin(), v.end());
-    return v[v.size() / 2];
-}
+using bench::median;
+using bench::seconds;
 
 int marching_cubes_only(const char* file, double iso, int reps) {
     const Volume v = load_volume(file);

@@ -5,6 +5,7 @@
 // Markdown table of medians.
 //
 // usage: isoink_bench_structures DATA_DIR [REPS] [SPACING_MM]
+#include "bench_timing.h"
 #include "volume/dicom_rt.h"
 
 #include <tbb/global_control.h>
@@ -23,16 +24,8 @@ using namespace isoink;
 
 namespace {
 
-double seconds(const std::function<void()>& f) {
-    const auto t0 = std::chrono::steady_clock::now();
-    f();
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
-
-double median(std::vector<double> v) {
-    std::sort(v.begin(), v.end());
-    return v[v.size() / 2];
-}
+using bench::median;
+using bench::seconds;
 
 // The exact in-plane signed distance (even–odd) of every voxel of the field's grid on a contour
 // plane, by brute force over all of that plane's edges, capped as the field is near the end
