@@ -112,6 +112,24 @@ TEST(FigureCommand, ChoosesTheFilesByTheirReferencesAndReportsTheChoice) {
     EXPECT_NE(slurp(out + "/scene.json").find("// RT Plan "), std::string::npos);
 }
 
+TEST(FigureCommand, ADoseGivenFromElsewhereStandsInForTheFolders) {
+    // An RT Dose without an extension, outside the folder: known by its header; the folder's CT
+    // and structures still come with it.
+    const std::string d = export_folder();
+    const std::string out = test::scratch_dir("export_dose");
+    test::write_rt_dose(out + "/RD_no_extension", grid, dose_gy, 0.002);
+    const auto r = test::run_isoink("figure " + d + " --dose " + out + "/RD_no_extension -o " +
+                                    out + "/fig.png --report " + out +
+                                    "/r.json --width 96 --height 72 --samples 1 -q");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const json report = json::parse(slurp(out + "/r.json"));
+    const std::string choices = report["figure"]["choices"].dump();
+    EXPECT_NE(choices.find("RD_no_extension: given with --dose"), std::string::npos) << choices;
+    EXPECT_NE(choices.find("CT series 1.2.826.0.1.3680043.2.1143.777.100"), std::string::npos)
+        << choices;
+    EXPECT_EQ(report["settings"]["slices"].size(), 1u);
+}
+
 TEST(FigureCommand, BadFoldersNameWhatIsMissing) {
     const auto figure = [](const std::string& dir, const std::string& extra = "") {
         return test::run_isoink("figure " + dir + " -o " + dir +

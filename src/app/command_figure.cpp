@@ -46,25 +46,22 @@ std::string title_of(const PlanFiles& files, const DicomCatalog& catalog) {
 }
 
 void run_figure(const FigureArgs& a) {
-    const DicomCatalog catalog = read_dicom_catalog(a.folder);
-    PlanFiles files;
-    if (a.dose.empty()) {
-        files = choose_plan_files(catalog);
-    } else {
-        // A dose from elsewhere (an RT Dose or a volume file): the folder gives the rest.
-        DicomCatalog rest = catalog;
+    DicomCatalog catalog = read_dicom_catalog(a.folder);
+    if (!a.dose.empty()) {
+        // A dose from elsewhere (an RT Dose or a volume file) stands in for the folder's doses;
+        // the folder gives the rest. (The catalogue outlives the choice: files.ct points into it.)
         DicomObject d;
         d.kind = DicomKind::rt_dose;
         d.path = a.dose;
         d.summation = "PLAN";
-        std::vector<DicomObject> kept{d};
-        for (const DicomObject& o : catalog.objects)
-            if (o.kind != DicomKind::rt_dose) kept.push_back(o);
-        rest.objects = kept;
-        files = choose_plan_files(rest);
+        std::erase_if(catalog.objects,
+                      [](const DicomObject& o) { return o.kind == DicomKind::rt_dose; });
+        catalog.objects.push_back(d);
+    }
+    PlanFiles files = choose_plan_files(catalog);
+    if (!a.dose.empty())
         for (std::string& c : files.choices)
             if (c.rfind("RT Dose ", 0) == 0) c = "dose " + a.dose + ": given with --dose";
-    }
     // Paths relative to the scene file when it is written, else absolute.
     const fs::path scene_dir =
         a.write_scene.empty() ? fs::path() : fs::absolute(a.write_scene).parent_path();
