@@ -67,6 +67,7 @@ add_library(isoink_core STATIC
     src/volume/volume_stats.cpp
     src/volume/macrocells.cpp
     src/volume/kernels.cpp
+    src/volume/gaussian_crop.cpp
     src/volume/dicom_file.cpp
     src/volume/dicom_dose.cpp
     src/volume/dicom_structure.cpp
@@ -92,6 +93,9 @@ add_library(isoink_core STATIC
     src/lines/visibility.cpp
     src/lines/line_families.cpp
     src/lines/style.cpp
+    src/lines/line_field.cpp
+    src/lines/hysteresis.cpp
+    src/lines/surface_scale.cpp
     src/render/film.cpp
     src/render/shading.cpp
     src/render/render.cpp
@@ -99,6 +103,7 @@ add_library(isoink_core STATIC
     src/metrics/image_error.cpp
     src/metrics/curvature_error.cpp
     src/metrics/line_agreement.cpp
+    src/metrics/line_drawing_metrics.cpp
     src/io/image_writer.cpp
     src/io/image_reader.cpp
     src/io/report.cpp

@@ -60,6 +60,11 @@ json line_scene(LineType type) {
         lines["planes"] =
             json::array({{{"axis", "x"}, {"offset_mm", 4.0}}, {{"axis", "z"}, {"offset_mm", 2.0}}});
     if (type == LineType::suggestive) lines["suggestive_epsilon"] = 30.0;
+    // The papers' reconstruction, unfaded and without hysteresis: these references pin the
+    // machinery of marching lines, which the smooth defaults leave unchanged.
+    lines["kernel"] = "central";
+    lines["strong_length_px"] = 0;
+    lines["fade"] = false;
     if (type == LineType::terminator) lines["terminator"] = {1.0, 0.2, 0.3};
     lines["style"] = {{"hidden", {{"omit", false}, {"width_px", 0.8}, {"dash_px", {2.0, 2.0}}}}};
     doc["lines"] = lines;

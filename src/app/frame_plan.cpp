@@ -157,6 +157,8 @@ FramePlan plan_frame(const Scene& scene, const std::map<std::string, VolumeFacts
         lines ? "the scene does not ask for recall" : no_lines);
     add("visibility", lines && l.style.uses_visibility(),
         lines ? "hidden and visible lines are drawn alike" : no_lines);
+    add("line_coherence", lines && l.coherence,
+        lines ? "the scene does not ask for coherence" : no_lines);
     add("raycast", !lines_only, "the output holds lines only");
     add("composite", !lines_only && lines, lines_only ? "the output holds lines only" : no_lines);
     add("annotate", scene.annotations.any(), "the scene has no annotations");

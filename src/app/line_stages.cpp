@@ -3,13 +3,19 @@
 #include "core/error.h"
 #include "core/random.h"
 #include "lines/brute_force.h"
+#include "lines/cell_lines.h"
+#include "lines/hysteresis.h"
 #include "lines/line_families.h"
+#include "lines/line_field.h"
 #include "lines/seeded_search.h"
+#include "lines/surface_scale.h"
 #include "lines/visibility.h"
 #include "metrics/line_agreement.h"
+#include "metrics/line_drawing_metrics.h"
 
 #include <algorithm>
 #include <chrono>
+#include <memory>
 
 namespace isoink {
 namespace {
@@ -18,9 +24,46 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-// The line functions the scene asks for, for one surface (ε scaled by the volume's size).
+// The lattice nodes of the blocks that span the isovalue (lo > hi when none does).
+void active_nodes(const Volume& v, const Macrocells& blocks, double iso, ivec3& lo, ivec3& hi) {
+    lo = v.dims();
+    hi = ivec3(-1);
+    for (const ivec3& b : blocks.spanning(iso)) {
+        lo = glm::min(lo, b * Macrocells::block_cells);
+        hi = glm::max(hi, (b + 1) * Macrocells::block_cells);
+    }
+    hi = glm::min(hi, v.dims() - 1);
+}
+
+// What a surface's line functions share in a frame, whatever the view: the smooth
+// reconstruction and the surface's scale.
+struct SurfaceLines {
+    int surface = -1;
+    std::unique_ptr<LineField> field;
+    SurfaceScale scale;
+};
+
+SurfaceLines surface_lines(const LinesEntry& le, int i, const SurfaceLayer& layer) {
+    SurfaceLines out;
+    out.surface = i;
+    if (le.reconstruction.kernel == LineKernel::bspline3) {
+        ivec3 lo, hi;
+        active_nodes(*layer.volume, *layer.blocks, layer.isovalue, lo, hi);
+        if (hi.x >= lo.x)
+            out.field = std::make_unique<LineField>(*layer.volume, le.reconstruction, lo, hi);
+    }
+    LineFunction probe;
+    probe.kind = LineType::suggestive;  // reads the Hessian
+    probe.field = out.field.get();
+    const CellLines cells(*layer.volume, layer.isovalue, probe);
+    out.scale = surface_scale(cells, *layer.blocks, layer.isovalue, 4096,
+                              hash64(0x5CA1Eull + std::uint64_t(i)));
+    return out;
+}
+
+// The line functions the scene asks for, for one surface.
 std::vector<LineFunction> line_functions(const LinesEntry& lines, const SurfaceLayer& layer,
-                                         const Camera& camera) {
+                                         const SurfaceLines& sl, const Camera& camera) {
     std::vector<LineFunction> out;
     if (lines.contours) {
         LineFunction f;
@@ -32,8 +75,13 @@ std::vector<LineFunction> line_functions(const LinesEntry& lines, const SurfaceL
         LineFunction f;
         f.kind = LineType::suggestive;
         f.camera = &camera;
-        const double diagonal = glm::length(layer.volume->grid().world_bounds().extent());
-        f.epsilon = lines.suggestive_epsilon / (diagonal * diagonal);
+        if (lines.suggestive_epsilon) {
+            const double diagonal = glm::length(layer.volume->grid().world_bounds().extent());
+            f.epsilon = *lines.suggestive_epsilon / (diagonal * diagonal);
+        } else {
+            const double k = sl.scale.curvedness;
+            f.epsilon = lines.suggestive_threshold * k * k;
+        }
         out.push_back(f);
     }
     if (lines.terminator) {
@@ -50,38 +98,41 @@ std::vector<LineFunction> line_functions(const LinesEntry& lines, const SurfaceL
         f.plane = int(k);
         out.push_back(f);
     }
+    for (LineFunction& f : out) f.field = sl.field.get();
     return out;
 }
 
-}  // namespace
+// Kept for the reference pass: which searches were seeded, and what they found.
+struct Run {
+    int surface;
+    LineFunction fn;
+    std::vector<LineSegment> found;
+    bool seeded;
+};
 
-std::vector<Polyline> run_line_stages(const LinesEntry& le, const FramePlan& plan,
-                                      const std::vector<SurfaceLayer>& layers, const Camera& camera,
-                                      Report& report, LineSeeds* seeds, LineFrameStats* stats) {
+struct Extraction {
     std::vector<Polyline> lines;
-    if (!plan.runs("lines")) {
-        for (const char* s : {"lines", "lines_reference", "visibility"})
-            report.skip_stage(s, plan.stage(s).reason);
-        return lines;
-    }
-    const std::uint64_t frame = std::uint64_t(plan.frame);
-    LineFrameStats fs;
-    report.begin_stage("lines");
-    const auto t0 = std::chrono::steady_clock::now();
     LineCounters total;
+    HysteresisCounters hysteresis;
     std::uint64_t seeded_runs = 0, brute_runs = 0;
-    // Kept for the reference pass: which searches were seeded, and what they found.
-    struct Run {
-        int surface;
-        LineFunction fn;
-        std::vector<LineSegment> found;
-        bool seeded;
-    };
     std::vector<Run> runs;
     LineSeeds next;
-    for (int i : plan.line_surfaces) {
+};
+
+// Every line surface's lines for one camera: searched (seeded or brute force), chained, made
+// relative to the surface's scale and passed through hysteresis.
+Extraction extract(const LinesEntry& le, const FramePlan& plan,
+                   const std::vector<SurfaceLayer>& layers, const std::vector<SurfaceLines>& sls,
+                   const Camera& camera, const LineSeeds* seeds, bool keep_runs) {
+    Extraction e;
+    const std::uint64_t frame = std::uint64_t(plan.frame);
+    Hysteresis h = le.hysteresis;
+    if (le.suggestive_epsilon) h.suggestive.low = 0.0;  // the absolute test has decided
+    for (const SurfaceLines& sl : sls) {
+        const int i = sl.surface;
         const SurfaceLayer& layer = layers[std::size_t(i)];
-        const std::vector<LineFunction> functions = line_functions(le, layer, camera);
+        const std::vector<LineFunction> functions = line_functions(le, layer, sl, camera);
+        std::vector<Polyline> surface_lines;
         for (std::size_t k = 0; k < functions.size(); ++k) {
             const LineFunction& fn = functions[k];
             const auto key = std::make_pair(i, int(k));
@@ -102,40 +153,121 @@ std::vector<Polyline> run_line_stages(const LinesEntry& le, const FramePlan& pla
                 o.seed = hash64(frame * 0x100000001B3ull + std::uint64_t(i) * 7919 + k);
                 segs =
                     find_segments_seeded(*layer.volume, *layer.blocks, layer.isovalue, fn, o, &c);
-                ++seeded_runs;
+                ++e.seeded_runs;
             } else {
                 segs = find_segments_brute(*layer.volume, *layer.blocks, layer.isovalue, fn, &c);
-                ++brute_runs;
+                ++e.brute_runs;
             }
-            if (seeds) next.cells[key] = segment_cells(segs);
+            e.next.cells[key] = segment_cells(segs);
             std::vector<Polyline> l = make_polylines(segs, fn, &c);
-            total.cells_visited += c.cells_visited;
-            total.segments += c.segments;
-            total.open_ends += c.open_ends;
-            total.seed_cells += c.seed_cells;
-            total.probes += c.probes;
-            total.probe_hits += c.probe_hits;
+            e.total.cells_visited += c.cells_visited;
+            e.total.segments += c.segments;
+            e.total.open_ends += c.open_ends;
+            e.total.seed_cells += c.seed_cells;
+            e.total.probes += c.probes;
+            e.total.probe_hits += c.probe_hits;
             for (Polyline& p : l) {
                 p.surface = i;
-                lines.push_back(std::move(p));
+                surface_lines.push_back(std::move(p));
             }
-            if (le.recall) runs.push_back(Run{i, fn, std::move(segs), use_seeds});
+            if (keep_runs) e.runs.push_back(Run{i, fn, std::move(segs), use_seeds});
+        }
+        relative_strength(surface_lines, sl.scale.curvedness);
+        HysteresisCounters hc;
+        surface_lines = apply_hysteresis(std::move(surface_lines), h, camera, &hc);
+        e.hysteresis.runs += hc.runs;
+        e.hysteresis.runs_kept += hc.runs_kept;
+        for (Polyline& p : surface_lines) e.lines.push_back(std::move(p));
+    }
+    return e;
+}
+
+std::vector<Occluder> occluders_of(const std::vector<SurfaceLayer>& layers, const LinesEntry& le,
+                                   double& offset) {
+    std::vector<Occluder> occluders;
+    offset = le.depth_offset_mm;
+    for (std::size_t i = 0; i < layers.size(); ++i) {
+        const SurfaceLayer& l = layers[i];
+        occluders.push_back(Occluder{l.volume, l.blocks, l.isovalue, l.opacity >= 1.0, int(i)});
+        if (le.depth_offset_mm < 0) {
+            const double diag = glm::length(l.volume->grid().spacing);
+            offset = offset < 0 ? diag : std::max(offset, diag);
         }
     }
+    return occluders;
+}
+
+// The camera turned by `degrees` about its target, around its up vector.
+Camera turned(const Camera& camera, double degrees) {
+    CameraSpec s = camera.spec();
+    const double a = glm::radians(degrees);
+    const vec3 axis = glm::normalize(s.up);
+    const vec3 d = s.eye - s.target;
+    const vec3 rotated = d * std::cos(a) + glm::cross(axis, d) * std::sin(a) +
+                         axis * glm::dot(axis, d) * (1.0 - std::cos(a));
+    s.eye = s.target + rotated;
+    return Camera(s, camera.width(), camera.height());
+}
+
+}  // namespace
+
+std::vector<Polyline> run_line_stages(const LinesEntry& le, const FramePlan& plan,
+                                      const std::vector<SurfaceLayer>& layers, const Camera& camera,
+                                      Report& report, LineSeeds* seeds, LineFrameStats* stats) {
+    std::vector<Polyline> lines;
+    if (!plan.runs("lines")) {
+        for (const char* s : {"lines", "lines_reference", "visibility", "line_coherence"})
+            report.skip_stage(s, plan.stage(s).reason);
+        return lines;
+    }
+    LineFrameStats fs;
+    report.begin_stage("lines");
+    const auto t0 = std::chrono::steady_clock::now();
+    std::vector<SurfaceLines> sls;
+    for (int i : plan.line_surfaces) sls.push_back(surface_lines(le, i, layers[std::size_t(i)]));
+    const double setup_seconds = seconds_since(t0);
+    Extraction ex = extract(le, plan, layers, sls, camera, seeds, le.recall);
+    lines = std::move(ex.lines);
+    const LineCounters& total = ex.total;
     fs.lines_seconds = seconds_since(t0);
     fs.segments = total.segments;
     json& st = report.end_stage();
-    st["seeding"] = seeded_runs && brute_runs ? "mixed" : seeded_runs ? "seeded" : "brute force";
+    st["seeding"] = ex.seeded_runs && ex.brute_runs ? "mixed"
+                    : ex.seeded_runs                ? "seeded"
+                                                    : "brute force";
+    st["kernel"] = line_kernel_name(le.reconstruction.kernel);
+    std::uint64_t smoothed = 0;
+    double smoothing = 0.0;
+    json scales = json::array();
+    for (const SurfaceLines& sl : sls) {
+        if (sl.field) {
+            smoothed += sl.field->smoothed_bytes();
+            smoothing += sl.field->smoothing_seconds();
+        }
+        scales.push_back(
+            {{"surface", sl.surface},
+             {"scale_mm", le.reconstruction.scale_for(*layers[std::size_t(sl.surface)].volume)},
+             {"curvedness_per_mm", sl.scale.curvedness},
+             {"samples", sl.scale.samples},
+             {"fallback", sl.scale.fallback}});
+    }
+    st["surface_scale"] = scales;
+    st["smoothed_bytes"] = smoothed;
+    st["smoothing_seconds"] = smoothing;
+    st["setup_seconds"] = setup_seconds;
     st["cells_visited"] = total.cells_visited;
     st["segments"] = total.segments;
     st["polylines"] = lines.size();
     st["open_ends"] = total.open_ends;
-    if (seeded_runs) {
+    st["hysteresis_runs"] = ex.hysteresis.runs;
+    st["hysteresis_runs_kept"] = ex.hysteresis.runs_kept;
+    if (ex.seeded_runs) {
         st["seed_cells"] = total.seed_cells;
         st["probes"] = total.probes;
         st["probe_hits"] = total.probe_hits;
     }
-    if (seeds) seeds->cells = std::move(next.cells);
+    if (seeds) seeds->cells = std::move(ex.next.cells);
+    std::vector<Run>& runs = ex.runs;
 
     // The reference: brute force for every seeded search (a brute-force search is its own).
     if (!plan.runs("lines_reference")) {
@@ -171,30 +303,52 @@ std::vector<Polyline> run_line_stages(const LinesEntry& le, const FramePlan& pla
     }
     if (stats) *stats = fs;
 
-    if (!plan.runs("visibility")) {
+    const bool visibility = plan.runs("visibility");
+    double offset = 0.0;
+    const std::vector<Occluder> occluders = occluders_of(layers, le, offset);
+    if (!visibility) {
         report.skip_stage("visibility", plan.stage("visibility").reason);
+    } else {
+        report.begin_stage("visibility");
+        VisibilityCounters vc;
+        compute_visibility(lines, occluders, camera, le.visibility_stride, offset, &vc);
+        for (const Polyline& l : lines) ISOINK_CHECK(l.visible.size() == l.points.size());
+        json& vs = report.end_stage();
+        vs["vertices"] = vc.vertices;
+        vs["tested"] = vc.tested;
+        vs["hidden"] = vc.hidden;
+        vs["stride"] = le.visibility_stride;
+        vs["depth_offset_mm"] = offset;
+    }
+
+    // Coherence: the same lines for the camera turned by 1°, compared in object space.
+    if (!plan.runs("line_coherence")) {
+        report.skip_stage("line_coherence", plan.stage("line_coherence").reason);
         return lines;
     }
-    report.begin_stage("visibility");
-    std::vector<Occluder> occluders;
-    double offset = le.depth_offset_mm;
-    for (std::size_t i = 0; i < layers.size(); ++i) {
-        const SurfaceLayer& l = layers[i];
-        occluders.push_back(Occluder{l.volume, l.blocks, l.isovalue, l.opacity >= 1.0, int(i)});
-        if (le.depth_offset_mm < 0) {
-            const double diag = glm::length(l.volume->grid().spacing);
-            offset = offset < 0 ? diag : std::max(offset, diag);
-        }
+    report.begin_stage("line_coherence");
+    const Camera other = turned(camera, 1.0);
+    Extraction ox = extract(le, plan, layers, sls, other, nullptr, false);
+    if (visibility) compute_visibility(ox.lines, occluders, other, le.visibility_stride, offset);
+    double voxel = 0.0;
+    std::vector<vec3> surface_points;
+    for (const SurfaceLines& sl : sls) {
+        const Volume& v = *layers[std::size_t(sl.surface)].volume;
+        const vec3 h = v.grid().spacing;
+        voxel = std::max(voxel, std::min({h.x, h.y, h.z}));
+        surface_points.insert(surface_points.end(), sl.scale.points.begin(), sl.scale.points.end());
     }
-    VisibilityCounters vc;
-    compute_visibility(lines, occluders, camera, le.visibility_stride, offset, &vc);
-    for (const Polyline& l : lines) ISOINK_CHECK(l.visible.size() == l.points.size());
-    json& vs = report.end_stage();
-    vs["vertices"] = vc.vertices;
-    vs["tested"] = vc.tested;
-    vs["hidden"] = vc.hidden;
-    vs["stride"] = le.visibility_stride;
-    vs["depth_offset_mm"] = offset;
+    const Coherence c =
+        coherence(drawn_segments(lines, le.style, camera),
+                  drawn_segments(ox.lines, le.style, other), surface_points, 0.5 * voxel);
+    fs.coherence = c;
+    json& cs = report.end_stage();
+    cs["turn_deg"] = 1.0;
+    cs["radius_mm"] = c.radius_mm;
+    cs["coherence"] = c.share;
+    cs["chance"] = c.chance;
+    cs["vertices"] = c.vertices;
+    if (stats) *stats = fs;
     return lines;
 }
 

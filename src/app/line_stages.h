@@ -8,6 +8,7 @@
 #include "io/report.h"
 #include "lines/line_types.h"
 #include "metrics/line_agreement.h"
+#include "metrics/line_drawing_metrics.h"
 #include "render/render.h"
 
 #include <map>
@@ -27,6 +28,7 @@ struct LineFrameStats {
     LineAgreement agreement;  // line vertices against brute force (metrics/line_agreement.h)
     double lines_seconds = 0.0, reference_seconds = 0.0;
     bool reference = false;  // the reference was run
+    Coherence coherence;     // with lines.coherence (stage line_coherence)
 };
 
 // The lines, lines_reference and visibility stages as the plan says, for plan.line_surfaces.

@@ -7,6 +7,7 @@
 #include "core/error.h"
 #include "core/memory.h"
 #include "io/line_drawing.h"
+#include "metrics/line_drawing_metrics.h"
 #include "volume/macrocells.h"
 
 #include <chrono>
@@ -240,6 +241,15 @@ RenderProducts render_frame(const Scene& scene, const LoadedVolumes& loaded, con
                                                   options.seeds, options.line_stats);
     // Only when visible and hidden pieces are drawn differently (the visibility stage runs).
     if (!planes.empty() && plan.runs("visibility")) hide_behind_planes(lines, planes, camera);
+    if (plan.runs("lines")) {
+        const DrawingMetrics m = drawing_metrics(lines, scene.lines.style, camera);
+        report.extra()["line_drawing"] = {{"ink", m.ink},
+                                          {"drawn_length_px", m.drawn_length_px},
+                                          {"runs", m.runs},
+                                          {"short_runs", m.short_runs},
+                                          {"short_share", m.short_share},
+                                          {"short_px", 10.0}};
+    }
 
     RenderProducts products{Film(1, 1), {}, camera, {}, {}, {}};
     if (plan.runs("annotate"))

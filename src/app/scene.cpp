@@ -339,7 +339,30 @@ LinesEntry parse_lines(JsonObject o, std::size_t surface_count) {
     }
     l.contours = o.boolean("contours", true);
     l.suggestive = o.boolean("suggestive", false);
-    l.suggestive_epsilon = o.number("suggestive_epsilon", l.suggestive_epsilon, 0.0, 1e9);
+    if (o.has("suggestive_epsilon"))
+        l.suggestive_epsilon = o.number("suggestive_epsilon", 0.0, 0.0, 1e9);
+    l.suggestive_threshold = o.number("suggestive_threshold", l.suggestive_threshold, 0.0, 1e9);
+    l.hysteresis.suggestive.low = l.suggestive_threshold;
+    if (o.has("kernel")) {
+        const std::string k = o.string("kernel", "bspline3");
+        if (!parse_line_kernel(k, l.reconstruction.kernel))
+            o.fail("kernel", "\"bspline3\" (smooth, the default) or \"central\" (the papers')");
+    }
+    if (o.has("scale_mm") && !(o.raw("scale_mm").is_string() && o.raw("scale_mm") == "auto")) {
+        l.reconstruction.scale_mm = o.number("scale_mm", 0.0, 0.0, 1e4);
+        if (l.reconstruction.scale_mm > 0.0 && l.reconstruction.kernel == LineKernel::central)
+            o.fail("scale_mm", "0 with kernel \"central\" (a scale needs the smooth kernel)");
+    }
+    if (o.has("strong")) {
+        JsonObject st = o.object("strong");
+        l.hysteresis.contour.high = st.number("contour", l.hysteresis.contour.high, 0.0, 1e9);
+        l.hysteresis.suggestive.high =
+            st.number("suggestive", l.hysteresis.suggestive.high, 0.0, 1e9);
+        st.finish();
+    }
+    l.hysteresis.length_px = o.number("strong_length_px", l.hysteresis.length_px, 0.0, 1e6);
+    l.hysteresis.fade = o.boolean("fade", true);
+    l.coherence = o.boolean("coherence", false);
     const std::string seeding = o.string("seeding", "auto");
     if (seeding == "brute_force")
         l.seeding = LineSeeding::brute_force;

@@ -6,6 +6,8 @@
 #include "core/camera.h"
 #include "io/annotations.h"
 #include "io/line_drawing.h"
+#include "lines/hysteresis.h"
+#include "lines/line_field.h"
 #include "render/render.h"
 #include "render/shading.h"
 #include "strokes/slabs.h"
@@ -89,7 +91,14 @@ struct LinesEntry {
     std::vector<int> surfaces;  // indices into the scene's surfaces; default: all
     bool contours = true;
     bool suggestive = false;
-    double suggestive_epsilon = 300.0;  // D_w s threshold × (volume diagonal)², dimensionless
+    // The reconstruction n̂ and s are read from (lines/line_field.h).
+    LineReconstruction reconstruction;
+    // DeCarlo's ε relative to the surface's scale: D_w s > threshold × κ² (lines/surface_scale.h).
+    double suggestive_threshold = 0.1;
+    // The earlier absolute form, when given: D_w s > ε / (volume diagonal)².
+    std::optional<double> suggestive_epsilon;
+    Hysteresis hysteresis{{0.0, 0.3}, {0.1, 0.3}, 10.0, true};
+    bool coherence = false;  // measure coherence against the camera turned by 1° (a stage)
     std::vector<std::pair<vec3, double>> planes;  // cutting planes: unit normal, offset (mm)
     std::optional<vec3> terminator;               // unit direction toward a light: its terminator
     LineSeeding seeding = LineSeeding::automatic;

@@ -444,6 +444,11 @@ void add_structure_outlines(Scene& s) {
         l = LinesEntry{};
         l.enabled = true;
         l.style.visible.width_px = 1.5;
+        // Outlines of doses and structures (smooth fields already) are drawn where the field
+        // puts them, whole and opaque: no smoothing scale, no hysteresis, no fading.
+        l.reconstruction.scale_mm = 0.0;
+        l.hysteresis.length_px = 0.0;
+        l.hysteresis.fade = false;
     }
     std::vector<StyleRule> rules;
     for (int i : outlined) {

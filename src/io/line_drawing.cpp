@@ -16,13 +16,6 @@
 namespace isoink {
 namespace {
 
-double screen_length(const Polyline& l, const Camera& camera) {
-    double len = 0.0;
-    for (std::size_t i = 1; i < l.points.size(); ++i)
-        len += glm::length(camera.project(l.points[i]) - camera.project(l.points[i - 1]));
-    return len;
-}
-
 using Piece = StylePiece;
 
 // Every drawn piece resolved to one of a few distinct strokes; pieces are listed per stroke in
@@ -79,7 +72,7 @@ void stroke_pieces(cairo_t* cr, const LineStroke& s, const std::vector<Piece>& p
     const vec3 c = srgb_colour ? vec3(linear_to_srgb(s.color.r), linear_to_srgb(s.color.g),
                                       linear_to_srgb(s.color.b))
                                : s.color;
-    cairo_set_source_rgb(cr, c.r, c.g, c.b);
+    cairo_set_source_rgba(cr, c.r, c.g, c.b, s.opacity);
     const Polyline* line = nullptr;
     std::size_t last = 0;
     for (const Piece& p : pieces) {
@@ -114,7 +107,7 @@ void draw_lines_on_film(const std::vector<Polyline>& lines, const LineStyle& sty
         const int stride = cairo_image_surface_get_stride(mask);
         for (int y = 0; y < film.height(); ++y)
             for (int x = 0; x < film.width(); ++x) {
-                const float a = data[y * stride + x] / 255.0f;
+                const float a = data[y * stride + x] / 255.0f;  // coverage × opacity
                 if (a <= 0.0f) continue;
                 fvec4& p = film.rgba(x, y);
                 p = p * (1.0f - a) + fvec4(fvec3(s.color), 1.0f) * a;

@@ -1,11 +1,13 @@
 #include "lines/cell_lines.h"
 
 #include "lines/line_families.h"
+#include "lines/line_field.h"
 #include "surface/cube_cases.h"
 #include "volume/voxel_view.h"
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace isoink {
 
@@ -17,6 +19,7 @@ public:
     virtual bool crosses(const ivec3& cell) const = 0;
     virtual double f_at(const vec3& p, vec3& g) const = 0;
     virtual double g_value(const vec3& p) const = 0;
+    virtual void derivatives(const vec3& p, vec3& gradient, mat3& hessian) const = 0;
 };
 
 namespace {
@@ -93,8 +96,9 @@ public:
                 ++n;
             }
             if (n != 2 || (seg.key_a[0] == seg.key_b[0] && seg.key_a[1] == seg.key_b[1])) continue;
-            if (family_.derivative_test &&
-                !passes_derivative_test(vert[tri[0]], vert[tri[1]], vert[tri[2]], seg)) {
+            const double st = strength(vert[tri[0]], vert[tri[1]], vert[tri[2]], seg);
+            seg.strength = float(st);
+            if (family_.derivative_test && !(st > fn_.epsilon)) {
                 if (!with_rejected) continue;
                 seg.rejected = true;
             }
@@ -114,14 +118,27 @@ public:
         const ivec3 d = view_.dims();
         const vec3 q = glm::clamp(p, vec3(0.0), vec3(d - 1));
         PointFields pf;
-        vec3 g;
-        view_.value_and_gradient(q, g);
-        pf.gradient = g_to_world_ * g;
-        if (want_s_) {
+        if (fn_.field) {
+            fn_.field->at(q, pf.gradient, pf.hessian);
+        } else if (want_s_) {
             pf.gradient = g_to_world_ * view_.gradient(q);
             pf.hessian = to_world(view_.hessian(q));
+        } else {
+            vec3 g;
+            view_.value_and_gradient(q, g);
+            pf.gradient = g_to_world_ * g;
         }
         return g_of(origin_ + m_ * q, pf, nullptr);
+    }
+
+    void derivatives(const vec3& p, vec3& gradient, mat3& hessian) const override {
+        const vec3 q = glm::clamp(p, vec3(0.0), vec3(view_.dims() - 1));
+        if (fn_.field) {
+            fn_.field->at(q, gradient, hessian);
+            return;
+        }
+        gradient = g_to_world_ * view_.gradient(q);
+        hessian = to_world(view_.hessian(q));
     }
 
 private:
@@ -160,9 +177,14 @@ private:
 
     void evaluate(Vertex& x, const ivec3& qa, const ivec3& qb, double t) const {
         PointFields pf;
-        pf.gradient = g_to_world_ * glm::mix(view_.voxel_gradient(qa.x, qa.y, qa.z),
-                                             view_.voxel_gradient(qb.x, qb.y, qb.z), t);
-        if (want_s_) {
+        if (fn_.field) {
+            // The same index-space point from every cell holding the edge: neighbours agree.
+            fn_.field->at(vec3(qa) + t * vec3(qb - qa), pf.gradient, pf.hessian);
+        } else {
+            pf.gradient = g_to_world_ * glm::mix(view_.voxel_gradient(qa.x, qa.y, qa.z),
+                                                 view_.voxel_gradient(qb.x, qb.y, qb.z), t);
+        }
+        if (want_s_ && !fn_.field) {
             const mat3 ha = view_.voxel_hessian(qa.x, qa.y, qa.z),
                        hb = view_.voxel_hessian(qb.x, qb.y, qb.z);
             pf.hessian = to_world(ha + t * (hb - ha));
@@ -172,30 +194,33 @@ private:
         x.g = g_of(x.p, pf, &x.s);
     }
 
-    // DeCarlo's test on a suggestive-contour piece: s is linear on the triangle, so its gradient
-    // in the triangle's plane is exact for the interpolant; D_w s is that gradient along the unit
-    // projection ŵ of the view vector at the piece's midpoint. Pieces on degenerate triangles or
-    // where the view is along the normal (w = 0) carry no direction and are dropped.
-    bool passes_derivative_test(const Vertex& x0, const Vertex& x1, const Vertex& x2,
-                                const LineSegment& seg) const {
+    // The piece's strength. g is linear on the triangle, so its gradient in the triangle's plane
+    // is exact for the interpolant. Suggestive contours (DeCarlo's test): D_w s, that gradient
+    // along the unit projection ŵ of the view vector at the piece's midpoint, negated on back
+    // faces, so the test passes where it exceeds ε; pieces on degenerate triangles or where the
+    // view is along the normal (w = 0) carry no direction and get −∞. Other families: |∇g|.
+    double strength(const Vertex& x0, const Vertex& x1, const Vertex& x2,
+                    const LineSegment& seg) const {
+        constexpr double none = -std::numeric_limits<double>::infinity();
         const vec3 e1 = x1.p - x0.p, e2 = x2.p - x0.p;
         const double a = glm::dot(e1, e1), b = glm::dot(e1, e2), c = glm::dot(e2, e2);
         const double det = a * c - b * b;
-        if (!(det > 1e-12 * a * c)) return false;
+        if (!(det > 1e-12 * a * c)) return family_.derivative_test ? none : 0.0;
         const double d1 = x1.g - x0.g, d2 = x2.g - x0.g;
-        const vec3 grad_s = ((c * d1 - b * d2) * e1 + (a * d2 - b * d1) * e2) / det;
+        const vec3 grad_g = ((c * d1 - b * d2) * e1 + (a * d2 - b * d1) * e2) / det;
+        if (!family_.derivative_test) return glm::length(grad_g);
         const vec3 mid = 0.5 * (seg.a + seg.b);
         vec3 n = x0.normal + x1.normal + x2.normal;
         const double nl = glm::length(n);
-        if (!(nl > 0.0)) return false;
+        if (!(nl > 0.0)) return none;
         n /= nl;
         const vec3 v = fn_.camera->view_vector(mid);
         const double nv = glm::dot(n, v);
         const vec3 w = v - nv * n;
         const double wl = glm::length(w);
-        if (!(wl > 1e-9)) return false;
-        const double dws = glm::dot(grad_s, w) / wl;
-        return nv >= 0.0 ? dws > fn_.epsilon : dws < -fn_.epsilon;
+        if (!(wl > 1e-9)) return none;
+        const double dws = glm::dot(grad_g, w) / wl;
+        return nv >= 0.0 ? dws : -dws;
     }
 
     const Volume& volume_;
@@ -225,6 +250,9 @@ int CellLines::segments(const ivec3& cell, std::vector<LineSegment>& out,
     return impl_->segments(cell, out, with_rejected);
 }
 bool CellLines::crosses(const ivec3& cell) const { return impl_->crosses(cell); }
+void CellLines::derivatives(const vec3& p, vec3& gradient, mat3& hessian) const {
+    impl_->derivatives(p, gradient, hessian);
+}
 double CellLines::f_at(const vec3& p, vec3& gradient) const { return impl_->f_at(p, gradient); }
 
 double CellLines::g_at(const vec3& p, vec3& gradient) const {

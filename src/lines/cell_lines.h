@@ -1,9 +1,10 @@
 // Marching lines in one cell (Burns et al. §3.1): the zero set of f = φ − τ in the cell is its
 // marching-cubes triangulation; the second function g (contour, suggestive or plane) is evaluated
 // at the triangle vertices, and its zero crossings on the triangle edges give the line's pieces.
-// Gradients come from central differences at the lattice nodes and Hessians from central
-// differences of those (volume/voxel_view.h), both interpolated along the lattice edge, so two
-// cells sharing an edge agree on every value and their pieces join.
+// Gradients and Hessians come from the function's smooth reconstruction (lines/line_field.h) at
+// the vertex, or, without one, from central differences at the lattice nodes and central
+// differences of those (volume/voxel_view.h) interpolated along the lattice edge; either way a
+// function of the vertex alone, so two cells sharing an edge agree and their pieces join.
 #pragma once
 
 #include "lines/line_types.h"
@@ -34,6 +35,9 @@ public:
     // differences of half a cell). Both return 0 gradients where they are undefined.
     double f_at(const vec3& p_index, vec3& gradient_index) const;
     double g_at(const vec3& p_index, vec3& gradient_index) const;
+    // The world gradient and Hessian the line functions read at an index-space point (clamped
+    // to the lattice): the function's LineField, or interpolated central differences.
+    void derivatives(const vec3& p_index, vec3& gradient, mat3& hessian) const;
 
     const Volume& volume() const { return volume_; }
     const LineFunction& function() const { return function_; }

@@ -29,15 +29,27 @@ std::vector<Polyline> chain_segments(const std::vector<LineSegment>& segs,
         return key_a(s) == k ? Key{segs[s].key_b[0], segs[s].key_b[1]} : key_a(s);
     };
     // The point of segment s at endpoint k, and its s value.
-    auto append = [&](std::size_t s, const Key& k, std::vector<vec3>& pts,
-                      std::vector<float>& radial) {
-        const bool a = key_a(s) == k;
-        pts.push_back(a ? segs[s].a : segs[s].b);
-        radial.push_back(a ? segs[s].s_a : segs[s].s_b);
+    struct Points {
+        std::vector<vec3> p;
+        std::vector<float> radial, strength;
+        void push(const LineSegment& s, bool a) {
+            p.push_back(a ? s.a : s.b);
+            radial.push_back(a ? s.s_a : s.s_b);
+            strength.push_back(s.strength);
+        }
+        void reverse() {
+            std::reverse(p.begin(), p.end());
+            std::reverse(radial.begin(), radial.end());
+            std::reverse(strength.begin(), strength.end());
+        }
+        void append(const Points& o) {
+            p.insert(p.end(), o.p.begin(), o.p.end());
+            radial.insert(radial.end(), o.radial.begin(), o.radial.end());
+            strength.insert(strength.end(), o.strength.begin(), o.strength.end());
+        }
     };
     // Walks from segment s out of endpoint k, appending points, until the line ends or closes.
-    auto walk = [&](std::size_t s, Key k, std::vector<vec3>& pts, std::vector<float>& radial,
-                    const Key& start) {
+    auto walk = [&](std::size_t s, Key k, Points& pts, const Key& start) {
         for (std::size_t steps = 0; steps <= segs.size(); ++steps) {
             const auto& list = at[k];
             std::size_t next = segs.size();
@@ -48,7 +60,7 @@ std::vector<Polyline> chain_segments(const std::vector<LineSegment>& segs,
             s = next;
             k = other(s, k);
             if (k == start) return true;
-            append(s, k, pts, radial);
+            pts.push(segs[s], key_a(s) == k);
         }
         return false;
     };
@@ -57,24 +69,22 @@ std::vector<Polyline> chain_segments(const std::vector<LineSegment>& segs,
         used[i] = true;
         const Key a = key_a(i), b{segs[i].key_b[0], segs[i].key_b[1]};
         Polyline line;
-        std::vector<vec3> pts{segs[i].a, segs[i].b};
-        std::vector<float> radial{segs[i].s_a, segs[i].s_b};
-        line.closed = walk(i, b, pts, radial, a);
+        Points pts;
+        pts.push(segs[i], true);
+        pts.push(segs[i], false);
+        line.closed = walk(i, b, pts, a);
         if (!line.closed) {
             // Open: extend backwards from the first endpoint too.
-            std::vector<vec3> back;
-            std::vector<float> back_radial;
-            walk(i, a, back, back_radial, b);
-            std::reverse(back.begin(), back.end());
-            std::reverse(back_radial.begin(), back_radial.end());
-            back.insert(back.end(), pts.begin(), pts.end());
-            back_radial.insert(back_radial.end(), radial.begin(), radial.end());
-            pts.swap(back);
-            radial.swap(back_radial);
+            Points back;
+            walk(i, a, back, b);
+            back.reverse();
+            back.append(pts);
+            pts = std::move(back);
             ends += 2;
         }
-        line.points = std::move(pts);
-        line.radial = std::move(radial);
+        line.points = std::move(pts.p);
+        line.radial = std::move(pts.radial);
+        line.strength = std::move(pts.strength);
         line.visible.assign(line.points.size(), true);
         lines.push_back(std::move(line));
     }

@@ -32,6 +32,9 @@ struct LineFunction {
     double epsilon = 0.0;            // suggestive: threshold on |D_w s|, mm⁻²
     bool radial = false;             // contour: also evaluate s at each point (interior flags)
     int plane = -1;                  // plane: its index in the scene, carried to the polylines
+    // Where n̂ and s come from: a smooth reconstruction (lines/line_field.h), or, when null, the
+    // papers' central differences at the lattice nodes interpolated along the cell edges.
+    const class LineField* field = nullptr;
 };
 
 // A piece of line inside one cell: its endpoints lie on triangle edges of the cell's
@@ -41,16 +44,25 @@ struct LineSegment {
     std::uint64_t key_a[2], key_b[2];
     vec3 a, b;
     float s_a = 0.0f, s_b = 0.0f;  // s at the endpoints when evaluated (LineFunction::radial)
-    std::uint64_t cell = 0;        // the cell's linear index (of its lowest corner)
-    bool rejected = false;         // suggestive: fails the derivative test (kept only for tracing)
+    // The piece's strength (DeCarlo et al. 2004): for suggestive contours D_w s on the piece's
+    // triangle, signed so that the derivative test passes where it exceeds ε (mm⁻²); for the
+    // other families |∇g| along the triangle (contours: how fast n̂·v turns across the line, mm⁻¹).
+    float strength = 0.0f;
+    std::uint64_t cell = 0;  // the cell's linear index (of its lowest corner)
+    bool rejected = false;   // suggestive: fails the derivative test (kept only for tracing)
 };
 
 struct Polyline {
     std::vector<vec3> points;   // world mm
     std::vector<bool> visible;  // per point, filled by the visibility pass (all true before)
     std::vector<float> radial;  // per point s (contours with radial evaluation), else empty
-    bool closed = false;        // a loop: the last point joins the first
-    int surface = -1;           // the scene surface it was extracted from (set by the caller)
+    // Per point: the strength of the piece that reached it (LineSegment::strength), made
+    // relative to the surface's scale by the lines stage (lines/hysteresis.h); and the opacity
+    // fading gives it (empty: 1).
+    std::vector<float> strength;
+    std::vector<float> fade;
+    bool closed = false;  // a loop: the last point joins the first
+    int surface = -1;     // the scene surface it was extracted from (set by the caller)
     LineType type = LineType::contour;
     int plane = -1;  // cutting-plane lines: the plane's index
 };

@@ -131,12 +131,7 @@ std::vector<LineSegment> find_segments_seeded(const Volume& volume, const Macroc
     }
     if (options.probes > 0) {
         // Probes start in macrocells that span τ, chosen uniformly, at uniform points inside.
-        std::vector<ivec3> active;
-        const ivec3 nb = blocks.blocks();
-        for (int z = 0; z < nb.z; ++z)
-            for (int y = 0; y < nb.y; ++y)
-                for (int x = 0; x < nb.x; ++x)
-                    if (blocks.spans(ivec3(x, y, z), iso)) active.emplace_back(x, y, z);
+        const std::vector<ivec3> active = blocks.spanning(iso);
         std::uint64_t state = options.seed ^ 0x5EEDED11E5ull;
         for (int i = 0; i < options.probes && !active.empty(); ++i) {
             const ivec3 b = active[splitmix64(state) % active.size()];

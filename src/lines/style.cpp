@@ -1,5 +1,8 @@
 #include "lines/style.h"
 
+#include <algorithm>
+#include <cmath>
+
 namespace isoink {
 
 bool LineStyle::uses_interior() const {
@@ -36,6 +39,13 @@ bool rule_matches(const StyleRule& r, const StylePiece& p, const LineStyle& styl
     return true;
 }
 
+double screen_length(const Polyline& l, const Camera& camera) {
+    double len = 0.0;
+    for (std::size_t i = 1; i < l.points.size(); ++i)
+        len += glm::length(camera.project(l.points[i]) - camera.project(l.points[i - 1]));
+    return len;
+}
+
 LineStroke stroke_for(const StylePiece& p, const LineStyle& style) {
     LineStroke s = p.visible() ? style.visible : style.hidden;
     for (const StyleRule& r : style.rules) {
@@ -44,6 +54,11 @@ LineStroke stroke_for(const StylePiece& p, const LineStyle& style) {
         if (r.width_px) s.width_px = *r.width_px;
         if (r.color) s.color = *r.color;
         if (r.dash_px) s.dash_px = *r.dash_px;
+    }
+    const Polyline& l = *p.line;
+    if (!l.fade.empty()) {
+        const double f = 0.5 * (double(l.fade[p.i]) + double(l.fade[p.j]));
+        s.opacity = std::clamp(std::ceil(8.0 * f) / 8.0, 0.125, 1.0);
     }
     return s;
 }

@@ -18,6 +18,7 @@ struct LineStroke {
     double width_px = 1.5;
     vec3 color{0.0};              // linear RGB
     std::vector<double> dash_px;  // empty: solid
+    double opacity = 1.0;         // the piece's fade (Polyline::fade), in eighths
     bool operator==(const LineStroke&) const = default;
 };
 
@@ -60,9 +61,13 @@ struct StylePiece {
     bool visible() const { return line->visible[i] || line->visible[j]; }
 };
 
+// The polyline's length on screen, pixels.
+double screen_length(const Polyline& line, const Camera& camera);
+
 // Whether every condition of the rule holds for the piece.
 bool rule_matches(const StyleRule& rule, const StylePiece& piece, const LineStyle& style);
-// The piece's stroke: visible or hidden, then each matching rule in order.
+// The piece's stroke: visible or hidden, then each matching rule in order; its opacity is the
+// mean fade of the piece's ends rounded up to eighths (so few distinct strokes are drawn).
 LineStroke stroke_for(const StylePiece& piece, const LineStyle& style);
 
 }  // namespace isoink

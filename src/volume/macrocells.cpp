@@ -49,6 +49,15 @@ Macrocells::Macrocells(const Volume& volume) {
 
 namespace isoink {
 
+std::vector<ivec3> Macrocells::spanning(double iso) const {
+    std::vector<ivec3> out;
+    for (int z = 0; z < blocks_.z; ++z)
+        for (int y = 0; y < blocks_.y; ++y)
+            for (int x = 0; x < blocks_.x; ++x)
+                if (spans(ivec3(x, y, z), iso)) out.emplace_back(x, y, z);
+    return out;
+}
+
 bool Macrocells::surface_bounds(const Volume& volume, double iso, Box& world) const {
     ivec3 lo(std::numeric_limits<int>::max()), hi(-1);
     const ivec3 d = volume.dims();

@@ -24,6 +24,8 @@ public:
     // World bounds of the lattice edges the isovalue crosses (searched in the blocks that span
     // it), so a camera can frame the surface itself; false when no edge is crossed.
     bool surface_bounds(const Volume& volume, double iso, Box& world) const;
+    // Every block that spans `iso`, in x-fastest order.
+    std::vector<ivec3> spanning(double iso) const;
     double lo(const ivec3& b) const { return lo_[index(b)]; }
     double hi(const ivec3& b) const { return hi_[index(b)]; }
 

@@ -1,0 +1,53 @@
+// The smooth reconstruction the line functions read (Burns et al. §3.1 leave the choice open):
+// n̂ = −∇φ/|∇φ| and the Hessian for s come from the approximating cubic B-spline, optionally of
+// the field first smoothed by a Gaussian of `scale_mm`, while the isosurface the lines lie on
+// stays the trilinear one the raycaster draws (marching-cubes vertices on the lattice edges).
+// The papers' central differences remain as the kernel "central" (a null LineField).
+#pragma once
+
+#include "core/math.h"
+#include "volume/kernels.h"
+#include "volume/volume.h"
+
+#include <memory>
+#include <optional>
+#include <string>
+
+namespace isoink {
+
+enum class LineKernel { central, bspline3 };
+const char* line_kernel_name(LineKernel k);
+bool parse_line_kernel(const std::string& text, LineKernel& out);  // "central", "bspline3"
+
+struct LineReconstruction {
+    LineKernel kernel = LineKernel::bspline3;
+    // Gaussian σ applied first (bspline3 only), mm; 0: none; negative: "auto", one voxel (the
+    // volume's largest spacing).
+    double scale_mm = -1.0;
+    double scale_for(const Volume& v) const;
+};
+
+class LineField {
+public:
+    // Derivatives are asked for inside the lattice nodes lo … hi (a surface's active box);
+    // with a scale, only that box (plus the B-spline's support) is smoothed and kept, checked
+    // against the memory limit. The volume must outlive this. Kernel must be bspline3.
+    LineField(const Volume& volume, const LineReconstruction& r, const ivec3& lo, const ivec3& hi);
+    ~LineField();
+
+    // World gradient and Hessian (mm) at an index-space point of the volume; thread-safe.
+    void at(const vec3& p_index, vec3& gradient, mat3& hessian) const;
+
+    std::uint64_t smoothed_bytes() const;  // the smoothed box's samples (0 without a scale)
+    double smoothing_seconds() const { return smoothing_seconds_; }
+
+private:
+    const Volume& volume_;
+    std::optional<Volume> smoothed_;
+    vec3 offset_{0.0};  // the smoothed box's node lo, in the volume's index space
+    std::unique_ptr<FieldProbe> probe_;
+    mat3 to_world_;  // M⁻ᵀ: index-space gradient → world
+    double smoothing_seconds_ = 0.0;
+};
+
+}  // namespace isoink
