@@ -1,5 +1,6 @@
 // The line-drawing machinery for real scans (issue: smooth reconstruction, scale-free
 // thresholds, fading and hysteresis, metrics) against brute force and analytic truth.
+#include "lines/brute_force.h"
 #include "lines/cell_lines.h"
 #include "lines/hysteresis.h"
 #include "lines/line_field.h"
@@ -87,6 +88,45 @@ TEST(SurfaceScale, MedianCurvednessOfASphereIsOneOverItsRadius) {
         // The points lie on the sphere.
         for (const vec3& p : s.points) EXPECT_NEAR(glm::length(p), radius, 0.2);
     }
+}
+
+TEST(LineField, SmoothContoursOfASphereCloseOnTheTrilinearSurfaceAtTheSilhouette) {
+    const Volume v = make_phantom("sphere", {{"size", 64}, {"radius_mm", 30}});
+    const Macrocells blocks(v);
+    LineReconstruction r;  // bspline3, scale auto: one voxel
+    const LineField field(v, r, ivec3(0), v.dims() - 1);
+    EXPECT_GT(field.smoothed_bytes(), 0u);
+    CameraSpec cs;
+    cs.projection = Projection::orthographic;
+    cs.eye = vec3(200, -300, 120);
+    cs.height_mm = 80;
+    const Camera cam(cs, 200, 200);
+    LineFunction fn;
+    fn.camera = &cam;
+    fn.field = &field;
+    LineCounters c;
+    const std::vector<Polyline> lines = extract_lines(v, blocks, 0.0, fn, &c);
+    ASSERT_FALSE(lines.empty());
+    EXPECT_EQ(c.open_ends, 0u);  // neighbouring cells agree: every piece joins
+    const CellLines cells(v, 0.0, fn);
+    const mat3 to_index = glm::inverse(v.grid().index_to_world_linear());
+    const vec3 view = glm::normalize(cs.eye - cs.target);
+    double worst_f = 0.0, worst_plane = 0.0;
+    std::size_t n = 0;
+    for (const Polyline& l : lines) {
+        EXPECT_TRUE(l.closed);
+        for (const vec3& p : l.points) {
+            vec3 g;
+            worst_f = std::max(worst_f, std::abs(cells.f_at(to_index * (p - v.grid().origin), g)));
+            worst_plane = std::max(worst_plane, std::abs(glm::dot(p, view)));
+            ++n;
+        }
+    }
+    EXPECT_GT(n, 100u);
+    // On the trilinear surface: vertices on lattice edges exactly, between them on the marching-
+    // cubes triangle (a fraction of a voxel); at the silhouette great circle within 0.2 voxel.
+    EXPECT_LT(worst_f, 0.05);
+    EXPECT_LT(worst_plane, 0.2 * glm::length(v.grid().spacing) / std::sqrt(3.0));
 }
 
 TEST(SurfaceScale, AFlatSurfaceFallsBackToItsBox) {

@@ -44,15 +44,18 @@ LineField::LineField(const Volume& volume, const LineReconstruction& r, const iv
         smoothing_seconds_ =
             std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     }
-    probe_ = std::make_unique<FieldProbe>(smoothed_ ? *smoothed_ : volume_, Kernel::bspline3);
+    probe_ = std::make_unique<FieldProbe>(volume_, Kernel::bspline3);
+    if (smoothed_) smoothed_probe_ = std::make_unique<FieldProbe>(*smoothed_, Kernel::bspline3);
 }
 
 LineField::~LineField() = default;
 
 void LineField::at(const vec3& p_index, vec3& gradient, mat3& hessian) const {
-    const Derivatives d = probe_->at_index(p_index - offset_);
+    const Derivatives d = probe_->at_index(p_index);
     gradient = to_world_ * d.gradient;
-    hessian = to_world_ * d.hessian * glm::transpose(to_world_);
+    const mat3 h =
+        smoothed_probe_ ? smoothed_probe_->at_index(p_index - offset_).hessian : d.hessian;
+    hessian = to_world_ * h * glm::transpose(to_world_);
 }
 
 std::uint64_t LineField::smoothed_bytes() const { return smoothed_ ? smoothed_->byte_count() : 0; }

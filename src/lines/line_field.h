@@ -1,7 +1,10 @@
 // The smooth reconstruction the line functions read (Burns et al. §3.1 leave the choice open):
-// n̂ = −∇φ/|∇φ| and the Hessian for s come from the approximating cubic B-spline, optionally of
-// the field first smoothed by a Gaussian of `scale_mm`, while the isosurface the lines lie on
-// stays the trilinear one the raycaster draws (marching-cubes vertices on the lattice edges).
+// n̂ = −∇φ/|∇φ| comes from the approximating cubic B-spline of the samples, and the Hessian for
+// s from the B-spline of the field first smoothed by a Gaussian of `scale_mm` (second
+// derivatives are where noise lives), while the isosurface the lines lie on stays the
+// trilinear one the raycaster draws (marching-cubes vertices on the lattice edges). Contours
+// therefore stay on the surface's own silhouette, which visibility tests against; a smoothed
+// normal would put them behind it.
 // The papers' central differences remain as the kernel "central" (a null LineField).
 #pragma once
 
@@ -35,7 +38,8 @@ public:
     LineField(const Volume& volume, const LineReconstruction& r, const ivec3& lo, const ivec3& hi);
     ~LineField();
 
-    // World gradient and Hessian (mm) at an index-space point of the volume; thread-safe.
+    // World gradient (of the samples' B-spline) and Hessian (of the smoothed field's, when there
+    // is a scale), mm, at an index-space point of the volume; thread-safe.
     void at(const vec3& p_index, vec3& gradient, mat3& hessian) const;
 
     std::uint64_t smoothed_bytes() const;  // the smoothed box's samples (0 without a scale)
@@ -45,7 +49,7 @@ private:
     const Volume& volume_;
     std::optional<Volume> smoothed_;
     vec3 offset_{0.0};  // the smoothed box's node lo, in the volume's index space
-    std::unique_ptr<FieldProbe> probe_;
+    std::unique_ptr<FieldProbe> probe_, smoothed_probe_;
     mat3 to_world_;  // M⁻ᵀ: index-space gradient → world
     double smoothing_seconds_ = 0.0;
 };
