@@ -11,6 +11,7 @@
 #include "metrics/curvature_error.h"
 #include "metrics/image_error.h"
 #include "metrics/line_agreement.h"
+#include "metrics/line_drawing_metrics.h"
 
 #include <algorithm>
 #include <cmath>
@@ -62,13 +63,17 @@ struct Row {
     ImageError image;
     CurvatureError curvature;
     LineAgreement lines;
+    DrawingMetrics drawing;  // ink and short pieces of the setting's own drawing
 };
 
 Row measure(std::string value, double seconds, const RenderProducts& p,
-            const RenderProducts& reference) {
-    return Row{std::move(value), seconds, image_error(p.film, reference.film),
+            const RenderProducts& reference, const LineStyle& style) {
+    return Row{std::move(value),
+               seconds,
+               image_error(p.film, reference.film),
                curvature_error(p.curvature, reference.curvature),
-               compare_lines(p.lines, reference.lines)};
+               compare_lines(p.lines, reference.lines),
+               drawing_metrics(p.lines, style, p.camera)};
 }
 
 void run_study(const StudyArgs& a) {
@@ -123,7 +128,8 @@ void run_study(const StudyArgs& a) {
             double s = 0.0;
             const json j = report.to_json();
             for (const auto& st : j["stages"])
-                if (st["name"] != "load") s += st["seconds"].get<double>();
+                if (st["name"] != "load" && st["name"] != "line_coherence")
+                    s += st["seconds"].get<double>();
             times.push_back(s);
         }
         std::sort(times.begin(), times.end());
@@ -136,14 +142,15 @@ void run_study(const StudyArgs& a) {
     std::vector<Row> rows;
     for (const std::string& v : values) {
         std::vector<double> times;
-        const RenderProducts p = timed(scene_for(assignments(base, name, v)), times);
-        const Row row = measure(v, times[times.size() / 2], p, reference);
+        const Scene scene = scene_for(assignments(base, name, v));
+        const RenderProducts p = timed(scene, times);
+        const Row row = measure(v, times[times.size() / 2], p, reference, scene.lines.style);
         rows.push_back(row);
         std::fprintf(stderr, "study: %s=%s  %.3f s  rmse %.3g  max %.3g\n", name.c_str(), v.c_str(),
                      row.seconds, row.image.rmse, row.image.max);
     }
     rows.push_back(measure("reference (" + ref_label + ")", ref_times[ref_times.size() / 2],
-                           reference, reference));
+                           reference, reference, ref_scene.lines.style));
     bool curv = false;
     for (const auto& c : reference.curvature) curv |= !c.empty();
     std::filesystem::create_directories(a.output);
@@ -152,7 +159,7 @@ void run_study(const StudyArgs& a) {
     md.precision(4);
     csv << name << ",seconds,rmse,max_error"
         << (curv ? ",k1_rel_error,k2_rel_error,e1_angle_deg" : "")
-        << (has_lines ? ",recall,precision,mislabelled" : "") << "\n";
+        << (has_lines ? ",recall,precision,mislabelled,ink,short_share" : "") << "\n";
     md << "# Study of `" << name << "` on " << a.scene << "\n\nReference: " << ref_label
        << ". Seconds: median of " << std::max(1, a.repeat)
        << " renders, every stage but loading the volumes. The reference is the last row. Error: "
@@ -161,12 +168,15 @@ void run_study(const StudyArgs& a) {
                   "of k1, k2; mean angle of e1)"
                 : "")
        << (has_lines ? "; line vertices against the reference's (recall, precision, share of "
-                       "matched vertices whose visibility differs)"
+                       "matched vertices whose visibility differs); ink (the share of the image "
+                       "the drawn lines cover) and short (the share of drawn length in runs "
+                       "under 10 px) of each setting's own drawing"
                      : "")
        << ".\n\n| " << name << " | seconds | RMSE | max error |"
        << (curv ? " k1 rel. | k2 rel. | e1 ° |" : "")
-       << (has_lines ? " recall | precision | mislabelled |" : "") << " Pareto |\n|---|---|---|---|"
-       << (curv ? "---|---|---|" : "") << (has_lines ? "---|---|---|" : "") << "---|\n";
+       << (has_lines ? " recall | precision | mislabelled | ink | short |" : "")
+       << " Pareto |\n|---|---|---|---|" << (curv ? "---|---|---|" : "")
+       << (has_lines ? "---|---|---|---|---|" : "") << "---|\n";
     std::vector<PlotPoint> points;
     for (const Row& r : rows)
         points.push_back(PlotPoint{r.seconds, r.image.rmse, name + "=" + r.value});
@@ -182,8 +192,10 @@ void run_study(const StudyArgs& a) {
         }
         if (has_lines) {
             const LineAgreement& l = r.lines;
-            csv << "," << l.recall() << "," << l.precision() << "," << l.mislabelled_share();
-            md << l.recall() << " | " << l.precision() << " | " << l.mislabelled_share() << " | ";
+            csv << "," << l.recall() << "," << l.precision() << "," << l.mislabelled_share() << ","
+                << r.drawing.ink << "," << r.drawing.short_share;
+            md << l.recall() << " | " << l.precision() << " | " << l.mislabelled_share() << " | "
+               << r.drawing.ink << " | " << r.drawing.short_share << " | ";
         }
         csv << "\n";
         md << (std::find(front.begin(), front.end(), i) != front.end() ? "yes" : "") << " |\n";
