@@ -49,8 +49,10 @@ SurfaceLines surface_lines(const LinesEntry& le, int i, const SurfaceLayer& laye
     if (le.reconstruction.kernel == LineKernel::bspline3) {
         ivec3 lo, hi;
         active_nodes(*layer.volume, *layer.blocks, layer.isovalue, lo, hi);
-        if (hi.x >= lo.x)
-            out.field = std::make_unique<LineField>(*layer.volume, le.reconstruction, lo, hi);
+        // The scale smooths only what s reads: nothing to smooth when no family needs s.
+        LineReconstruction r = le.reconstruction;
+        if (!le.suggestive && !le.style.uses_interior()) r.scale_mm = 0.0;
+        if (hi.x >= lo.x) out.field = std::make_unique<LineField>(*layer.volume, r, lo, hi);
     }
     LineFunction probe;
     probe.kind = LineType::suggestive;  // reads the Hessian
