@@ -11,6 +11,7 @@
 #include "bench_timing.h"
 #include "lines/brute_force.h"
 #include "lines/cell_lines.h"
+#include "lines/line_field.h"
 #include "lines/seeded_search.h"
 #include "lines/visibility.h"
 #include "metrics/line_agreement.h"
@@ -40,6 +41,7 @@ using bench::median;
 using bench::seconds;
 
 int probe_factor = 1, descent_stride = 4;
+bool smooth_kernel = false;  // LINE_KERNEL=bspline3: n̂ from the B-spline (the scenes' default)
 
 constexpr double extent_mm = 63.0;
 
@@ -157,11 +159,16 @@ Row run_size(const Volume& v, double iso0, double iso1, int frames) {
     std::vector<double> prev_ms, recall_prev, recall, precision, mislabelled;
     std::vector<std::uint64_t> cells_with,
         cells_prev;  // seeds carried: with probes, and previous alone
+    LineReconstruction smooth;
+    smooth.scale_mm = 0.0;  // contours read no second derivatives
+    std::unique_ptr<LineField> field;
+    if (smooth_kernel) field = std::make_unique<LineField>(v, smooth, ivec3(0), v.dims() - 1);
     for (int f = 0; f < frames; ++f) {
         const double iso = iso0 + (iso1 - iso0) * f / (frames - 1);
         const Camera cam = frame_camera(f, frames);
         LineFunction fn;
         fn.camera = &cam;
+        fn.field = field.get();
         // Brute force on one thread (the seeded search's) and on all.
         std::vector<LineSegment> reference;
         LineCounters bc;
@@ -286,11 +293,13 @@ int main(int argc, char** argv) {
     if (sizes.empty()) sizes = {64, 128, 256, 512};
     if (const char* e = std::getenv("PROBES_PER_N")) probe_factor = std::atoi(e);
     if (const char* e = std::getenv("DESCENT_STRIDE")) descent_stride = std::atoi(e);
+    if (const char* e = std::getenv("LINE_KERNEL")) smooth_kernel = std::string(e) == "bspline3";
     const Volume base = band_limited_64(source);
     std::printf(
         "## Figure 7: contour search against brute force (%s, band-limited at 64³, %d frames: two "
-        "orbits, isovalue %g → %g)\n\n",
-        argv[1], frames, iso0, iso1);
+        "orbits, isovalue %g → %g; n̂ from %s)\n\n",
+        argv[1], frames, iso0, iso1,
+        smooth_kernel ? "the B-spline (LINE_KERNEL=bspline3)" : "central differences");
     std::printf(
         "Searches and visibility on 1 thread; brute force also on all %d. Times are medians over "
         "the frames; "

@@ -1,5 +1,7 @@
 // The line-drawing machinery for real scans (issue: smooth reconstruction, scale-free
 // thresholds, fading and hysteresis, metrics) against brute force and analytic truth.
+#include "app/render_pipeline.h"
+#include "app/scene.h"
 #include "lines/brute_force.h"
 #include "lines/cell_lines.h"
 #include "lines/hysteresis.h"
@@ -35,13 +37,13 @@ Volume random_volume(const ivec3& dims, const vec3& spacing) {
 
 TEST(GaussianCrop, EqualsTheTripleSumWithEdgeSamplesRepeated) {
     const Volume v = random_volume(ivec3(19, 14, 11), vec3(0.8, 1.1, 2.0));
-    const double sigma = 1.3;
+    const vec3 sigma(1.3, 0.7, 2.1);  // mm along each axis
     const ivec3 lo(2, 0, 4), hi(15, 9, 10);
     const Volume c = gaussian_crop(v, lo, hi, sigma);
     ASSERT_EQ(c.dims(), hi - lo + 1);
     EXPECT_NEAR(glm::length(c.grid().origin - v.grid().index_to_world(vec3(lo))), 0.0, 1e-12);
     auto weights = [&](int axis) {
-        const double s = sigma / v.grid().spacing[axis];
+        const double s = sigma[axis] / v.grid().spacing[axis];
         const int r = std::max(1, int(std::ceil(3.0 * s)));
         std::vector<double> w;
         double sum = 0.0;
@@ -127,6 +129,52 @@ TEST(LineField, SmoothContoursOfASphereCloseOnTheTrilinearSurfaceAtTheSilhouette
     // cubes triangle (a fraction of a voxel); at the silhouette great circle within 0.2 voxel.
     EXPECT_LT(worst_f, 0.05);
     EXPECT_LT(worst_plane, 0.2 * glm::length(v.grid().spacing) / std::sqrt(3.0));
+}
+
+// A sphere with bumps finer than the scale: each has a little silhouette of its own on the
+// front face.
+TEST(LineField, ConfirmationDropsTheRimsOfBumpsAndKeepsTheSilhouette) {
+    Volume v = make_phantom("sphere", {{"size", 64}, {"radius_mm", 25}});
+    // Bumps 4 voxels across, 4 mm high: steep enough to fold toward the viewer after the
+    // B-spline (which passes 0.28 of them), gone at the one-voxel scale of the confirmation.
+    const double k = 2.0 * 3.14159265358979 / 4.0;
+    for (int z = 0; z < 64; ++z)
+        for (int y = 0; y < 64; ++y)
+            for (int x = 0; x < 64; ++x)
+                v.set_value(x, y, z,
+                            v.value(x, y, z) + 4.0 * std::sin(k * x + 0.7) * std::sin(k * y + 0.7) *
+                                                   std::sin(k * z + 0.7));
+    const Macrocells blocks(v);
+    const LineField field(v, LineReconstruction{}, ivec3(0), v.dims() - 1);  // one voxel
+    ASSERT_TRUE(field.smoothed());
+    CameraSpec cs;
+    cs.projection = Projection::orthographic;
+    cs.eye = vec3(0, -300, 0);
+    cs.height_mm = 70;
+    const Camera cam(cs, 300, 300);
+    const vec3 view(0, -1, 0);
+    auto count = [&](double confirm, std::size_t& rim, std::size_t& front) {
+        LineFunction fn;
+        fn.camera = &cam;
+        fn.field = &field;
+        fn.confirm = confirm;
+        rim = front = 0;
+        for (const Polyline& l : extract_lines(v, blocks, 0.0, fn)) {
+            for (std::size_t i = 0; i + 1 < l.points.size(); ++i) {
+                if (l.strength[i + 1] < 0.0f) continue;  // unconfirmed: hysteresis drops it
+                const vec3 p = l.points[i + 1];
+                const double height = glm::dot(p, view);  // toward the eye
+                if (std::abs(height) < 2.0) ++rim;
+                if (height > 0.6 * 25.0) ++front;  // well inside the disc the viewer sees
+            }
+        }
+    };
+    std::size_t rim_all, front_all, rim_kept, front_kept;
+    count(1.0, rim_all, front_all);
+    count(0.5, rim_kept, front_kept);
+    EXPECT_GT(front_all, 50u);                   // the noise draws bumps' rims on the front face
+    EXPECT_LT(front_kept, front_all / 10);       // confirmation drops nearly all of them
+    EXPECT_GT(rim_kept, 0.9 * double(rim_all));  // and keeps the silhouette
 }
 
 TEST(SurfaceScale, AFlatSurfaceFallsBackToItsBox) {
@@ -251,6 +299,89 @@ TEST(DrawingMetrics, CoherenceOfALineWithItselfShiftedAndChance) {
     EXPECT_NEAR(near.chance, 0.5 * (200.0 / 2000.0 + 100.0 / 2000.0), 1e-12);
     const Coherence far = coherence(a, b, surface, 0.3);
     EXPECT_DOUBLE_EQ(far.share, 0.0);
+}
+
+json torus_lines_scene() {
+    return json::parse(R"({
+      "volumes": { "t": { "phantom": "torus", "size": 64 } },
+      "surfaces": [ { "volume": "t", "isovalue": 0.0, "opacity": 1.0 } ],
+      "lines": { "suggestive": true, "coherence": true },
+      "camera": { "orbit": { "azimuth_deg": 30, "elevation_deg": 40 } },
+      "image": { "width": 160, "height": 160, "samples": 1 } })");
+}
+
+TEST(LineStages, ReportInkCoherenceAboveChanceAndTheSurfaceScale) {
+    const Scene scene = parse_scene(torus_lines_scene(), "scene.json", "");
+    Report report;
+    render_products(scene, report);
+    const json j = report.to_json();
+    ASSERT_TRUE(j.contains("line_drawing"));
+    EXPECT_GT(j["line_drawing"]["ink"].get<double>(), 0.0);
+    EXPECT_LT(j["line_drawing"]["ink"].get<double>(), 0.2);
+    json lines, coh;
+    for (const auto& st : j["stages"]) {
+        if (st["name"] == "lines") lines = st;
+        if (st["name"] == "line_coherence") coh = st;
+    }
+    ASSERT_FALSE(coh.is_null());
+    const double c = coh["coherence"].get<double>(), chance = coh["chance"].get<double>();
+    EXPECT_GT(c, 0.8);  // a smooth torus turned 1°: its lines barely move
+    EXPECT_LT(chance, 0.5 * c);
+    ASSERT_EQ(lines["surface_scale"].size(), 1u);
+    EXPECT_GT(lines["surface_scale"][0]["curvedness_per_mm"].get<double>(), 0.0);
+    EXPECT_GT(lines["smoothed_bytes"].get<std::uint64_t>(), 0u);  // suggestive contours read s
+
+    // When no family reads the smoothed field (contours unconfirmed, no suggestive contours)
+    // nothing is smoothed, and without the key no coherence runs.
+    json d = torus_lines_scene();
+    d["lines"] = {{"contours", true}, {"contour_confirm", 1.0}};
+    Report plain;
+    render_products(parse_scene(d, "scene.json", ""), plain);
+    bool skipped = false;
+    EXPECT_TRUE(plain.has_stage("line_coherence", &skipped));
+    EXPECT_TRUE(skipped);
+    const json pj = plain.to_json();  // (a temporary's member would dangle in the loop)
+    int lines_stages = 0;
+    for (const auto& st : pj["stages"])
+        if (st["name"] == "lines") {
+            ++lines_stages;
+            EXPECT_EQ(st["smoothed_bytes"].get<std::uint64_t>(), 0u);
+        }
+    EXPECT_EQ(lines_stages, 1);
+}
+
+TEST(LineStages, AnAnimationReusesItsSetupWhileTheIsovalueHolds) {
+    json d = torus_lines_scene();
+    d["lines"].erase("coherence");
+    d["animation"] = {{"frames", 3}, {"camera", {{"azimuth_deg", {0, 20}}}}};
+    const Scene scene = parse_scene(d, "scene.json", "");
+    Report load_report;
+    const LoadedVolumes loaded = load_volumes(scene, load_report);
+    // Twice: reusing each frame's setup, and rebuilding it every frame (the cells carried alike).
+    std::vector<std::uint64_t> reused;
+    std::vector<std::vector<Polyline>> frames[2];
+    for (int pass = 0; pass < 2; ++pass) {
+        LineSeeds seeds;
+        for (int f = 0; f < 3; ++f) {
+            if (pass == 1) seeds.setups.clear();
+            Report r;
+            PipelineOptions o;
+            o.seeds = &seeds;
+            frames[pass].push_back(
+                render_frame(scene, loaded, plan_frame(scene, loaded.facts, f), r, o).lines);
+            const json j = r.to_json();
+            for (const auto& st : j["stages"])
+                if (st["name"] == "lines" && pass == 0)
+                    reused.push_back(st["setups_reused"].get<std::uint64_t>());
+        }
+    }
+    EXPECT_EQ(reused, std::vector<std::uint64_t>({0, 1, 1}));
+    for (int f = 0; f < 3; ++f) {
+        ASSERT_EQ(frames[0][f].size(), frames[1][f].size()) << f;
+        EXPECT_FALSE(frames[0][f].empty());
+        for (std::size_t i = 0; i < frames[0][f].size(); ++i)
+            EXPECT_EQ(frames[0][f][i].points, frames[1][f][i].points) << f;
+    }
 }
 
 }  // namespace

@@ -64,16 +64,18 @@ struct Row {
     CurvatureError curvature;
     LineAgreement lines;
     DrawingMetrics drawing;  // ink and short pieces of the setting's own drawing
+    Coherence coherence;     // under a 1° turn, with lines.coherence
 };
 
 Row measure(std::string value, double seconds, const RenderProducts& p,
-            const RenderProducts& reference, const LineStyle& style) {
+            const RenderProducts& reference, const LineStyle& style, const Coherence& c) {
     return Row{std::move(value),
                seconds,
                image_error(p.film, reference.film),
                curvature_error(p.curvature, reference.curvature),
                compare_lines(p.lines, reference.lines),
-               drawing_metrics(p.lines, style, p.camera)};
+               drawing_metrics(p.lines, style, p.camera),
+               c};
 }
 
 void run_study(const StudyArgs& a) {
@@ -120,11 +122,14 @@ void run_study(const StudyArgs& a) {
     }
     // Each setting (the reference last) rendered --repeat times; the time is every stage but
     // loading the volumes, the part the knob can change.
+    LineFrameStats line_stats;  // the last render's (coherence, with lines.coherence)
     auto timed = [&](const Scene& scene, std::vector<double>& times) {
         std::optional<RenderProducts> products;
         for (int r = 0; r < std::max(1, a.repeat); ++r) {
             Report report;
-            products.emplace(render_products(scene, report));
+            PipelineOptions options;
+            options.line_stats = &line_stats;
+            products.emplace(render_products(scene, report, options));
             double s = 0.0;
             const json j = report.to_json();
             for (const auto& st : j["stages"])
@@ -138,19 +143,22 @@ void run_study(const StudyArgs& a) {
     std::vector<double> ref_times;
     const Scene ref_scene = scene_for(ref_sets);
     const bool has_lines = ref_scene.lines.enabled;
+    const bool has_coherence = has_lines && ref_scene.lines.coherence;
     const RenderProducts reference = timed(ref_scene, ref_times);
+    const Coherence reference_coherence = line_stats.coherence;
     std::vector<Row> rows;
     for (const std::string& v : values) {
         std::vector<double> times;
         const Scene scene = scene_for(assignments(base, name, v));
         const RenderProducts p = timed(scene, times);
-        const Row row = measure(v, times[times.size() / 2], p, reference, scene.lines.style);
+        const Row row = measure(v, times[times.size() / 2], p, reference, scene.lines.style,
+                                line_stats.coherence);
         rows.push_back(row);
         std::fprintf(stderr, "study: %s=%s  %.3f s  rmse %.3g  max %.3g\n", name.c_str(), v.c_str(),
                      row.seconds, row.image.rmse, row.image.max);
     }
     rows.push_back(measure("reference (" + ref_label + ")", ref_times[ref_times.size() / 2],
-                           reference, reference, ref_scene.lines.style));
+                           reference, reference, ref_scene.lines.style, reference_coherence));
     bool curv = false;
     for (const auto& c : reference.curvature) curv |= !c.empty();
     std::filesystem::create_directories(a.output);
@@ -159,7 +167,8 @@ void run_study(const StudyArgs& a) {
     md.precision(4);
     csv << name << ",seconds,rmse,max_error"
         << (curv ? ",k1_rel_error,k2_rel_error,e1_angle_deg" : "")
-        << (has_lines ? ",recall,precision,mislabelled,ink,short_share" : "") << "\n";
+        << (has_lines ? ",recall,precision,mislabelled,ink,short_share" : "")
+        << (has_coherence ? ",coherence,chance" : "") << "\n";
     md << "# Study of `" << name << "` on " << a.scene << "\n\nReference: " << ref_label
        << ". Seconds: median of " << std::max(1, a.repeat)
        << " renders, every stage but loading the volumes. The reference is the last row. Error: "
@@ -172,11 +181,15 @@ void run_study(const StudyArgs& a) {
                        "the drawn lines cover) and short (the share of drawn length in runs "
                        "under 10 px) of each setting's own drawing"
                      : "")
+       << (has_coherence ? "; coherence: the share of drawn vertices within half a voxel of the "
+                           "drawing turned 1°, and its chance level"
+                         : "")
        << ".\n\n| " << name << " | seconds | RMSE | max error |"
        << (curv ? " k1 rel. | k2 rel. | e1 ° |" : "")
        << (has_lines ? " recall | precision | mislabelled | ink | short |" : "")
-       << " Pareto |\n|---|---|---|---|" << (curv ? "---|---|---|" : "")
-       << (has_lines ? "---|---|---|---|---|" : "") << "---|\n";
+       << (has_coherence ? " coherence | chance |" : "") << " Pareto |\n|---|---|---|---|"
+       << (curv ? "---|---|---|" : "") << (has_lines ? "---|---|---|---|---|" : "")
+       << (has_coherence ? "---|---|" : "") << "---|\n";
     std::vector<PlotPoint> points;
     for (const Row& r : rows)
         points.push_back(PlotPoint{r.seconds, r.image.rmse, name + "=" + r.value});
@@ -196,6 +209,10 @@ void run_study(const StudyArgs& a) {
                 << r.drawing.ink << "," << r.drawing.short_share;
             md << l.recall() << " | " << l.precision() << " | " << l.mislabelled_share() << " | "
                << r.drawing.ink << " | " << r.drawing.short_share << " | ";
+        }
+        if (has_coherence) {
+            csv << "," << r.coherence.share << "," << r.coherence.chance;
+            md << r.coherence.share << " | " << r.coherence.chance << " | ";
         }
         csv << "\n";
         md << (std::find(front.begin(), front.end(), i) != front.end() ? "yes" : "") << " |\n";

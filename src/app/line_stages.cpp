@@ -35,23 +35,33 @@ void active_nodes(const Volume& v, const Macrocells& blocks, double iso, ivec3& 
     hi = glm::min(hi, v.dims() - 1);
 }
 
-// What a surface's line functions share in a frame, whatever the view: the smooth
-// reconstruction and the surface's scale.
-struct SurfaceLines {
+}  // namespace
+
+// What a surface's line functions share whatever the view: the smooth reconstruction and the
+// surface's scale.
+struct SurfaceLineSetup {
     int surface = -1;
     std::unique_ptr<LineField> field;
     SurfaceScale scale;
 };
 
-SurfaceLines surface_lines(const LinesEntry& le, int i, const SurfaceLayer& layer) {
-    SurfaceLines out;
+namespace {
+
+using SurfaceLines = SurfaceLineSetup;
+
+std::shared_ptr<const SurfaceLines> surface_lines(const LinesEntry& le, int i,
+                                                  const SurfaceLayer& layer) {
+    auto made = std::make_shared<SurfaceLines>();
+    SurfaceLines& out = *made;
     out.surface = i;
     if (le.reconstruction.kernel == LineKernel::bspline3) {
         ivec3 lo, hi;
         active_nodes(*layer.volume, *layer.blocks, layer.isovalue, lo, hi);
         // The scale smooths only what s reads: nothing to smooth when no family needs s.
         LineReconstruction r = le.reconstruction;
-        if (!le.suggestive && !le.style.uses_interior()) r.scale_mm = 0.0;
+        if (!le.suggestive && !le.style.uses_interior() &&
+            !(le.contours && le.contour_confirm < 1.0))
+            r.scale_mm = 0.0;
         if (hi.x >= lo.x) out.field = std::make_unique<LineField>(*layer.volume, r, lo, hi);
     }
     LineFunction probe;
@@ -60,7 +70,7 @@ SurfaceLines surface_lines(const LinesEntry& le, int i, const SurfaceLayer& laye
     const CellLines cells(*layer.volume, layer.isovalue, probe);
     out.scale = surface_scale(cells, *layer.blocks, layer.isovalue, 4096,
                               hash64(0x5CA1Eull + std::uint64_t(i)));
-    return out;
+    return made;
 }
 
 // The line functions the scene asks for, for one surface.
@@ -71,6 +81,7 @@ std::vector<LineFunction> line_functions(const LinesEntry& lines, const SurfaceL
         LineFunction f;
         f.camera = &camera;
         f.radial = lines.style.uses_interior();
+        f.confirm = lines.contour_confirm;
         out.push_back(f);
     }
     if (lines.suggestive) {
@@ -124,13 +135,15 @@ struct Extraction {
 // Every line surface's lines for one camera: searched (seeded or brute force), chained, made
 // relative to the surface's scale and passed through hysteresis.
 Extraction extract(const LinesEntry& le, const FramePlan& plan,
-                   const std::vector<SurfaceLayer>& layers, const std::vector<SurfaceLines>& sls,
+                   const std::vector<SurfaceLayer>& layers,
+                   const std::vector<std::shared_ptr<const SurfaceLines>>& sls,
                    const Camera& camera, const LineSeeds* seeds, bool keep_runs) {
     Extraction e;
     const std::uint64_t frame = std::uint64_t(plan.frame);
     Hysteresis h = le.hysteresis;
     if (le.suggestive_epsilon) h.suggestive.low = 0.0;  // the absolute test has decided
-    for (const SurfaceLines& sl : sls) {
+    for (const auto& setup : sls) {
+        const SurfaceLines& sl = *setup;
         const int i = sl.surface;
         const SurfaceLayer& layer = layers[std::size_t(i)];
         const std::vector<LineFunction> functions = line_functions(le, layer, sl, camera);
@@ -225,8 +238,25 @@ std::vector<Polyline> run_line_stages(const LinesEntry& le, const FramePlan& pla
     LineFrameStats fs;
     report.begin_stage("lines");
     const auto t0 = std::chrono::steady_clock::now();
-    std::vector<SurfaceLines> sls;
-    for (int i : plan.line_surfaces) sls.push_back(surface_lines(le, i, layers[std::size_t(i)]));
+    // A surface's setup is reused from the previous frame while its isovalue is unchanged.
+    std::vector<std::shared_ptr<const SurfaceLines>> sls;
+    std::map<std::pair<int, double>, std::shared_ptr<const SurfaceLineSetup>> setups;
+    std::uint64_t reused = 0;
+    for (int i : plan.line_surfaces) {
+        const auto key = std::make_pair(i, layers[std::size_t(i)].isovalue);
+        std::shared_ptr<const SurfaceLineSetup> setup;
+        if (seeds) {
+            const auto it = seeds->setups.find(key);
+            if (it != seeds->setups.end()) setup = it->second;
+        }
+        if (setup)
+            ++reused;
+        else
+            setup = surface_lines(le, i, layers[std::size_t(i)]);
+        sls.push_back(setup);
+        setups[key] = setup;
+    }
+    if (seeds) seeds->setups = std::move(setups);
     const double setup_seconds = seconds_since(t0);
     Extraction ex = extract(le, plan, layers, sls, camera, seeds, le.recall);
     lines = std::move(ex.lines);
@@ -241,14 +271,17 @@ std::vector<Polyline> run_line_stages(const LinesEntry& le, const FramePlan& pla
     std::uint64_t smoothed = 0;
     double smoothing = 0.0;
     json scales = json::array();
-    for (const SurfaceLines& sl : sls) {
+    for (const auto& setup : sls) {
+        const SurfaceLines& sl = *setup;
         if (sl.field) {
             smoothed += sl.field->smoothed_bytes();
             smoothing += sl.field->smoothing_seconds();
         }
         scales.push_back(
             {{"surface", sl.surface},
-             {"scale_mm", le.reconstruction.scale_for(*layers[std::size_t(sl.surface)].volume)},
+             {"scale_mm",
+              {sl.field ? sl.field->scale_mm().x : 0.0, sl.field ? sl.field->scale_mm().y : 0.0,
+               sl.field ? sl.field->scale_mm().z : 0.0}},
              {"curvedness_per_mm", sl.scale.curvedness},
              {"samples", sl.scale.samples},
              {"fallback", sl.scale.fallback}});
@@ -257,6 +290,7 @@ std::vector<Polyline> run_line_stages(const LinesEntry& le, const FramePlan& pla
     st["smoothed_bytes"] = smoothed;
     st["smoothing_seconds"] = smoothing;
     st["setup_seconds"] = setup_seconds;
+    st["setups_reused"] = reused;
     st["cells_visited"] = total.cells_visited;
     st["segments"] = total.segments;
     st["polylines"] = lines.size();
@@ -334,7 +368,8 @@ std::vector<Polyline> run_line_stages(const LinesEntry& le, const FramePlan& pla
     if (visibility) compute_visibility(ox.lines, occluders, other, le.visibility_stride, offset);
     double voxel = 0.0;
     std::vector<vec3> surface_points;
-    for (const SurfaceLines& sl : sls) {
+    for (const auto& setup : sls) {
+        const SurfaceLines& sl = *setup;
         const Volume& v = *layers[std::size_t(sl.surface)].volume;
         const vec3 h = v.grid().spacing;
         voxel = std::max(voxel, std::min({h.x, h.y, h.z}));

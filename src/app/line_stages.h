@@ -12,6 +12,7 @@
 #include "render/render.h"
 
 #include <map>
+#include <memory>
 #include <utility>
 #include <vector>
 
@@ -19,8 +20,11 @@ namespace isoink {
 
 // What one frame's search leaves for the next: per (surface, line function), the cells that held
 // lines, and the frame's recall figures when the scene asks for them.
+struct SurfaceLineSetup;  // a surface's reconstruction and scale (line_stages.cpp)
 struct LineSeeds {
     std::map<std::pair<int, int>, std::vector<std::uint64_t>> cells;
+    // Per (surface, isovalue): what its lines read whatever the view, kept while it is unchanged.
+    std::map<std::pair<int, double>, std::shared_ptr<const SurfaceLineSetup>> setups;
 };
 
 struct LineFrameStats {

@@ -362,6 +362,7 @@ LinesEntry parse_lines(JsonObject o, std::size_t surface_count) {
     }
     l.hysteresis.length_px = o.number("strong_length_px", l.hysteresis.length_px, 0.0, 1e6);
     l.hysteresis.fade = o.boolean("fade", true);
+    l.contour_confirm = o.number("contour_confirm", l.contour_confirm, 0.0, 1.0);
     l.coherence = o.boolean("coherence", false);
     const std::string seeding = o.string("seeding", "auto");
     if (seeding == "brute_force")

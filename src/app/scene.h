@@ -98,6 +98,9 @@ struct LinesEntry {
     // The earlier absolute form, when given: D_w s > ε / (volume diagonal)².
     std::optional<double> suggestive_epsilon;
     Hysteresis hysteresis{{0.0, 0.3}, {0.1, 0.3}, 10.0, true};
+    // Contours kept where the smoothed field's normal is within this of perpendicular to the view
+    // (|n̂_σ·v| ≤ confirm): silhouettes the surface still has at the scale. 1: every contour.
+    double contour_confirm = 0.5;
     bool coherence = false;  // measure coherence against the camera turned by 1° (a stage)
     std::vector<std::pair<vec3, double>> planes;  // cutting planes: unit normal, offset (mm)
     std::optional<vec3> terminator;               // unit direction toward a light: its terminator

@@ -28,6 +28,7 @@ namespace {
 struct PointFields {
     vec3 gradient{0.0};  // world
     mat3 hessian{0.0};   // world, only when s is wanted
+    vec3 smoothed{0.0};  // world gradient of the smoothed field (contour confirmation)
 };
 
 template <class T>
@@ -42,7 +43,9 @@ public:
           m_(v.grid().index_to_world_linear()),
           g_to_world_(glm::transpose(glm::inverse(m_))),
           origin_(v.grid().origin),
-          want_s_(family_.needs_radial || fn.radial) {}
+          want_s_(family_.needs_radial || fn.radial),
+          confirm_(fn.kind == LineType::contour && fn.field && fn.field->smoothed() &&
+                   fn.confirm < 1.0 && fn.camera) {}
 
     bool crosses(const ivec3& c) const override {
         double v[8];
@@ -83,6 +86,7 @@ public:
             // The zero crossings of g on the triangle's edges (g ≥ 0 counts as positive).
             LineSegment seg;
             int n = 0;
+            double coarse = 0.0;  // the larger |n̂_σ·v| of the two ends
             for (int i = 0; i < 3 && n < 2; ++i) {
                 const Vertex& x = vert[tri[i]];
                 const Vertex& y = vert[tri[(i + 1) % 3]];
@@ -90,6 +94,7 @@ public:
                 const double u = x.g / (x.g - y.g);
                 (n == 0 ? seg.a : seg.b) = glm::mix(x.p, y.p, u);
                 (n == 0 ? seg.s_a : seg.s_b) = float(x.s + u * (y.s - x.s));
+                coarse = std::max(coarse, std::abs(x.coarse + u * (y.coarse - x.coarse)));
                 std::uint64_t* k = n == 0 ? seg.key_a : seg.key_b;
                 k[0] = std::min(x.key, y.key);
                 k[1] = std::max(x.key, y.key);
@@ -97,7 +102,9 @@ public:
             }
             if (n != 2 || (seg.key_a[0] == seg.key_b[0] && seg.key_a[1] == seg.key_b[1])) continue;
             const double st = strength(vert[tri[0]], vert[tri[1]], vert[tri[2]], seg);
-            seg.strength = float(st);
+            // A contour piece the smoothed field does not confirm is marked −1 (hysteresis drops
+            // it); its strength does not matter then.
+            seg.strength = confirm_ && coarse > fn_.confirm ? -1.0f : float(st);
             if (family_.derivative_test && !(st > fn_.epsilon)) {
                 if (!with_rejected) continue;
                 seg.rejected = true;
@@ -146,6 +153,7 @@ private:
         vec3 p{0.0};
         vec3 normal{0.0};  // unit n̂ (0 where the gradient vanishes)
         double g = 0.0, s = 0.0;
+        double coarse = 0.0;  // contours with a smoothed field: n̂_σ·v
         std::uint64_t key = 0;
         bool done = false;
     };
@@ -179,7 +187,8 @@ private:
         PointFields pf;
         if (fn_.field) {
             // The same index-space point from every cell holding the edge: neighbours agree.
-            fn_.field->at(vec3(qa) + t * vec3(qb - qa), pf.gradient, pf.hessian);
+            fn_.field->at(vec3(qa) + t * vec3(qb - qa), pf.gradient, pf.hessian,
+                          confirm_ ? &pf.smoothed : nullptr);
         } else {
             pf.gradient = g_to_world_ * glm::mix(view_.voxel_gradient(qa.x, qa.y, qa.z),
                                                  view_.voxel_gradient(qb.x, qb.y, qb.z), t);
@@ -192,6 +201,10 @@ private:
         const double len = glm::length(pf.gradient);
         x.normal = len > 0.0 ? -pf.gradient / len : vec3(0.0);
         x.g = g_of(x.p, pf, &x.s);
+        if (confirm_) {
+            const double sl = glm::length(pf.smoothed);
+            x.coarse = sl > 0.0 ? -glm::dot(pf.smoothed, fn_.camera->view_vector(x.p)) / sl : 0.0;
+        }
     }
 
     // The piece's strength. g is linear on the triangle, so its gradient in the triangle's plane
@@ -231,6 +244,7 @@ private:
     mat3 m_, g_to_world_;
     vec3 origin_;
     bool want_s_;
+    bool confirm_;  // contours checked against the smoothed field's normal
 };
 
 }  // namespace

@@ -22,11 +22,10 @@ bool parse_line_kernel(const std::string& text, LineKernel& out) {
     return true;
 }
 
-double LineReconstruction::scale_for(const Volume& v) const {
-    if (kernel == LineKernel::central) return 0.0;
-    if (scale_mm >= 0.0) return scale_mm;
-    const vec3 h = v.grid().spacing;
-    return std::max({h.x, h.y, h.z});
+vec3 LineReconstruction::scale_for(const Volume& v) const {
+    if (kernel == LineKernel::central) return vec3(0.0);
+    if (scale_mm >= 0.0) return vec3(scale_mm);
+    return v.grid().spacing;
 }
 
 LineField::LineField(const Volume& volume, const LineReconstruction& r, const ivec3& lo,
@@ -34,8 +33,9 @@ LineField::LineField(const Volume& volume, const LineReconstruction& r, const iv
     : volume_(volume),
       to_world_(glm::transpose(glm::inverse(volume.grid().index_to_world_linear()))) {
     ISOINK_CHECK(r.kernel == LineKernel::bspline3);
-    const double scale = r.scale_for(volume);
-    if (scale > 0.0) {
+    const vec3 scale = r.scale_for(volume);
+    if (scale.x > 0.0 || scale.y > 0.0 || scale.z > 0.0) {
+        scale_mm_ = scale;
         const auto t0 = std::chrono::steady_clock::now();
         // The B-spline reads two nodes beyond a cell on each side.
         const ivec3 lo2 = lo - 2, hi2 = hi + 2;
@@ -50,12 +50,18 @@ LineField::LineField(const Volume& volume, const LineReconstruction& r, const iv
 
 LineField::~LineField() = default;
 
-void LineField::at(const vec3& p_index, vec3& gradient, mat3& hessian) const {
+void LineField::at(const vec3& p_index, vec3& gradient, mat3& hessian,
+                   vec3* smoothed_gradient) const {
     const Derivatives d = probe_->at_index(p_index);
     gradient = to_world_ * d.gradient;
-    const mat3 h =
-        smoothed_probe_ ? smoothed_probe_->at_index(p_index - offset_).hessian : d.hessian;
-    hessian = to_world_ * h * glm::transpose(to_world_);
+    if (!smoothed_probe_) {
+        hessian = to_world_ * d.hessian * glm::transpose(to_world_);
+        if (smoothed_gradient) *smoothed_gradient = gradient;
+        return;
+    }
+    const Derivatives s = smoothed_probe_->at_index(p_index - offset_);
+    hessian = to_world_ * s.hessian * glm::transpose(to_world_);
+    if (smoothed_gradient) *smoothed_gradient = to_world_ * s.gradient;
 }
 
 std::uint64_t LineField::smoothed_bytes() const { return smoothed_ ? smoothed_->byte_count() : 0; }

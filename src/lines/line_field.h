@@ -24,10 +24,10 @@ bool parse_line_kernel(const std::string& text, LineKernel& out);  // "central",
 
 struct LineReconstruction {
     LineKernel kernel = LineKernel::bspline3;
-    // Gaussian σ applied first (bspline3 only), mm; 0: none; negative: "auto", one voxel (the
-    // volume's largest spacing).
+    // Gaussian σ applied first (bspline3 only), mm; 0: none; negative: "auto", one voxel along
+    // each lattice axis (its spacing). The smoothed field gives s and confirms contours.
     double scale_mm = -1.0;
-    double scale_for(const Volume& v) const;
+    vec3 scale_for(const Volume& v) const;  // σ along each lattice axis, mm
 };
 
 class LineField {
@@ -39,10 +39,14 @@ public:
     ~LineField();
 
     // World gradient (of the samples' B-spline) and Hessian (of the smoothed field's, when there
-    // is a scale), mm, at an index-space point of the volume; thread-safe.
-    void at(const vec3& p_index, vec3& gradient, mat3& hessian) const;
+    // is a scale), mm, at an index-space point of the volume; `smoothed_gradient` (may be null)
+    // receives the smoothed field's gradient (the samples' without a scale). Thread-safe.
+    void at(const vec3& p_index, vec3& gradient, mat3& hessian,
+            vec3* smoothed_gradient = nullptr) const;
+    bool smoothed() const { return bool(smoothed_probe_); }
 
     std::uint64_t smoothed_bytes() const;  // the smoothed box's samples (0 without a scale)
+    const vec3& scale_mm() const { return scale_mm_; }  // the Gaussian σ per axis (0: none)
     double smoothing_seconds() const { return smoothing_seconds_; }
 
 private:
@@ -52,6 +56,7 @@ private:
     std::unique_ptr<FieldProbe> probe_, smoothed_probe_;
     mat3 to_world_;  // M⁻ᵀ: index-space gradient → world
     double smoothing_seconds_ = 0.0;
+    vec3 scale_mm_{0.0};
 };
 
 }  // namespace isoink

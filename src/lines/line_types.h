@@ -35,6 +35,10 @@ struct LineFunction {
     // Where n̂ and s come from: a smooth reconstruction (lines/line_field.h), or, when null, the
     // papers' central differences at the lattice nodes interpolated along the cell edges.
     const class LineField* field = nullptr;
+    // contour, with a smoothed field: pieces where |n̂_σ·v| of the smoothed field's normal
+    // exceeds this at an end are unconfirmed (strength −1): the rims of bumps finer than the
+    // scale. 1: none.
+    double confirm = 1.0;
 };
 
 // A piece of line inside one cell: its endpoints lie on triangle edges of the cell's

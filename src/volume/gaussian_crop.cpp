@@ -26,7 +26,7 @@ std::vector<float> gaussian_weights(double sigma_voxels) {
 
 }  // namespace
 
-Volume gaussian_crop(const Volume& volume, ivec3 lo, ivec3 hi, double sigma_mm) {
+Volume gaussian_crop(const Volume& volume, ivec3 lo, ivec3 hi, const vec3& sigma_mm) {
     const ivec3 d = volume.dims();
     const Grid& g = volume.grid();
     const mat3 m = g.index_to_world_linear();
@@ -35,7 +35,7 @@ Volume gaussian_crop(const Volume& volume, ivec3 lo, ivec3 hi, double sigma_mm) 
     for (int a = 0; a < 3; ++a) {
         lo[a] = std::clamp(lo[a], 0, d[a] - 1);
         hi[a] = std::clamp(hi[a], lo[a], d[a] - 1);
-        w[a] = gaussian_weights(sigma_mm / glm::length(m[a]));
+        w[a] = gaussian_weights(sigma_mm[a] / glm::length(m[a]));
         r[a] = int(w[a].size() / 2);
     }
     // The widened box: the box plus the kernel's radius, clamped to the lattice.

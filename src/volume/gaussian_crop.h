@@ -7,11 +7,11 @@
 namespace isoink {
 
 // The samples of nodes lo … hi (inclusive, clamped to the lattice), each the value of the volume
-// convolved with a Gaussian of standard deviation sigma_mm along every lattice axis (in that
-// axis's spacing), truncated at 3σ with normalised weights, edge samples repeated beyond the
-// lattice. The result's grid is the box's: same spacing and direction, origin at node lo.
-// Separable (three passes over the box widened by the kernel's radius), parallel over lines;
-// deterministic. Checked against the memory limit (two float32 copies of the widened box).
-Volume gaussian_crop(const Volume& volume, ivec3 lo, ivec3 hi, double sigma_mm);
+// convolved with a Gaussian of standard deviation sigma_mm[a] mm along lattice axis a, truncated at
+// 3σ with normalised weights, edge samples repeated beyond the lattice. The result's grid is the
+// box's: same spacing and direction, origin at node lo. Separable (three passes over the box
+// widened by the kernel's radius), parallel over lines; deterministic. Checked against the memory
+// limit (two float32 copies of the widened box).
+Volume gaussian_crop(const Volume& volume, ivec3 lo, ivec3 hi, const vec3& sigma_mm);
 
 }  // namespace isoink
