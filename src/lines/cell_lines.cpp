@@ -126,7 +126,7 @@ public:
         const vec3 q = glm::clamp(p, vec3(0.0), vec3(d - 1));
         PointFields pf;
         if (fn_.field) {
-            fn_.field->at(q, pf.gradient, pf.hessian);
+            fn_.field->at(q, pf.gradient, pf.hessian, nullptr, want_s_);
         } else if (want_s_) {
             pf.gradient = g_to_world_ * view_.gradient(q);
             pf.hessian = to_world(view_.hessian(q));
@@ -188,7 +188,7 @@ private:
         if (fn_.field) {
             // The same index-space point from every cell holding the edge: neighbours agree.
             fn_.field->at(vec3(qa) + t * vec3(qb - qa), pf.gradient, pf.hessian,
-                          confirm_ ? &pf.smoothed : nullptr);
+                          confirm_ ? &pf.smoothed : nullptr, want_s_);
         } else {
             pf.gradient = g_to_world_ * glm::mix(view_.voxel_gradient(qa.x, qa.y, qa.z),
                                                  view_.voxel_gradient(qb.x, qb.y, qb.z), t);

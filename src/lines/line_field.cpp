@@ -50,16 +50,21 @@ LineField::LineField(const Volume& volume, const LineReconstruction& r, const iv
 
 LineField::~LineField() = default;
 
-void LineField::at(const vec3& p_index, vec3& gradient, mat3& hessian,
-                   vec3* smoothed_gradient) const {
-    const Derivatives d = probe_->at_index(p_index);
+void LineField::at(const vec3& p_index, vec3& gradient, mat3& hessian, vec3* smoothed_gradient,
+                   bool want_hessian) const {
+    const bool raw_hessian = want_hessian && !smoothed_probe_;
+    const Derivatives d = probe_->at_index(p_index, raw_hessian);
     gradient = to_world_ * d.gradient;
     if (!smoothed_probe_) {
         hessian = to_world_ * d.hessian * glm::transpose(to_world_);
         if (smoothed_gradient) *smoothed_gradient = gradient;
         return;
     }
-    const Derivatives s = smoothed_probe_->at_index(p_index - offset_);
+    if (!want_hessian && !smoothed_gradient) {
+        hessian = mat3(0.0);
+        return;
+    }
+    const Derivatives s = smoothed_probe_->at_index(p_index - offset_, want_hessian);
     hessian = to_world_ * s.hessian * glm::transpose(to_world_);
     if (smoothed_gradient) *smoothed_gradient = to_world_ * s.gradient;
 }

@@ -41,8 +41,9 @@ public:
     // World gradient (of the samples' B-spline) and Hessian (of the smoothed field's, when there
     // is a scale), mm, at an index-space point of the volume; `smoothed_gradient` (may be null)
     // receives the smoothed field's gradient (the samples' without a scale). Thread-safe.
-    void at(const vec3& p_index, vec3& gradient, mat3& hessian,
-            vec3* smoothed_gradient = nullptr) const;
+    // want_hessian false: the Hessian is left zero (contours need none; half the work).
+    void at(const vec3& p_index, vec3& gradient, mat3& hessian, vec3* smoothed_gradient = nullptr,
+            bool want_hessian = true) const;
     bool smoothed() const { return bool(smoothed_probe_); }
 
     std::uint64_t smoothed_bytes() const;  // the smoothed box's samples (0 without a scale)

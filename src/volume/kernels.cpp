@@ -38,8 +38,10 @@ inline void split(double x, int n, int& i, double& t) {
     t = x - i;
 }
 
+// With `hessian` false the Hessian is left zero and its sums are skipped (half the work).
 template <class Sample>
-Derivatives cubic_at(const Sample& sample, const ivec3& dims, const vec3& p, Kernel kernel) {
+Derivatives cubic_at(const Sample& sample, const ivec3& dims, const vec3& p, Kernel kernel,
+                     bool hessian = true) {
     int i[3];
     double t[3];
     CubicWeights w[3];
@@ -59,7 +61,7 @@ Derivatives cubic_at(const Sample& sample, const ivec3& dims, const vec3& p, Ker
                 const double v = sample(std::clamp(i[0] + a - 1, 0, dims.x - 1), y, z);
                 r0 += v * w[0].w[a];
                 r1 += v * w[0].d1[a];
-                r2 += v * w[0].d2[a];
+                if (hessian) r2 += v * w[0].d2[a];
             }
             const double wy = w[1].w[b], dy = w[1].d1[b], ddy = w[1].d2[b];
             const double wz = w[2].w[c], dz = w[2].d1[c], ddz = w[2].d2[c];
@@ -67,6 +69,7 @@ Derivatives cubic_at(const Sample& sample, const ivec3& dims, const vec3& p, Ker
             d.gradient.x += r1 * wy * wz;
             d.gradient.y += r0 * dy * wz;
             d.gradient.z += r0 * wy * dz;
+            if (!hessian) continue;
             h[0] += r2 * wy * wz;
             h[1] += r0 * ddy * wz;
             h[2] += r0 * wy * ddz;
@@ -207,20 +210,20 @@ FieldProbe::FieldProbe(const Volume& volume, Kernel kernel, bool prefilter)
 FieldProbe::~FieldProbe() = default;
 FieldProbe::FieldProbe(FieldProbe&&) noexcept = default;
 
-Derivatives FieldProbe::at_index(const vec3& p) const {
+Derivatives FieldProbe::at_index(const vec3& p, bool hessian) const {
     const ivec3 dims = volume_.dims();
     const std::size_t sy = std::size_t(dims.x), sz = std::size_t(dims.x) * dims.y;
     if (coefficients_) {
         const double* c = coefficients_.get();
         auto sample = [&](int x, int y, int z) { return c[x + sy * y + sz * z]; };
-        return cubic_at(sample, dims, p, kernel_);
+        return cubic_at(sample, dims, p, kernel_, hessian);
     }
     return dispatch_sample_type(volume_.type(), [&](auto tag) {
         using T = std::remove_const_t<std::remove_pointer_t<decltype(tag)>>;
         const T* s = volume_.samples<T>();
         auto sample = [&](int x, int y, int z) { return double(s[x + sy * y + sz * z]); };
         return kernel_ == Kernel::trilinear ? trilinear_at(sample, dims, p)
-                                            : cubic_at(sample, dims, p, kernel_);
+                                            : cubic_at(sample, dims, p, kernel_, hessian);
     });
 }
 

@@ -35,7 +35,8 @@ public:
     FieldProbe(FieldProbe&&) noexcept;
 
     // Points outside the lattice are clamped to it (edge samples repeat). Thread-safe.
-    Derivatives at_index(const vec3& p_index) const;
+    // hessian false: the cubic kernels skip the second derivatives (left zero).
+    Derivatives at_index(const vec3& p_index, bool hessian = true) const;
     Derivatives at_world(const vec3& p_world) const;
 
     Kernel kernel() const { return kernel_; }
