@@ -27,6 +27,7 @@ add_executable(isoink_tests
     lines_search_test.cpp
     lines_style_test.cpp
     lines_drawing_test.cpp
+    volume_stats_test.cpp
     stability/stability_test.cpp
     app_scene_test.cpp
     app_frame_plan_test.cpp

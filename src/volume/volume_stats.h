@@ -13,8 +13,9 @@ struct VolumeStats {
     std::uint64_t percentile_samples = 0;  // how many samples the percentiles were taken from
 };
 
-// Min, max and mean over every sample; percentiles (1, 5, 25, 50, 75, 95, 99) exact when the
-// volume has at most 2^22 samples, else from an evenly strided subset of that many.
+// Min, max and mean over every sample; percentiles (1, 5, 25, 50, 75, 95, 99) exact over every
+// sample (the sample of rank round(p/100 · (n − 1)) in ascending order) in O(n): a histogram for
+// 8- and 16-bit samples, selection on a copy for wider ones (checked against the memory limit).
 VolumeStats compute_stats(const Volume& volume);
 
 }  // namespace isoink
