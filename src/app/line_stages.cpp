@@ -64,12 +64,16 @@ std::shared_ptr<const SurfaceLines> surface_lines(const LinesEntry& le, int i,
             r.scale_mm = 0.0;
         if (hi.x >= lo.x) out.field = std::make_unique<LineField>(*layer.volume, r, lo, hi);
     }
-    LineFunction probe;
-    probe.kind = LineType::suggestive;  // reads the Hessian
-    probe.field = out.field.get();
-    const CellLines cells(*layer.volume, layer.isovalue, probe);
-    out.scale = surface_scale(cells, *layer.blocks, layer.isovalue, 4096,
-                              hash64(0x5CA1Eull + std::uint64_t(i)));
+    // The scale makes contour and suggestive strengths relative and gives coherence its chance
+    // points; cutting planes alone read neither.
+    if (le.contours || le.suggestive || le.coherence) {
+        LineFunction probe;
+        probe.kind = LineType::suggestive;  // reads the Hessian
+        probe.field = out.field.get();
+        const CellLines cells(*layer.volume, layer.isovalue, probe);
+        out.scale = surface_scale(cells, *layer.blocks, layer.isovalue, 4096,
+                                  hash64(0x5CA1Eull + std::uint64_t(i)));
+    }
     return made;
 }
 

@@ -349,6 +349,8 @@ LinesEntry parse_lines(JsonObject o, std::size_t surface_count) {
             o.fail("kernel", "\"bspline3\" (smooth, the default) or \"central\" (the papers')");
     }
     if (o.has("scale_mm") && !(o.raw("scale_mm").is_string() && o.raw("scale_mm") == "auto")) {
+        if (!o.raw("scale_mm").is_number())
+            o.fail("scale_mm", "\"auto\" or a number of mm in [0, 10000]");
         l.reconstruction.scale_mm = o.number("scale_mm", 0.0, 0.0, 1e4);
         if (l.reconstruction.scale_mm > 0.0 && l.reconstruction.kernel == LineKernel::central)
             o.fail("scale_mm", "0 with kernel \"central\" (a scale needs the smooth kernel)");

@@ -29,26 +29,17 @@ ResolvedLines resolve(const std::vector<Polyline>& lines, const LineStyle& style
                       const Camera& camera) {
     ResolvedLines out;
     std::vector<bool> from_visible;
-    for (const Polyline& l : lines) {
-        const std::size_t n = l.points.size();
-        if (n < 2) continue;
-        const double length = screen_length(l, camera);
-        if (length < style.min_length_px) continue;
-        const std::size_t segments = l.closed ? n : n - 1;
-        for (std::size_t i = 0; i < segments; ++i) {
-            const Piece p{&l, i, (i + 1) % n, length};
-            const LineStroke s = stroke_for(p, style);
-            if (s.omit) continue;
-            std::size_t k = 0;
-            while (k < out.strokes.size() && !(out.strokes[k] == s)) ++k;
-            if (k == out.strokes.size()) {
-                out.strokes.push_back(s);
-                out.pieces.emplace_back();
-                from_visible.push_back(l.visible[p.i] || l.visible[p.j]);
-            }
-            out.pieces[k].push_back(p);
+    for_each_piece(lines, style, camera, [&](const Piece& p, const LineStroke& s) {
+        if (s.omit) return;
+        std::size_t k = 0;
+        while (k < out.strokes.size() && !(out.strokes[k] == s)) ++k;
+        if (k == out.strokes.size()) {
+            out.strokes.push_back(s);
+            out.pieces.emplace_back();
+            from_visible.push_back(p.visible());
         }
-    }
+        out.pieces[k].push_back(p);
+    });
     // Stable: strokes first met on hidden pieces draw first.
     std::vector<std::size_t> order;
     for (int pass = 0; pass < 2; ++pass)

@@ -70,4 +70,22 @@ bool rule_matches(const StyleRule& rule, const StylePiece& piece, const LineStyl
 // mean fade of the piece's ends rounded up to eighths (so few distinct strokes are drawn).
 LineStroke stroke_for(const StylePiece& piece, const LineStyle& style);
 
+// Calls f(piece, stroke) for every piece of every polyline the style draws at all (two points or
+// more, not shorter on screen than min_length_px), in order; the stroke may still be omitted.
+template <class F>
+void for_each_piece(const std::vector<Polyline>& lines, const LineStyle& style,
+                    const Camera& camera, F&& f) {
+    for (const Polyline& l : lines) {
+        const std::size_t n = l.points.size();
+        if (n < 2) continue;
+        const double length = screen_length(l, camera);
+        if (length < style.min_length_px) continue;
+        const std::size_t pieces = l.closed ? n : n - 1;
+        for (std::size_t i = 0; i < pieces; ++i) {
+            const StylePiece p{&l, i, (i + 1) % n, length};
+            f(p, stroke_for(p, style));
+        }
+    }
+}
+
 }  // namespace isoink

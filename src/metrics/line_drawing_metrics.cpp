@@ -56,24 +56,6 @@ private:
     std::vector<std::size_t> long_;
 };
 
-// Calls f(line, i, j, stroke) for each drawn piece, in order.
-template <class F>
-void for_drawn_pieces(const std::vector<Polyline>& lines, const LineStyle& style,
-                      const Camera& camera, F f) {
-    for (const Polyline& l : lines) {
-        const std::size_t n = l.points.size();
-        if (n < 2) continue;
-        const double length = screen_length(l, camera);
-        if (length < style.min_length_px) continue;
-        const std::size_t pieces = l.closed ? n : n - 1;
-        for (std::size_t i = 0; i < pieces; ++i) {
-            const StylePiece p{&l, i, (i + 1) % n, length};
-            const LineStroke s = stroke_for(p, style);
-            f(l, p.i, p.j, s);
-        }
-    }
-}
-
 }  // namespace
 
 DrawingMetrics drawing_metrics(const std::vector<Polyline>& lines, const LineStyle& style,
@@ -92,21 +74,20 @@ DrawingMetrics drawing_metrics(const std::vector<Polyline>& lines, const LineSty
         run_line = nullptr;
         run_length = 0.0;
     };
-    for_drawn_pieces(lines, style, camera,
-                     [&](const Polyline& l, std::size_t i, std::size_t j, const LineStroke& s) {
-                         if (s.omit) {
-                             close_run();
-                             return;
-                         }
-                         if (run_line != &l || run_end != i) close_run();
-                         const double len =
-                             glm::length(camera.project(l.points[j]) - camera.project(l.points[i]));
-                         run_line = &l;
-                         run_end = j;
-                         run_length += len;
-                         m.drawn_length_px += len;
-                         m.ink += len * s.width_px * s.opacity;
-                     });
+    for_each_piece(lines, style, camera, [&](const StylePiece& p, const LineStroke& s) {
+        if (s.omit) {
+            close_run();
+            return;
+        }
+        if (run_line != p.line || run_end != p.i) close_run();
+        const auto& pts = p.line->points;
+        const double len = glm::length(camera.project(pts[p.j]) - camera.project(pts[p.i]));
+        run_line = p.line;
+        run_end = p.j;
+        run_length += len;
+        m.drawn_length_px += len;
+        m.ink += len * s.width_px * s.opacity;
+    });
     close_run();
     m.ink /= double(camera.width()) * double(camera.height());
     m.short_share = m.drawn_length_px > 0.0 ? short_length / m.drawn_length_px : 0.0;
@@ -116,10 +97,9 @@ DrawingMetrics drawing_metrics(const std::vector<Polyline>& lines, const LineSty
 std::vector<std::pair<vec3, vec3>> drawn_segments(const std::vector<Polyline>& lines,
                                                   const LineStyle& style, const Camera& camera) {
     std::vector<std::pair<vec3, vec3>> out;
-    for_drawn_pieces(lines, style, camera,
-                     [&](const Polyline& l, std::size_t i, std::size_t j, const LineStroke& s) {
-                         if (!s.omit) out.emplace_back(l.points[i], l.points[j]);
-                     });
+    for_each_piece(lines, style, camera, [&](const StylePiece& p, const LineStroke& s) {
+        if (!s.omit) out.emplace_back(p.line->points[p.i], p.line->points[p.j]);
+    });
     return out;
 }
 
