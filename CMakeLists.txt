@@ -74,6 +74,7 @@ add_library(isoink_core STATIC
     src/volume/dicom_catalog.cpp
     src/surface/trilinear_roots.cpp
     src/surface/crossings.cpp
+    src/surface/skip_map.cpp
     src/surface/curvature.cpp
     src/surface/analytic_shapes.cpp
     src/surface/cube_cases.cpp

@@ -45,6 +45,7 @@ int main(int argc, char** argv) {
     const int n = argc > 1 ? std::atoi(argv[1]) : 256;
     const int size = argc > 2 ? std::atoi(argv[2]) : 1024;
     const int reps = argc > 3 ? std::atoi(argv[3]) : 3;
+    const bool exact_only = argc > 4 && std::string(argv[4]) == "exact";  // skip the marcher
     const Volume dose = make_phantom("dose", {{"size", double(n)}});
     const Volume target = make_phantom("dose_target", {{"size", double(n)}});
     const Macrocells bd(dose), bt(target);
@@ -87,9 +88,44 @@ int main(int argc, char** argv) {
     std::printf("| 2 | %.1f | %.3g |\n", 1e3 * median(t2), rays / median(t2));
     std::printf(
         "\n2 threads / 1 thread speed-up: %.2f×. Crossings per ray %.2f, cells per ray %.1f, "
-        "macrocells skipped %.0f%%.\n\n",
+        "cells passed by their mask per ray %.1f, macrocell steps per ray %.1f (leaps %.1f), of "
+        "them skipped %.0f%%.\n\n",
         median(t1) / median(t2), double(counters.hits) / rays, double(counters.cells) / rays,
+        double(counters.cells_skipped) / rays, double(counters.blocks) / rays,
+        double(counters.leaps) / rays,
         100.0 * counters.blocks_skipped / std::max<double>(1, counters.blocks));
+
+    // Each way of skipping empty space alone and together, alternating in this process, at 2
+    // threads: the same image every time (the walk's answers do not change), other times.
+    std::printf("## Empty-space skipping, step by step (2 threads, exact, 1 sample)\n\n");
+    std::printf(
+        "| walk | ms per frame (median of %d) | cells read per ray | cells passed by mask per "
+        "ray | macrocell steps per ray | same image |\n|---|---|---|---|---|---|\n",
+        reps);
+    const struct {
+        const char* name;
+        WalkOptions walk;
+    } walks[] = {{"macrocells, flat", {true, false, false}},
+                 {"+ leaps", {true, true, false}},
+                 {"+ cell masks", {true, false, true}},
+                 {"+ leaps + cell masks (default)", {true, true, true}}};
+    std::vector<std::vector<double>> wt(std::size(walks));
+    std::vector<RenderCounters> wc(std::size(walks));
+    std::vector<bool> same(std::size(walks), true);
+    for (int r = 0; r < reps; ++r)
+        for (std::size_t w = 0; w < std::size(walks); ++w) {
+            RenderSettings s;
+            s.walk = walks[w].walk;
+            Film f(size, size);
+            wt[w].push_back(timed(s, 2, f, &wc[w]));
+            same[w] = same[w] && f.rgba_data() == ref.rgba_data();
+        }
+    for (std::size_t w = 0; w < std::size(walks); ++w)
+        std::printf("| %s | %.1f | %.1f | %.1f | %.1f | %s |\n", walks[w].name, 1e3 * median(wt[w]),
+                    double(wc[w].cells) / rays, double(wc[w].cells_skipped) / rays,
+                    double(wc[w].blocks) / rays, same[w] ? "yes" : "NO");
+    std::printf("\n");
+    if (exact_only) return 0;
 
     // Equal error: both methods at 1 sample against a 16-sample exact reference, so the exact
     // method's own error (pixel aliasing) is the bar the marcher must reach.

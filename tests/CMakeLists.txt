@@ -12,6 +12,7 @@ add_executable(isoink_tests
     volume_voxel_view_test.cpp
     surface_roots_test.cpp
     surface_crossings_test.cpp
+    surface_skip_test.cpp
     render_test.cpp
     io_image_test.cpp
     surface_curvature_test.cpp

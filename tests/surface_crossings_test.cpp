@@ -2,6 +2,7 @@
 // trilinear field, on random volumes and anisotropic rotated grids; the sphere phantom's known
 // radius; the marcher's error as its step grows.
 #include "surface/crossings.h"
+#include "test_util.h"
 #include "volume/phantoms.h"
 #include "volume/voxel_view.h"
 
@@ -64,19 +65,10 @@ TEST(Crossings, DdaMatchesDenseMarchOnRandomVolumes) {
     std::mt19937_64 rng(99);
     std::uniform_real_distribution<double> u(-1.0, 1.0);
     Grid iso_grid;
-    Grid odd_grid;  // anisotropic and rotated: 0.7 × 2.5 × 1.1 mm, 25° about (1, 2, 3)
-    odd_grid.spacing = vec3(0.7, 2.5, 1.1);
-    odd_grid.origin = vec3(-3, 4, 1);
-    const vec3 axis = glm::normalize(vec3(1, 2, 3));
-    const double c = std::cos(0.436), s = std::sin(0.436);
-    for (int col = 0; col < 3; ++col) {
-        vec3 e(0.0);
-        e[col] = 1.0;
-        odd_grid.direction[col] =
-            e * c + glm::cross(axis, e) * s + axis * glm::dot(axis, e) * (1 - c);
-    }
+    const Grid odd_grid = test::odd_grid();  // anisotropic and rotated
+    const Grid* bases[] = {&iso_grid, &odd_grid};
     int total = 0;
-    for (const Grid* base : {&iso_grid, &odd_grid}) {
+    for (const Grid* base : bases) {
         const Volume v = random_volume(5, ivec3(19, 13, 21), *base);  // not multiples of 8
         const Macrocells blocks(v);
         const Box box = v.grid().world_bounds();

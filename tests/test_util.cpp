@@ -83,4 +83,18 @@ void write_bytes(const std::string& path, const void* data, std::size_t n) {
     f.write(static_cast<const char*>(data), std::streamsize(n));
 }
 
+Grid odd_grid() {
+    Grid g;
+    g.spacing = vec3(0.7, 2.5, 1.1);
+    g.origin = vec3(-3, 4, 1);
+    const vec3 axis = glm::normalize(vec3(1, 2, 3));
+    const double c = std::cos(0.436), s = std::sin(0.436);
+    for (int col = 0; col < 3; ++col) {
+        vec3 e(0.0);
+        e[col] = 1.0;
+        g.direction[col] = e * c + glm::cross(axis, e) * s + axis * glm::dot(axis, e) * (1 - c);
+    }
+    return g;
+}
+
 }  // namespace isoink::test

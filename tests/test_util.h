@@ -2,6 +2,7 @@
 #pragma once
 
 #include "render/film.h"
+#include "volume/volume.h"
 
 #include <string>
 
@@ -21,6 +22,9 @@ struct CommandResult {
 CommandResult run_isoink(const std::string& args);
 
 bool film_is_finite(const Film& film);
+
+// An anisotropic, rotated, offset lattice: 0.7 × 2.5 × 1.1 mm, turned 25° about (1, 2, 3).
+Grid odd_grid();
 
 void write_text(const std::string& path, const std::string& text);
 void write_bytes(const std::string& path, const void* data, std::size_t n);

@@ -283,6 +283,8 @@ RenderProducts render_frame(const Scene& scene, const LoadedVolumes& loaded, con
     st["cells_visited"] = c.cells;
     st["blocks_visited"] = c.blocks;
     st["blocks_skipped"] = c.blocks_skipped;
+    st["cells_skipped"] = c.cells_skipped;
+    st["macrocell_leaps"] = c.leaps;
     if (settings.method == IntersectMethod::march) st["field_samples"] = c.samples;
     st["zero_gradient_normals"] = c.zero_gradient_normals;
     st["early_terminations"] = c.early_terminations;

@@ -116,6 +116,8 @@ SampleResult trace(const std::vector<SurfaceLayer>& surfaces,
     counters.cells += cc.cells;
     counters.blocks += cc.blocks;
     counters.blocks_skipped += cc.blocks_skipped;
+    counters.cells_skipped += cc.cells_skipped;
+    counters.leaps += cc.leaps;
     counters.samples += cc.samples;
     auto& m = scratch.merged;
     std::sort(m.begin(), m.end(), [](const SurfaceHit& a, const SurfaceHit& b) {
@@ -181,6 +183,8 @@ void RenderCounters::add(const RenderCounters& o) {
     cells += o.cells;
     blocks += o.blocks;
     blocks_skipped += o.blocks_skipped;
+    cells_skipped += o.cells_skipped;
+    leaps += o.leaps;
     samples += o.samples;
     zero_gradient_normals += o.zero_gradient_normals;
     early_terminations += o.early_terminations;
@@ -216,7 +220,8 @@ RenderCounters render(const std::vector<SurfaceLayer>& surfaces,
         Box active;
         if (!s.blocks->surface_bounds(*s.volume, s.isovalue, active))
             active = Box{vec3(1e300), vec3(-1e300)};
-        prepared.push_back(PreparedSurface{IsoTracer(*s.volume, *s.blocks, s.isovalue), active});
+        prepared.push_back(
+            PreparedSurface{IsoTracer(*s.volume, *s.blocks, s.isovalue, settings.walk), active});
     }
     tbb::enumerable_thread_specific<RenderCounters> counters;
     const int tile = 16;

@@ -48,6 +48,7 @@ struct RenderSettings {
     fvec4 background{1, 1, 1, 1};  // straight (not premultiplied) linear RGBA
     IntersectMethod method = IntersectMethod::exact;
     double step_mm = 0.5;  // marcher only
+    WalkOptions walk;      // exact method only: how empty space is skipped (same crossings)
     double termination_alpha = 0.995;
     int max_crossings = 64;  // per surface per ray
     bool serial = false;     // one thread, same bits
@@ -57,7 +58,8 @@ struct RenderCounters {
     std::uint64_t rays = 0;
     std::uint64_t hits = 0;  // crossings composited
     std::uint64_t cells = 0, blocks = 0, blocks_skipped = 0, samples = 0;
-    std::uint64_t zero_gradient_normals = 0;  // fell back to facing the viewer
+    std::uint64_t cells_skipped = 0, leaps = 0;  // exact walk: cells passed by mask, cube leaps
+    std::uint64_t zero_gradient_normals = 0;     // fell back to facing the viewer
     std::uint64_t early_terminations = 0;
     std::uint64_t texture_queries = 0, texture_covered = 0;
     std::uint64_t plane_hits = 0;

@@ -1,5 +1,6 @@
 #include "surface/crossings.h"
 
+#include "surface/skip_map.h"
 #include "surface/trilinear_roots.h"
 #include "volume/voxel_view.h"
 
@@ -12,45 +13,105 @@ namespace {
 
 constexpr double inf = std::numeric_limits<double>::infinity();
 
-// Visits the cells of edge `size` (index units) met by o + t d for t in [t0, t1], in ray order:
-// visit(cell, t_enter, t_exit) returns false to stop. The start cell is clamped to [lo, hi] so
-// a segment that begins exactly on a shared face starts in the cell it runs into.
+// A 3D DDA over cells of edge `size` (index units) along o + t d. The time of every boundary
+// plane is computed from the plane itself, (k·size − o)·(1/d), never accumulated, so a walk over
+// macrocells and a walk over cells agree on every shared plane to the bit, and a walk that leaps
+// over many cells at once meets the same times as one that steps through them.
+struct Dda {
+    // Plain arrays: glm's operator[] is a switch, and the axis changes at every step.
+    double o[3], d[3], inv[3];
+    int size = 1;
+    int c[3], step[3];
+    double t_next[3];
+
+    Dda(const vec3& origin, const vec3& dir, int cell_size) : size(cell_size) {
+        for (int a = 0; a < 3; ++a) {
+            o[a] = origin[a];
+            d[a] = dir[a];
+            inv[a] = 1.0 / dir[a];
+            step[a] = d[a] > 0.0 ? 1 : d[a] < 0.0 ? -1 : 0;
+        }
+    }
+    ivec3 cell() const { return ivec3(c[0], c[1], c[2]); }
+    double plane_time(int a, int k) const { return (double(k) * size - o[a]) * inv[a]; }
+    // The time the ray leaves cell index k along axis a.
+    double exit_time(int a, int k) const {
+        return step[a] == 0 ? inf : plane_time(a, step[a] > 0 ? k + 1 : k);
+    }
+    // Starts in the cell holding o + t0 d, clamped to [lo, hi], so a segment that begins exactly
+    // on a shared face starts in the cell it runs into.
+    void start(double t0, const ivec3& lo, const ivec3& hi) {
+        const int l[3] = {lo.x, lo.y, lo.z}, h[3] = {hi.x, hi.y, hi.z};
+        for (int a = 0; a < 3; ++a) {
+            const double p = o[a] + t0 * d[a];
+            c[a] = int(std::floor(p / size));
+            if (d[a] < 0.0 && c[a] * size == p) --c[a];  // on a face, moving toward lower cells
+            c[a] = std::clamp(c[a], l[a], h[a]);
+            t_next[a] = exit_time(a, c[a]);
+        }
+    }
+    int axis() const {
+        return t_next[0] <= t_next[1] ? (t_next[0] <= t_next[2] ? 0 : 2)
+                                      : (t_next[1] <= t_next[2] ? 1 : 2);
+    }
+};
+
+// Visits the cells of edge `size` met by o + t d for t in [t0, t1], in ray order: visit(cell,
+// t_enter, t_exit) returns false to stop. Before each cell leap(cell) may return a radius R ≥ 1:
+// the cube of cells within chessboard distance R holds nothing to visit, and the walk leaves it
+// in one step (counted in leaps).
+template <class Leap, class Visit>
+void walk_leaping(const vec3& o, const vec3& d, double t0, double t1, int size, const ivec3& lo,
+                  const ivec3& hi, Leap&& leap, Visit&& visit, std::uint64_t& leaps) {
+    Dda g(o, d, size);
+    g.start(t0, lo, hi);
+    const int l[3] = {lo.x, lo.y, lo.z}, h[3] = {hi.x, hi.y, hi.z};
+    double t = t0;
+    for (;;) {
+        const int r = leap(g.cell());
+        if (r > 0) {
+            // The cube's far faces; the ray leaves through the nearest.
+            double far[3];
+            for (int a = 0; a < 3; ++a) far[a] = g.exit_time(a, g.c[a] + g.step[a] * r);
+            const int out =
+                far[0] <= far[1] ? (far[0] <= far[2] ? 0 : 2) : (far[1] <= far[2] ? 1 : 2);
+            ++leaps;
+            if (far[out] >= t1) return;
+            const double t_exit = std::max(t, far[out]);
+            // On the other axes: the cell whose planes bracket t_exit, between here and the
+            // cube's face (an estimate from the position, corrected by the planes' times).
+            for (int a = 0; a < 3; ++a) {
+                if (a == out || g.step[a] == 0) continue;
+                const int first = g.c[a], last = g.c[a] + g.step[a] * r;
+                int k = int(std::floor((o[a] + t_exit * d[a]) / size));
+                k = g.step[a] > 0 ? std::clamp(k, first, last) : std::clamp(k, last, first);
+                while (k != last && g.exit_time(a, k) < t_exit) k += g.step[a];
+                while (k != first && g.exit_time(a, k - g.step[a]) >= t_exit) k -= g.step[a];
+                g.c[a] = k;
+            }
+            g.c[out] += g.step[out] * (r + 1);
+            if (g.c[out] < l[out] || g.c[out] > h[out]) return;
+            for (int a = 0; a < 3; ++a) g.t_next[a] = g.exit_time(a, g.c[a]);
+            t = t_exit;
+            continue;
+        }
+        const int axis = g.axis();
+        const double t_exit = std::max(t, std::min(g.t_next[axis], t1));
+        if (!visit(g.cell(), t, t_exit)) return;
+        if (g.t_next[axis] >= t1) return;
+        t = t_exit;
+        g.c[axis] += g.step[axis];
+        if (g.c[axis] < l[axis] || g.c[axis] > h[axis]) return;
+        g.t_next[axis] = g.exit_time(axis, g.c[axis]);
+    }
+}
+
 template <class Visit>
 void walk_grid(const vec3& o, const vec3& d, double t0, double t1, int size, const ivec3& lo,
                const ivec3& hi, Visit&& visit) {
-    const vec3 p = o + t0 * d;
-    ivec3 c, step;
-    vec3 t_next, t_delta;
-    for (int a = 0; a < 3; ++a) {
-        c[a] = int(std::floor(p[a] / size));
-        if (d[a] < 0.0 && c[a] * size == p[a]) --c[a];  // on a face, moving toward lower cells
-        c[a] = std::clamp(c[a], lo[a], hi[a]);
-        if (d[a] > 0.0) {
-            step[a] = 1;
-            t_next[a] = t0 + ((c[a] + 1) * double(size) - p[a]) / d[a];
-            t_delta[a] = size / d[a];
-        } else if (d[a] < 0.0) {
-            step[a] = -1;
-            t_next[a] = t0 + (c[a] * double(size) - p[a]) / d[a];
-            t_delta[a] = -size / d[a];
-        } else {
-            step[a] = 0;
-            t_next[a] = inf;
-            t_delta[a] = inf;
-        }
-    }
-    double t = t0;
-    for (;;) {
-        const int axis =
-            t_next.x <= t_next.y ? (t_next.x <= t_next.z ? 0 : 2) : (t_next.y <= t_next.z ? 1 : 2);
-        const double t_exit = std::max(t, std::min(t_next[axis], t1));
-        if (!visit(c, t, t_exit)) return;
-        if (t_next[axis] >= t1) return;
-        t = t_exit;
-        c[axis] += step[axis];
-        if (c[axis] < lo[axis] || c[axis] > hi[axis]) return;
-        t_next[axis] += t_delta[axis];
-    }
+    std::uint64_t leaps = 0;
+    walk_leaping(
+        o, d, t0, t1, size, lo, hi, [](const ivec3&) { return 0; }, visit, leaps);
 }
 
 struct IndexRay {
@@ -72,7 +133,8 @@ bool to_index_ray(const Volume& volume, const mat3& w2i, const Ray& ray, double 
 }
 
 template <class T>
-int exact_walk(const Volume& volume, const Macrocells& blocks, double iso, const IndexRay& r,
+int exact_walk(const Volume& volume, const Macrocells& blocks, const SkipMap* skip,
+               const WalkOptions& options, double iso, const IndexRay& r,
                std::span<SurfaceHit> hits, CrossingCounters& counters) {
     const VoxelView<T> view(volume);
     const ivec3 cells = volume.dims() - 1;
@@ -80,36 +142,62 @@ int exact_walk(const Volume& volume, const Macrocells& blocks, double iso, const
     bool positive = view.value(r.o + r.t0 * r.d) - iso >= 0.0;
     int count = 0;
     const int capacity = int(hits.size());
-    walk_grid(r.o, r.d, r.t0, r.t1, B, ivec3(0), blocks.blocks() - 1,
-              [&](const ivec3& b, double ta, double tb) {
-                  ++counters.blocks;
-                  if (!blocks.spans(b, iso)) {
-                      ++counters.blocks_skipped;
-                      positive = blocks.lo(b) > iso;
-                      return true;
-                  }
-                  const ivec3 lo = b * B, hi = glm::min(lo + B, cells) - 1;
-                  walk_grid(r.o, r.d, ta, tb, 1, lo, hi, [&](const ivec3& c, double ca, double cb) {
-                      ++counters.cells;
-                      CellSegment seg;
-                      view.cell(c, seg.v);
-                      for (double& v : seg.v) v -= iso;
-                      seg.entry = r.o + ca * r.d - vec3(c);
-                      seg.dir = r.d;
-                      seg.s_max = cb - ca;
-                      double roots[3];
-                      bool rising[3];
-                      const int n = cell_roots(seg, positive, roots, rising);
-                      for (int i = 0; i < n && count < capacity; ++i) {
-                          SurfaceHit& h = hits[count++];
-                          h.t_world = ca + roots[i];
-                          h.p_index = r.o + h.t_world * r.d;
-                          h.rising = rising[i];
-                      }
-                      return count < capacity;
-                  });
-                  return count < capacity;
-              });
+    // One cell: its mask first (when it has one), then the roots of its corners.
+    const SkipMap::CellMask* mask = nullptr;
+    ivec3 mask_origin(0);
+    auto cell = [&](const ivec3& c, double ca, double cb) {
+        if (mask && !mask->mixed(c - mask_origin)) {
+            ++counters.cells_skipped;
+            positive = mask->positive(c - mask_origin);
+            return true;
+        }
+        ++counters.cells;
+        CellSegment seg;
+        view.cell(c, seg.v);
+        for (double& v : seg.v) v -= iso;
+        seg.entry = r.o + ca * r.d - vec3(c);
+        seg.dir = r.d;
+        seg.s_max = cb - ca;
+        double roots[3];
+        bool rising[3];
+        const int n = cell_roots(seg, positive, roots, rising);
+        for (int i = 0; i < n && count < capacity; ++i) {
+            SurfaceHit& h = hits[count++];
+            h.t_world = ca + roots[i];
+            h.p_index = r.o + h.t_world * r.d;
+            h.rising = rising[i];
+        }
+        return count < capacity;
+    };
+    if (!options.macrocells) {
+        walk_grid(r.o, r.d, r.t0, r.t1, 1, ivec3(0), cells - 1, cell);
+        return count;
+    }
+    auto block = [&](const ivec3& b, double ta, double tb) {
+        ++counters.blocks;
+        if (!blocks.spans(b, iso)) {
+            ++counters.blocks_skipped;
+            positive = blocks.lo(b) > iso;
+            return true;
+        }
+        const ivec3 lo = b * B, hi = glm::min(lo + B, cells) - 1;
+        mask = skip && options.cell_masks ? skip->cell_mask(b) : nullptr;
+        mask_origin = lo;
+        walk_grid(r.o, r.d, ta, tb, 1, lo, hi, cell);
+        return count < capacity;
+    };
+    if (skip && options.leaps) {
+        // Every macrocell of a leapt cube lies on the side of the one the ray is in (empty
+        // neighbours share samples), so the carried sign is already right.
+        auto leap = [&](const ivec3& b) { return skip->distance(b) - 1; };
+        std::uint64_t leaps = 0;
+        walk_leaping(r.o, r.d, r.t0, r.t1, B, ivec3(0), blocks.blocks() - 1, leap, block, leaps);
+        counters.blocks += leaps;
+        counters.blocks_skipped += leaps;
+        counters.leaps += leaps;
+    } else {
+        walk_grid(r.o, r.d, r.t0, r.t1, B, ivec3(0), blocks.blocks() - 1, block);
+    }
     return count;
 }
 
@@ -162,11 +250,16 @@ int march_walk(const Volume& volume, const Macrocells& blocks, double iso, const
 
 }  // namespace
 
-IsoTracer::IsoTracer(const Volume& volume, const Macrocells& blocks, double isovalue)
+IsoTracer::IsoTracer(const Volume& volume, const Macrocells& blocks, double isovalue,
+                     const WalkOptions& options)
     : volume_(volume),
       blocks_(blocks),
       iso_(isovalue),
-      world_to_index_(glm::inverse(volume.grid().index_to_world_linear())) {}
+      options_(options),
+      world_to_index_(glm::inverse(volume.grid().index_to_world_linear())) {
+    if (options.macrocells && (options.leaps || options.cell_masks))
+        skip_ = std::make_shared<const SkipMap>(volume, blocks, isovalue);
+}
 
 int IsoTracer::find_crossings(const Ray& ray, double t_min, double t_max,
                               std::span<SurfaceHit> hits, CrossingCounters& counters) const {
@@ -174,7 +267,7 @@ int IsoTracer::find_crossings(const Ray& ray, double t_min, double t_max,
     if (hits.empty() || !to_index_ray(volume_, world_to_index_, ray, t_min, t_max, r)) return 0;
     return dispatch_sample_type(volume_.type(), [&](auto tag) {
         using T = std::remove_const_t<std::remove_pointer_t<decltype(tag)>>;
-        return exact_walk<T>(volume_, blocks_, iso_, r, hits, counters);
+        return exact_walk<T>(volume_, blocks_, skip_.get(), options_, iso_, r, hits, counters);
     });
 }
 

@@ -1,7 +1,9 @@
 // Crossings of one isovalue of one volume along a world-space ray: a 3D DDA (Amanatides & Woo)
-// over macrocells that skips blocks whose range excludes the isovalue, then over the cells of
-// each remaining block, with the exact trilinear roots of each cell. A fixed-step marcher with
-// bisection is the baseline it is measured against.
+// over macrocells that skips blocks whose range excludes the isovalue — leaving a whole cube of
+// them in one step where the skip map says none near spans it — then over the cells of each
+// spanning block, reading the corners only of cells whose mask says they straddle the isovalue,
+// with the exact trilinear roots of each. A fixed-step marcher with bisection is the baseline it
+// is measured against. Every way of skipping gives the crossings of the walk over every cell.
 #pragma once
 
 #include "core/math.h"
@@ -9,6 +11,7 @@
 #include "volume/volume.h"
 
 #include <cstdint>
+#include <memory>
 #include <span>
 
 namespace isoink {
@@ -26,15 +29,28 @@ struct CrossingCounters {
     std::uint64_t blocks = 0;          // macrocells entered
     std::uint64_t blocks_skipped = 0;  // macrocells skipped by their range
     std::uint64_t samples = 0;         // marcher: field samples taken
+    std::uint64_t cells_skipped = 0;   // cells passed by their mask, corners unread
+    std::uint64_t leaps = 0;           // steps over a whole cube of empty macrocells
+};
+
+// How the exact walk skips empty space (each can be turned off, to measure it or to check that
+// the answers do not change).
+struct WalkOptions {
+    bool macrocells = true;  // false: every cell of the lattice, the reference walk
+    bool leaps = true;       // leave a cube of empty macrocells in one step (SkipMap distance)
+    bool cell_masks = true;  // in a spanning macrocell, read only cells with mixed corners
 };
 
 enum class IntersectMethod { exact, march };
+
+class SkipMap;
 
 class IsoTracer {
 public:
     // Both must outlive the tracer. Volumes with fewer than 2 samples on an axis have no cells
     // and so no crossings.
-    IsoTracer(const Volume& volume, const Macrocells& blocks, double isovalue);
+    IsoTracer(const Volume& volume, const Macrocells& blocks, double isovalue,
+              const WalkOptions& options = {});
 
     // Writes the crossings with t in [t_min, t_max], nearest first; returns how many (at most
     // hits.size(): the walk stops when the span is full).
@@ -53,6 +69,8 @@ private:
     const Volume& volume_;
     const Macrocells& blocks_;
     double iso_;
+    WalkOptions options_;
+    std::shared_ptr<const SkipMap> skip_;  // when leaps or cell masks are on
     mat3 world_to_index_;
 };
 

@@ -96,6 +96,20 @@ int cell_roots(const CellSegment& seg, bool& positive, double roots[3], bool ris
     }
     double c[4];
     cell_cubic(seg, c);
+    // The cubic's Bernstein coefficients on [0, s_max] bound it: when all four lie clearly on
+    // the carried side, the convex-combination signs at the breaks below would all agree with it
+    // too, so the answer (no root, the sign unchanged) is known without them. The margin, far
+    // above the rounding of either form, keeps that exact.
+    {
+        const double h = seg.s_max, a1 = c[1] * h, a2 = c[2] * h * h, a3 = c[3] * h * h * h;
+        const double b1 = c[0] + a1 / 3.0, b2 = c[0] + (2.0 * a1 + a2) / 3.0;
+        const double b3 = c[0] + a1 + a2 + a3;
+        double scale = 0.0;
+        for (int n = 0; n < 8; ++n) scale = std::max(scale, std::abs(seg.v[n]));
+        const double m = 1e-9 * scale;
+        const double lo = std::min({c[0], b1, b2, b3}), hi = std::max({c[0], b1, b2, b3});
+        if (positive ? lo > m : hi < -m) return 0;
+    }
     double breaks[4];
     int nb = derivative_roots(c, seg.s_max, breaks);
     breaks[nb++] = seg.s_max;

@@ -1,0 +1,63 @@
+// What a ray walk needs to cross the empty space of one isovalue quickly, built from the
+// macrocells when a tracer is made: each macrocell's chessboard distance (in macrocells) to the
+// nearest one that spans the isovalue, so a ray leaves a whole cube of empty macrocells in one
+// step; and, inside each spanning macrocell, one bit per cell telling whether its 8 corners lie
+// on both sides of the isovalue (only those cells can hold a crossing) and, for the others,
+// which side they lie on (the sign a walk carries across them).
+#pragma once
+
+#include "volume/macrocells.h"
+#include "volume/volume.h"
+
+#include <cstdint>
+#include <vector>
+
+namespace isoink {
+
+class SkipMap {
+public:
+    static constexpr int B = Macrocells::block_cells;
+    static_assert(B == 8, "a cell mask is 8 words of 64 bits");
+
+    SkipMap() = default;
+    // Corner signs are those of double(sample) − isovalue ≥ 0, exactly as the cell roots test
+    // them, so the walk's answers do not change when it reads the map instead of the corners.
+    SkipMap(const Volume& volume, const Macrocells& blocks, double isovalue);
+
+    // 0 for a macrocell spanning the isovalue; else the chessboard distance to the nearest one
+    // (capped at 255; 255 too when none spans).
+    int distance(const ivec3& b) const { return distance_[index(b)]; }
+    // The cells of a spanning macrocell: for the cell at local coordinates l ∈ [0, 8)³, whether
+    // its corners lie on both sides of the isovalue; else whether all are at or above it.
+    struct CellMask {
+        std::uint64_t mixed_bits[B], positive_bits[B];  // word: local z; bit: x + 8 y
+        bool mixed(const ivec3& l) const { return (mixed_bits[l.z] >> (l.x + B * l.y)) & 1u; }
+        bool positive(const ivec3& l) const { return (positive_bits[l.z] >> (l.x + B * l.y)) & 1u; }
+    };
+    // The mask of macrocell b, or null when b does not span the isovalue.
+    const CellMask* cell_mask(const ivec3& b) const {
+        const std::int32_t m = mask_of_[index(b)];
+        return m < 0 ? nullptr : &masks_[std::size_t(m)];
+    }
+    std::size_t spanning_blocks() const { return masks_.size(); }
+    std::size_t bytes() const {
+        return distance_.size() + mask_of_.size() * sizeof(std::int32_t) +
+               masks_.size() * sizeof(CellMask);
+    }
+
+private:
+    std::size_t index(const ivec3& b) const {
+        return std::size_t(b.x) +
+               std::size_t(blocks_.x) * (std::size_t(b.y) + std::size_t(blocks_.y) * b.z);
+    }
+    ivec3 blocks_{0};
+    std::vector<std::uint8_t> distance_;
+    std::vector<std::int32_t> mask_of_;  // per macrocell: its mask, or −1
+    std::vector<CellMask> masks_;
+};
+
+// The chessboard distance of every cell of a grid (x fastest) to the nearest `true` one (0 on
+// them), capped at 255: two raster passes over the 26 neighbours, exact for this metric.
+std::vector<std::uint8_t> chessboard_distance(const std::vector<bool>& on, const ivec3& dims);
+
+}  // namespace isoink
