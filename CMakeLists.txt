@@ -35,6 +35,7 @@ find_package(embree 3 REQUIRED)
 find_package(DCMTK REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
+pkg_check_modules(DEFLATE REQUIRED IMPORTED_TARGET libdeflate)
 
 # Debian's OpenImageIO config names /usr/include/opencv4 even when OpenCV is absent.
 get_target_property(_oiio_inc OpenImageIO::OpenImageIO INTERFACE_INCLUDE_DIRECTORIES)
@@ -115,7 +116,7 @@ add_library(isoink_core STATIC
 )
 target_include_directories(isoink_core PUBLIC src ${TEEM_INCLUDE_DIR} ${NIFTI_INCLUDE_DIR})
 target_link_libraries(isoink_core PUBLIC glm::glm TBB::tbb OpenImageIO::OpenImageIO Imath::Imath
-    nlohmann_json::nlohmann_json embree DCMTK::dcmdata DCMTK::oflog DCMTK::ofstd PkgConfig::CAIRO ${TEEM_LIBRARY} ${NIFTIIO_LIBRARY} ${ZNZ_LIBRARY} ZLIB::ZLIB)
+    nlohmann_json::nlohmann_json embree DCMTK::dcmdata DCMTK::oflog DCMTK::ofstd PkgConfig::CAIRO PkgConfig::DEFLATE ${TEEM_LIBRARY} ${NIFTIIO_LIBRARY} ${ZNZ_LIBRARY} ZLIB::ZLIB)
 target_compile_options(isoink_core PRIVATE -Wall -Wextra)
 
 add_library(isoink_app STATIC

@@ -23,3 +23,7 @@ target_link_libraries(isoink_bench_lines PRIVATE isoink_core)
 # Structure-set rasterisation: 20 pelvis ROIs at 1 mm, 1 thread against all, exactness in the band.
 add_executable(isoink_bench_structures bench_structures.cpp)
 target_link_libraries(isoink_bench_structures PRIVATE isoink_core)
+
+# Loading stage by stage (read, macrocells, statistics) per file; bench/load_vs_numpy.py runs it.
+add_executable(isoink_bench_load bench_load.cpp)
+target_link_libraries(isoink_bench_load PRIVATE isoink_core)

@@ -4,7 +4,7 @@ set -euo pipefail
 packages=(
     cmake g++ make pkg-config
     libembree-dev libopenimageio-dev openimageio-tools libopenexr-dev libimath-dev libglm-dev
-    libteem-dev teem-apps libniftiio-dev libnifti2-dev libznz-dev zlib1g-dev libtbb-dev
+    libteem-dev teem-apps libniftiio-dev libnifti2-dev libznz-dev zlib1g-dev libdeflate-dev libtbb-dev
     nlohmann-json3-dev libcli11-dev clang-format libgtest-dev libgmock-dev libbenchmark-dev fonts-dejavu-core libdcmtk-dev libcairo2-dev
 )
 # `setup.sh --bench` adds what the side-by-side benchmarks need (VTK under a virtual display).

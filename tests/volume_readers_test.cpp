@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 #include <nifti1_io.h>
+#include <zlib.h>
 
 #include <cmath>
 #include <cstring>
@@ -143,6 +144,61 @@ TEST(NrrdReader, TruncatedGzipDataIsAnError) {
     const auto size = std::filesystem::file_size(dir + "/v.nrrd");
     std::filesystem::resize_file(dir + "/v.nrrd", size - 40);
     EXPECT_THROW(read_nrrd(dir + "/v.nrrd"), InputError);
+}
+
+// Gzip as other tools write it: several members one after another (pigz, `cat a.gz b.gz`), and
+// a stream holding more than the header's samples (its first bytes are the samples, as Teem and
+// ITK read it); a cut stream names the file and what was expected.
+TEST(NrrdReader, GzipMembersExtraDataAndCutStreams) {
+    const std::string dir = test::scratch_dir("gzmembers");
+    const Volume v = test_volume(SampleType::int16);
+    const auto* bytes = static_cast<const unsigned char*>(v.data());
+    const std::size_t half = v.byte_count() / 2;
+    auto gz = [&](const std::string& name,
+                  std::initializer_list<std::pair<std::size_t, std::size_t>> parts) {
+        for (const auto& [from, to] : parts) {
+            gzFile f = gzopen((dir + "/" + name).c_str(), "ab");
+            ASSERT_NE(f, nullptr);
+            ASSERT_EQ(gzwrite(f, bytes + from, unsigned(to - from)), int(to - from));
+            gzclose(f);
+        }
+    };
+    auto header = [&](const std::string& name, const std::string& data) {
+        test::write_text(dir + "/" + name,
+                         "NRRD0004\ntype: short\ndimension: 3\nsizes: 5 4 3\nendian: little\n"
+                         "encoding: gzip\ndata file: " +
+                             data + "\n");
+    };
+    gz("two.gz", {{0, half}, {half, v.byte_count()}});
+    header("two.nhdr", "two.gz");
+    gz("more.gz", {{0, v.byte_count()}, {0, v.byte_count()}});  // twice the samples
+    header("more.nhdr", "more.gz");
+    {
+        std::vector<unsigned char> twice(bytes, bytes + v.byte_count());
+        twice.insert(twice.end(), bytes, bytes + v.byte_count());
+        gzFile f = gzopen((dir + "/big.gz").c_str(), "wb");  // one member, twice the samples
+        ASSERT_EQ(gzwrite(f, twice.data(), unsigned(twice.size())), int(twice.size()));
+        gzclose(f);
+        header("big.nhdr", "big.gz");
+    }
+    for (const char* name : {"two.nhdr", "more.nhdr", "big.nhdr"}) {
+        const Volume r = read_nrrd(dir + "/" + name);
+        ASSERT_EQ(r.byte_count(), v.byte_count()) << name;
+        EXPECT_EQ(std::memcmp(r.data(), v.data(), v.byte_count()), 0) << name;
+    }
+    // The two members with the second one cut: not enough samples.
+    const auto size = std::filesystem::file_size(dir + "/two.gz");
+    std::filesystem::resize_file(dir + "/two.gz", size - 30);
+    try {
+        read_nrrd(dir + "/two.nhdr");
+        FAIL() << "expected an error";
+    } catch (const InputError& e) {
+        const std::string m = e.what();
+        EXPECT_NE(m.find("two.nhdr"), std::string::npos) << m;
+        EXPECT_NE(m.find("truncated or corrupt"), std::string::npos) << m;
+        EXPECT_NE(m.find(std::to_string(v.byte_count()) + " bytes of samples"), std::string::npos)
+            << m;
+    }
 }
 
 TEST(NrrdReader, HugeClaimsAreRefusedBeforeAllocating) {

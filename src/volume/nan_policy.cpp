@@ -2,20 +2,36 @@
 #include "core/error.h"
 #include "volume/load_volume.h"
 
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
 #include <cmath>
+#include <vector>
 
 namespace isoink {
 namespace {
 
+// In fixed chunks, in parallel: the count and the first bad sample do not depend on the
+// thread count.
 template <class T>
 std::uint64_t scan(Volume& volume, const NanPolicy& policy) {
     T* s = volume.samples<T>();
     const std::uint64_t n = volume.grid().voxel_count();
+    constexpr std::uint64_t chunk = 1 << 16;
+    const std::uint64_t chunks = (n + chunk - 1) / chunk;
+    std::vector<std::uint64_t> count(chunks, 0), first_in(chunks, 0);
+    tbb::parallel_for(std::uint64_t(0), chunks, [&](std::uint64_t c) {
+        const std::uint64_t end = std::min(n, (c + 1) * chunk);
+        for (std::uint64_t i = c * chunk; i < end; ++i) {
+            if (std::isfinite(s[i])) continue;
+            if (count[c]++ == 0) first_in[c] = i;
+            if (policy.replace) s[i] = T(policy.replacement);
+        }
+    });
     std::uint64_t bad = 0, first = 0;
-    for (std::uint64_t i = 0; i < n; ++i) {
-        if (std::isfinite(s[i])) continue;
-        if (bad++ == 0) first = i;
-        if (policy.replace) s[i] = T(policy.replacement);
+    for (std::uint64_t c = 0; c < chunks; ++c) {
+        if (count[c] && bad == 0) first = first_in[c];
+        bad += count[c];
     }
     if (bad && !policy.replace) {
         const ivec3 d = volume.dims();

@@ -1,9 +1,12 @@
 // NRRD through Teem's nrrd: a header-only pass checks the claimed size against the file and the
-// memory limit before any sample is allocated; then the full load, whose buffer the Volume keeps.
+// memory limit before any sample is allocated. Raw and gzip samples in one data file are then
+// read straight into the volume (raw_samples.h); anything else is Teem's full load, whose buffer
+// the Volume keeps.
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/memory.h"
 #include "volume/load_volume.h"
+#include "volume/raw_samples.h"
 
 #include <teem/nrrd.h>
 #include <zlib.h>
@@ -238,9 +241,32 @@ Volume read_nrrd(const std::string& path) {
             throw InputError(path + ": sample type '" +
                              std::string(airEnumStr(nrrdType, header->type)) +
                              "' is not supported; expected (u)int8/16/32, float or double");
-        nrrd_grid(header.get(), path);
+        const Grid grid = nrrd_grid(header.get(), path);
         const std::uint64_t needed =
             std::uint64_t(nrrdElementNumber(header.get())) * sample_size(type);
+        // Raw or gzip samples in one data file, with no skips: read straight into the volume
+        // (one read, or one libdeflate inflate); Teem reads everything else.
+        const NrrdEncoding* enc = nio->encoding;
+        const bool one_file = nio->dataFile && !(nio->dataFNArr && nio->dataFNArr->len > 1);
+        if (one_file && nio->byteSkip == 0 && nio->lineSkip == 0 &&
+            (enc == nrrdEncodingRaw || enc == nrrdEncodingGzip)) {
+            const long pos = std::ftell(nio->dataFile);
+            if (pos >= 0) {
+                check_allocation(needed, path);
+                Volume volume(grid, type, path);
+                volume.source = path;
+                const bool big = sample_size(type) > 1 && nio->endian == airEndianBig;
+                const bool little = sample_size(type) == 1 || nio->endian == airEndianLittle;
+                if (big || little) {
+                    if (enc == nrrdEncodingRaw)
+                        read_raw_samples(nio->dataFile, std::uint64_t(pos), path, big, volume);
+                    else
+                        read_compressed_samples(nio->dataFile, std::uint64_t(pos), 0, path, big,
+                                                volume);
+                    return volume;
+                }
+            }
+        }
         check_claimed_size(header.get(), nio.get(), path, needed);
     }
     std::unique_ptr<Nrrd, NrrdDeleter> nrrd(nrrdNew());

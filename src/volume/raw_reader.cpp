@@ -4,6 +4,9 @@
 #include "volume/load_volume.h"
 #include "volume/raw_samples.h"
 
+#include <libdeflate.h>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
 #include <zlib.h>
 
 #include <algorithm>
@@ -19,60 +22,39 @@ struct FileCloser {
     void operator()(std::FILE* f) const { std::fclose(f); }
 };
 
+// In parallel: a 256³ float volume is 16 M swaps.
 void swap_bytes(Volume& volume) {
     const std::size_t size = sample_size(volume.type());
     if (size == 1) return;
     unsigned char* p = static_cast<unsigned char*>(volume.data());
     const std::uint64_t n = volume.grid().voxel_count();
-    for (std::uint64_t i = 0; i < n; ++i, p += size) std::reverse(p, p + size);
+    tbb::parallel_for(tbb::blocked_range<std::uint64_t>(0, n, 1 << 16), [&](const auto& r) {
+        for (std::uint64_t i = r.begin(); i != r.end(); ++i)
+            std::reverse(p + i * size, p + (i + 1) * size);
+    });
 }
 
 bool host_is_big_endian() { return std::endian::native == std::endian::big; }
 
-}  // namespace
-
-void read_raw_samples(const std::string& path, std::uint64_t offset, bool big_endian,
-                      Volume& volume) {
-    const std::uint64_t needed = volume.byte_count();
-    const std::uint64_t have = file_size_or_throw(path);
-    if (have < offset || have - offset < needed)
-        throw InputError(path + ": expected " + std::to_string(needed) + " bytes of " +
-                         sample_type_name(volume.type()) + " samples after byte " +
-                         std::to_string(offset) + " but the file holds " +
-                         std::to_string(have > offset ? have - offset : 0) + " (truncated?)");
-    std::unique_ptr<std::FILE, FileCloser> f(std::fopen(path.c_str(), "rb"));
-    if (!f) throw InputError(path + ": cannot open for reading");
-    if (std::fseek(f.get(), long(offset), SEEK_SET) != 0 ||
-        std::fread(volume.data(), 1, needed, f.get()) != needed)
-        throw InputError(path + ": read failed after byte " + std::to_string(offset));
-    if (big_endian != host_is_big_endian()) swap_bytes(volume);
+std::uint64_t bytes_after(std::FILE* f, std::uint64_t offset, const std::string& path) {
+    if (std::fseek(f, 0, SEEK_END) != 0) throw InputError(path + ": cannot seek in the file");
+    const long end = std::ftell(f);
+    if (end < 0) throw InputError(path + ": cannot tell the file's size");
+    if (std::uint64_t(end) < offset)
+        throw InputError(path + ": data offset lies past the end of the file");
+    return std::uint64_t(end) - offset;
 }
 
-void read_compressed_samples(const std::string& path, std::uint64_t offset,
-                             std::uint64_t compressed_bytes, bool big_endian, Volume& volume) {
-    const std::uint64_t have = file_size_or_throw(path);
-    if (have < offset) throw InputError(path + ": data offset lies past the end of the file");
-    const std::uint64_t avail = have - offset;
-    if (compressed_bytes == 0 || compressed_bytes > avail) compressed_bytes = avail;
-    const std::uint64_t needed = volume.byte_count();
-    if (needed > compressed_bytes * 1100 + (std::uint64_t(1) << 20))
-        throw InputError(path + ": expected " + std::to_string(needed) +
-                         " bytes of samples, more than " + std::to_string(compressed_bytes) +
-                         " compressed bytes can hold");
-    std::vector<unsigned char> in(compressed_bytes);
-    std::unique_ptr<std::FILE, FileCloser> f(std::fopen(path.c_str(), "rb"));
-    if (!f || std::fseek(f.get(), long(offset), SEEK_SET) != 0 ||
-        std::fread(in.data(), 1, in.size(), f.get()) != in.size())
-        throw InputError(path + ": cannot read the compressed samples");
+// zlib's streaming inflate, for a stream that holds more than `out` (its first out.size()
+// bytes are the samples, as Teem and ITK read such files) or that libdeflate refused.
+std::uint64_t inflate_streaming(const unsigned char* in, std::uint64_t in_size, unsigned char* out,
+                                std::uint64_t needed) {
     z_stream zs{};
-    if (inflateInit2(&zs, 15 + 32) != Z_OK)  // +32: accept zlib and gzip wrappers
-        throw InputError(path + ": zlib failed to start");
-    unsigned char* out = static_cast<unsigned char*>(volume.data());
-    std::uint64_t produced = 0;
+    if (inflateInit2(&zs, 15 + 32) != Z_OK) return 0;  // +32: accept zlib and gzip wrappers
+    std::uint64_t produced = 0, in_left = in_size;
     int rc = Z_OK;
-    zs.next_in = in.data();
-    std::uint64_t in_left = in.size();
-    while (produced < needed && rc != Z_STREAM_END) {
+    zs.next_in = const_cast<unsigned char*>(in);
+    while (produced < needed) {
         const uInt in_chunk = uInt(std::min<std::uint64_t>(in_left, 1u << 30));
         const uInt out_chunk = uInt(std::min<std::uint64_t>(needed - produced, 1u << 30));
         zs.avail_in = in_chunk;
@@ -81,14 +63,94 @@ void read_compressed_samples(const std::string& path, std::uint64_t offset,
         rc = inflate(&zs, Z_NO_FLUSH);
         produced += out_chunk - zs.avail_out;
         in_left -= in_chunk - zs.avail_in;
-        if (rc != Z_OK && rc != Z_STREAM_END) break;
-        if (rc == Z_OK && zs.avail_out == out_chunk && in_left == 0) break;  // no progress
+        if (rc == Z_STREAM_END) {
+            // Another gzip member may follow.
+            if (produced < needed && (in_left == 0 || inflateReset(&zs) != Z_OK)) break;
+        } else if (rc != Z_OK || (zs.avail_out == out_chunk && in_left == 0)) {
+            break;  // an error, or no progress
+        }
     }
     inflateEnd(&zs);
-    if (produced < needed)
-        throw InputError(path + ": compressed samples end after " + std::to_string(produced) +
-                         " of " + std::to_string(needed) + " bytes (truncated or corrupt)");
+    return produced;
+}
+
+}  // namespace
+
+void read_raw_samples(std::FILE* f, std::uint64_t offset, const std::string& path, bool big_endian,
+                      Volume& volume) {
+    const std::uint64_t needed = volume.byte_count();
+    const std::uint64_t have = bytes_after(f, offset, path);
+    if (have < needed)
+        throw InputError(path + ": expected " + std::to_string(needed) + " bytes of " +
+                         sample_type_name(volume.type()) + " samples after byte " +
+                         std::to_string(offset) + " but the file holds " + std::to_string(have) +
+                         " (truncated?)");
+    // One read straight into the volume (stdio passes a read this large to the kernel whole).
+    if (std::fseek(f, long(offset), SEEK_SET) != 0 ||
+        std::fread(volume.data(), 1, needed, f) != needed)
+        throw InputError(path + ": read failed after byte " + std::to_string(offset));
     if (big_endian != host_is_big_endian()) swap_bytes(volume);
+}
+
+void read_raw_samples(const std::string& path, std::uint64_t offset, bool big_endian,
+                      Volume& volume) {
+    file_size_or_throw(path);  // "no such file" before "cannot open"
+    std::unique_ptr<std::FILE, FileCloser> f(std::fopen(path.c_str(), "rb"));
+    if (!f) throw InputError(path + ": cannot open for reading");
+    read_raw_samples(f.get(), offset, path, big_endian, volume);
+}
+
+void read_compressed_samples(std::FILE* f, std::uint64_t offset, std::uint64_t compressed_bytes,
+                             const std::string& path, bool big_endian, Volume& volume) {
+    const std::uint64_t avail = bytes_after(f, offset, path);
+    if (compressed_bytes == 0 || compressed_bytes > avail) compressed_bytes = avail;
+    const std::uint64_t needed = volume.byte_count();
+    if (needed > compressed_bytes * 1100 + (std::uint64_t(1) << 20))
+        throw InputError(path + ": expected " + std::to_string(needed) +
+                         " bytes of samples, more than " + std::to_string(compressed_bytes) +
+                         " compressed bytes can hold");
+    check_allocation(compressed_bytes, path + " (compressed samples)");
+    std::vector<unsigned char> in(compressed_bytes);
+    if (std::fseek(f, long(offset), SEEK_SET) != 0 ||
+        std::fread(in.data(), 1, in.size(), f) != in.size())
+        throw InputError(path + ": cannot read the compressed samples");
+    // libdeflate inflates each gzip member (or the one zlib stream) into the volume in one call.
+    unsigned char* out = static_cast<unsigned char*>(volume.data());
+    const bool gzip = in.size() >= 2 && in[0] == 0x1f && in[1] == 0x8b;
+    std::unique_ptr<libdeflate_decompressor, void (*)(libdeflate_decompressor*)> d(
+        libdeflate_alloc_decompressor(), libdeflate_free_decompressor);
+    if (!d) throw InputError(path + ": could not allocate a decompressor");
+    std::uint64_t produced = 0, used = 0;
+    libdeflate_result rc = LIBDEFLATE_SUCCESS;
+    while (produced < needed && used < in.size() && rc == LIBDEFLATE_SUCCESS) {
+        std::size_t in_n = 0, out_n = 0;
+        rc = gzip ? libdeflate_gzip_decompress_ex(d.get(), in.data() + used, in.size() - used,
+                                                  out + produced, needed - produced, &in_n, &out_n)
+                  : libdeflate_zlib_decompress_ex(d.get(), in.data() + used, in.size() - used,
+                                                  out + produced, needed - produced, &in_n, &out_n);
+        if (rc == LIBDEFLATE_SUCCESS) {
+            used += in_n;
+            produced += out_n;
+            if (!gzip) break;  // zlib holds one stream
+        }
+    }
+    if (rc == LIBDEFLATE_INSUFFICIENT_SPACE)
+        produced = inflate_streaming(in.data(), in.size(), out, needed);
+    if (produced < needed)
+        throw InputError(path + ": could not read the samples: the compressed data are " +
+                         (rc == LIBDEFLATE_SUCCESS ? std::string("complete but short")
+                                                   : "truncated or corrupt") +
+                         ": " + std::to_string(needed) + " bytes of samples expected from " +
+                         std::to_string(in.size()) + " compressed bytes");
+    if (big_endian != host_is_big_endian()) swap_bytes(volume);
+}
+
+void read_compressed_samples(const std::string& path, std::uint64_t offset,
+                             std::uint64_t compressed_bytes, bool big_endian, Volume& volume) {
+    file_size_or_throw(path);
+    std::unique_ptr<std::FILE, FileCloser> f(std::fopen(path.c_str(), "rb"));
+    if (!f) throw InputError(path + ": cannot open for reading");
+    read_compressed_samples(f.get(), offset, compressed_bytes, path, big_endian, volume);
 }
 
 Volume read_raw(const std::string& path, const RawLayout& layout) {
