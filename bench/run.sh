@@ -19,35 +19,8 @@ echo
 "$bin/bench/isoink_bench_raycast" 256 1024 "$reps"
 echo
 
-# A still, side by side with VTK: the same two surfaces of the same 256³ volumes into 1024².
-"$bin/isoink" phantom dose -p size=256 --raw -o "$work/dose.nrrd" >/dev/null
-cat > "$work/still.json" <<JSON
-{ "volumes": { "dose": { "file": "dose.nrrd" }, "target": { "file": "dose_target.nrrd" } },
-  "surfaces": [ { "volume": "dose", "isovalue": 30.0, "color": [0.25, 0.45, 0.95], "opacity": 0.3 },
-                { "volume": "target", "isovalue": 0.0, "color": [0.85, 0.12, 0.15] } ],
-  "camera": { "orbit": { "azimuth_deg": 35, "elevation_deg": 25, "distance_mm": 330, "center": [0, 0, 0] } },
-  "image": { "width": 1024, "height": 1024, "samples": 1 } }
-JSON
-isoink_still=() vtk_still=() vtk_steady=()
-for r in $(seq "$reps"); do
-    "$bin/isoink" render "$work/still.json" -o "$work/still.png" --report "$work/r.json" -q
-    isoink_still+=("$(/usr/bin/python3 -c "import json,sys; r=json.load(open(sys.argv[1])); print(sum(s['seconds'] for s in r['stages'] if s['name'] in ('macrocells','raycast')))" "$work/r.json")")
-    xvfb-run -a /usr/bin/python3 "$root/bench/vtk_still.py" "$work/dose.nrrd" "$work/dose_target.nrrd" 1024 3 \
-        2>/dev/null > "$work/vtk.json"
-    vtk_still+=("$(/usr/bin/python3 -c "import json,sys; print(json.load(open(sys.argv[1]))['still_seconds'])" "$work/vtk.json")")
-    vtk_steady+=("$(/usr/bin/python3 -c "import json,sys; print(json.load(open(sys.argv[1]))['render_seconds_median'])" "$work/vtk.json")")
-done
-median() { printf '%s\n' "$@" | sort -g | awk '{a[NR]=$1} END {print a[int((NR+1)/2)]}'; }
-mi=$(median "${isoink_still[@]}"); mv=$(median "${vtk_still[@]}"); ms=$(median "${vtk_steady[@]}")
-echo "## A still against VTK (dose phantom 256³, 1024², 2 surfaces, 2 threads, median of $reps)"
-echo
-echo "| path | seconds |"
-echo "|---|---|"
-echo "| isoink: macrocells + exact raycast, 1 sample | $mi |"
-echo "| VTK $(/usr/bin/python3 -c "import json,sys; j=json.load(open(sys.argv[1])); print(j['vtk_version'], '—', j['triangles'], 'triangles;', ' '.join(j['opengl_renderer']))" "$work/vtk.json"): flying edges + first depth-peeled render | $mv |"
-echo "| VTK: a further render of the same meshes | $ms |"
-echo
-echo "VTK still / isoink still: $(/usr/bin/python3 -c "print(f'{$mv/$mi:.2f}')")×"
+# A still, side by side with VTK (raycast against re-render, end to end against extraction + render).
+bash "$root/bench/still_vs_vtk.sh" "$reps"
 echo
 
 # The stroke pipeline at 256³, stage by stage, and the render cost of strokes.

@@ -4,8 +4,10 @@
 #include "core/error.h"
 
 #include <OpenImageIO/imageio.h>
+#include <tbb/parallel_for.h>
 
 #include <cmath>
+#include <type_traits>
 #include <vector>
 
 namespace isoink {
@@ -30,23 +32,24 @@ void write_display(const Film& film, const std::string& temp, OIIO::TypeDesc typ
     spec.attribute("oiio:UnassociatedAlpha", 1);  // the pixels are already straight alpha
     spec.attribute("Software", "isoink");
     if (!out->open(temp, spec)) throw InputError(out->geterror());
-    if (type == OIIO::TypeDesc::UINT8) {
-        std::vector<unsigned char> px(std::size_t(w) * h * 4);
-        for (int y = 0; y < h; ++y)
+    // Rows in parallel: the sRGB curve is a pow per channel, 3 M of them at 1024².
+    auto convert = [&](auto* px) {
+        using P = std::remove_pointer_t<decltype(px)>;
+        tbb::parallel_for(0, h, [&](int y) {
             for (int x = 0; x < w; ++x) {
                 const fvec4 d = display_pixel(film.rgba(x, y));
                 for (int c = 0; c < 4; ++c)
-                    px[(std::size_t(y) * w + x) * 4 + c] = (unsigned char)std::lround(d[c] * scale);
+                    px[(std::size_t(y) * w + x) * 4 + c] = P(std::lround(d[c] * scale));
             }
+        });
+    };
+    if (type == OIIO::TypeDesc::UINT8) {
+        std::vector<unsigned char> px(std::size_t(w) * h * 4);
+        convert(px.data());
         if (!out->write_image(OIIO::TypeDesc::UINT8, px.data())) throw InputError(out->geterror());
     } else {
         std::vector<std::uint16_t> px(std::size_t(w) * h * 4);
-        for (int y = 0; y < h; ++y)
-            for (int x = 0; x < w; ++x) {
-                const fvec4 d = display_pixel(film.rgba(x, y));
-                for (int c = 0; c < 4; ++c)
-                    px[(std::size_t(y) * w + x) * 4 + c] = std::uint16_t(std::lround(d[c] * scale));
-            }
+        convert(px.data());
         if (!out->write_image(OIIO::TypeDesc::UINT16, px.data())) throw InputError(out->geterror());
     }
     if (!out->close()) throw InputError(out->geterror());
