@@ -27,18 +27,22 @@ Macrocells::Macrocells(const Volume& volume) {
                     const ivec3 b(bx, by, bz);
                     const ivec3 a = b * block_cells;
                     const ivec3 e = glm::min(a + block_cells, d - 1);
-                    double lo = double(s[volume.linear_index(a.x, a.y, a.z)]), hi = lo;
+                    // In the samples' own type, each row's range first (no conversions and
+                    // no dependency between a row's samples, so the loop vectorises).
+                    T lo = s[volume.linear_index(a.x, a.y, a.z)], hi = lo;
                     for (int k = a.z; k <= e.z; ++k)
                         for (int j = a.y; j <= e.y; ++j) {
                             const T* row = s + volume.linear_index(0, j, k);
-                            for (int i = a.x; i <= e.x; ++i) {
-                                const double v = double(row[i]);
-                                lo = std::min(lo, v);
-                                hi = std::max(hi, v);
+                            T rlo = row[a.x], rhi = row[a.x];
+                            for (int i = a.x + 1; i <= e.x; ++i) {
+                                rlo = row[i] < rlo ? row[i] : rlo;
+                                rhi = row[i] > rhi ? row[i] : rhi;
                             }
+                            lo = rlo < lo ? rlo : lo;
+                            hi = rhi > hi ? rhi : hi;
                         }
-                    lo_[index(b)] = lo;
-                    hi_[index(b)] = hi;
+                    lo_[index(b)] = double(lo);
+                    hi_[index(b)] = double(hi);
                 }
         });
         return 0;
