@@ -90,7 +90,9 @@ void walk_leaping(const vec3& o, const vec3& d, double t0, double t1, int size, 
                 g.c[a] = k;
             }
             g.c[out] += g.step[out] * (r + 1);
-            if (g.c[out] < l[out] || g.c[out] > h[out]) return;
+            // Past the grid on any axis (within rounding of where the ray was clipped): done.
+            for (int a = 0; a < 3; ++a)
+                if (g.c[a] < l[a] || g.c[a] > h[a]) return;
             for (int a = 0; a < 3; ++a) g.t_next[a] = g.exit_time(a, g.c[a]);
             t = t_exit;
             continue;
