@@ -149,9 +149,12 @@ add_library(isoink_app STATIC
     src/app/command_compare.cpp
     src/app/command_study.cpp
     src/app/command_figure.cpp
+    src/app/batch_jobs.cpp
+    src/app/command_batch.cpp
 )
 target_link_libraries(isoink_app PUBLIC isoink_core CLI11::CLI11)
 target_compile_options(isoink_app PRIVATE -Wall -Wextra)
+target_compile_definitions(isoink_app PRIVATE ISOINK_VERSION="${PROJECT_VERSION}")
 
 add_executable(isoink src/app/main.cpp)
 target_link_libraries(isoink PRIVATE isoink_app)

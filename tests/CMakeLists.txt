@@ -33,6 +33,7 @@ add_executable(isoink_tests
     app_scene_test.cpp
     app_frame_plan_test.cpp
     app_cli_test.cpp
+    app_batch_test.cpp
     atomic_output_test.cpp
     fuzz_inputs_test.cpp
     real_data_test.cpp

@@ -44,8 +44,8 @@ std::string shared_data_dir() {
     return fs::is_directory(p) ? fs::canonical(p).string() : std::string();
 }
 
-static std::string slurp(const std::string& path) {
-    std::ifstream in(path);
+std::string read_file(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
     std::stringstream ss;
     ss << in.rdbuf();
     return ss.str();
@@ -59,8 +59,8 @@ CommandResult run_isoink(const std::string& args) {
     const int status = std::system(cmd.c_str());
     CommandResult r;
     r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    r.out = slurp(out);
-    r.err = slurp(err);
+    r.out = read_file(out);
+    r.err = read_file(err);
     fs::remove_all(dir);
     return r;
 }

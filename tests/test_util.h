@@ -26,6 +26,8 @@ bool film_is_finite(const Film& film);
 // An anisotropic, rotated, offset lattice: 0.7 × 2.5 × 1.1 mm, turned 25° about (1, 2, 3).
 Grid odd_grid();
 
+// The whole file, bytes as they are ("" when it cannot be read).
+std::string read_file(const std::string& path);
 void write_text(const std::string& path, const std::string& text);
 void write_bytes(const std::string& path, const void* data, std::size_t n);
 

@@ -47,17 +47,8 @@ std::vector<Step> parse_path(const std::string& path, const std::string& assignm
 
 }  // namespace
 
-void apply_override(json& doc, const std::string& assignment) {
-    const auto eq = assignment.find('=');
-    if (eq == std::string::npos || eq == 0)
-        throw UsageError("--set " + assignment + ": expected key.path=value");
-    const std::string path = assignment.substr(0, eq), text = assignment.substr(eq + 1);
-    json value;
-    try {
-        value = json::parse(text);
-    } catch (const json::exception&) {  // not JSON (or a number out of range): the text itself
-        value = text;
-    }
+void set_override(json& doc, const std::string& path, const json& value,
+                  const std::string& assignment) {
     json* node = &doc;
     const auto steps = parse_path(path, assignment);
     for (const Step& s : steps) {
@@ -75,6 +66,20 @@ void apply_override(json& doc, const std::string& assignment) {
         }
     }
     *node = value;
+}
+
+void apply_override(json& doc, const std::string& assignment) {
+    const auto eq = assignment.find('=');
+    if (eq == std::string::npos || eq == 0)
+        throw UsageError("--set " + assignment + ": expected key.path=value");
+    const std::string path = assignment.substr(0, eq), text = assignment.substr(eq + 1);
+    json value;
+    try {
+        value = json::parse(text);
+    } catch (const json::exception&) {  // not JSON (or a number out of range): the text itself
+        value = text;
+    }
+    set_override(doc, path, value, assignment);
 }
 
 }  // namespace isoink

@@ -11,5 +11,8 @@ namespace isoink {
 
 // Throws UsageError for a malformed assignment or an array index out of range.
 void apply_override(json& doc, const std::string& assignment);
+// The same with the value given as JSON (`assignment` names it in messages).
+void set_override(json& doc, const std::string& path, const json& value,
+                  const std::string& assignment);
 
 }  // namespace isoink

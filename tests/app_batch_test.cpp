@@ -1,0 +1,193 @@
+// `isoink batch`: every output the same bits as `isoink render` of its job, the manifest checked
+// before anything renders, shards whose union is the whole batch (from --shard and from a Slurm
+// array's environment), resume by input hash (also after SIGKILL), failures that do not stop
+// the batch, and the summary.
+#include "test_util.h"
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <chrono>
+#include <csignal>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <thread>
+
+namespace isoink {
+namespace {
+namespace fs = std::filesystem;
+
+std::string slurp(const std::string& path) { return test::read_file(path); }
+
+// A small scene (a sphere phantom, 40² pixels) and a manifest of n jobs over its azimuth.
+struct Batch {
+    std::string dir;
+    int jobs = 0;
+    explicit Batch(const std::string& name, int n) : dir(test::scratch_dir(name)), jobs(n) {
+        test::write_text(dir + "/s.json", R"({"volumes": {"s": {"phantom": "sphere", "size": 24}},
+            "surfaces": [{"volume": "s", "isovalue": 0, "opacity": 0.5}],
+            "image": {"width": 40, "height": 40}})");
+        fs::create_directories(dir + "/out");
+        std::string m = "# azimuths\n\n";
+        for (int i = 0; i < n; ++i)
+            m += R"({"scene": "s.json", "set": {"camera.orbit.azimuth_deg": )" +
+                 std::to_string(10 * i) + R"(}, "output": "out/)" + std::to_string(i) + ".png\"}\n";
+        test::write_text(dir + "/m.jsonl", m);
+    }
+    std::string out(int i) const { return dir + "/out/" + std::to_string(i) + ".png"; }
+    nlohmann::json summary(const std::string& name) const {
+        return nlohmann::json::parse(slurp(dir + "/" + name));
+    }
+};
+
+TEST(Batch, EachOutputIsTheBitsOfRenderingItsJob) {
+    const Batch b("batch_bits", 3);
+    const auto r = test::run_isoink("batch " + b.dir + "/m.jsonl --summary " + b.dir + "/s1.json");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    for (int i = 0; i < b.jobs; ++i) {
+        const std::string alone = b.dir + "/alone.png";
+        ASSERT_EQ(test::run_isoink("render " + b.dir + "/s.json --set camera.orbit.azimuth_deg=" +
+                                   std::to_string(10 * i) + " -o " + alone)
+                      .exit_code,
+                  0);
+        EXPECT_EQ(slurp(alone), slurp(b.out(i))) << "job " << i;
+        EXPECT_TRUE(fs::exists(b.out(i) + ".job"));  // its inputs' hash, beside it
+    }
+    const auto s = b.summary("s1.json");
+    EXPECT_EQ(s["done"], 3);
+    EXPECT_EQ(s["skipped"], 0);
+    EXPECT_TRUE(s["failed"].empty());
+    // The grid form makes the same jobs.
+    const auto g =
+        test::run_isoink("batch " + b.dir + "/s.json --grid camera.orbit.azimuth_deg=0,10,20 -o '" +
+                         b.dir + "/out/g{index:02d}.png'");
+    ASSERT_EQ(g.exit_code, 0) << g.err;
+    for (int i = 0; i < 3; ++i)
+        EXPECT_EQ(slurp(b.dir + "/out/g0" + std::to_string(i) + ".png"), slurp(b.out(i)));
+}
+
+TEST(Batch, TheManifestIsCheckedBeforeAnythingRenders) {
+    const Batch b("batch_check", 2);
+    auto refused = [&](const std::string& extra_line, const std::string& expect) {
+        test::write_text(b.dir + "/bad.jsonl", slurp(b.dir + "/m.jsonl") + extra_line + "\n");
+        const auto r = test::run_isoink("batch " + b.dir + "/bad.jsonl");
+        EXPECT_EQ(r.exit_code, 1) << extra_line;
+        EXPECT_NE(r.err.find(expect), std::string::npos) << r.err;
+        EXPECT_FALSE(fs::exists(b.out(0))) << "rendered before the check: " << extra_line;
+    };
+    // Lines 1–2 are comments and a blank; jobs are lines 3 and 4; the bad one is line 5.
+    refused(R"({"scene": "s.json", "output": "out/x.png", "sett": {}})",
+            "bad.jsonl:5: unknown key \"sett\"");
+    refused(R"({"scene": "s.json", "output": "out/0.png"})", "bad.jsonl:5: writes");
+    refused(R"({"scene": "s.json", "output": "out/x.png", "set": {"surfaces[3].isovalue": 1}})",
+            "bad.jsonl:5");
+    refused("{not json", "bad.jsonl:5: not a JSON object");
+    refused(R"({"output": "out/x.png"})", "bad.jsonl:5: expected \"scene\"");
+}
+
+TEST(Batch, ShardsFromTheFlagAndFromSlurmCoverTheBatchOnce) {
+    const Batch b("batch_shards", 5);
+    ASSERT_EQ(
+        test::run_isoink("batch " + b.dir + "/m.jsonl --shard 0/2 --summary " + b.dir + "/a.json")
+            .exit_code,
+        0);
+    for (int i = 0; i < 5; ++i) EXPECT_EQ(fs::exists(b.out(i)), i % 2 == 0) << i;
+    setenv("SLURM_ARRAY_TASK_ID", "11", 1);  // sbatch --array=10-11: MIN 10, MAX 11
+    setenv("SLURM_ARRAY_TASK_MIN", "10", 1);
+    setenv("SLURM_ARRAY_TASK_MAX", "11", 1);
+    const auto r = test::run_isoink("batch " + b.dir + "/m.jsonl --summary " + b.dir + "/b.json");
+    unsetenv("SLURM_ARRAY_TASK_ID");
+    unsetenv("SLURM_ARRAY_TASK_MIN");
+    unsetenv("SLURM_ARRAY_TASK_MAX");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    for (int i = 0; i < 5; ++i) EXPECT_TRUE(fs::exists(b.out(i))) << i;
+    EXPECT_EQ(b.summary("a.json")["done"], 3);
+    EXPECT_EQ(b.summary("b.json")["done"], 2);
+    EXPECT_EQ(b.summary("b.json")["shard"]["from"], "Slurm array");
+    // The union equals one process's run, bit for bit.
+    const Batch whole("batch_whole", 5);
+    ASSERT_EQ(test::run_isoink("batch " + whole.dir + "/m.jsonl").exit_code, 0);
+    for (int i = 0; i < 5; ++i) EXPECT_EQ(slurp(b.out(i)), slurp(whole.out(i))) << i;
+    EXPECT_EQ(test::run_isoink("batch " + b.dir + "/m.jsonl --shard 2/2").exit_code, 2);
+}
+
+TEST(Batch, ResumeSkipsFinishedJobsAndRendersChangedOnes) {
+    Batch b("batch_resume", 3);
+    ASSERT_EQ(test::run_isoink("batch " + b.dir + "/m.jsonl").exit_code, 0);
+    ASSERT_EQ(
+        test::run_isoink("batch " + b.dir + "/m.jsonl --resume --summary " + b.dir + "/r.json")
+            .exit_code,
+        0);
+    EXPECT_EQ(b.summary("r.json")["skipped"], 3);
+    // A changed scene changes every job's hash; a deleted output is rendered again.
+    test::write_text(
+        b.dir + "/s.json",
+        slurp(b.dir + "/s.json").replace(slurp(b.dir + "/s.json").find("0.5"), 3, "0.6"));
+    fs::remove(b.out(1));
+    ASSERT_EQ(
+        test::run_isoink("batch " + b.dir + "/m.jsonl --resume --summary " + b.dir + "/r2.json")
+            .exit_code,
+        0);
+    EXPECT_EQ(b.summary("r2.json")["done"], 3);
+    EXPECT_EQ(b.summary("r2.json")["skipped"], 0);
+}
+
+TEST(Batch, AKilledBatchResumesToTheSameOutputs) {
+    const Batch b("batch_kill", 8);
+    const Batch clean("batch_kill_clean", 8);
+    ASSERT_EQ(test::run_isoink("batch " + clean.dir + "/m.jsonl --threads 1").exit_code, 0);
+    const std::string pid_file = b.dir + "/pid";
+    const std::string cmd = "sh -c '" + std::string(ISOINK_BINARY) + " batch " + b.dir +
+                            "/m.jsonl --threads 1 -q >/dev/null 2>&1 & echo $! > " + pid_file + "'";
+    ASSERT_EQ(std::system(cmd.c_str()), 0);
+    // Kill it once the first job is finished (its hash file is written after its image).
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+    while (!fs::exists(b.out(0) + ".job") && std::chrono::steady_clock::now() < deadline)
+        std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    const int pid = std::atoi(slurp(pid_file).c_str());
+    ASSERT_GT(pid, 0);
+    ::kill(pid, SIGKILL);
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    int finished = 0;
+    for (int i = 0; i < 8; ++i) finished += fs::exists(b.out(i) + ".job");
+    ASSERT_GE(finished, 1);
+    ASSERT_EQ(
+        test::run_isoink("batch " + b.dir + "/m.jsonl --resume --summary " + b.dir + "/s.json")
+            .exit_code,
+        0);
+    const auto s = b.summary("s.json");
+    EXPECT_GE(int(s["skipped"]), finished);  // the finished ones were not rendered again
+    EXPECT_EQ(int(s["skipped"]) + int(s["done"]), 8);
+    EXPECT_GE(int(s["done"]), 1) << "the batch had finished before it was killed";
+    for (int i = 0; i < 8; ++i) EXPECT_EQ(slurp(b.out(i)), slurp(clean.out(i))) << i;
+    // Nothing half-written: only outputs, hash files and the summary are left.
+    for (const auto& e : fs::directory_iterator(b.dir + "/out"))
+        EXPECT_TRUE(e.path().extension() == ".png" || e.path().extension() == ".job") << e.path();
+}
+
+TEST(Batch, AFailingJobIsReportedAndTheBatchGoesOn) {
+    const Batch b("batch_fail", 2);
+    test::write_text(
+        b.dir + "/m.jsonl",
+        slurp(b.dir + "/m.jsonl") + R"({"scene": "missing.json", "output": "out/m.png"})" + "\n" +
+            R"({"scene": "s.json", "output": "out/z.png", "set": {"surfaces[0].opacty": 1}})" +
+            "\n");
+    const auto r = test::run_isoink("batch " + b.dir + "/m.jsonl --summary " + b.dir + "/s.json");
+    EXPECT_EQ(r.exit_code, 1);
+    EXPECT_NE(r.err.find("m.jsonl:5"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("missing.json"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("m.jsonl:6"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("opacty"), std::string::npos) << r.err;
+    EXPECT_TRUE(fs::exists(b.out(0)));
+    EXPECT_TRUE(fs::exists(b.out(1)));
+    const auto s = b.summary("s.json");
+    EXPECT_EQ(s["done"], 2);
+    ASSERT_EQ(s["failed"].size(), 2u);
+    EXPECT_EQ(s["failed"][0]["line"], 5);
+    EXPECT_NE(s["failed"][1]["message"].get<std::string>().find("opacty"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace isoink
