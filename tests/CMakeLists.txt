@@ -38,8 +38,7 @@ add_executable(isoink_tests
     fuzz_inputs_test.cpp
     real_data_test.cpp
 )
-# The tests read images with OpenImageIO themselves (the program only through its module).
-target_link_libraries(isoink_tests PRIVATE isoink_app OpenImageIO::OpenImageIO GTest::gtest GTest::gtest_main)
+target_link_libraries(isoink_tests PRIVATE isoink_app GTest::gtest GTest::gtest_main)
 target_include_directories(isoink_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(isoink_tests PRIVATE
     ISOINK_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
