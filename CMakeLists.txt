@@ -110,14 +110,35 @@ add_library(isoink_core STATIC
     src/io/image_reader.cpp
     src/io/report.cpp
     src/io/montage.cpp
+    src/io/image_module.cpp
     src/io/line_drawing.cpp
     src/io/annotations.cpp
     src/io/plot.cpp
 )
 target_include_directories(isoink_core PUBLIC src ${TEEM_INCLUDE_DIR} ${NIFTI_INCLUDE_DIR})
-target_link_libraries(isoink_core PUBLIC glm::glm TBB::tbb OpenImageIO::OpenImageIO Imath::Imath
+target_link_libraries(isoink_core PUBLIC glm::glm TBB::tbb ${CMAKE_DL_LIBS}
     nlohmann_json::nlohmann_json embree DCMTK::dcmdata DCMTK::oflog DCMTK::ofstd PkgConfig::CAIRO PkgConfig::DEFLATE ${TEEM_LIBRARY} ${NIFTIIO_LIBRARY} ${ZNZ_LIBRARY} ZLIB::ZLIB)
 target_compile_options(isoink_core PRIVATE -Wall -Wextra)
+
+# Image I/O through OpenImageIO, in a module loaded on first use (src/io/image_module.h): its
+# ~260 shared libraries no longer load with every process. Sanitizer builds link the same code
+# into the program instead: LeakSanitizer's exit-time tracer crashes ("Tracer caught signal 11")
+# in a process that has dlopen'ed OpenImageIO's libraries (seen with GCC 12's libsanitizer).
+if(ISOINK_SANITIZE)
+    add_library(isoink_image_io STATIC src/io/image_module_oiio.cpp)
+    target_link_libraries(isoink_image_io PUBLIC OpenImageIO::OpenImageIO)
+    target_link_libraries(isoink_core PUBLIC isoink_image_io)
+    target_compile_definitions(isoink_core PRIVATE ISOINK_IMAGE_MODULE_LINKED)
+else()
+    add_library(isoink_image_io MODULE src/io/image_module_oiio.cpp)
+    target_link_libraries(isoink_image_io PRIVATE OpenImageIO::OpenImageIO)
+    set_target_properties(isoink_image_io PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+    add_dependencies(isoink_core isoink_image_io)
+    target_compile_definitions(isoink_core PRIVATE
+        ISOINK_IMAGE_MODULE_BUILT="$<TARGET_FILE:isoink_image_io>")
+endif()
+target_include_directories(isoink_image_io PRIVATE src)
+target_compile_options(isoink_image_io PRIVATE -Wall -Wextra -fvisibility=hidden)
 
 add_library(isoink_app STATIC
     src/app/json_reader.cpp

@@ -38,8 +38,12 @@ add_executable(isoink_tests
     fuzz_inputs_test.cpp
     real_data_test.cpp
 )
-target_link_libraries(isoink_tests PRIVATE isoink_app GTest::gtest GTest::gtest_main)
+# The tests read images with OpenImageIO themselves (the program only through its module).
+target_link_libraries(isoink_tests PRIVATE isoink_app OpenImageIO::OpenImageIO GTest::gtest GTest::gtest_main)
 target_include_directories(isoink_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+if(ISOINK_SANITIZE)
+    target_compile_definitions(isoink_tests PRIVATE ISOINK_IMAGE_MODULE_LINKED)
+endif()
 target_compile_definitions(isoink_tests PRIVATE
     ISOINK_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     ISOINK_BUILD_DIR="${PROJECT_BINARY_DIR}"

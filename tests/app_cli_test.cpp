@@ -343,5 +343,38 @@ TEST(Cli, AnimationsWriteNumberedFramesAndReportRecallPerFrame) {
     EXPECT_NE(r.err.find("frame number"), std::string::npos) << r.err;
 }
 
+// OpenImageIO (some 260 shared libraries) is loaded only by commands that read or write a raster
+// image: with its module made unfindable, info, phantom and a render to SVG still work, and a
+// render to PNG fails naming the module and writes nothing.
+TEST(Cli, ImageLibrariesLoadOnlyForRasterImages) {
+#ifdef ISOINK_IMAGE_MODULE_LINKED
+    GTEST_SKIP() << "sanitizer build: the image module is linked into the program";
+#endif
+    const std::string dir = test::scratch_dir("lazyio");
+    ASSERT_EQ(test::run_isoink("phantom sphere -p size=16 --raw -o " + dir + "/s.nrrd").exit_code,
+              0);
+    setenv("ISOINK_IMAGE_MODULE", (dir + "/missing.so").c_str(), 1);
+    const auto info = test::run_isoink("info " + dir + "/s.nrrd");
+    const auto svg = test::run_isoink(
+        "render --volume " + dir + "/s.nrrd --iso 0 --set " +
+        "image.width=64 --set image.height=64 --set image.vector_raster=true -o " + dir + "/a.svg");
+    const auto png = test::run_isoink("render --volume " + dir + "/s.nrrd --iso 0 --set " +
+                                      "image.width=64 --set image.height=64 -o " + dir + "/a.png");
+    unsetenv("ISOINK_IMAGE_MODULE");
+    EXPECT_EQ(info.exit_code, 0) << info.err;
+    EXPECT_EQ(svg.exit_code, 0) << svg.err;
+    EXPECT_TRUE(std::filesystem::exists(dir + "/a.svg"));
+    EXPECT_EQ(png.exit_code, 1);
+    EXPECT_NE(png.err.find("libisoink_image_io.so"), std::string::npos) << png.err;
+    EXPECT_NE(png.err.find("missing.so"), std::string::npos) << png.err;
+    EXPECT_FALSE(std::filesystem::exists(dir + "/a.png"));
+    // Found again, the same render writes its PNG.
+    EXPECT_EQ(test::run_isoink("render --volume " + dir + "/s.nrrd --iso 0 --set " +
+                               "image.width=64 --set image.height=64 -o " + dir + "/a.png")
+                  .exit_code,
+              0);
+    EXPECT_TRUE(std::filesystem::exists(dir + "/a.png"));
+}
+
 }  // namespace
 }  // namespace isoink

@@ -1,24 +1,35 @@
 #include "io/image_reader.h"
 
 #include "core/error.h"
+#include "io/image_module.h"
 
-#include <OpenImageIO/imageio.h>
-
+#include <memory>
+#include <string>
 #include <vector>
 
 namespace isoink {
 
 Film read_exr(const std::string& path) {
-    auto in = OIIO::ImageInput::open(path);
-    if (!in) throw InputError(path + ": cannot read the image: " + OIIO::geterror());
-    const OIIO::ImageSpec spec = in->spec();
-    const int w = spec.width, h = spec.height, n = spec.nchannels;
-    std::vector<float> pixels(std::size_t(w) * std::size_t(h) * std::size_t(n));
-    if (!in->read_image(0, 0, 0, n, OIIO::TypeDesc::FLOAT, pixels.data()))
-        throw InputError(path + ": cannot read the pixels: " + in->geterror());
+    IsoinkImage image;
+    char names[1024] = "", message[1024] = "";
+    const int rc =
+        image_module().read(path.c_str(), &image, names, sizeof names, message, sizeof message);
+    if (rc == 1) throw InputError(path + ": cannot read the image: " + message);
+    if (rc != 0) throw InputError(path + ": cannot read the pixels: " + message);
+    std::unique_ptr<float, IsoinkImageFree> pixels(static_cast<float*>(image.data),
+                                                   image_module().release);
+    const int w = image.width, h = image.height, n = image.channels;
+    std::vector<std::string> channelnames;
+    for (std::string rest = names;;) {
+        const std::size_t comma = rest.find(',');
+        channelnames.push_back(rest.substr(0, comma));
+        if (comma == std::string::npos) break;
+        rest = rest.substr(comma + 1);
+    }
     auto channel = [&](const char* name) {
         for (int c = 0; c < n; ++c)
-            if (spec.channelnames[std::size_t(c)] == name) return c;
+            if (std::size_t(c) < channelnames.size() && channelnames[std::size_t(c)] == name)
+                return c;
         return -1;
     };
     const int r = channel("R"), g = channel("G"), b = channel("B"), a = channel("A");
@@ -28,7 +39,7 @@ Film read_exr(const std::string& path) {
     Film film(w, h);
     for (int y = 0; y < h; ++y)
         for (int x = 0; x < w; ++x) {
-            const float* p = &pixels[(std::size_t(y) * std::size_t(w) + std::size_t(x)) * n];
+            const float* p = pixels.get() + (std::size_t(y) * std::size_t(w) + std::size_t(x)) * n;
             film.rgba(x, y) = fvec4(p[r], p[g], p[b], p[a]);
             if (z >= 0) film.depth(x, y) = p[z];
             if (id >= 0) film.surface_id(x, y) = p[id];

@@ -2,8 +2,8 @@
 
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "io/image_module.h"
 
-#include <OpenImageIO/imageio.h>
 #include <tbb/parallel_for.h>
 
 #include <cmath>
@@ -23,15 +23,17 @@ fvec4 display_pixel(const fvec4& p) {
 
 namespace {
 
-void write_display(const Film& film, const std::string& temp, OIIO::TypeDesc type, double scale) {
+// Through the image module: a create or open failure names the file, OpenImageIO's own message
+// follows.
+void write_pixels(const std::string& temp, IsoinkImage image, const IsoinkWriteOptions& options) {
+    char message[1024] = "";
+    const int rc = image_module().write(temp.c_str(), &image, &options, message, sizeof message);
+    if (rc == 1) throw InputError(temp + ": " + message);
+    if (rc != 0) throw InputError(message);
+}
+
+void write_display(const Film& film, const std::string& temp, int type, double scale) {
     const int w = film.width(), h = film.height();
-    auto out = OIIO::ImageOutput::create(temp);
-    if (!out) throw InputError(temp + ": " + OIIO::geterror());
-    OIIO::ImageSpec spec(w, h, 4, type);
-    spec.attribute("oiio:ColorSpace", "sRGB");
-    spec.attribute("oiio:UnassociatedAlpha", 1);  // the pixels are already straight alpha
-    spec.attribute("Software", "isoink");
-    if (!out->open(temp, spec)) throw InputError(out->geterror());
     // Rows in parallel: the sRGB curve is a pow per channel, 3 M of them at 1024².
     auto convert = [&](auto* px) {
         using P = std::remove_pointer_t<decltype(px)>;
@@ -43,30 +45,22 @@ void write_display(const Film& film, const std::string& temp, OIIO::TypeDesc typ
             }
         });
     };
-    if (type == OIIO::TypeDesc::UINT8) {
+    IsoinkWriteOptions o;
+    o.colorspace = "sRGB";
+    o.unassociated_alpha = 1;  // the pixels are already straight alpha
+    if (type == 0) {
         std::vector<unsigned char> px(std::size_t(w) * h * 4);
         convert(px.data());
-        if (!out->write_image(OIIO::TypeDesc::UINT8, px.data())) throw InputError(out->geterror());
+        write_pixels(temp, IsoinkImage{w, h, 4, 0, px.data()}, o);
     } else {
         std::vector<std::uint16_t> px(std::size_t(w) * h * 4);
         convert(px.data());
-        if (!out->write_image(OIIO::TypeDesc::UINT16, px.data())) throw InputError(out->geterror());
+        write_pixels(temp, IsoinkImage{w, h, 4, 1, px.data()}, o);
     }
-    if (!out->close()) throw InputError(out->geterror());
 }
 
 void write_exr(const Film& film, const std::string& temp) {
     const int w = film.width(), h = film.height();
-    auto out = OIIO::ImageOutput::create(temp);
-    if (!out) throw InputError(temp + ": " + OIIO::geterror());
-    OIIO::ImageSpec spec(w, h, 6, OIIO::TypeDesc::FLOAT);
-    spec.channelnames = {"R", "G", "B", "A", "Z", "id"};
-    spec.alpha_channel = 3;
-    spec.z_channel = 4;
-    spec.attribute("oiio:ColorSpace", "Linear");
-    spec.attribute("compression", "zip");
-    spec.attribute("Software", "isoink");
-    if (!out->open(temp, spec)) throw InputError(out->geterror());
     std::vector<float> px(std::size_t(w) * h * 6);
     for (int y = 0; y < h; ++y)
         for (int x = 0; x < w; ++x) {
@@ -76,8 +70,13 @@ void write_exr(const Film& film, const std::string& temp) {
             p[4] = film.depth(x, y);
             p[5] = film.surface_id(x, y);
         }
-    if (!out->write_image(OIIO::TypeDesc::FLOAT, px.data())) throw InputError(out->geterror());
-    if (!out->close()) throw InputError(out->geterror());
+    IsoinkWriteOptions o;
+    o.channel_names = "R,G,B,A,Z,id";
+    o.alpha_channel = 3;
+    o.z_channel = 4;
+    o.colorspace = "Linear";
+    o.compression = "zip";
+    write_pixels(temp, IsoinkImage{w, h, 6, 2, px.data()}, o);
 }
 
 }  // namespace
@@ -91,9 +90,9 @@ void write_image(const Film& film, const std::string& path) {
     if (ext == ".exr")
         write_exr(film, out.temp_path());
     else if (ext == ".png")
-        write_display(film, out.temp_path(), OIIO::TypeDesc::UINT8, 255.0);
+        write_display(film, out.temp_path(), 0, 255.0);
     else
-        write_display(film, out.temp_path(), OIIO::TypeDesc::UINT16, 65535.0);
+        write_display(film, out.temp_path(), 1, 65535.0);
     out.commit();
 }
 
