@@ -151,6 +151,7 @@ add_library(isoink_app STATIC
     src/app/build_textures.cpp
     src/app/line_stages.cpp
     src/app/render_pipeline.cpp
+    src/app/shared_work.cpp
     src/app/command_render.cpp
     src/app/command_info.cpp
     src/app/command_phantom.cpp

@@ -12,6 +12,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 #include <thread>
 
@@ -66,6 +67,83 @@ TEST(Batch, EachOutputIsTheBitsOfRenderingItsJob) {
     ASSERT_EQ(g.exit_code, 0) << g.err;
     for (int i = 0; i < 3; ++i)
         EXPECT_EQ(slurp(b.dir + "/out/g0" + std::to_string(i) + ".png"), slurp(b.out(i)));
+}
+
+// Shared work: a stroke-textured sphere with its silhouette drawn, at two isovalues × two
+// azimuths. The volume loads once; the second view of each isovalue takes marching cubes,
+// centres, curvature, the BVH and the lines' setup from the first; every output is still the bits
+// of rendering its job alone, and every job's report says what it reused.
+TEST(Batch, ViewsOfOneSurfaceShareItsVolumeAndTextureButNotTheirBits) {
+    const std::string dir = test::scratch_dir("batch_shared");
+    test::write_text(dir + "/s.json", R"({"volumes": {"s": {"phantom": "sphere", "size": 32}},
+        "surfaces": [{"volume": "s", "isovalue": 0, "opacity": 0.5,
+                      "texture": {"type": "strokes", "spacing_mm": 3, "length_mm": 5}}],
+        "lines": {"surfaces": [0]},
+        "image": {"width": 48, "height": 48}})");
+    std::string m;
+    const double isos[] = {0.0, -2.0}, azimuths[] = {0.0, 50.0};
+    for (int i = 0; i < 4; ++i)
+        m += R"({"scene": "s.json", "set": {"surfaces[0].isovalue": )" +
+             std::to_string(isos[i % 2]) + R"(, "camera.orbit.azimuth_deg": )" +
+             std::to_string(azimuths[i / 2]) + R"(}, "output": "out/)" + std::to_string(i) +
+             R"(.png", "report": "out/)" + std::to_string(i) + ".json\"}\n";
+    test::write_text(dir + "/m.jsonl", m);
+    const auto r = test::run_isoink("batch " + dir + "/m.jsonl --summary " + dir + "/sum.json");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_EQ(nlohmann::json::parse(slurp(dir + "/sum.json"))["volume_loads"], 1);
+    for (int i = 0; i < 4; ++i) {
+        const std::string alone = dir + "/alone.png";
+        ASSERT_EQ(
+            test::run_isoink("render " + dir +
+                             "/s.json --set surfaces[0].isovalue=" + std::to_string(isos[i % 2]) +
+                             " --set camera.orbit.azimuth_deg=" + std::to_string(azimuths[i / 2]) +
+                             " -o " + alone)
+                .exit_code,
+            0);
+        EXPECT_EQ(slurp(alone), slurp(dir + "/out/" + std::to_string(i) + ".png")) << "job " << i;
+        const auto report =
+            nlohmann::json::parse(slurp(dir + "/out/" + std::to_string(i) + ".json"));
+        std::map<std::string, nlohmann::json> stages;
+        for (const auto& st : report["stages"]) stages[st["name"]] = st;
+        const bool later_view = i >= 2;
+        for (const char* name : {"load", "macrocells"})
+            EXPECT_EQ(stages.at(name).value("reused", false), i > 0) << name << ", job " << i;
+        for (const char* name : {"marching_cubes", "centres", "curvature", "bvh"})
+            EXPECT_EQ(stages.at(name).value("reused", false), later_view) << name << ", job " << i;
+        for (const char* name : {"lines", "raycast"})
+            EXPECT_FALSE(stages.at(name).value("reused", false)) << name << ", job " << i;
+        // The lines are traced for each view, from the surface's smoothed field made once.
+        EXPECT_EQ(stages.at("lines")["setups_reused"], later_view ? 1 : 0) << "job " << i;
+    }
+}
+
+// The volume cache holds a quarter of the memory limit: jobs over volumes A, B, A load twice
+// with room for both, three times when only one fits; the outputs are the same either way.
+TEST(Batch, TheVolumeCacheEvictsWithinTheMemoryLimit) {
+    const std::string dir = test::scratch_dir("batch_evict");
+    for (const char* name : {"a", "b"})
+        test::write_text(dir + "/" + name + ".json",
+                         std::string(R"({"volumes": {"v": {"phantom": "sphere", "size": )") +
+                             (name[0] == 'a' ? "48" : "44") + R"(}},
+            "surfaces": [{"volume": "v", "isovalue": 0}], "image": {"width": 32, "height": 32}})");
+    test::write_text(dir + "/m.jsonl", R"({"scene": "a.json", "output": "o/1.png"}
+{"scene": "b.json", "output": "o/2.png"}
+{"scene": "a.json", "set": {"camera.orbit.azimuth_deg": 90}, "output": "o/3.png"})");
+    // 48³ float32 samples are 432 KiB: a 4 MiB limit holds both, 1 MiB (a quarter: 256 KiB) none.
+    std::map<std::string, std::string> first;
+    for (const auto& [limit, loads] : {std::pair{"4M", 2}, std::pair{"1M", 3}}) {
+        const auto r = test::run_isoink(std::string("--max-memory ") + limit + " batch " + dir +
+                                        "/m.jsonl -q --summary " + dir + "/sum.json");
+        ASSERT_EQ(r.exit_code, 0) << r.err;
+        EXPECT_EQ(nlohmann::json::parse(slurp(dir + "/sum.json"))["volume_loads"], loads) << limit;
+        for (const char* out : {"1", "2", "3"}) {
+            const std::string bits = slurp(dir + "/o/" + out + ".png");
+            if (first.count(out))
+                EXPECT_EQ(bits, first[out]) << out;
+            else
+                first[out] = bits;
+        }
+    }
 }
 
 TEST(Batch, TheManifestIsCheckedBeforeAnythingRenders) {

@@ -257,11 +257,9 @@ Shard choose_shard(const std::string& flag, int shard_count) {
     return s;
 }
 
-std::string job_hash(const BatchJob& job, const json& document) {
+std::string job_hash(const json& document, const Scene& scene) {
     std::ostringstream text;
     text << "isoink " << ISOINK_VERSION << '\n' << document.dump() << '\n';
-    const Scene scene =
-        parse_scene(document, job.scene, fs::path(job.scene).parent_path().string());
     for (const VolumeEntry& v : scene.volumes) {
         if (!v.file.empty()) describe_input(v.file, text);
         if (!v.plan.empty()) describe_input(v.plan, text);
@@ -271,9 +269,7 @@ std::string job_hash(const BatchJob& job, const json& document) {
 
 std::string hash_path(const std::string& output) { return output + ".job"; }
 
-void refuse_animation(const BatchJob& job, const json& document) {
-    const Scene scene =
-        parse_scene(document, job.scene, fs::path(job.scene).parent_path().string());
+void refuse_animation(const BatchJob& job, const Scene& scene) {
     if (scene.animation.frames > 0)
         throw InputError(job.scene +
                          " is an animation; batch jobs are stills (render animations with "

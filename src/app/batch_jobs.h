@@ -4,6 +4,7 @@
 #pragma once
 
 #include "app/json_reader.h"
+#include "app/scene.h"
 
 #include <cstdint>
 #include <string>
@@ -49,12 +50,13 @@ struct Shard {
 };
 Shard choose_shard(const std::string& flag, int shard_count);
 
-// A hash of what a job's output depends on: its document after overrides, the size and
-// modification time of every input file the scene names, and isoink's version.
-std::string job_hash(const BatchJob& job, const json& document);
+// A hash of what a job's output depends on: its document after overrides (`scene` is it
+// parsed), the size and modification time of every input file the scene names, and isoink's
+// version.
+std::string job_hash(const json& document, const Scene& scene);
 // The small file beside an output that holds its job's hash.
 std::string hash_path(const std::string& output);
 // Throws InputError when the job's scene is an animation: batch jobs are stills.
-void refuse_animation(const BatchJob& job, const json& document);
+void refuse_animation(const BatchJob& job, const Scene& scene);
 
 }  // namespace isoink

@@ -2,8 +2,10 @@
 // of them when the batch is split across processes or machines, resumable after a failure.
 #include "app/batch_jobs.h"
 #include "app/commands.h"
+#include "app/shared_work.h"
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "core/memory.h"
 
 #include <tbb/global_control.h>
 #include <unistd.h>
@@ -54,9 +56,22 @@ void run_batch(const BatchArgs& a) {
         threads = std::make_unique<tbb::global_control>(
             tbb::global_control::max_allowed_parallelism, a.threads);
 
+    // Volumes and texture products carried from job to job, each within a quarter of the
+    // memory limit.
+    SharedWork shared(memory_limit_bytes() / 4);
     std::vector<std::size_t> mine;
     for (std::size_t i = 0; i < jobs.size(); ++i)
         if (int(i % std::size_t(shard.count)) == shard.index) mine.push_back(i);
+    // Outputs' folders are made (a grid's -o 'out/{index:04d}.png' names a folder of its own).
+    for (std::size_t i : mine)
+        for (const std::string& path : {jobs[i].output, jobs[i].report}) {
+            const std::filesystem::path folder = std::filesystem::path(path).parent_path();
+            std::error_code ec;
+            if (!path.empty() && !folder.empty() &&
+                !std::filesystem::create_directories(folder, ec) && ec)
+                throw InputError("batch: " + jobs[i].where + ": cannot make the folder " +
+                                 folder.string() + " for " + path + ": " + ec.message());
+        }
     const bool progress = !a.quiet && isatty(STDERR_FILENO);
     int done = 0, skipped = 0;
     json failed = json::array();
@@ -71,8 +86,10 @@ void run_batch(const BatchArgs& a) {
         }
         try {
             const json doc = job_document(job);
-            refuse_animation(job, doc);
-            const std::string hash = job_hash(job, doc);
+            Scene scene = parse_scene(doc, job.scene,
+                                      std::filesystem::path(job.scene).parent_path().string());
+            refuse_animation(job, scene);
+            const std::string hash = job_hash(doc, scene);
             if (a.resume && std::filesystem::exists(job.output) &&
                 read_small_file(hash_path(job.output)) == hash) {
                 ++skipped;
@@ -83,8 +100,8 @@ void run_batch(const BatchArgs& a) {
             request.report = job.report;
             request.quiet = true;
             request.extra = {{"batch_job", job.where}};
-            render_document(doc, job.scene, std::filesystem::path(job.scene).parent_path().string(),
-                            request);
+            request.shared = &shared;
+            render_parsed(std::move(scene), job.scene, request);
             write_text_file(hash_path(job.output), hash + "\n");
             ++done;
         } catch (const std::exception& e) {
@@ -99,8 +116,11 @@ void run_batch(const BatchArgs& a) {
     if (progress) std::fprintf(stderr, "\r");
     const double total = seconds();
     if (!a.quiet)
-        std::fprintf(stderr, "batch: shard %d/%d: %d rendered, %d skipped, %zu failed in %.1f s\n",
-                     shard.index, shard.count, done, skipped, failed.size(), total);
+        std::fprintf(stderr,
+                     "batch: shard %d/%d: %d rendered, %d skipped, %zu failed in %.1f s (volume "
+                     "sets loaded: %d)\n",
+                     shard.index, shard.count, done, skipped, failed.size(), total,
+                     shared.volume_loads());
     if (!a.summary.empty()) {
         const json summary = {
             {"input", a.input},
@@ -109,6 +129,7 @@ void run_batch(const BatchArgs& a) {
             {"done", done},
             {"skipped", skipped},
             {"failed", failed},
+            {"volume_loads", shared.volume_loads()},
             {"seconds", total}};
         write_text_file(a.summary, summary.dump(2) + "\n");
     }

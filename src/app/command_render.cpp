@@ -168,7 +168,10 @@ void run_render(const RenderArgs& a) {
 
 void render_document(const json& doc, const std::string& context, const std::string& base_dir,
                      const RenderRequest& a) {
-    Scene scene = parse_scene(doc, context, base_dir);
+    render_parsed(parse_scene(doc, context, base_dir), context, a);
+}
+
+void render_parsed(Scene scene, const std::string& context, const RenderRequest& a) {
     const std::string output = a.output.empty() ? scene.output : a.output;
     if (output.empty())
         throw UsageError("render: no output image: give -o FILE or \"output\" in the scene");
@@ -199,7 +202,7 @@ void render_document(const json& doc, const std::string& context, const std::str
         return;
     }
     if (!a.frames.empty()) throw UsageError("render: --frames needs a scene with \"animation\"");
-    const RenderProducts products = render_products(scene, report, options);
+    const RenderProducts products = render_products(scene, report, options, a.shared);
     write_products(products, scene, output, report);
     if (!a.report.empty()) report.write(a.report);
 }

@@ -8,6 +8,9 @@
 
 namespace isoink {
 
+struct Scene;      // app/scene.h
+class SharedWork;  // app/shared_work.h
+
 void add_render_command(CLI::App& root);
 void add_info_command(CLI::App& root);
 void add_phantom_command(CLI::App& root);
@@ -26,8 +29,11 @@ struct RenderRequest {
     int threads = 0;     // 0 = all cores
     bool quiet = false;
     nlohmann::json extra = nlohmann::json::object();  // added to the report's top level
+    SharedWork* shared = nullptr;  // a batch's volumes and texture products (stills only)
 };
 void render_document(const nlohmann::json& doc, const std::string& context,
                      const std::string& base_dir, const RenderRequest& request);
+// The same for a scene already parsed (`context` names it in messages).
+void render_parsed(Scene scene, const std::string& context, const RenderRequest& request);
 
 }  // namespace isoink

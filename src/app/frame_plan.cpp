@@ -141,6 +141,23 @@ FramePlan plan_frame(const Scene& scene, const std::map<std::string, VolumeFacts
     const bool any_family = l.contours || l.suggestive || !l.planes.empty() || l.terminator;
     if (l.enabled && any_family) plan.line_surfaces = l.surfaces;
     const bool lines = !plan.line_surfaces.empty();
+    // What a surface's line setup reads whatever the view (app/line_stages.cpp, surface_lines).
+    for (int i : plan.line_surfaces) {
+        PlannedSurface& s = plan.surfaces[std::size_t(i)];
+        s.lines_key = StageKey()
+                          .add(std::string_view("line setup"))
+                          .add(facts.at(s.volume).identity)
+                          .add(s.isovalue)
+                          .add(std::uint64_t(i))
+                          .add(std::string_view(line_kernel_name(l.reconstruction.kernel)))
+                          .add(l.reconstruction.scale_mm)
+                          .add(l.contours)
+                          .add(l.suggestive)
+                          .add(l.coherence)
+                          .add(l.contour_confirm)
+                          .add(l.style.uses_interior())
+                          .value();
+    }
 
     const std::string texture_reason =
         lines_only ? "the output holds lines only" : "no surface's texture needs it";

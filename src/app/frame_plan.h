@@ -39,6 +39,7 @@ struct PlannedSurface {
     std::uint64_t centres_key = 0;    // marching cubes + centres
     std::uint64_t curvature_key = 0;  // curvature at the centres
     std::uint64_t texture_key = 0;    // slabs + BVH, or the coverage
+    std::uint64_t lines_key = 0;      // the lines' reconstruction and scale (drawn surfaces)
 };
 
 struct PlannedStage {

@@ -230,9 +230,14 @@ Camera turned(const Camera& camera, double degrees) {
 
 }  // namespace
 
+std::uint64_t setup_bytes(const SurfaceLineSetup& setup) {
+    return setup.field ? setup.field->smoothed_bytes() : 0;
+}
+
 std::vector<Polyline> run_line_stages(const LinesEntry& le, const FramePlan& plan,
                                       const std::vector<SurfaceLayer>& layers, const Camera& camera,
-                                      Report& report, LineSeeds* seeds, LineFrameStats* stats) {
+                                      Report& report, LineSeeds* seeds, LineFrameStats* stats,
+                                      LineSetupCache* shared) {
     std::vector<Polyline> lines;
     if (!plan.runs("lines")) {
         for (const char* s : {"lines", "lines_reference", "visibility", "line_coherence"})
@@ -242,7 +247,8 @@ std::vector<Polyline> run_line_stages(const LinesEntry& le, const FramePlan& pla
     LineFrameStats fs;
     report.begin_stage("lines");
     const auto t0 = std::chrono::steady_clock::now();
-    // A surface's setup is reused from the previous frame while its isovalue is unchanged.
+    // A surface's setup is reused from the previous frame while its isovalue is unchanged, and
+    // in a batch from any earlier job with the same key.
     std::vector<std::shared_ptr<const SurfaceLines>> sls;
     std::map<std::pair<int, double>, std::shared_ptr<const SurfaceLineSetup>> setups;
     std::uint64_t reused = 0;
@@ -253,10 +259,16 @@ std::vector<Polyline> run_line_stages(const LinesEntry& le, const FramePlan& pla
             const auto it = seeds->setups.find(key);
             if (it != seeds->setups.end()) setup = it->second;
         }
+        const std::uint64_t shared_key = plan.surfaces[std::size_t(i)].lines_key;
+        if (!setup && shared) {
+            const auto it = shared->setups.find(shared_key);
+            if (it != shared->setups.end()) setup = it->second;
+        }
         if (setup)
             ++reused;
         else
             setup = surface_lines(le, i, layers[std::size_t(i)]);
+        if (shared) shared->setups[shared_key] = setup;
         sls.push_back(setup);
         setups[key] = setup;
     }

@@ -27,6 +27,14 @@ struct LineSeeds {
     std::map<std::pair<int, double>, std::shared_ptr<const SurfaceLineSetup>> setups;
 };
 
+// A batch's line setups by the plan's lines_key, for every view of the same surface. A setup
+// reads its volume: drop them before the volume goes.
+struct LineSetupCache {
+    std::map<std::uint64_t, std::shared_ptr<const SurfaceLineSetup>> setups;
+};
+// The bytes a setup holds (its smoothed field).
+std::uint64_t setup_bytes(const SurfaceLineSetup& setup);
+
 struct LineFrameStats {
     std::uint64_t segments = 0, reference_segments = 0;
     LineAgreement agreement;  // line vertices against brute force (metrics/line_agreement.h)
@@ -37,10 +45,12 @@ struct LineFrameStats {
 
 // The lines, lines_reference and visibility stages as the plan says, for plan.line_surfaces.
 // `seeds` (may be null) carries the previous frame's cells in and this frame's out; the plan's
-// frame number varies the probes' random sequence.
+// frame number varies the probes' random sequence. `shared` (may be null) gives and keeps setups
+// by key; the lines are the same bits with or without it.
 std::vector<Polyline> run_line_stages(const LinesEntry& lines, const FramePlan& plan,
                                       const std::vector<SurfaceLayer>& layers, const Camera& camera,
                                       Report& report, LineSeeds* seeds,
-                                      LineFrameStats* stats = nullptr);
+                                      LineFrameStats* stats = nullptr,
+                                      LineSetupCache* shared = nullptr);
 
 }  // namespace isoink

@@ -4,6 +4,7 @@
 #include "app/figure_annotations.h"
 #include "app/line_stages.h"
 #include "app/scene_volumes.h"
+#include "app/shared_work.h"
 #include "core/error.h"
 #include "core/memory.h"
 #include "io/line_drawing.h"
@@ -176,10 +177,20 @@ LoadedVolumes load_volumes(const Scene& scene, Report& report) {
     return out;
 }
 
-RenderProducts render_products(const Scene& scene, Report& report, const PipelineOptions& options) {
-    const LoadedVolumes loaded = load_volumes(scene, report);
+RenderProducts render_products(const Scene& scene, Report& report, const PipelineOptions& options,
+                               SharedWork* shared) {
+    if (!shared) {
+        const LoadedVolumes loaded = load_volumes(scene, report);
+        const FramePlan plan = plan_frame(scene, loaded.facts, 0, options.lines_only);
+        return render_frame(scene, loaded, plan, report, options);
+    }
+    const LoadedVolumes& loaded = shared->volumes(scene, report);
     const FramePlan plan = plan_frame(scene, loaded.facts, 0, options.lines_only);
-    return render_frame(scene, loaded, plan, report, options);
+    PipelineOptions o = options;
+    o.line_setups = &shared->line_setups();
+    RenderProducts products = render_frame(scene, loaded, plan, report, o, &shared->textures());
+    shared->finish_job(plan);
+    return products;
 }
 
 RenderProducts render_frame(const Scene& scene, const LoadedVolumes& loaded, const FramePlan& plan,
@@ -237,8 +248,9 @@ RenderProducts render_frame(const Scene& scene, const LoadedVolumes& loaded, con
         {"target", {camera.spec().target.x, camera.spec().target.y, camera.spec().target.z}},
         {"fov_deg", camera.spec().fov_deg}};
 
-    std::vector<Polyline> lines = run_line_stages(scene.lines, plan, layers, camera, report,
-                                                  options.seeds, options.line_stats);
+    std::vector<Polyline> lines =
+        run_line_stages(scene.lines, plan, layers, camera, report, options.seeds,
+                        options.line_stats, options.line_setups);
     // Only when visible and hidden pieces are drawn differently (the visibility stage runs).
     if (!planes.empty() && plan.runs("visibility")) hide_behind_planes(lines, planes, camera);
     if (plan.runs("lines")) {

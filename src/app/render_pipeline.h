@@ -19,12 +19,15 @@
 
 namespace isoink {
 
+class SharedWork;  // app/shared_work.h
+
 struct PipelineOptions {
     bool progress = false;  // a progress bar on stderr (the caller checks it is a terminal)
     bool serial = false;
-    bool lines_only = false;               // extract lines but raycast nothing (vector outputs)
-    LineSeeds* seeds = nullptr;            // an animation's line seeds, carried frame to frame
-    LineFrameStats* line_stats = nullptr;  // receives the frame's line counts and recall
+    bool lines_only = false;                // extract lines but raycast nothing (vector outputs)
+    LineSeeds* seeds = nullptr;             // an animation's line seeds, carried frame to frame
+    LineFrameStats* line_stats = nullptr;   // receives the frame's line counts and recall
+    LineSetupCache* line_setups = nullptr;  // a batch's line setups, by key
 };
 
 // A scene's volumes, their macrocells and what loading resolved (identities, prescriptions),
@@ -47,9 +50,10 @@ struct RenderProducts {
 };
 
 // A still: load, plan frame 0, render. Throws InputError for missing files, bad volumes or
-// sizes over the memory limit.
+// sizes over the memory limit. With `shared` (a batch's), volumes and texture products of
+// earlier jobs are reused and this job's are kept.
 RenderProducts render_products(const Scene& scene, Report& report,
-                               const PipelineOptions& options = {});
+                               const PipelineOptions& options = {}, SharedWork* shared = nullptr);
 // The stages load and macrocells (checks the image size against the memory limit first).
 LoadedVolumes load_volumes(const Scene& scene, Report& report);
 // One planned frame from loaded volumes. `cache` (may be null) keeps the view-independent

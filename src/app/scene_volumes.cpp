@@ -113,7 +113,7 @@ std::string file_identity(const std::string& path) {
 
 }  // namespace
 
-std::map<std::string, Volume> load_scene_volumes(const Scene& scene, nlohmann::json* log) {
+std::set<std::string> needed_volumes(const Scene& scene) {
     std::set<std::string> needed;
     for (const SurfaceEntry& s : scene.surfaces) needed.insert(s.volume);
     for (const SliceEntry& s : scene.slices) needed.insert(s.volume);
@@ -131,6 +131,11 @@ std::map<std::string, Volume> load_scene_volumes(const Scene& scene, nlohmann::j
                     ".grid names another structure; expected a dose, CT or file volume");
             needed.insert(v.grid);
         }
+    return needed;
+}
+
+std::map<std::string, Volume> load_scene_volumes(const Scene& scene, nlohmann::json* log) {
+    const std::set<std::string> needed = needed_volumes(scene);
     std::map<std::string, Volume> out;
     std::vector<const VolumeEntry*> structures;
     for (const VolumeEntry& e : scene.volumes) {
@@ -210,6 +215,13 @@ std::map<std::string, VolumeFacts> volume_facts(const Scene& scene) {
         out.emplace(s.volume, std::move(f));
     }
     return out;
+}
+
+std::string loaded_volumes_key(const Scene& scene) {
+    std::string key;
+    for (const std::string& name : needed_volumes(scene))
+        key += name + ": " + volume_identity(scene, entry(scene, name)) + "\n";
+    return key;
 }
 
 FigureFacts figure_facts(const Scene& scene, const std::map<std::string, Volume>& volumes,

@@ -9,6 +9,7 @@
 #include "volume/volume.h"
 
 #include <map>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -16,6 +17,12 @@ namespace isoink {
 
 // Volumes by name; a structure's grid volume is loaded first. Throws InputError naming the file.
 std::map<std::string, Volume> load_scene_volumes(const Scene& scene, nlohmann::json* log = nullptr);
+
+// The names of the volumes load_scene_volumes loads: those of the surfaces and slices, a
+// difference's operands, a structure's grid.
+std::set<std::string> needed_volumes(const Scene& scene);
+// Their names and identities, one a line: two scenes with the same key load the same volumes.
+std::string loaded_volumes_key(const Scene& scene);
 
 // What the frame plans need of each volume a surface uses, resolved once: its identity (for
 // stage keys) and its prescription (given, or read from the RT Plan when a surface gives an
