@@ -6,6 +6,7 @@ packages=(
     libembree-dev libopenimageio-dev openimageio-tools libopenexr-dev libimath-dev libglm-dev
     libteem-dev teem-apps libniftiio-dev libnifti2-dev libznz-dev zlib1g-dev libdeflate-dev libtbb-dev
     nlohmann-json3-dev libcli11-dev clang-format libgtest-dev libgmock-dev libbenchmark-dev fonts-dejavu-core libdcmtk-dev libcairo2-dev
+    parallel
 )
 # `setup.sh --bench` adds what the side-by-side benchmarks need (VTK under a virtual display).
 if [ "${1:-}" = "--bench" ]; then
@@ -14,6 +15,10 @@ fi
 # `setup.sh --fuzz` adds clang and its runtime (libFuzzer, ASan, UBSan) for fuzz/run.sh.
 if [ "${1:-}" = "--fuzz" ]; then
     packages+=(clang libclang-rt-14-dev)
+fi
+# `setup.sh --slurm` adds a single-node Slurm for scripts/batch_slurm_check.sh.
+if [ "${1:-}" = "--slurm" ]; then
+    packages+=(slurm-wlm munge)
 fi
 missing=()
 for p in "${packages[@]}"; do

@@ -51,5 +51,9 @@ target_compile_definitions(isoink_tests PRIVATE
 add_dependencies(isoink_tests isoink)
 gtest_discover_tests(isoink_tests DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES PROPERTIES TIMEOUT 600)
 
+# Shards of a batch under real GNU parallel (scripts/setup.sh installs it): their union is the
+# one-process run, bit for bit.
+add_test(NAME BatchEngines.GnuParallelShardsEqualOneProcess
+         COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/batch_parallel_check.sh $<TARGET_FILE:isoink> 2)
 # The tree is clang-formatted; a failure names the files (scripts/format.sh rewrites them).
 add_test(NAME Format.TreeIsClangFormatted COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/format.sh --check)
