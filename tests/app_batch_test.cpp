@@ -6,6 +6,8 @@
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <chrono>
 #include <csignal>
@@ -231,6 +233,16 @@ TEST(Batch, AKilledBatchResumesToTheSameOutputs) {
     int finished = 0;
     for (int i = 0; i < 8; ++i) finished += fs::exists(b.out(i) + ".job");
     ASSERT_GE(finished, 1);
+    // What a killed writer leaves: a temporary named for a process that is gone is removed on
+    // resume; one of a process still running (this test's) is left alone.
+    const pid_t gone = fork();
+    if (gone == 0) _exit(0);
+    ASSERT_GT(gone, 0);
+    waitpid(gone, nullptr, 0);
+    const std::string dead = b.dir + "/out/.7.tmp-" + std::to_string(gone) + "-0.png";
+    const std::string alive = b.dir + "/out/.7.tmp-" + std::to_string(getpid()) + "-0.png";
+    test::write_text(dead, "half");
+    test::write_text(alive, "half");
     ASSERT_EQ(
         test::run_isoink("batch " + b.dir + "/m.jsonl --resume --summary " + b.dir + "/s.json")
             .exit_code,
@@ -239,6 +251,10 @@ TEST(Batch, AKilledBatchResumesToTheSameOutputs) {
     EXPECT_GE(int(s["skipped"]), finished);  // the finished ones were not rendered again
     EXPECT_EQ(int(s["skipped"]) + int(s["done"]), 8);
     EXPECT_GE(int(s["done"]), 1) << "the batch had finished before it was killed";
+    EXPECT_GE(int(s["stale_temps_removed"]), 1);
+    EXPECT_FALSE(fs::exists(dead));
+    EXPECT_TRUE(fs::exists(alive));
+    fs::remove(alive);
     for (int i = 0; i < 8; ++i) EXPECT_EQ(slurp(b.out(i)), slurp(clean.out(i))) << i;
     // Nothing half-written: only outputs, hash files and the summary are left.
     for (const auto& e : fs::directory_iterator(b.dir + "/out"))

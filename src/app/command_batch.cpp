@@ -72,6 +72,13 @@ void run_batch(const BatchArgs& a) {
                 throw InputError("batch: " + jobs[i].where + ": cannot make the folder " +
                                  folder.string() + " for " + path + ": " + ec.message());
         }
+    // A resumed batch first removes what killed runs left half-written beside its outputs.
+    int stale = 0;
+    if (a.resume)
+        for (std::size_t i : mine)
+            for (const std::string& path :
+                 {jobs[i].output, jobs[i].report, hash_path(jobs[i].output)})
+                if (!path.empty()) stale += remove_stale_temps(path);
     const bool progress = !a.quiet && isatty(STDERR_FILENO);
     int done = 0, skipped = 0;
     json failed = json::array();
@@ -130,6 +137,7 @@ void run_batch(const BatchArgs& a) {
             {"skipped", skipped},
             {"failed", failed},
             {"volume_loads", shared.volume_loads()},
+            {"stale_temps_removed", stale},
             {"seconds", total}};
         write_text_file(a.summary, summary.dump(2) + "\n");
     }

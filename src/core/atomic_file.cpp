@@ -2,12 +2,15 @@
 
 #include "core/error.h"
 
+#include <signal.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <atomic>
 #include <cctype>
+#include <cerrno>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 
@@ -28,18 +31,54 @@ std::string file_extension(const std::string& path) {
     return name.substr(dot);
 }
 
-AtomicOutput::AtomicOutput(const std::string& final_path) : final_(final_path) {
-    static std::atomic<int> counter{0};
+namespace {
+
+// A temporary file is ".STEM.tmp-PID-N.EXT" beside the target.
+struct TempName {
+    fs::path dir;
+    std::string prefix, ext;  // ".STEM.tmp-" and ".EXT"
+};
+TempName temp_name(const std::string& final_path) {
     const fs::path p(final_path);
-    const fs::path dir = p.has_parent_path() ? p.parent_path() : fs::path(".");
-    if (!fs::is_directory(dir))
-        throw InputError(final_path + ": the folder " + dir.string() + " does not exist");
     const std::string ext = file_extension(final_path);
     std::string stem = p.filename().string();
     stem = stem.substr(0, stem.size() - ext.size());
-    temp_ = (dir / ("." + stem + ".tmp-" + std::to_string(getpid()) + "-" +
-                    std::to_string(counter++) + ext))
-                .string();
+    return {p.has_parent_path() ? p.parent_path() : fs::path("."), "." + stem + ".tmp-", ext};
+}
+
+}  // namespace
+
+AtomicOutput::AtomicOutput(const std::string& final_path) : final_(final_path) {
+    static std::atomic<int> counter{0};
+    const TempName t = temp_name(final_path);
+    if (!fs::is_directory(t.dir))
+        throw InputError(final_path + ": the folder " + t.dir.string() + " does not exist");
+    temp_ =
+        (t.dir / (t.prefix + std::to_string(getpid()) + "-" + std::to_string(counter++) + t.ext))
+            .string();
+}
+
+int remove_stale_temps(const std::string& final_path) {
+    const TempName t = temp_name(final_path);
+    std::error_code ec;
+    int removed = 0;
+    for (const fs::directory_entry& e : fs::directory_iterator(t.dir, ec)) {
+        const std::string name = e.path().filename().string();
+        if (name.compare(0, t.prefix.size(), t.prefix) != 0 || name.size() < t.ext.size() ||
+            name.compare(name.size() - t.ext.size(), t.ext.size(), t.ext) != 0)
+            continue;
+        // PID-N between the prefix and the extension; the process must be gone.
+        const std::string middle =
+            name.substr(t.prefix.size(), name.size() - t.prefix.size() - t.ext.size());
+        const auto dash = middle.find('-');
+        if (dash == std::string::npos || dash == 0 ||
+            middle.find_first_not_of("0123456789-") != std::string::npos)
+            continue;
+        const long pid = std::strtol(middle.substr(0, dash).c_str(), nullptr, 10);
+        if (pid <= 0 || kill(pid_t(pid), 0) == 0 || errno != ESRCH) continue;
+        if (fs::remove(e.path(), ec)) ++removed;
+    }
+    return removed;
 }
 
 AtomicOutput::~AtomicOutput() {

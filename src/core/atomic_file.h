@@ -25,6 +25,10 @@ private:
     bool committed_ = false;
 };
 
+// Removes the temporary files an AtomicOutput of `final_path` left when its process was killed
+// (those named for a process that no longer runs); returns how many.
+int remove_stale_temps(const std::string& final_path);
+
 // Writes `text` to `path` through an AtomicOutput. Throws InputError naming the path on failure.
 void write_text_file(const std::string& path, const std::string& text);
 
