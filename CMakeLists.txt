@@ -158,6 +158,7 @@ add_library(isoink_app STATIC
     src/app/command_probe.cpp
     src/app/command_compare.cpp
     src/app/command_study.cpp
+    src/app/figure_scene.cpp
     src/app/command_figure.cpp
     src/app/batch_jobs.cpp
     src/app/command_batch.cpp
@@ -168,6 +169,30 @@ target_compile_definitions(isoink_app PRIVATE ISOINK_VERSION="${PROJECT_VERSION}
 
 add_executable(isoink src/app/main.cpp)
 target_link_libraries(isoink PRIVATE isoink_app)
+
+# The Python module (pybind11 from Debian's pybind11-dev, for Debian's /usr/bin/python3, whose
+# python3-numpy it is used with): build/python/isoink*.so. Not in sanitizer or fuzz builds (an
+# ASan extension needs the runtime preloaded into python).
+if(EXISTS /usr/bin/python3 AND NOT Python_EXECUTABLE)
+    set(Python_EXECUTABLE /usr/bin/python3)
+endif()
+set(PYBIND11_FINDPYTHON ON)
+find_package(pybind11 2.10 CONFIG QUIET)
+set(_isoink_python_default OFF)
+if(pybind11_FOUND AND NOT ISOINK_SANITIZE AND NOT ISOINK_FUZZ)
+    set(_isoink_python_default ON)
+endif()
+option(ISOINK_PYTHON "Build the Python module (needs pybind11-dev and python3-dev)" ${_isoink_python_default})
+if(ISOINK_PYTHON)
+    find_package(pybind11 2.10 CONFIG REQUIRED)
+    set_target_properties(isoink_core isoink_app PROPERTIES POSITION_INDEPENDENT_CODE ON)
+    pybind11_add_module(isoink_python src/python/isoink_module.cpp)
+    set_target_properties(isoink_python PROPERTIES OUTPUT_NAME isoink
+        LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python)
+    target_link_libraries(isoink_python PRIVATE isoink_app)
+    target_compile_options(isoink_python PRIVATE -Wall -Wextra)
+    target_compile_definitions(isoink_python PRIVATE ISOINK_VERSION="${PROJECT_VERSION}")
+endif()
 
 if(ISOINK_BUILD_TESTS)
     enable_testing()

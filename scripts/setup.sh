@@ -6,11 +6,11 @@ packages=(
     libembree-dev libopenimageio-dev openimageio-tools libopenexr-dev libimath-dev libglm-dev
     libteem-dev teem-apps libniftiio-dev libnifti2-dev libznz-dev zlib1g-dev libdeflate-dev libtbb-dev
     nlohmann-json3-dev libcli11-dev clang-format libgtest-dev libgmock-dev libbenchmark-dev fonts-dejavu-core libdcmtk-dev libcairo2-dev
-    parallel
+    parallel pybind11-dev python3-dev python3-numpy python3-pytest
 )
 # `setup.sh --bench` adds what the side-by-side benchmarks need (VTK under a virtual display).
 if [ "${1:-}" = "--bench" ]; then
-    packages+=(python3-vtk9 python3-numpy xvfb xauth)
+    packages+=(python3-vtk9 xvfb xauth)
 fi
 # `setup.sh --fuzz` adds clang and its runtime (libFuzzer, ASan, UBSan) for fuzz/run.sh.
 if [ "${1:-}" = "--fuzz" ]; then

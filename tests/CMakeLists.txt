@@ -55,5 +55,12 @@ gtest_discover_tests(isoink_tests DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES PROPERTI
 # one-process run, bit for bit.
 add_test(NAME BatchEngines.GnuParallelShardsEqualOneProcess
          COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/batch_parallel_check.sh $<TARGET_FILE:isoink> 2)
+# The Python module under pytest (Debian's python3-pytest), when it is built.
+if(ISOINK_PYTHON)
+    add_test(NAME Python.Module
+             COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
+    set_tests_properties(Python.Module PROPERTIES ENVIRONMENT
+        "PYTHONPATH=${PROJECT_BINARY_DIR}/python;ISOINK_BINARY=$<TARGET_FILE:isoink>;ISOINK_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+endif()
 # The tree is clang-formatted; a failure names the files (scripts/format.sh rewrites them).
 add_test(NAME Format.TreeIsClangFormatted COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/format.sh --check)

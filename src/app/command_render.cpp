@@ -2,11 +2,11 @@
 #include "app/commands.h"
 #include "app/render_pipeline.h"
 #include "app/scene_overrides.h"
+#include "app/scene_volumes.h"
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "io/image_writer.h"
 #include "io/line_drawing.h"
-#include "volume/dicom_file.h"
 
 #include <tbb/global_control.h>
 #include <tbb/info.h>
@@ -47,18 +47,7 @@ json quick_look_scene(const RenderArgs& a) {
                             {"color", {c[0], c[1], c[2]}},
                             {"opacity", inner ? 1.0 : 0.35}});
     }
-    // A CT folder or an RT Dose file is read through DCMTK; anything else by its extension.
-    json volume = {{"file", a.volume}};
-    if (std::filesystem::is_directory(a.volume)) {
-        volume = {{"dicom_ct", a.volume}};
-    } else if (is_dicom_file(a.volume)) {
-        const std::string modality = DicomFile(a.volume, true).modality();
-        if (modality != "RTDOSE")
-            throw InputError(a.volume + ": a " + modality +
-                             " file; a quick look takes an RT Dose file, a CT folder or a volume "
-                             "file");
-        volume = {{"dicom_dose", a.volume}};
-    }
+    const json volume = volume_entry_for_path(a.volume, "a quick look");
     return {{"volumes", {{"volume", volume}}},
             {"surfaces", surfaces},
             {"image", {{"width", 800}, {"height", 800}, {"samples", 4}}}};

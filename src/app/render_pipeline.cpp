@@ -278,6 +278,7 @@ RenderProducts render_frame(const Scene& scene, const LoadedVolumes& loaded, con
         products.lines = std::move(lines);
         return products;
     }
+    if (options.progress_hook) options.progress_hook(0.0);
     products.film = Film(scene.image.width, scene.image.height);
     Film& film = products.film;
     RenderSettings settings = scene.render;
@@ -286,8 +287,10 @@ RenderProducts render_frame(const Scene& scene, const LoadedVolumes& loaded, con
     RenderCounters c;
     {
         ProgressBar bar(options.progress);
-        c = render(layers, planes, camera, scene.shading, settings, film,
-                   [&](double f) { bar.update(f); });
+        c = render(layers, planes, camera, scene.shading, settings, film, [&](double f) {
+            bar.update(f);
+            if (options.progress_hook) options.progress_hook(f);
+        });
     }
     json& st = report.end_stage();
     st["rays"] = c.rays;

@@ -12,6 +12,7 @@
 #include "render/film.h"
 #include "volume/macrocells.h"
 
+#include <functional>
 #include <map>
 #include <memory>
 #include <optional>
@@ -28,6 +29,9 @@ struct PipelineOptions {
     LineSeeds* seeds = nullptr;             // an animation's line seeds, carried frame to frame
     LineFrameStats* line_stats = nullptr;   // receives the frame's line counts and recall
     LineSetupCache* line_setups = nullptr;  // a batch's line setups, by key
+    // Called between stages and between tiles of the raycast (from worker threads); it may
+    // throw to stop the render (the Python module's Ctrl-C).
+    std::function<void(double)> progress_hook;
 };
 
 // A scene's volumes, their macrocells and what loading resolved (identities, prescriptions),

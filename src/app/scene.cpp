@@ -56,7 +56,8 @@ RawLayout parse_raw(JsonObject o) {
     return r;
 }
 
-VolumeEntry parse_volume(JsonObject o, const std::string& name, const std::string& base_dir) {
+VolumeEntry parse_volume(JsonObject o, const std::string& name, const std::string& base_dir,
+                         std::shared_ptr<const Volume> provided = nullptr) {
     VolumeEntry v;
     v.name = name;
     if (o.has("nan")) {
@@ -75,14 +76,16 @@ VolumeEntry parse_volume(JsonObject o, const std::string& name, const std::strin
                            "dicom_ct", "dicom_structure", "difference"};
     int count = 0;
     for (const char* k : kinds) count += o.has(k);
-    if (count != 1)
+    if (count != 1 && !(provided && count == 0))
         o.fail("file",
                "exactly one of \"file\", \"phantom\", \"dicom_dose\", \"dicom_ct\", "
                "\"dicom_structure\", \"difference\"");
     if (o.has("prescription_gy"))
         v.prescription_gy = o.number_required("prescription_gy", 1e-6, 1e6);
     if (o.has("plan")) v.plan = resolve(base_dir, o.string_required("plan"));
-    if (o.has("file")) {
+    if (provided && count == 0) {
+        // The caller's samples stand for it; only nan, prescription_gy and plan apply.
+    } else if (o.has("file")) {
         v.file = resolve(base_dir, o.string_required("file"));
         if (o.has("raw")) v.load.raw = parse_raw(o.object("raw"));
     } else if (o.has("dicom_dose")) {
@@ -124,6 +127,17 @@ VolumeEntry parse_volume(JsonObject o, const std::string& name, const std::strin
         }
     }
     o.finish();
+    if (provided) {
+        // Whatever source the entry names, the caller's samples stand for it.
+        VolumeEntry p;
+        p.name = name;
+        p.source = VolumeSource::provided;
+        p.load = v.load;
+        p.prescription_gy = v.prescription_gy;
+        p.plan = v.plan;
+        p.provided = std::move(provided);
+        v = std::move(p);
+    }
     return v;
 }
 
@@ -487,16 +501,33 @@ json read_scene_json(const std::string& path) {
     return parse_scene_text(text.str(), path);
 }
 
-Scene parse_scene(const json& doc, const std::string& context, const std::string& base_dir) {
+Scene parse_scene(const json& doc, const std::string& context, const std::string& base_dir,
+                  const ProvidedVolumes* provided) {
     Scene s;
     s.path = context;
     JsonObject top(doc, context, "");
     {
-        JsonObject vols = top.object("volumes");
-        if (vols.value().empty()) top.fail("volumes", "at least one named volume");
+        auto given = [&](const std::string& name) -> std::shared_ptr<const Volume> {
+            if (!provided) return nullptr;
+            const auto it = provided->find(name);
+            return it == provided->end() ? nullptr : it->second;
+        };
+        const bool any_provided = provided && !provided->empty();
+        const json no_volumes = json::object();
+        JsonObject vols = any_provided && !top.has("volumes")
+                              ? JsonObject(no_volumes, context, "volumes")
+                              : top.object("volumes");
+        if (vols.value().empty() && !any_provided) top.fail("volumes", "at least one named volume");
         for (auto it = vols.value().begin(); it != vols.value().end(); ++it)
-            s.volumes.push_back(parse_volume(vols.object(it.key()), it.key(), base_dir));
+            s.volumes.push_back(
+                parse_volume(vols.object(it.key()), it.key(), base_dir, given(it.key())));
         vols.finish();
+        if (provided)
+            for (const auto& [name, volume] : *provided)
+                if (!vols.value().contains(name))
+                    s.volumes.push_back(
+                        parse_volume(JsonObject(no_volumes, context, "volumes." + name), name,
+                                     base_dir, volume));
         for (const VolumeEntry& v : s.volumes) {
             if (v.source != VolumeSource::difference) continue;
             for (const std::string& n : {v.minuend, v.subtrahend}) {

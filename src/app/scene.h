@@ -17,13 +17,23 @@
 #include "volume/phantoms.h"
 
 #include <map>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
 namespace isoink {
 
-enum class VolumeSource { file, phantom, dicom_dose, dicom_ct, dicom_structure, difference };
+// `provided`: samples the caller passed in (the Python module's numpy arrays), never a file.
+enum class VolumeSource {
+    file,
+    phantom,
+    dicom_dose,
+    dicom_ct,
+    dicom_structure,
+    difference,
+    provided
+};
 
 struct VolumeEntry {
     std::string name;
@@ -36,10 +46,11 @@ struct VolumeEntry {
     std::string grid;              // dicom_structure: the volume whose grid it is sampled on, or
     double grid_spacing_mm = 0.0;  // > 0: an axis-aligned grid of this spacing instead
     int supersample = 1;           // dicom_structure: grid refinement per axis
-    std::optional<double> prescription_gy;  // for isovalue_percent: given, or read from `plan`
-    std::string plan;                       // resolved path of an RT Plan
-    std::string series;                     // dicom_ct: the Series Instance UID, when several
-    std::string minuend, subtrahend;        // difference: A − B, B resampled onto A's grid
+    std::optional<double> prescription_gy;   // for isovalue_percent: given, or read from `plan`
+    std::string plan;                        // resolved path of an RT Plan
+    std::string series;                      // dicom_ct: the Series Instance UID, when several
+    std::string minuend, subtrahend;         // difference: A − B, B resampled onto A's grid
+    std::shared_ptr<const Volume> provided;  // provided: the caller's samples
 };
 
 // A surface's texture as the scene gives it: a type from the texture table and the parameters
@@ -169,9 +180,14 @@ struct Scene {
 // An animation's output name for frame f: the printf pattern (%d, %04d, …) filled in.
 std::string frame_output(const std::string& pattern, int frame);
 
+// Volumes a caller passes in by name (the Python module): each stands for the scene's volume
+// entry of that name, which may then be left out or give only nan, prescription_gy and plan.
+using ProvidedVolumes = std::map<std::string, std::shared_ptr<const Volume>>;
+
 // Parses a scene document. `context` names it in messages; `base_dir` resolves relative paths.
 // Throws InputError naming the JSON path of any unknown key, wrong type or value out of range.
-Scene parse_scene(const json& doc, const std::string& context, const std::string& base_dir);
+Scene parse_scene(const json& doc, const std::string& context, const std::string& base_dir,
+                  const ProvidedVolumes* provided = nullptr);
 
 // Reads and parses a scene file; a syntax error names the file, line and column.
 json read_scene_json(const std::string& path);

@@ -3,12 +3,15 @@
 #include "app/frame_plan.h"
 #include "core/error.h"
 #include "core/stage_key.h"
+#include "volume/dicom_file.h"
 #include "volume/dicom_rt.h"
 #include "volume/voxel_view.h"
 
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <set>
 
@@ -21,6 +24,26 @@ const VolumeEntry& entry(const Scene& scene, const std::string& name) {
     throw InputError(scene.path + ": no volume named '" + name + "' in \"volumes\"");
 }
 
+// The caller's samples, shared; checked for NaN as a file's are (replacing them in a copy: the
+// caller's array is never written).
+Volume provided_volume(const VolumeEntry& e) {
+    Volume v = e.provided->share();
+    if (v.source.empty()) v.source = "volumes." + e.name + " (an array passed in)";
+    NanPolicy refuse = e.load.nan;
+    refuse.replace = false;
+    try {
+        apply_nan_policy(v, refuse);
+        return v;
+    } catch (const InputError&) {
+        if (!e.load.nan.replace) throw;
+    }
+    Volume copy(v.grid(), v.type(), v.source + ", NaN replaced");
+    std::memcpy(copy.data(), v.data(), v.byte_count());
+    copy.source = v.source;
+    apply_nan_policy(copy, e.load.nan);
+    return copy;
+}
+
 Volume load_one(const VolumeEntry& e) {
     switch (e.source) {
         case VolumeSource::file:
@@ -31,6 +54,8 @@ Volume load_one(const VolumeEntry& e) {
             return read_rt_dose(e.file);
         case VolumeSource::dicom_ct:
             return read_ct_series(e.file, nullptr, e.series);
+        case VolumeSource::provided:
+            return provided_volume(e);
         case VolumeSource::dicom_structure:
         case VolumeSource::difference:
             break;  // load_structures, difference_of
@@ -113,6 +138,16 @@ std::string file_identity(const std::string& path) {
 
 }  // namespace
 
+json volume_entry_for_path(const std::string& path, const std::string& who) {
+    if (std::filesystem::is_directory(path)) return {{"dicom_ct", path}};
+    if (!is_dicom_file(path)) return {{"file", path}};
+    const std::string modality = DicomFile(path, true).modality();
+    if (modality != "RTDOSE")
+        throw InputError(path + ": a " + modality + " file; " + who +
+                         " takes an RT Dose file, a CT folder or a volume file");
+    return {{"dicom_dose", path}};
+}
+
 std::set<std::string> needed_volumes(const Scene& scene) {
     std::set<std::string> needed;
     for (const SurfaceEntry& s : scene.surfaces) needed.insert(s.volume);
@@ -175,6 +210,21 @@ std::string volume_identity(const Scene& scene, const VolumeEntry& e) {
             options.add(std::uint64_t(r.dims[a])).add(r.spacing[a]).add(r.origin[a]);
     }
     switch (e.source) {
+        case VolumeSource::provided: {
+            // The caller's array by address, shape and grid (products live within one call).
+            const Volume& v = *e.provided;
+            const Grid& g = v.grid();
+            StageKey grid;
+            for (int a = 0; a < 3; ++a) {
+                grid.add(g.spacing[a]).add(g.origin[a]);
+                for (int b = 0; b < 3; ++b) grid.add(g.direction[a][b]);
+            }
+            char id[160];
+            std::snprintf(id, sizeof id, "provided %p %dx%dx%d type %d grid %016llx", v.data(),
+                          v.dims().x, v.dims().y, v.dims().z, int(v.type()),
+                          static_cast<unsigned long long>(grid.value()));
+            return std::string(id) + " options=" + std::to_string(options.value());
+        }
         case VolumeSource::phantom: {
             std::string id = "phantom " + e.phantom;
             for (const auto& [k, v] : e.phantom_params) id += " " + k + "=" + std::to_string(v);

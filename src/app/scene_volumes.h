@@ -18,6 +18,11 @@ namespace isoink {
 // Volumes by name; a structure's grid volume is loaded first. Throws InputError naming the file.
 std::map<std::string, Volume> load_scene_volumes(const Scene& scene, nlohmann::json* log = nullptr);
 
+// The scene entry that reads `path` as the command line does: a folder is a CT series, a DICOM
+// file an RT Dose, anything else a volume file by its extension. Throws InputError naming the
+// file for another DICOM object (`who` says who asked: "a quick look").
+json volume_entry_for_path(const std::string& path, const std::string& who);
+
 // The names of the volumes load_scene_volumes loads: those of the surfaces and slices, a
 // difference's operands, a structure's grid.
 std::set<std::string> needed_volumes(const Scene& scene);

@@ -39,12 +39,22 @@ Volume::Volume(const Grid& grid, SampleType type, const std::string& what)
     : grid_(grid), type_(type) {
     const std::uint64_t bytes = grid.voxel_count() * sample_size(type);
     check_allocation(bytes, what);
-    storage_.reset(std::calloc(bytes ? bytes : 1, 1));
-    if (!storage_) throw InputError(what + ": could not allocate " + format_bytes(bytes));
+    void* p = std::calloc(bytes ? bytes : 1, 1);
+    if (!p) throw InputError(what + ": could not allocate " + format_bytes(bytes));
+    storage_.reset(p, std::free);
 }
 
 Volume::Volume(const Grid& grid, SampleType type, void* malloced_samples)
-    : grid_(grid), type_(type), storage_(malloced_samples) {}
+    : grid_(grid), type_(type), storage_(malloced_samples, std::free) {}
+
+Volume::Volume(const Grid& grid, SampleType type, std::shared_ptr<void> samples)
+    : grid_(grid), type_(type), storage_(std::move(samples)) {}
+
+Volume Volume::share() const {
+    Volume v(grid_, type_, storage_);
+    v.source = source;
+    return v;
+}
 
 double Volume::value(int i, int j, int k) const {
     const std::uint64_t n = linear_index(i, j, k);

@@ -38,6 +38,9 @@ public:
     Volume(const Grid& grid, SampleType type, const std::string& what = "volume");
     // Takes ownership of malloc'd samples (a reader's buffer), freed with std::free.
     Volume(const Grid& grid, SampleType type, void* malloced_samples);
+    // Shares samples someone else owns (a numpy array's, kept alive by the pointer's deleter):
+    // voxel_count() samples of `type`, x fastest, aligned for the type.
+    Volume(const Grid& grid, SampleType type, std::shared_ptr<void> samples);
     Volume(Volume&&) = default;
     Volume& operator=(Volume&&) = default;
 
@@ -62,6 +65,11 @@ public:
         return std::uint64_t(i) +
                std::uint64_t(grid_.dims.x) * (std::uint64_t(j) + std::uint64_t(grid_.dims.y) * k);
     }
+    // Another Volume over the same samples (no copy).
+    Volume share() const;
+    // Whether the samples are shared with another Volume or an owner outside isoink.
+    bool shared() const { return storage_.use_count() > 1; }
+
     // The sample at a voxel converted to double. Not for hot loops (switches on type).
     double value(int i, int j, int k) const;
     void set_value(int i, int j, int k, double v);
@@ -72,10 +80,7 @@ public:
 private:
     Grid grid_;
     SampleType type_ = SampleType::float32;
-    struct Free {
-        void operator()(void* p) const { std::free(p); }
-    };
-    std::unique_ptr<void, Free> storage_;  // malloc'd: aligned for every sample type
+    std::shared_ptr<void> storage_;  // malloc'd (aligned for every type), or shared
 };
 
 }  // namespace isoink
