@@ -23,6 +23,10 @@ echo
 bash "$root/bench/still_vs_vtk.sh" "$reps"
 echo
 
+# Batch stills: one process against one process per still, and shards under GNU parallel.
+bash "$root/bench/batch_vs_processes.sh" "$reps"
+echo
+
 # The stroke pipeline at 256³, stage by stage, and the render cost of strokes.
 "$bin/bench/isoink_bench_strokes" 256 "$reps"
 echo
