@@ -181,3 +181,20 @@ def test_the_render_releases_the_interpreter():
     done.set()
     t.join()
     assert ticks > 10
+
+
+def test_the_figure_of_a_real_plan_is_the_command_lines(tmp_path):
+    data = os.environ.get("ISOINK_DATA", os.path.join(SOURCE, "..", "shared", "data"))
+    folder = os.path.join(data, "rt_mcsquare_prostate")
+    if not os.path.isdir(folder):
+        pytest.skip(f"{folder} not found (set ISOINK_DATA to the shared data folder)")
+    exr = tmp_path / "fig.exr"
+    subprocess.run([BINARY, "figure", folder, "-o", str(exr), "--width", "200", "--height", "150",
+                    "--samples", "1", "-q"], check=True)
+    ours = isoink.figure(folder, width=200, height=150, samples=1)
+    assert ours.shape == (150, 200, 4)
+    np.testing.assert_array_equal(ours, isoink.read_image(str(exr))[..., :4])
+    ct = isoink.load(os.path.join(folder, "CT"))  # a CT folder, as `isoink render --volume`
+    assert ct.dims[2] == len([f for f in os.listdir(os.path.join(folder, "CT"))
+                              if f.endswith(".dcm")])
+    assert ct.array.min() < -500 < 500 < ct.array.max()  # air and bone, in HU
