@@ -11,6 +11,7 @@
 
 #include <embree3/rtcore.h>
 #include <gtest/gtest.h>
+#include <tbb/global_control.h>
 
 #include <random>
 
@@ -33,6 +34,51 @@ TEST(Centres, AreMaximalAndRespectTheMinimumDistance) {
     }
     EXPECT_EQ(select_centres(candidates, d_min, 7), c);  // same seed, same centres
     EXPECT_NE(select_centres(candidates, d_min, 8), c);
+}
+
+// The greedy pass written plainly: candidates in the same shuffled order, each kept when no kept
+// one is closer than d_min (all pairs compared).
+std::vector<vec3> brute_force_centres(const std::vector<vec3>& c, double d_min,
+                                      std::uint64_t seed) {
+    std::vector<std::uint32_t> order(c.size());
+    for (std::size_t i = 0; i < order.size(); ++i) order[i] = std::uint32_t(i);
+    std::uint64_t state = seed;
+    for (std::size_t i = order.size(); i > 1; --i)
+        std::swap(order[i - 1], order[splitmix64(state) % i]);
+    std::vector<vec3> out;
+    for (std::uint32_t i : order) {
+        bool free = true;
+        for (const vec3& q : out) free = free && glm::dot(q - c[i], q - c[i]) >= d_min * d_min;
+        if (free) out.push_back(c[i]);
+    }
+    return out;
+}
+
+// The blocked parallel pass accepts exactly what the plain serial pass does, at any thread count:
+// on a mesh's triangle centres, on a dense random cloud (many candidates per cell, most of a
+// block excluded by earlier blocks), and on a lattice exactly d_min apart (the boundary case).
+TEST(Centres, AreTheSerialPassesAtAnyThreadCount) {
+    const Volume v = make_phantom("torus", {{"size", 80}});
+    const Macrocells b(v);
+    std::vector<std::vector<vec3>> clouds{triangle_centres(marching_cubes(v, b, 0.0))};
+    std::mt19937_64 rng(11);
+    std::uniform_real_distribution<double> u(-20, 20);
+    clouds.emplace_back();
+    for (int i = 0; i < 60000; ++i) clouds.back().push_back(vec3(u(rng), u(rng), 0.3 * u(rng)));
+    clouds.emplace_back();
+    for (int z = 0; z < 12; ++z)
+        for (int y = 0; y < 12; ++y)
+            for (int x = 0; x < 12; ++x) clouds.back().push_back(2.0 * vec3(x, y, z) - 7.0);
+    for (std::size_t k = 0; k < clouds.size(); ++k) {
+        const double d_min = 2.0;
+        const std::vector<vec3> expected = brute_force_centres(clouds[k], d_min, 3);
+        for (int threads : {1, 2}) {
+            tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
+            EXPECT_EQ(select_centres(clouds[k], d_min, 3), expected)
+                << "cloud " << k << ", " << threads << " threads";
+        }
+        ASSERT_GT(expected.size(), 20u);
+    }
 }
 
 TEST(SlabBvh, AgreesWithBruteForceOnRandomPoints) {

@@ -2,31 +2,107 @@
 
 #include "core/error.h"
 
+#include <tbb/parallel_for.h>
+#include <tbb/parallel_sort.h>
+
+#include <algorithm>
+#include <array>
+#include <climits>
 #include <cmath>
-#include <unordered_map>
+#include <cstdint>
 
 namespace isoink {
 namespace {
 
-struct CellKey {
-    std::int64_t x, y, z;
-    bool operator==(const CellKey& o) const { return x == o.x && y == o.y && z == o.z; }
-};
-struct CellHash {
-    std::size_t operator()(const CellKey& k) const {
-        return std::size_t(k.x * 73856093ll ^ k.y * 19349663ll ^ k.z * 83492791ll);
+constexpr int cell_bits = 21;  // per axis: a surface 2²¹ spacings across
+
+// The cells of side d_min that hold candidates, each with the (at most 8) accepted centres in it
+// — points d_min apart fit at most 8 in a cube of side d_min — and its 27 neighbours.
+struct CellGrid {
+    std::vector<std::uint32_t> cell_of;               // per candidate
+    std::vector<std::array<std::int32_t, 27>> near;   // per cell: neighbour cells, −1 for none
+    std::vector<std::array<std::uint32_t, 8>> slots;  // per cell: accepted centres
+    std::vector<std::uint8_t> count;
+
+    CellGrid(const std::vector<vec3>& p, double d_min) : cell_of(p.size()) {
+        const std::size_t n = p.size();
+        std::vector<std::array<std::int64_t, 3>> c(n);
+        tbb::parallel_for(std::size_t(0), n, [&](std::size_t i) {
+            for (int a = 0; a < 3; ++a) c[i][a] = std::int64_t(std::floor(p[i][a] / d_min));
+        });
+        std::array<std::int64_t, 3> lo{INT64_MAX, INT64_MAX, INT64_MAX},
+            hi{INT64_MIN, INT64_MIN, INT64_MIN};
+        for (const auto& ci : c)
+            for (int a = 0; a < 3; ++a) {
+                lo[a] = std::min(lo[a], ci[a]);
+                hi[a] = std::max(hi[a], ci[a]);
+            }
+        for (int a = 0; a < 3; ++a)
+            if (n && hi[a] - lo[a] + 3 >= (std::int64_t(1) << cell_bits))
+                throw InputError("stroke spacing " + std::to_string(d_min) +
+                                 " mm: the surface spans more than 2^21 spacings; expected a "
+                                 "larger spacing");
+        // Keys with a margin of one cell, so every neighbour's key is valid too.
+        auto key = [&](std::int64_t x, std::int64_t y, std::int64_t z) {
+            return std::uint64_t(x - lo[0] + 1) | std::uint64_t(y - lo[1] + 1) << cell_bits |
+                   std::uint64_t(z - lo[2] + 1) << (2 * cell_bits);
+        };
+        std::vector<std::pair<std::uint64_t, std::uint32_t>> sorted(n);
+        tbb::parallel_for(std::size_t(0), n, [&](std::size_t i) {
+            sorted[i] = {key(c[i][0], c[i][1], c[i][2]), std::uint32_t(i)};
+        });
+        tbb::parallel_sort(sorted.begin(), sorted.end());
+        std::vector<std::uint64_t> keys;  // the occupied cells, ascending
+        for (std::size_t i = 0; i < n; ++i) {
+            if (i == 0 || sorted[i].first != sorted[i - 1].first) keys.push_back(sorted[i].first);
+            cell_of[sorted[i].second] = std::uint32_t(keys.size() - 1);
+        }
+        near.resize(keys.size());
+        slots.resize(keys.size());
+        count.assign(keys.size(), 0);
+        const std::uint64_t mask = (std::uint64_t(1) << cell_bits) - 1;
+        tbb::parallel_for(std::size_t(0), keys.size(), [&](std::size_t k) {
+            const std::int64_t x = std::int64_t(keys[k] & mask),
+                               y = std::int64_t(keys[k] >> cell_bits & mask),
+                               z = std::int64_t(keys[k] >> (2 * cell_bits));
+            int m = 0;
+            for (int dz = -1; dz <= 1; ++dz)
+                for (int dy = -1; dy <= 1; ++dy)
+                    for (int dx = -1; dx <= 1; ++dx, ++m) {
+                        const std::uint64_t q = std::uint64_t(x + dx) |
+                                                std::uint64_t(y + dy) << cell_bits |
+                                                std::uint64_t(z + dz) << (2 * cell_bits);
+                        const auto it = std::lower_bound(keys.begin(), keys.end(), q);
+                        near[k][std::size_t(m)] =
+                            it != keys.end() && *it == q ? std::int32_t(it - keys.begin()) : -1;
+                    }
+        });
+    }
+
+    // Whether an accepted centre lies closer than d_min to p (in p's cell's neighbourhood).
+    bool taken(std::uint32_t cell, const vec3& p, double d2,
+               const std::vector<vec3>& accepted) const {
+        for (std::int32_t k : near[cell]) {
+            if (k < 0) continue;
+            for (int s = 0; s < count[std::size_t(k)]; ++s) {
+                const vec3 d = accepted[slots[std::size_t(k)][std::size_t(s)]] - p;
+                if (glm::dot(d, d) < d2) return true;
+            }
+        }
+        return false;
     }
 };
 
 }  // namespace
 
 std::vector<vec3> triangle_centres(const TriangleMesh& mesh) {
-    std::vector<vec3> out;
-    out.reserve(mesh.triangle_count());
-    for (std::size_t i = 0; i + 2 < mesh.vertices.size(); i += 3)
-        out.push_back(
+    std::vector<vec3> out(mesh.vertices.size() / 3);
+    tbb::parallel_for(std::size_t(0), out.size(), [&](std::size_t t) {
+        const std::size_t i = 3 * t;
+        out[t] =
             (vec3(mesh.vertices[i]) + vec3(mesh.vertices[i + 1]) + vec3(mesh.vertices[i + 2])) /
-            3.0);
+            3.0;
+    });
     return out;
 }
 
@@ -41,29 +117,31 @@ std::vector<vec3> select_centres(const std::vector<vec3>& candidates, double d_m
     std::uint64_t state = seed;
     for (std::size_t i = order.size(); i > 1; --i)
         std::swap(order[i - 1], order[splitmix64(state) % i]);
-    std::unordered_map<CellKey, std::vector<std::uint32_t>, CellHash> grid;
+    CellGrid grid(candidates, d_min);
     std::vector<vec3> accepted;
     const double d2 = d_min * d_min;
-    for (std::uint32_t idx : order) {
-        const vec3& p = candidates[idx];
-        const CellKey k{std::int64_t(std::floor(p.x / d_min)),
-                        std::int64_t(std::floor(p.y / d_min)),
-                        std::int64_t(std::floor(p.z / d_min))};
-        bool free = true;
-        for (int dz = -1; dz <= 1 && free; ++dz)
-            for (int dy = -1; dy <= 1 && free; ++dy)
-                for (int dx = -1; dx <= 1 && free; ++dx) {
-                    const auto it = grid.find(CellKey{k.x + dx, k.y + dy, k.z + dz});
-                    if (it == grid.end()) continue;
-                    for (std::uint32_t a : it->second)
-                        if (glm::dot(accepted[a] - p, accepted[a] - p) < d2) {
-                            free = false;
-                            break;
-                        }
-                }
-        if (!free) continue;
-        grid[k].push_back(std::uint32_t(accepted.size()));
-        accepted.push_back(p);
+    // The greedy pass in the shuffled order, in blocks: first, in parallel, every candidate of
+    // the block that an earlier block's centre already excludes is dropped (the grid is only
+    // read); then the rest are taken in order, each against every centre accepted so far. A
+    // candidate is accepted exactly when the serial pass would accept it, so the set is the
+    // serial one at any thread count.
+    const std::size_t block = std::clamp<std::size_t>(order.size() / 64, 1024, 1 << 16);
+    std::vector<std::uint8_t> excluded(block);
+    for (std::size_t b0 = 0; b0 < order.size(); b0 += block) {
+        const std::size_t b1 = std::min(order.size(), b0 + block);
+        tbb::parallel_for(std::size_t(b0), b1, [&](std::size_t i) {
+            const std::uint32_t idx = order[i];
+            excluded[i - b0] = grid.taken(grid.cell_of[idx], candidates[idx], d2, accepted);
+        });
+        for (std::size_t i = b0; i < b1; ++i) {
+            if (excluded[i - b0]) continue;
+            const std::uint32_t idx = order[i];
+            const std::uint32_t cell = grid.cell_of[idx];
+            if (grid.taken(cell, candidates[idx], d2, accepted)) continue;
+            ISOINK_CHECK(grid.count[cell] < 8);
+            grid.slots[cell][grid.count[cell]++] = std::uint32_t(accepted.size());
+            accepted.push_back(candidates[idx]);
+        }
     }
     return accepted;
 }

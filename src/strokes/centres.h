@@ -1,7 +1,9 @@
 // Stroke centres (Interrante, Fuchs, Pizer 1997, §7.2): triangle centres of the isosurface mesh
 // visited in a seeded random order, each accepted when no accepted centre lies within d_min.
-// A hash grid of cell d_min keeps it linear. The result is maximal: every candidate lies within
-// d_min of an accepted centre.
+// A grid of cell d_min keeps it linear; blocks of candidates are first checked in parallel
+// against the centres of earlier blocks, and only the rest are taken in order, so the set is the
+// serial pass's at any thread count. The result is maximal: every candidate lies within d_min of
+// an accepted centre.
 #pragma once
 
 #include "core/math.h"
