@@ -37,6 +37,7 @@ add_executable(isoink_tests
     atomic_output_test.cpp
     fuzz_inputs_test.cpp
     real_data_test.cpp
+    texture_pixel_sizes_test.cpp
 )
 # The tests read images with OpenImageIO themselves (the program only through its module).
 target_link_libraries(isoink_tests PRIVATE isoink_app OpenImageIO::OpenImageIO GTest::gtest GTest::gtest_main)

@@ -106,7 +106,7 @@ void render_animation(const Scene& scene, const RenderRequest& a, PipelineOption
         options.line_stats = &stats;
         const RenderProducts products = render_frame(scene, loaded, plan, fr, options, &cache);
         // Products no later frame can reuse are dropped (the cache holds one frame's).
-        cache.keep_only(plan);
+        cache.keep_only(products.plan);
         write_products(products, scene, output, fr);
         if (f == first) report.settings() = fr.settings();
         json j = {{"index", f}, {"output", output}, {"stages", fr.to_json()["stages"]}};

@@ -97,6 +97,20 @@ bool uses_percent(const Scene& scene, const std::string& volume) {
     return false;
 }
 
+void resolve_pixel_sizes(FramePlan& plan, const std::map<std::string, VolumeFacts>& facts,
+                         double mm_per_pixel, std::vector<TextureParams>& storage) {
+    storage.resize(plan.surfaces.size());
+    for (std::size_t i = 0; i < plan.surfaces.size(); ++i) {
+        PlannedSurface& s = plan.surfaces[i];
+        if (!s.texture->marks()) continue;
+        storage[i] = *s.params;
+        if (!storage[i].resolve_pixel_sizes(mm_per_pixel)) continue;
+        s.params = &storage[i];
+        s.centres_key = s.curvature_key = s.texture_key = 0;
+        keys_of(s, facts.at(s.volume));
+    }
+}
+
 FramePlan plan_frame(const Scene& scene, const std::map<std::string, VolumeFacts>& facts, int frame,
                      bool lines_only) {
     FramePlan plan;

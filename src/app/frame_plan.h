@@ -68,6 +68,13 @@ struct FramePlan {
 FramePlan plan_frame(const Scene& scene, const std::map<std::string, VolumeFacts>& facts,
                      int frame = 0, bool lines_only = false);
 
+// Once the frame's camera is known: each surface's texture parameters with its pixel keys turned
+// into millimetres at `mm_per_pixel` and a stroke width of at least a pixel (TextureParams::
+// resolve_pixel_sizes); where that changes them, the surface points at its entry of `storage`
+// (resized to one entry a surface; it must outlive the plan's use) and its keys are made again.
+void resolve_pixel_sizes(FramePlan& plan, const std::map<std::string, VolumeFacts>& facts,
+                         double mm_per_pixel, std::vector<TextureParams>& storage);
+
 // Whether any surface (or the animation) gives an isovalue of `volume` in percent.
 bool uses_percent(const Scene& scene, const std::string& volume);
 

@@ -62,7 +62,7 @@ json texture_settings(const TextureEntry& t, const PlannedSurface& p) {
         if (std::holds_alternative<std::optional<vec3> TextureParams::*>(key.member))
             j[key.name] = {p.texture_color.r, p.texture_color.g, p.texture_color.b};
         else  // numbers and booleans are JSON already, strings come quoted
-            j[key.name] = json::parse(key.value_text(t.params));
+            j[key.name] = json::parse(key.value_text(*p.params));
     }
     return j;
 }
@@ -189,13 +189,16 @@ RenderProducts render_products(const Scene& scene, Report& report, const Pipelin
     PipelineOptions o = options;
     o.line_setups = &shared->line_setups();
     RenderProducts products = render_frame(scene, loaded, plan, report, o, &shared->textures());
-    shared->finish_job(plan);
+    shared->finish_job(products.plan);
     return products;
 }
 
-RenderProducts render_frame(const Scene& scene, const LoadedVolumes& loaded, const FramePlan& plan,
-                            Report& report, const PipelineOptions& options, TextureCache* cache) {
-    report.settings() = scene_settings_json(scene, plan);
+RenderProducts render_frame(const Scene& scene, const LoadedVolumes& loaded,
+                            const FramePlan& planned, Report& report,
+                            const PipelineOptions& options, TextureCache* cache) {
+    RenderProducts products{Film(1, 1), {}, Camera(CameraSpec{}, 1, 1), {}, {}, {}, planned, {}};
+    // The plan as this frame renders it: pixel sizes resolved once the camera is known.
+    FramePlan& plan = products.plan;
     std::vector<SurfaceLayer> layers;
     std::vector<bool> reached;  // whether the surface crosses any cell
     Box bounds{vec3(1e300), vec3(-1e300)};
@@ -231,22 +234,25 @@ RenderProducts render_frame(const Scene& scene, const LoadedVolumes& loaded, con
             "the background");
         bounds = layers.front().volume->grid().world_bounds();
     }
+    const double aspect = double(scene.image.width) / scene.image.height;
+    products.camera =
+        Camera(resolve_camera(plan.camera, bounds, aspect), scene.image.width, scene.image.height);
+    const Camera& camera = products.camera;
+    resolve_pixel_sizes(plan, loaded.facts, 1.0 / camera.pixels_per_mm(), products.params);
+    report.settings() = scene_settings_json(scene, plan);
+    report.settings()["camera"] = {
+        {"projection",
+         camera.spec().projection == Projection::perspective ? "perspective" : "orthographic"},
+        {"eye", {camera.spec().eye.x, camera.spec().eye.y, camera.spec().eye.z}},
+        {"target", {camera.spec().target.x, camera.spec().target.y, camera.spec().target.z}},
+        {"fov_deg", camera.spec().fov_deg},
+        {"mm_per_pixel", 1.0 / camera.pixels_per_mm()}};
     const std::vector<PlaneLayer> planes = plane_layers(scene, loaded);
     if (!planes.empty()) report.settings()["slices"] = slices_json(scene, loaded);
     TextureCache local;
     const std::vector<std::shared_ptr<const SurfaceTexture>> textures =
         build_textures(plan, layers, cache ? *cache : local, report);
     for (std::size_t i = 0; i < layers.size(); ++i) layers[i].texture = textures[i].get();
-
-    const double aspect = double(scene.image.width) / scene.image.height;
-    const Camera camera(resolve_camera(plan.camera, bounds, aspect), scene.image.width,
-                        scene.image.height);
-    report.settings()["camera"] = {
-        {"projection",
-         camera.spec().projection == Projection::perspective ? "perspective" : "orthographic"},
-        {"eye", {camera.spec().eye.x, camera.spec().eye.y, camera.spec().eye.z}},
-        {"target", {camera.spec().target.x, camera.spec().target.y, camera.spec().target.z}},
-        {"fov_deg", camera.spec().fov_deg}};
 
     std::vector<Polyline> lines =
         run_line_stages(scene.lines, plan, layers, camera, report, options.seeds,
@@ -263,7 +269,6 @@ RenderProducts render_frame(const Scene& scene, const LoadedVolumes& loaded, con
                                           {"short_px", 10.0}};
     }
 
-    RenderProducts products{Film(1, 1), {}, camera, {}, {}, {}};
     if (plan.runs("annotate"))
         products.annotations = build_annotations(scene, plan, loaded.figure, reached);
     for (const std::string& w : scene.warnings) report.warn(w);

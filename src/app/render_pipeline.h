@@ -51,6 +51,10 @@ struct RenderProducts {
     std::vector<std::vector<Curvature>> curvature;
     std::optional<Annotations> annotations;  // when the plan annotates
     AnnotationLayout annotation_layout;      // where a raster's annotations were drawn
+    // The plan as rendered: pixel sizes resolved for the camera, with its stage keys (what an
+    // animation or batch keeps). Surfaces whose parameters changed point into `params`.
+    FramePlan plan;
+    std::vector<TextureParams> params;
 };
 
 // A still: load, plan frame 0, render. Throws InputError for missing files, bad volumes or

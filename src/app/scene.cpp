@@ -183,6 +183,10 @@ TextureEntry parse_texture(JsonObject t) {
     e.type = kind->type;
     for (const TextureKey& key : texture_keys())
         if (t.has(key.name)) read_texture_key(t, key, e.params);
+    for (const char* size : {"spacing", "length", "width"}) {
+        const std::string px = std::string(size) + "_px", mm = std::string(size) + "_mm";
+        if (t.has(px) && t.has(mm)) t.fail(px, "either \"" + px + "\" or \"" + mm + "\", not both");
+    }
     t.finish();
     return e;
 }

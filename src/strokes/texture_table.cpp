@@ -4,6 +4,7 @@
 #include "strokes/hatch.h"
 #include "strokes/spots.h"
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <sstream>
@@ -93,12 +94,20 @@ std::vector<TextureKey> make_keys() {
          "surface colour × 0.35"},
         {"spacing_mm", &P::spacing_mm, 1e-3, 1e6, centre_types,
          "minimum distance between centres (d_min)"},
+        {"spacing_px", &P::spacing_px, 0.0, 1e5, centre_types,
+         "spacing_mm in pixels of the still at the camera's target, resolved for each still "
+         "from its camera and size (0: spacing_mm applies)"},
         {"seed", &P::seed, 0.0, seed_max, centre_types,
          "order in which triangle centres are tried; random directions"},
         {"length_mm", &P::length_mm, 0.0, 1e6, slab_types,
          "the longest stroke, 2 l0 (a stroke is l0·|k|/k_max long on each side, capped at "
          "l0); random strokes: constant length `length_mm / 2`"},
-        {"width_mm", &P::width_mm, 1e-4, 1e6, slab_types, "full width of a stroke"},
+        {"length_px", &P::length_px, 0.0, 1e5, slab_types,
+         "length_mm in pixels of the still at the camera's target (0: length_mm applies)"},
+        {"width_mm", &P::width_mm, 1e-4, 1e6, slab_types,
+         "full width of a stroke; never less than one pixel of the still at the camera's target"},
+        {"width_px", &P::width_px, 0.0, 1e5, slab_types,
+         "width_mm in pixels of the still at the camera's target (0: width_mm applies)"},
         {"height_margin_mm", &P::height_margin_mm, 0.0, 1e6, slab_types,
          "half-height = sagitta |k| l² / 2 + this margin (random: l/4 + margin)"},
         {"kmax_percentile", &P::kmax_percentile, 1.0, 100.0, curvature_types,
@@ -184,6 +193,16 @@ std::string used_by_text(const TextureKey& key) {
 }
 
 }  // namespace
+
+bool TextureParams::resolve_pixel_sizes(double mm_per_pixel) {
+    const TextureParams before = *this;
+    if (spacing_px > 0.0) spacing_mm = spacing_px * mm_per_pixel;
+    if (length_px > 0.0) length_mm = length_px * mm_per_pixel;
+    if (width_px > 0.0) width_mm = width_px * mm_per_pixel;
+    width_mm = std::max(width_mm, mm_per_pixel);
+    return spacing_mm != before.spacing_mm || length_mm != before.length_mm ||
+           width_mm != before.width_mm;
+}
 
 StrokeStyle TextureParams::stroke_style() const {
     return StrokeStyle{length_mm, width_mm, height_margin_mm, kmax_percentile};

@@ -31,6 +31,11 @@ struct TextureParams {
     std::uint64_t seed = 1;
     double length_mm = 6.0;
     double width_mm = 0.6;
+    // In pixels of the still at the camera's target, instead of spacing_mm and length_mm (0: the
+    // millimetre keys apply); resolved for each frame by resolve_pixel_sizes.
+    double spacing_px = 0.0;
+    double length_px = 0.0;
+    double width_px = 0.0;
     double height_margin_mm = 0.5;
     double kmax_percentile = 95.0;
     Kernel kernel = Kernel::bspline3;
@@ -42,6 +47,9 @@ struct TextureParams {
     double hatch_ratio = 0.5;
 
     StrokeStyle stroke_style() const;
+    // With the still's scale: the pixel keys turned into millimetres, and a stroke width of at
+    // least one pixel. Returns whether anything changed.
+    bool resolve_pixel_sizes(double mm_per_pixel);
     ContourPlanes contour_planes() const;
 };
 
