@@ -2,7 +2,9 @@
 
 #include "core/error.h"
 
+#include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_reduce.h>
 #include <tbb/parallel_sort.h>
 
 #include <algorithm>
@@ -26,30 +28,38 @@ struct CellGrid {
 
     CellGrid(const std::vector<vec3>& p, double d_min) : cell_of(p.size()) {
         const std::size_t n = p.size();
-        std::vector<std::array<std::int64_t, 3>> c(n);
-        tbb::parallel_for(std::size_t(0), n, [&](std::size_t i) {
-            for (int a = 0; a < 3; ++a) c[i][a] = std::int64_t(std::floor(p[i][a] / d_min));
-        });
-        std::array<std::int64_t, 3> lo{INT64_MAX, INT64_MAX, INT64_MAX},
-            hi{INT64_MIN, INT64_MIN, INT64_MIN};
-        for (const auto& ci : c)
-            for (int a = 0; a < 3; ++a) {
-                lo[a] = std::min(lo[a], ci[a]);
-                hi[a] = std::max(hi[a], ci[a]);
-            }
-        for (int a = 0; a < 3; ++a)
-            if (n && hi[a] - lo[a] + 3 >= (std::int64_t(1) << cell_bits))
+        auto cell = [d_min](double x) { return std::int64_t(std::floor(x / d_min)); };
+        // The cells' bounds, from the points' (floor is monotonic).
+        using Bounds = std::pair<vec3, vec3>;
+        const Bounds b = tbb::parallel_reduce(
+            tbb::blocked_range<std::size_t>(0, n), Bounds{vec3(1e300), vec3(-1e300)},
+            [&](const tbb::blocked_range<std::size_t>& r, Bounds acc) {
+                for (std::size_t i = r.begin(); i < r.end(); ++i) {
+                    acc.first = glm::min(acc.first, p[i]);
+                    acc.second = glm::max(acc.second, p[i]);
+                }
+                return acc;
+            },
+            [](const Bounds& x, const Bounds& y) {
+                return Bounds{glm::min(x.first, y.first), glm::max(x.second, y.second)};
+            });
+        std::array<std::int64_t, 3> lo{0, 0, 0};
+        for (int a = 0; a < 3 && n; ++a) {
+            lo[a] = cell(b.first[a]);
+            if (cell(b.second[a]) - lo[a] + 3 >= (std::int64_t(1) << cell_bits))
                 throw InputError("stroke spacing " + std::to_string(d_min) +
                                  " mm: the surface spans more than 2^21 spacings; expected a "
                                  "larger spacing");
+        }
         // Keys with a margin of one cell, so every neighbour's key is valid too.
-        auto key = [&](std::int64_t x, std::int64_t y, std::int64_t z) {
-            return std::uint64_t(x - lo[0] + 1) | std::uint64_t(y - lo[1] + 1) << cell_bits |
-                   std::uint64_t(z - lo[2] + 1) << (2 * cell_bits);
+        auto key = [&](const vec3& q) {
+            return std::uint64_t(cell(q.x) - lo[0] + 1) |
+                   std::uint64_t(cell(q.y) - lo[1] + 1) << cell_bits |
+                   std::uint64_t(cell(q.z) - lo[2] + 1) << (2 * cell_bits);
         };
         std::vector<std::pair<std::uint64_t, std::uint32_t>> sorted(n);
         tbb::parallel_for(std::size_t(0), n, [&](std::size_t i) {
-            sorted[i] = {key(c[i][0], c[i][1], c[i][2]), std::uint32_t(i)};
+            sorted[i] = {key(p[i]), std::uint32_t(i)};
         });
         tbb::parallel_sort(sorted.begin(), sorted.end());
         std::vector<std::uint64_t> keys;  // the occupied cells, ascending
@@ -65,17 +75,21 @@ struct CellGrid {
             const std::int64_t x = std::int64_t(keys[k] & mask),
                                y = std::int64_t(keys[k] >> cell_bits & mask),
                                z = std::int64_t(keys[k] >> (2 * cell_bits));
+            // Its own cell first, then faces, edges and corners: a candidate is most often
+            // excluded by a centre in its own cell.
             int m = 0;
-            for (int dz = -1; dz <= 1; ++dz)
-                for (int dy = -1; dy <= 1; ++dy)
-                    for (int dx = -1; dx <= 1; ++dx, ++m) {
-                        const std::uint64_t q = std::uint64_t(x + dx) |
-                                                std::uint64_t(y + dy) << cell_bits |
-                                                std::uint64_t(z + dz) << (2 * cell_bits);
-                        const auto it = std::lower_bound(keys.begin(), keys.end(), q);
-                        near[k][std::size_t(m)] =
-                            it != keys.end() && *it == q ? std::int32_t(it - keys.begin()) : -1;
-                    }
+            for (int ring = 0; ring <= 3; ++ring)
+                for (int dz = -1; dz <= 1; ++dz)
+                    for (int dy = -1; dy <= 1; ++dy)
+                        for (int dx = -1; dx <= 1; ++dx) {
+                            if (std::abs(dx) + std::abs(dy) + std::abs(dz) != ring) continue;
+                            const std::uint64_t q = std::uint64_t(x + dx) |
+                                                    std::uint64_t(y + dy) << cell_bits |
+                                                    std::uint64_t(z + dz) << (2 * cell_bits);
+                            const auto it = std::lower_bound(keys.begin(), keys.end(), q);
+                            near[k][std::size_t(m++)] =
+                                it != keys.end() && *it == q ? std::int32_t(it - keys.begin()) : -1;
+                        }
         });
     }
 
@@ -125,22 +139,28 @@ std::vector<vec3> select_centres(const std::vector<vec3>& candidates, double d_m
     // read); then the rest are taken in order, each against every centre accepted so far. A
     // candidate is accepted exactly when the serial pass would accept it, so the set is the
     // serial one at any thread count.
+    // The candidates and their cells in the shuffled order, so the passes read them in a row.
+    std::vector<vec3> point(order.size());
+    std::vector<std::uint32_t> cell_at(order.size());
+    tbb::parallel_for(std::size_t(0), order.size(), [&](std::size_t i) {
+        point[i] = candidates[order[i]];
+        cell_at[i] = grid.cell_of[order[i]];
+    });
     const std::size_t block = std::clamp<std::size_t>(order.size() / 64, 1024, 1 << 16);
     std::vector<std::uint8_t> excluded(block);
     for (std::size_t b0 = 0; b0 < order.size(); b0 += block) {
         const std::size_t b1 = std::min(order.size(), b0 + block);
-        tbb::parallel_for(std::size_t(b0), b1, [&](std::size_t i) {
-            const std::uint32_t idx = order[i];
-            excluded[i - b0] = grid.taken(grid.cell_of[idx], candidates[idx], d2, accepted);
-        });
+        tbb::parallel_for(tbb::blocked_range<std::size_t>(b0, b1, 256),
+                          [&](const tbb::blocked_range<std::size_t>& r) {
+                              for (std::size_t i = r.begin(); i < r.end(); ++i)
+                                  excluded[i - b0] = grid.taken(cell_at[i], point[i], d2, accepted);
+                          });
         for (std::size_t i = b0; i < b1; ++i) {
-            if (excluded[i - b0]) continue;
-            const std::uint32_t idx = order[i];
-            const std::uint32_t cell = grid.cell_of[idx];
-            if (grid.taken(cell, candidates[idx], d2, accepted)) continue;
+            if (excluded[i - b0] || grid.taken(cell_at[i], point[i], d2, accepted)) continue;
+            const std::uint32_t cell = cell_at[i];
             ISOINK_CHECK(grid.count[cell] < 8);
             grid.slots[cell][grid.count[cell]++] = std::uint32_t(accepted.size());
-            accepted.push_back(candidates[idx]);
+            accepted.push_back(point[i]);
         }
     }
     return accepted;
