@@ -35,6 +35,7 @@ struct Interrupted : std::exception {
 
 struct PyVolume {
     std::shared_ptr<const isoink::Volume> volume;
+    bool writeable = true;  // false: over a read-only array, whose view stays read-only
 };
 
 isoink::SampleType sample_type_of(const py::dtype& d) {
@@ -68,6 +69,11 @@ PyVolume make_volume(py::array array, const py::object& spacing, const py::objec
         throw py::value_error("isoink.Volume: expected a 3-D array, found " +
                               std::to_string(array.ndim()) + " dimensions");
     const isoink::SampleType type = sample_type_of(array.dtype());
+    // Samples in another byte order, or not aligned for their type, are copied into native,
+    // aligned ones (numpy's astype); so is any layout other than C or Fortran order.
+    const py::object flags = array.attr("flags");
+    if (!array.dtype().attr("isnative").cast<bool>() || !flags.attr("aligned").cast<bool>())
+        array = array.attr("astype")(array.dtype().attr("newbyteorder")("="), "C");
     const bool c_order = array.flags() & py::array::c_style;
     const bool f_order = array.flags() & py::array::f_style;
     if (!c_order && !f_order) {
@@ -92,13 +98,14 @@ PyVolume make_volume(py::array array, const py::object& spacing, const py::objec
     }
     // The array stays alive while any Volume shares its samples.
     auto keep = new py::array(array);
-    std::shared_ptr<void> samples(array.mutable_data(), [keep](void*) {
+    // Read-only arrays are welcome: isoink never writes a caller's samples.
+    std::shared_ptr<void> samples(const_cast<void*>(array.data()), [keep](void*) {
         py::gil_scoped_acquire gil;
         delete keep;
     });
     auto v = std::make_shared<isoink::Volume>(grid, type, std::move(samples));
     v->source = "a numpy array";
-    return {std::move(v)};
+    return {std::move(v), flags.attr("writeable").cast<bool>()};
 }
 
 py::array volume_array(const PyVolume& v, py::object self) {
@@ -111,7 +118,9 @@ py::array volume_array(const PyVolume& v, py::object self) {
     const std::vector<py::ssize_t> strides{py::ssize_t(item) * d.x * d.y, py::ssize_t(item) * d.x,
                                            py::ssize_t(item)};
     // A view of the samples, kept alive by the Volume object it came from.
-    return py::array(dtype, shape, strides, vol.data(), self);
+    py::array view(dtype, shape, strides, vol.data(), self);
+    if (!v.writeable) view.attr("flags").attr("writeable") = false;
+    return view;
 }
 
 json to_json(const py::handle& scene) {

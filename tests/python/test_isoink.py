@@ -103,6 +103,18 @@ def test_layouts_share_or_copy_as_documented():
     assert vs.dims == (12, 24, 24)
     assert not np.shares_memory(vs.array, a)
     np.testing.assert_array_equal(vs.array, strided)
+    # Another byte order, unaligned samples: copied into native ones, the same values.
+    big = a.astype(">f4")
+    np.testing.assert_array_equal(isoink.Volume(big).array, a)
+    raw = np.zeros(24 * 24 * 24 * 4 + 1, np.uint8)
+    unaligned = np.frombuffer(raw.data, dtype=np.float32, count=24 ** 3, offset=1).reshape(24, 24, 24)
+    unaligned_copy = unaligned.copy()
+    np.testing.assert_array_equal(isoink.Volume(unaligned).array, unaligned_copy)
+    # A read-only array is shared as it is.
+    frozen = a.copy()
+    frozen.flags.writeable = False
+    assert np.shares_memory(isoink.Volume(frozen).array, frozen)
+    assert not isoink.Volume(frozen).array.flags.writeable
     for bad in (np.zeros((4, 4, 4), np.complex64), np.zeros((4, 4, 4), bool),
                 np.zeros((4, 4, 4), np.int64)):
         with pytest.raises(TypeError, match="dtype"):
