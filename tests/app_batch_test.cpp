@@ -212,6 +212,18 @@ TEST(Batch, ResumeSkipsFinishedJobsAndRendersChangedOnes) {
         0);
     EXPECT_EQ(b.summary("r2.json")["done"], 3);
     EXPECT_EQ(b.summary("r2.json")["skipped"], 0);
+    // Another build of isoink (here a copy: another path and time) trusts none of them.
+    const std::string other = b.dir + "/isoink_rebuilt";
+    fs::copy_file(ISOINK_BINARY, other);
+    const std::string cmd =
+        other + " batch " + b.dir + "/m.jsonl --resume -q --summary " + b.dir + "/r3.json";
+    ASSERT_EQ(std::system(cmd.c_str()), 0);
+    EXPECT_EQ(b.summary("r3.json")["done"], 3);
+    ASSERT_EQ(
+        test::run_isoink("batch " + b.dir + "/m.jsonl --resume --summary " + b.dir + "/r4.json")
+            .exit_code,
+        0);
+    EXPECT_EQ(b.summary("r4.json")["done"], 3);  // and back with the first build
 }
 
 TEST(Batch, AKilledBatchResumesToTheSameOutputs) {

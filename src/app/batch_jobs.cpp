@@ -264,6 +264,11 @@ std::string job_hash(const json& document, const Scene& scene) {
         if (!v.file.empty()) describe_input(v.file, text);
         if (!v.plan.empty()) describe_input(v.plan, text);
     }
+    // The program itself (path, size, modification time): a rebuilt isoink whose version string
+    // did not change renders again rather than trusting outputs of another build.
+    std::error_code ec;
+    const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+    if (!ec) describe_input(exe.string(), text);
     return fnv_hex(text.str());
 }
 

@@ -51,8 +51,8 @@ struct Shard {
 Shard choose_shard(const std::string& flag, int shard_count);
 
 // A hash of what a job's output depends on: its document after overrides (`scene` is it
-// parsed), the size and modification time of every input file the scene names, and isoink's
-// version.
+// parsed), the size and modification time of every input file the scene names, isoink's
+// version, and the running executable's path, size and modification time.
 std::string job_hash(const json& document, const Scene& scene);
 // The small file beside an output that holds its job's hash.
 std::string hash_path(const std::string& output);
