@@ -118,6 +118,12 @@ TEST(Scene, OverridesSetKeysByPath) {
     EXPECT_EQ(s.render.method, IntersectMethod::march);
     EXPECT_THROW(apply_override(d, "surfaces[5].isovalue=1"), UsageError);
     EXPECT_THROW(apply_override(d, "novalue"), UsageError);
+    // null removes a key, so the other of a pair can take its place; absent keys stay absent.
+    apply_override(d, "camera.fov_deg=null");
+    EXPECT_FALSE(d["camera"].contains("fov_deg"));
+    apply_override(d, "camera.nothing.deeper=null");
+    EXPECT_FALSE(d["camera"].contains("nothing"));
+    EXPECT_NE(parse_scene(d, "scene.json", "").camera.fov_deg, 12.5);
 }
 
 TEST(Scene, ReportListsSkippedStagesAndSettings) {

@@ -138,8 +138,10 @@ void add_probe_command(CLI::App& root) {
     cmd->add_option("volume", args->volume, "Volume file")->required();
     cmd->add_option("--points", args->points, "CSV with header x,y,z (world mm), one point per row")
         ->required();
-    cmd->add_option("--kernel", args->kernel, "trilinear, catmull-rom (default) or bspline3");
-    cmd->add_flag("--prefilter", args->prefilter, "B-spline: prefilter so the kernel interpolates");
+    cmd->add_option("--kernel", args->kernel,
+                    "one of " + kernel_names() + " (default catmull-rom)");
+    cmd->add_flag("--prefilter", args->prefilter,
+                  "bspline3, bspline5, c4hexic: prefilter so the kernel interpolates");
     cmd->add_option("--quantities", args->quantities,
                     "Comma list of value, gradient, normal, hessian, k1, k2, e1, e2, valid "
                     "(default value,gradient,k1,k2,e1)");

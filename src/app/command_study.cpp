@@ -32,26 +32,37 @@ struct StudyArgs {
 };
 
 // The scene keys a knob sets. Aliases: samples, step_mm (the marcher's step; the reference is the
-// exact method unless given), method, kernel (every stroke texture's curvature kernel),
-// visibility_stride; anything else is a scene key path.
+// exact method unless given), method, kernel (every texture's curvature kernel, NAME or
+// NAME+prefilter), spacing (every texture's spacing_px), visibility_stride; anything else is a
+// scene key path.
 std::vector<std::string> assignments(const json& doc, const std::string& knob,
                                      const std::string& value) {
     if (knob == "samples") return {"image.samples=" + value};
     if (knob == "step_mm") return {"render.method=march", "render.step_mm=" + value};
     if (knob == "method") return {"render.method=" + value};
     if (knob == "visibility_stride") return {"lines.visibility_stride=" + value};
-    if (knob == "kernel") {
+    // Every textured surface's texture keys.
+    auto textures = [&](const std::vector<std::string>& keys_values) {
         std::vector<std::string> out;
         const json& s = doc.at("surfaces");
         for (std::size_t i = 0; i < s.size(); ++i)
             if (s[i].contains("texture"))
-                out.push_back("surfaces[" + std::to_string(i) + "].texture.kernel=" + value);
+                for (const std::string& kv : keys_values)
+                    out.push_back("surfaces[" + std::to_string(i) + "].texture." + kv);
         if (out.empty())
-            throw UsageError(
-                "study: --knob kernel: no surface of the scene has a texture to probe curvature "
-                "for");
+            throw UsageError("study: --knob " + knob +
+                             ": no surface of the scene has a texture to set it on");
         return out;
+    };
+    if (knob == "kernel") {
+        // NAME or NAME+prefilter: the kernel and whether its samples are prefiltered.
+        const std::string suffix = "+prefilter";
+        const bool pre = value.size() > suffix.size() &&
+                         value.compare(value.size() - suffix.size(), suffix.size(), suffix) == 0;
+        const std::string kernel = pre ? value.substr(0, value.size() - suffix.size()) : value;
+        return textures({"kernel=" + kernel, std::string("prefilter=") + (pre ? "true" : "false")});
     }
+    if (knob == "spacing") return textures({"spacing_mm=null", "spacing_px=" + value});
     if (knob == "seeding") return {"lines.seeding=" + value};
     if (knob == "probes") return {"lines.seeding=seeded", "lines.probes=" + value};
     return {knob + "=" + value};
@@ -174,7 +185,7 @@ void run_study(const StudyArgs& a) {
        << " renders, every stage but loading the volumes. The reference is the last row. Error: "
           "linear RGB against the reference image"
        << (curv ? "; curvature at the stroke centres against the reference's (mean relative error "
-                  "of k1, k2; mean angle of e1)"
+                  "of k1, k2; mean angle of e1; — where the centres differ from the reference's)"
                 : "")
        << (has_lines ? "; line vertices against the reference's (recall, precision, share of "
                        "matched vertices whose visibility differs); ink (the share of the image "
@@ -199,7 +210,11 @@ void run_study(const StudyArgs& a) {
         csv << r.value << "," << r.seconds << "," << r.image.rmse << "," << r.image.max;
         md << "| " << r.value << " | " << r.seconds << " | " << r.image.rmse << " | " << r.image.max
            << " | ";
-        if (curv) {
+        if (curv && r.curvature.compared == 0) {
+            // Other centres than the reference's (a spacing): no point to compare at.
+            csv << ",,,";
+            md << "— | — | — | ";
+        } else if (curv) {
             csv << "," << r.curvature.k1 << "," << r.curvature.k2 << "," << r.curvature.e1_deg;
             md << r.curvature.k1 << " | " << r.curvature.k2 << " | " << r.curvature.e1_deg << " | ";
         }
@@ -231,8 +246,8 @@ void add_study_command(CLI::App& root) {
         root.add_subcommand("study", "Error against run time for one approximation knob");
     cmd->add_option("scene", args->scene, "Scene file")->required();
     cmd->add_option("--knob", args->knob,
-                    "NAME=V1,V2,...: samples, step_mm, method, kernel, seeding, probes, "
-                    "visibility_stride, or a scene key path")
+                    "NAME=V1,V2,...: samples, step_mm, method, kernel (NAME or NAME+prefilter), "
+                    "spacing (pixels), seeding, probes, visibility_stride, or a scene key path")
         ->required();
     cmd->add_option("--reference", args->reference,
                     "NAME=V of the reference (default: exact for step_mm, else the last value)");

@@ -51,6 +51,22 @@ void set_override(json& doc, const std::string& path, const json& value,
                   const std::string& assignment) {
     json* node = &doc;
     const auto steps = parse_path(path, assignment);
+    // null removes a key (so another key of a pair can take its place), where there is one.
+    if (value.is_null() && steps.back().index < 0) {
+        json* parent = &doc;
+        for (std::size_t i = 0; i + 1 < steps.size() && parent; ++i) {
+            const Step& s = steps[i];
+            if (s.index >= 0)
+                parent = parent->is_array() && s.index < long(parent->size())
+                             ? &(*parent)[std::size_t(s.index)]
+                             : nullptr;
+            else
+                parent =
+                    parent->is_object() && parent->contains(s.key) ? &(*parent)[s.key] : nullptr;
+        }
+        if (parent && parent->is_object()) parent->erase(steps.back().key);
+        return;
+    }
     for (const Step& s : steps) {
         if (s.index >= 0) {
             if (!node->is_array() || s.index >= long(node->size()))

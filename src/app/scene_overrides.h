@@ -1,6 +1,7 @@
 // `--set key.path=value` overrides applied to a scene document before it is parsed.
 // Paths use dots and [n] (or .n) for array elements: camera.fov_deg, surfaces[0].isovalue.
-// The value is read as JSON when it parses (25, true, [1,0,0]), otherwise as a string.
+// The value is read as JSON when it parses (25, true, [1,0,0]), otherwise as a string; null
+// removes the key (surfaces[0].texture.spacing_mm=null, to give spacing_px instead).
 #pragma once
 
 #include "app/json_reader.h"

@@ -100,15 +100,42 @@ void write_pareto_plot(const std::vector<PlotPoint>& points, const std::string& 
         k == 0 ? cairo_move_to(cr, X(p.x), Y(p.y)) : cairo_line_to(cr, X(p.x), Y(p.y));
     }
     cairo_stroke(cr);
+    // Labels go beside their point where they overlap no label already placed and stay inside
+    // the image (right, then left, above then below, then further off), else where they overlap
+    // least.
+    struct Box {
+        double x0, y0, x1, y1;
+    };
+    std::vector<Box> placed;
+    auto overlap = [](const Box& a, const Box& b) {
+        const double w = std::min(a.x1, b.x1) - std::max(a.x0, b.x0),
+                     h = std::min(a.y1, b.y1) - std::max(a.y0, b.y0);
+        return w > 0 && h > 0 ? w * h : 0.0;
+    };
     for (std::size_t i = 0; i < points.size(); ++i) {
         const bool on_front = std::find(front.begin(), front.end(), i) != front.end();
         const PlotPoint& p = points[i];
+        const double px = X(p.x), py = Y(p.y);
         on_front ? cairo_set_source_rgb(cr, 0.85, 0.3, 0.1)
                  : cairo_set_source_rgb(cr, 0.2, 0.35, 0.75);
-        cairo_arc(cr, X(p.x), Y(p.y), on_front ? 5 : 4, 0, 2 * M_PI);
+        cairo_arc(cr, px, py, on_front ? 5 : 4, 0, 2 * M_PI);
         cairo_fill(cr);
+        cairo_text_extents_t e;
+        cairo_text_extents(cr, p.label.c_str(), &e);
+        const double w = e.x_advance, asc = 11, desc = 3;  // 13 px type
+        const double dxs[] = {7, -7 - w}, dys[] = {-6, 15, -20, 29, -34, 43};
+        double best_x = px + 7, best_y = py - 6, best_cost = 1e300;
+        for (double dy : dys)
+            for (double dx : dxs) {
+                const Box b{px + dx, py + dy - asc, px + dx + w, py + dy + desc};
+                double cost = 0.0;
+                for (const Box& o : placed) cost += overlap(b, o);
+                if (b.x0 < 2 || b.x1 > W - 2 || b.y0 < 2 || b.y1 > H - 2) cost += 1e6;
+                if (cost < best_cost) best_cost = cost, best_x = px + dx, best_y = py + dy;
+            }
+        placed.push_back(Box{best_x, best_y - asc, best_x + w, best_y + desc});
         cairo_set_source_rgb(cr, 0.1, 0.1, 0.1);
-        cairo_move_to(cr, X(p.x) + 7, Y(p.y) - 6);
+        cairo_move_to(cr, best_x, best_y);
         cairo_show_text(cr, p.label.c_str());
     }
     cairo_destroy(cr);

@@ -114,9 +114,11 @@ std::vector<TextureKey> make_keys() {
          "k_max is this percentile of |k1| over the centres, at least 1/(the centres' "
          "bounding-box diagonal) so a flat surface gets short strokes"},
         {"kernel", &P::kernel, 0.0, 0.0, curvature_types,
-         "curvature kernel: `trilinear` (central differences), `catmull-rom`, `bspline3`"},
+         "curvature kernel: `trilinear` (central differences), `catmull-rom`, `bspline3`, "
+         "`bspline5` (quintic B-spline), `c4hexic` (Teem's C4 hexic); see docs/kernels.md"},
         {"prefilter", &P::prefilter, 0.0, 0.0, curvature_types,
-         "B-spline: prefilter the volume so the kernel interpolates"},
+         "bspline3, bspline5, c4hexic: prefilter the volume so the kernel interpolates "
+         "(trilinear and catmull-rom already do; ignored for them)"},
         {"radius_mm", &P::radius_mm, 1e-3, 1e6, bit(TextureType::spots),
          "spot opacity falls to e⁻² ≈ 0.14 at this distance (σ = radius/2), cut off at 3σ"},
         {"contour_spacing_mm", &P::contour_spacing_mm, 1e-3, 1e6, bit(TextureType::contours),
@@ -174,11 +176,10 @@ struct KeyDocs {
         return {"[r, g, b]", "each in [0, 1]"};
     }
     std::pair<std::string, std::string> operator()(Kernel P::*) const {
-        std::string names = kernel_names();
-        for (std::size_t at = names.find(", "); at != std::string::npos;
-             at = names.find(", ", at + 4))
-            names.replace(at, 2, "`, `");
-        return {"string", "`" + names + "`"};
+        std::string names;
+        for (Kernel kernel : all_kernels())
+            names += (names.empty() ? "`" : ", `") + std::string(kernel_name(kernel)) + "`";
+        return {"string", names};
     }
     std::pair<std::string, std::string> operator()(std::string P::*) const {
         return {"string", "letters of `xyz`"};

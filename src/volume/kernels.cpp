@@ -2,6 +2,8 @@
 
 #include "core/memory.h"
 
+#include <tbb/parallel_for.h>
+
 #include <algorithm>
 #include <cmath>
 #include <vector>
@@ -9,11 +11,13 @@
 namespace isoink {
 namespace {
 
-// Weights of the four samples at offsets −1, 0, 1, 2 for a point t ∈ [0, 1) past the second,
+// Weights of the N samples at offsets 1 − N/2 … N/2 for a point t ∈ [0, 1) past sample 0,
 // with their first and second derivatives in t.
-struct CubicWeights {
-    double w[4], d1[4], d2[4];
+template <int N>
+struct TapWeights {
+    double w[N], d1[N], d2[N];
 };
+using CubicWeights = TapWeights<4>;
 
 CubicWeights catmull_rom(double t) {
     const double t2 = t * t, t3 = t2 * t;
@@ -31,6 +35,53 @@ CubicWeights bspline(double t) {
             {s, 3 * t - 2, -3 * t + 1, t}};
 }
 
+// An even kernel of support [−3, 3] made of three degree-6 pieces, piece p on |x| ∈ [p, p + 1]
+// written in the local u = |x| − p: k(|x|) = Σ_j c[p][j] u^j.
+using HexPieces = double[3][7];
+
+// The quintic B-spline β5: (3 − |x|)⁵ / 120 on [2, 3], C4, approximating (β5(0) = 11/20).
+constexpr HexPieces bspline5_pieces = {
+    {11.0 / 20, 0, -1.0 / 2, 0, 1.0 / 4, -1.0 / 12, 0},
+    {13.0 / 60, -5.0 / 12, 1.0 / 6, 1.0 / 6, -1.0 / 6, 1.0 / 24, 0},
+    {1.0 / 120, -1.0 / 24, 1.0 / 12, -1.0 / 12, 1.0 / 24, -1.0 / 120, 0}};
+
+// Teem's C4 hexic: the unique even piecewise hexic on [−3, 3] that is C4 everywhere (with its
+// derivatives 0 … 4 vanishing at ±3) and reproduces polynomials up to degree 3; approximating
+// (k(0) = 69/80). Solved from those conditions and checked against nrrdKernelC4Hexic.
+constexpr HexPieces c4hexic_pieces = {
+    {69.0 / 80, 0, -23.0 / 16, 0, 19.0 / 16, -7.0 / 12, 1.0 / 16},
+    {11.0 / 120, -2.0 / 3, 19.0 / 24, 1.0 / 6, -19.0 / 24, 23.0 / 48, -3.0 / 32},
+    {-11.0 / 480, 1.0 / 12, -7.0 / 96, -1.0 / 12, 19.0 / 96, -2.0 / 15, 1.0 / 32}};
+
+// k, k', k'' of one piece at local u (Horner).
+inline void piece_at(const double* c, double u, double& k, double& dk, double& ddk) {
+    k = c[6];
+    dk = 6 * c[6];
+    ddk = 30 * c[6];
+    for (int j = 5; j >= 0; --j) {
+        k = k * u + c[j];
+        if (j >= 1) dk = dk * u + j * c[j];
+        if (j >= 2) ddk = ddk * u + j * (j - 1) * c[j];
+    }
+}
+
+// Taps at offsets −2 … 3: |x| = t + 2, t + 1, t (increasing with t) and 1 − t, 2 − t, 3 − t
+// (decreasing, so the first derivative changes sign).
+TapWeights<6> hex_weights(const HexPieces& pieces, double t) {
+    TapWeights<6> w;
+    for (int o = 0; o < 6; ++o) {
+        const int offset = o - 2;
+        const bool rising = offset <= 0;
+        const int piece = rising ? -offset : offset - 1;
+        double k, dk, ddk;
+        piece_at(pieces[piece], rising ? t : 1.0 - t, k, dk, ddk);
+        w.w[o] = k;
+        w.d1[o] = rising ? dk : -dk;
+        w.d2[o] = ddk;
+    }
+    return w;
+}
+
 // The cell and the offset in it of one coordinate, clamped to the lattice.
 inline void split(double x, int n, int& i, double& t) {
     x = std::fmin(std::fmax(x, 0.0), double(n - 1));
@@ -38,27 +89,39 @@ inline void split(double x, int n, int& i, double& t) {
     t = x - i;
 }
 
-// With `hessian` false the Hessian is left zero and its sums are skipped (half the work).
-template <class Sample>
-Derivatives cubic_at(const Sample& sample, const ivec3& dims, const vec3& p, Kernel kernel,
-                     bool hessian = true) {
+// A tap's sample index on a lattice of n: the edge sample repeats (samples), or the lattice
+// mirrors about its edge samples (prefiltered coefficients, which assume that extension).
+inline int clamp_tap(int i, int n) { return std::clamp(i, 0, n - 1); }
+inline int mirror_tap(int i, int n) {
+    if (n == 1) return 0;
+    while (i < 0 || i > n - 1) i = i < 0 ? -i : 2 * (n - 1) - i;
+    return i;
+}
+
+// The tensor product of one N-tap kernel; `weights(t)` gives its TapWeights<N>, `tap(i, n)` the
+// index read for a tap outside the lattice. With `hessian` false the Hessian is left zero and its
+// sums are skipped (half the work).
+template <int N, class Sample, class Weights>
+Derivatives separable_at(const Sample& sample, const ivec3& dims, const vec3& p,
+                         const Weights& weights, bool hessian, int (*tap)(int, int)) {
+    constexpr int first = 1 - N / 2;
     int i[3];
     double t[3];
-    CubicWeights w[3];
+    TapWeights<N> w[3];
     for (int a = 0; a < 3; ++a) {
         split(p[a], dims[a], i[a], t[a]);
-        w[a] = kernel == Kernel::catmull_rom ? catmull_rom(t[a]) : bspline(t[a]);
+        w[a] = weights(t[a]);
     }
     Derivatives d;
     double h[6] = {0, 0, 0, 0, 0, 0};  // xx yy zz xy xz yz
-    for (int c = 0; c < 4; ++c) {
-        const int z = std::clamp(i[2] + c - 1, 0, dims.z - 1);
-        for (int b = 0; b < 4; ++b) {
-            const int y = std::clamp(i[1] + b - 1, 0, dims.y - 1);
+    for (int c = 0; c < N; ++c) {
+        const int z = tap(i[2] + c + first, dims.z);
+        for (int b = 0; b < N; ++b) {
+            const int y = tap(i[1] + b + first, dims.y);
             // Sums over x of v·w, v·w', v·w'' for this row.
             double r0 = 0, r1 = 0, r2 = 0;
-            for (int a = 0; a < 4; ++a) {
-                const double v = sample(std::clamp(i[0] + a - 1, 0, dims.x - 1), y, z);
+            for (int a = 0; a < N; ++a) {
+                const double v = sample(tap(i[0] + a + first, dims.x), y, z);
                 r0 += v * w[0].w[a];
                 r1 += v * w[0].d1[a];
                 if (hessian) r2 += v * w[0].d2[a];
@@ -80,6 +143,26 @@ Derivatives cubic_at(const Sample& sample, const ivec3& dims, const vec3& p, Ker
     }
     d.hessian = mat3(h[0], h[3], h[4], h[3], h[1], h[5], h[4], h[5], h[2]);
     return d;
+}
+
+// Every kernel but trilinear.
+template <class Sample>
+Derivatives smooth_at(const Sample& sample, const ivec3& dims, const vec3& p, Kernel kernel,
+                      bool hessian, int (*tap)(int, int) = clamp_tap) {
+    switch (kernel) {
+        case Kernel::catmull_rom:
+            return separable_at<4>(sample, dims, p, catmull_rom, hessian, tap);
+        case Kernel::bspline5:
+            return separable_at<6>(
+                sample, dims, p, [](double t) { return hex_weights(bspline5_pieces, t); }, hessian,
+                tap);
+        case Kernel::c4hexic:
+            return separable_at<6>(
+                sample, dims, p, [](double t) { return hex_weights(c4hexic_pieces, t); }, hessian,
+                tap);
+        default:
+            return separable_at<4>(sample, dims, p, bspline, hessian, tap);
+    }
 }
 
 // Trilinear interpolation of central-difference gradients; the Hessian is the derivative of that
@@ -135,32 +218,84 @@ const char* kernel_name(Kernel k) {
             return "catmull-rom";
         case Kernel::bspline3:
             return "bspline3";
+        case Kernel::bspline5:
+            return "bspline5";
+        case Kernel::c4hexic:
+            return "c4hexic";
     }
     return "?";
 }
 
 std::string kernel_names() {
     std::string out;
-    for (Kernel k : {Kernel::trilinear, Kernel::catmull_rom, Kernel::bspline3})
-        out += (out.empty() ? "" : ", ") + std::string(kernel_name(k));
+    for (Kernel k : all_kernels()) out += (out.empty() ? "" : ", ") + std::string(kernel_name(k));
     return out;
 }
 
 bool parse_kernel(const std::string& text, Kernel& out) {
-    if (text == "trilinear")
-        out = Kernel::trilinear;
-    else if (text == "catmull-rom" || text == "catmull_rom")
-        out = Kernel::catmull_rom;
-    else if (text == "bspline3")
-        out = Kernel::bspline3;
-    else
-        return false;
+    for (Kernel k : all_kernels())
+        if (text == kernel_name(k)) {
+            out = k;
+            return true;
+        }
+    if (text != "catmull_rom") return false;
+    out = Kernel::catmull_rom;
     return true;
 }
 
-void bspline_prefilter(double* data, const ivec3& dims) {
-    const double z = std::sqrt(3.0) - 2.0, gain = (1.0 - z) * (1.0 - 1.0 / z);
-    std::vector<double> line;
+int kernel_radius(Kernel k) {
+    return k == Kernel::trilinear ? 1 : k == Kernel::bspline5 || k == Kernel::c4hexic ? 3 : 2;
+}
+
+std::vector<double> prefilter_poles(Kernel k) {
+    // The kernel's samples at the integers, Σ_n k(n) zⁿ, are symmetric; with w = z + 1/z their
+    // roots come from a quadratic in w, and each pole is the root of z² − w z + 1 inside |z| < 1.
+    auto pole = [](double w) { return 0.5 * w - std::copysign(std::sqrt(0.25 * w * w - 1.0), w); };
+    switch (k) {
+        case Kernel::bspline3:  // (z + 4 + 1/z) / 6
+            return {pole(-4.0)};
+        case Kernel::bspline5:  // (z² + 26 z + 66 + 26/z + 1/z²) / 120: w² + 26 w + 64 = 0
+            return {pole(-13.0 + std::sqrt(105.0)), pole(-13.0 - std::sqrt(105.0))};
+        case Kernel::c4hexic:  // (−11 z² + 44 z + 414 + 44/z − 11/z²) / 480: w² − 4 w − 436/11 = 0
+            return {pole(2.0 - std::sqrt(480.0 / 11.0)), pole(2.0 + std::sqrt(480.0 / 11.0))};
+        default:
+            return {};
+    }
+}
+
+namespace {
+
+// One line of n samples, `stride` apart, filtered in place by every pole.
+void prefilter_line(double* base, std::size_t stride, int n, const std::vector<double>& poles,
+                    double gain, std::vector<double>& line) {
+    line.resize(std::size_t(n));
+    for (int k = 0; k < n; ++k) line[k] = base[k * stride] * gain;
+    for (double z : poles) {
+        // Causal initialisation for mirror boundaries: the sum over the mirrored line,
+        // truncated where z^k is negligible, or in closed form for a line shorter than that.
+        const int horizon = int(std::ceil(std::log(1e-15) / std::log(std::abs(z))));
+        double sum = line[0], zk = z;
+        if (horizon < n) {
+            for (int k = 1; k < horizon; ++k, zk *= z) sum += zk * line[k];
+        } else {
+            const double z2n = std::pow(z, 2 * n - 2);
+            double zback = z2n / z;  // z^(2n−3)
+            for (int k = 1; k < n - 1; ++k, zk *= z, zback /= z) sum += (zk + zback) * line[k];
+            sum = (sum + zk * line[n - 1]) / (1.0 - z2n);
+        }
+        line[0] = sum;
+        for (int k = 1; k < n; ++k) line[k] += z * line[k - 1];
+        line[n - 1] = z / (z * z - 1.0) * (z * line[n - 2] + line[n - 1]);
+        for (int k = n - 2; k >= 0; --k) line[k] = z * (line[k + 1] - line[k]);
+    }
+    for (int k = 0; k < n; ++k) base[k * stride] = line[k];
+}
+
+}  // namespace
+
+void interpolation_prefilter(double* data, const ivec3& dims, const std::vector<double>& poles) {
+    double gain = 1.0;
+    for (double z : poles) gain *= (1.0 - z) * (1.0 - 1.0 / z);
     for (int axis = 0; axis < 3; ++axis) {
         const int n = dims[axis];
         if (n < 2) continue;
@@ -168,35 +303,32 @@ void bspline_prefilter(double* data, const ivec3& dims) {
                                    : axis == 1 ? std::size_t(dims.x)
                                                : std::size_t(dims.x) * dims.y;
         const int u = (axis + 1) % 3, v = (axis + 2) % 3;
-        line.resize(std::size_t(n));
-        for (int b = 0; b < dims[v]; ++b)
+        // Lines are independent: each slab of lines in parallel, the same result at any count.
+        tbb::parallel_for(0, dims[v], [&](int b) {
+            std::vector<double> line;
             for (int a = 0; a < dims[u]; ++a) {
                 ivec3 q(0);
                 q[u] = a;
                 q[v] = b;
-                double* base = data + q.x + std::size_t(dims.x) * (q.y + std::size_t(dims.y) * q.z);
-                for (int k = 0; k < n; ++k) line[k] = base[k * stride] * gain;
-                // Causal initialisation for mirror boundaries, truncated where z^k is negligible.
-                const int horizon =
-                    std::min(n, int(std::ceil(std::log(1e-15) / std::log(std::abs(z)))));
-                double sum = line[0], zk = z;
-                for (int k = 1; k < horizon; ++k, zk *= z) sum += zk * line[k];
-                line[0] = sum;
-                for (int k = 1; k < n; ++k) line[k] += z * line[k - 1];
-                line[n - 1] = z / (z * z - 1.0) * (z * line[n - 2] + line[n - 1]);
-                for (int k = n - 2; k >= 0; --k) line[k] = z * (line[k + 1] - line[k]);
-                for (int k = 0; k < n; ++k) base[k * stride] = line[k];
+                prefilter_line(data + q.x + std::size_t(dims.x) * (q.y + std::size_t(dims.y) * q.z),
+                               stride, n, poles, gain, line);
             }
+        });
     }
+}
+
+void bspline_prefilter(double* data, const ivec3& dims) {
+    interpolation_prefilter(data, dims, prefilter_poles(Kernel::bspline3));
 }
 
 FieldProbe::FieldProbe(const Volume& volume, Kernel kernel, bool prefilter)
     : volume_(volume),
       kernel_(kernel),
       world_to_index_(glm::inverse(volume.grid().index_to_world_linear())) {
-    if (!(prefilter && kernel == Kernel::bspline3)) return;
+    if (!prefilter || prefilter_poles(kernel).empty()) return;
     const std::uint64_t n = volume.grid().voxel_count();
-    check_allocation(n * sizeof(double), volume.source + " B-spline coefficients");
+    check_allocation(n * sizeof(double),
+                     volume.source + " " + kernel_name(kernel) + " coefficients");
     coefficients_.reset(new double[n]);
     dispatch_sample_type(volume.type(), [&](auto tag) {
         using T = std::remove_const_t<std::remove_pointer_t<decltype(tag)>>;
@@ -204,7 +336,7 @@ FieldProbe::FieldProbe(const Volume& volume, Kernel kernel, bool prefilter)
         for (std::uint64_t i = 0; i < n; ++i) coefficients_[i] = double(s[i]);
         return 0;
     });
-    bspline_prefilter(coefficients_.get(), volume.dims());
+    interpolation_prefilter(coefficients_.get(), volume.dims(), prefilter_poles(kernel));
 }
 
 FieldProbe::~FieldProbe() = default;
@@ -216,14 +348,14 @@ Derivatives FieldProbe::at_index(const vec3& p, bool hessian) const {
     if (coefficients_) {
         const double* c = coefficients_.get();
         auto sample = [&](int x, int y, int z) { return c[x + sy * y + sz * z]; };
-        return cubic_at(sample, dims, p, kernel_, hessian);
+        return smooth_at(sample, dims, p, kernel_, hessian, mirror_tap);
     }
     return dispatch_sample_type(volume_.type(), [&](auto tag) {
         using T = std::remove_const_t<std::remove_pointer_t<decltype(tag)>>;
         const T* s = volume_.samples<T>();
         auto sample = [&](int x, int y, int z) { return double(s[x + sy * y + sz * z]); };
         return kernel_ == Kernel::trilinear ? trilinear_at(sample, dims, p)
-                                            : cubic_at(sample, dims, p, kernel_, hessian);
+                                            : smooth_at(sample, dims, p, kernel_, hessian);
     });
 }
 
