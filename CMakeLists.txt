@@ -80,6 +80,7 @@ add_library(isoink_core STATIC
     src/surface/analytic_shapes.cpp
     src/surface/cube_cases.cpp
     src/surface/marching_cubes.cpp
+    src/strokes/carry_centres.cpp
     src/strokes/centres.cpp
     src/strokes/slabs.cpp
     src/strokes/slab_bvh.cpp

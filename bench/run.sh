@@ -31,6 +31,10 @@ echo
 "$bin/bench/isoink_bench_strokes" 256 "$reps"
 echo
 
+# Strokes carried through isovalue sweeps against re-seeded ones.
+/usr/bin/python3 "$root/bench/strokes_in_motion.py" 256 512
+echo
+
 # Marching cubes against VTK's flying edges on the same 512³ fields, both at 2 threads.
 echo "## Marching cubes against VTK's flying edges (512³ float32, 2 threads, median of $reps)"
 echo

@@ -17,6 +17,7 @@ add_executable(isoink_tests
     io_image_test.cpp
     surface_curvature_test.cpp
     surface_marching_cubes_test.cpp
+    strokes_carry_test.cpp
     strokes_test.cpp
     strokes_stiff_test.cpp
     strokes_hatch_test.cpp

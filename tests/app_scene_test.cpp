@@ -260,6 +260,10 @@ TEST(Animation, BadKeysNameTheirPath) {
         << error_of(doc);
     doc["animation"] = json::parse(R"({"frames": 3, "spin": true})");
     EXPECT_NE(error_of(doc).find("spin"), std::string::npos) << error_of(doc);
+    doc["animation"] = json::parse(R"({"frames": 3, "strokes": "sometimes"})");
+    EXPECT_NE(error_of(doc).find("animation.strokes: expected \"carry\" or \"reseed\""),
+              std::string::npos)
+        << error_of(doc);
 }
 
 TEST(LineRules, ParseCheckAndResolve) {

@@ -1,6 +1,7 @@
 #include "app/build_textures.h"
 
 #include "core/error.h"
+#include "core/stage_key.h"
 #include "strokes/centres.h"
 #include "surface/curvature.h"
 #include "surface/marching_cubes.h"
@@ -50,17 +51,40 @@ Work work_of(const FramePlan& plan, const TextureCache& cache) {
     return w;
 }
 
+// After the centres stage: the carry's measures for this frame and its new state.
+void note_carry(const FramePlan& plan, const TextureCache& cache, StrokeCarry& carry) {
+    carry.frame.assign(plan.surfaces.size(), std::nullopt);
+    for (std::size_t i = 0; i < plan.surfaces.size(); ++i) {
+        const PlannedSurface& s = plan.surfaces[i];
+        StrokeCarry::Surface& c = carry.surfaces[i];
+        if (!s.centres_key || !s.texture->marks()) continue;
+        const auto now = cache.centres.at(s.centres_key);
+        if (!c.centres || c.still_key == c.next_still_key) {
+            // The first frame, or nothing moved: every centre stays where it was.
+            carry.frame[i] = CentreCarry{now->size(), c.centres ? now->size() : 0,
+                                         c.centres ? 0 : now->size(), 0, 0.0};
+        } else if (!carry.carry) {
+            carry.frame[i] = match_centres(*c.centres, *now, carry.mm_per_pixel);
+        }  // carried: measured when they were made
+        c.still_key = c.next_still_key;
+        c.chain_key = s.centres_key;
+        c.centres = now;
+    }
+}
+
 void centres_stages(const FramePlan& plan, const std::vector<SurfaceLayer>& layers,
-                    const Work& work, TextureCache& cache, Report& report) {
+                    const Work& work, TextureCache& cache, Report& report, StrokeCarry* carry) {
     const PlannedStage& mc = plan.stage("marching_cubes");
     if (!mc.runs) {
         report.skip_stage("marching_cubes", mc.reason);
         report.skip_stage("centres", plan.stage("centres").reason);
         return;
     }
+    std::vector<std::optional<CentreCarry>> carried(plan.surfaces.size());
     if (!work.any(work.centres)) {
         report.reuse_stage("marching_cubes", reused_reason);
         report.reuse_stage("centres", reused_reason);
+        if (carry) note_carry(plan, cache, *carry);
         return;
     }
     const std::size_t n = plan.surfaces.size();
@@ -84,16 +108,35 @@ void centres_stages(const FramePlan& plan, const std::vector<SurfaceLayer>& laye
     st["blocks_total"] = total;
 
     report.begin_stage("centres");
-    std::uint64_t count = 0;
+    std::uint64_t count = 0, moved = 0;
     for (std::size_t i = 0; i < n; ++i) {
         if (!work.centres[i]) continue;
         const PlannedSurface& s = plan.surfaces[i];
-        auto centres = std::make_shared<const std::vector<vec3>>(
-            select_centres(candidates[i], s.params->spacing_mm, s.params->seed));
+        std::shared_ptr<const std::vector<vec3>> centres;
+        if (carry && carry->carry && carry->surfaces[i].moves) {
+            // Newton steps on the field the raycaster draws (trilinear).
+            const FieldProbe probe(*layers[i].volume, Kernel::trilinear);
+            CentreCarry c;
+            centres = std::make_shared<const std::vector<vec3>>(
+                carry_centres(*carry->surfaces[i].centres, probe, layers[i].isovalue,
+                              gradient_floor(*layers[i].volume, *layers[i].blocks), candidates[i],
+                              s.params->spacing_mm, s.params->seed, &c));
+            carried[i] = c;
+            moved += c.persisted;
+        } else {
+            centres = std::make_shared<const std::vector<vec3>>(
+                select_centres(candidates[i], s.params->spacing_mm, s.params->seed));
+        }
         count += centres->size();
         cache.centres[s.centres_key] = std::move(centres);
     }
-    report.end_stage()["centres"] = count;
+    json& cs = report.end_stage();
+    cs["centres"] = count;
+    if (carry && carry->carry) cs["carried"] = moved;
+    if (!carry) return;
+    note_carry(plan, cache, *carry);
+    for (std::size_t i = 0; i < n; ++i)
+        if (carried[i]) carry->frame[i] = carried[i];
 }
 
 void curvature_stage(const FramePlan& plan, const std::vector<SurfaceLayer>& layers,
@@ -194,12 +237,47 @@ void TextureCache::keep_only(const FramePlan& plan) {
     prune(textures);
 }
 
+void StrokeCarry::rekey(FramePlan& plan, const std::map<std::string, VolumeFacts>& facts) {
+    surfaces.resize(plan.surfaces.size());
+    for (std::size_t i = 0; i < plan.surfaces.size(); ++i) {
+        PlannedSurface& s = plan.surfaces[i];
+        Surface& c = surfaces[i];
+        c.next_still_key = s.centres_key;
+        c.moves = s.centres_key && c.centres && c.still_key != s.centres_key;
+        if (!carry || !s.centres_key || !c.centres) continue;
+        // Unchanged inputs keep the centres held; changed ones extend their history.
+        rekey_centres(
+            s, facts.at(s.volume),
+            c.moves ? StageKey().add(c.chain_key).add(s.centres_key).value() : c.chain_key);
+    }
+}
+
+json StrokeCarry::frame_json() const {
+    CentreCarry sum;
+    double shift = 0.0;
+    for (const auto& f : frame) {
+        if (!f) continue;
+        sum.count += f->count;
+        sum.persisted += f->persisted;
+        sum.added += f->added;
+        sum.dropped += f->dropped;
+        shift += f->mean_shift_mm * double(f->persisted);
+    }
+    return {{"mode", carry ? "carry" : "reseed"},
+            {"count", sum.count},
+            {"persisted", sum.persisted},
+            {"added", sum.added},
+            {"dropped", sum.dropped},
+            {"mean_shift_px", sum.persisted ? shift / double(sum.persisted) / mm_per_pixel : 0.0}};
+}
+
 std::vector<std::shared_ptr<const SurfaceTexture>> build_textures(
     const FramePlan& plan, const std::vector<SurfaceLayer>& layers, TextureCache& cache,
-    Report& report) {
+    Report& report, StrokeCarry* carry) {
     ISOINK_CHECK(layers.size() == plan.surfaces.size());
     const Work work = work_of(plan, cache);
-    centres_stages(plan, layers, work, cache, report);
+    if (carry) ISOINK_CHECK(carry->surfaces.size() == plan.surfaces.size());
+    centres_stages(plan, layers, work, cache, report, carry);
     curvature_stage(plan, layers, work, cache, report);
     texture_stage(plan, layers, work, cache, report);
     std::vector<std::shared_ptr<const SurfaceTexture>> out(plan.surfaces.size());

@@ -7,11 +7,14 @@
 #include "app/frame_plan.h"
 #include "io/report.h"
 #include "render/render.h"
+#include "strokes/carry_centres.h"
 #include "strokes/texture.h"
 
 #include <cstdint>
 #include <map>
 #include <memory>
+#include <optional>
+#include <string>
 #include <vector>
 
 namespace isoink {
@@ -25,10 +28,37 @@ struct TextureCache {
     void keep_only(const FramePlan& plan);
 };
 
+// An animation's stroke centres from frame to frame (strokes/carry_centres.h). With `carry`, a
+// surface whose centres' inputs changed since the previous frame (its isovalue, its spacing)
+// gets the previous centres moved onto it, then filled; the key of such centres names their
+// history (the previous frame's key and this frame's still key), so they are never taken for a
+// still's. Without, each frame's centres are the still's and are only measured against the
+// previous frame's (a centre persists when one lies within a pixel).
+struct StrokeCarry {
+    bool carry = true;
+    double mm_per_pixel = 1.0;  // this frame's at the camera's target (render_frame sets it)
+    struct Surface {
+        std::uint64_t still_key = 0, chain_key = 0;  // the centres held, and the still's key
+        std::shared_ptr<const std::vector<vec3>> centres;
+        std::uint64_t next_still_key = 0;  // this frame's, set by rekey
+        bool moves = false;                // this frame's centres come from `centres`
+    };
+    std::vector<Surface> surfaces;  // per planned surface
+    // This frame's measures for each surface with centres (empty where it has none).
+    std::vector<std::optional<CentreCarry>> frame;
+
+    // Before the textures are built: gives each carried surface its chain key (in place of the
+    // still's) and notes which surfaces move.
+    void rekey(FramePlan& plan, const std::map<std::string, VolumeFacts>& facts);
+    // The frame's totals over surfaces: count, persisted, added, dropped, mean_shift_px, mode.
+    nlohmann::json frame_json() const;
+};
+
 // One entry per planned surface (null where the texture marks nothing). layers[i] gives surface
-// i's volume and macrocells.
+// i's volume and macrocells. `carry` (an animation's, may be null) carries centres between
+// frames, after rekey.
 std::vector<std::shared_ptr<const SurfaceTexture>> build_textures(
     const FramePlan& plan, const std::vector<SurfaceLayer>& layers, TextureCache& cache,
-    Report& report);
+    Report& report, StrokeCarry* carry = nullptr);
 
 }  // namespace isoink

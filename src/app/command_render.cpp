@@ -13,6 +13,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -91,6 +92,28 @@ void render_animation(const Scene& scene, const RenderRequest& a, PipelineOption
     const LoadedVolumes loaded = load_volumes(scene, report);
     LineSeeds seeds;
     TextureCache cache;
+    StrokeCarry strokes;
+    strokes.carry = scene.animation.carry_strokes;
+    options.strokes = &strokes;
+    // Carried centres depend on every earlier frame: a part starting after frame 0 builds the
+    // textures of the frames before it first (no lines, no raycast), so its frames are the
+    // whole animation's.
+    if (strokes.carry && first > 0) {
+        PipelineOptions replay = options;
+        replay.textures_only = true;
+        replay.seeds = nullptr;
+        replay.line_stats = nullptr;
+        const auto t0 = std::chrono::steady_clock::now();
+        for (int f = 0; f < first; ++f) {
+            Report scratch;
+            const FramePlan plan = plan_frame(scene, loaded.facts, f, options.lines_only);
+            cache.keep_only(render_frame(scene, loaded, plan, scratch, replay, &cache).plan);
+        }
+        report.extra()["strokes_replayed"] = {
+            {"frames", first},
+            {"seconds",
+             std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()}};
+    }
     json frames = json::array();
     for (int f = first; f <= last; ++f) {
         if (bar) {
@@ -110,6 +133,9 @@ void render_animation(const Scene& scene, const RenderRequest& a, PipelineOption
         write_products(products, scene, output, fr);
         if (f == first) report.settings() = fr.settings();
         json j = {{"index", f}, {"output", output}, {"stages", fr.to_json()["stages"]}};
+        bool textured = false;
+        for (const auto& c : strokes.frame) textured |= c.has_value();
+        if (textured) j["strokes"] = strokes.frame_json();
         if (!plan.line_surfaces.empty()) {
             j["segments"] = stats.segments;
             j["lines_seconds"] = stats.lines_seconds;

@@ -34,16 +34,18 @@ double isovalue_of(const Scene& scene, std::size_t i, double t, const VolumeFact
     return *percent / 100.0 * *facts.prescription_gy;
 }
 
-void keys_of(PlannedSurface& s, const VolumeFacts& facts) {
+// With `centres_key` 0 the centres' key is the still's, from the volume, isovalue and keys.
+void keys_of(PlannedSurface& s, const VolumeFacts& facts, std::uint64_t centres_key = 0) {
     const TextureKind& k = *s.texture;
     const TextureParams& p = *s.params;
     if (k.needs.centres)
-        s.centres_key = StageKey()
-                            .add(facts.identity)
-                            .add(s.isovalue)
-                            .add(p.spacing_mm)
-                            .add(std::uint64_t(p.seed))
-                            .value();
+        s.centres_key = centres_key ? centres_key
+                                    : StageKey()
+                                          .add(facts.identity)
+                                          .add(s.isovalue)
+                                          .add(p.spacing_mm)
+                                          .add(std::uint64_t(p.seed))
+                                          .value();
     if (k.needs.curvature)
         s.curvature_key = StageKey()
                               .add(s.centres_key)
@@ -85,6 +87,11 @@ const PlannedStage& FramePlan::stage(std::string_view name) const {
         if (s.name == name) return s;
     ISOINK_CHECK(!"a frame stage the plan does not list");
     return stages.front();
+}
+
+void rekey_centres(PlannedSurface& s, const VolumeFacts& facts, std::uint64_t centres_key) {
+    s.curvature_key = s.texture_key = 0;
+    keys_of(s, facts, centres_key);
 }
 
 bool uses_percent(const Scene& scene, const std::string& volume) {

@@ -75,6 +75,10 @@ FramePlan plan_frame(const Scene& scene, const std::map<std::string, VolumeFacts
 void resolve_pixel_sizes(FramePlan& plan, const std::map<std::string, VolumeFacts>& facts,
                          double mm_per_pixel, std::vector<TextureParams>& storage);
 
+// Gives the surface other centres (an animation's carried ones, `centres_key` naming their
+// history) and makes the keys that depend on them again.
+void rekey_centres(PlannedSurface& s, const VolumeFacts& facts, std::uint64_t centres_key);
+
 // Whether any surface (or the animation) gives an isovalue of `volume` in percent.
 bool uses_percent(const Scene& scene, const std::string& volume);
 

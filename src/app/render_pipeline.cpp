@@ -239,6 +239,10 @@ RenderProducts render_frame(const Scene& scene, const LoadedVolumes& loaded,
         Camera(resolve_camera(plan.camera, bounds, aspect), scene.image.width, scene.image.height);
     const Camera& camera = products.camera;
     resolve_pixel_sizes(plan, loaded.facts, 1.0 / camera.pixels_per_mm(), products.params);
+    if (options.strokes) {
+        options.strokes->mm_per_pixel = 1.0 / camera.pixels_per_mm();
+        options.strokes->rekey(plan, loaded.facts);
+    }
     report.settings() = scene_settings_json(scene, plan);
     report.settings()["camera"] = {
         {"projection",
@@ -251,8 +255,9 @@ RenderProducts render_frame(const Scene& scene, const LoadedVolumes& loaded,
     if (!planes.empty()) report.settings()["slices"] = slices_json(scene, loaded);
     TextureCache local;
     const std::vector<std::shared_ptr<const SurfaceTexture>> textures =
-        build_textures(plan, layers, cache ? *cache : local, report);
+        build_textures(plan, layers, cache ? *cache : local, report, options.strokes);
     for (std::size_t i = 0; i < layers.size(); ++i) layers[i].texture = textures[i].get();
+    if (options.textures_only) return products;
 
     std::vector<Polyline> lines =
         run_line_stages(scene.lines, plan, layers, camera, report, options.seeds,

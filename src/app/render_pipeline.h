@@ -29,6 +29,8 @@ struct PipelineOptions {
     LineSeeds* seeds = nullptr;             // an animation's line seeds, carried frame to frame
     LineFrameStats* line_stats = nullptr;   // receives the frame's line counts and recall
     LineSetupCache* line_setups = nullptr;  // a batch's line setups, by key
+    StrokeCarry* strokes = nullptr;         // an animation's stroke centres, frame to frame
+    bool textures_only = false;  // stop after the texture stages (an animation's earlier frames)
     // Called between stages and between tiles of the raycast (from worker threads); it may
     // throw to stop the render (the Python module's Ctrl-C).
     std::function<void(double)> progress_hook;

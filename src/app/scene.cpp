@@ -450,6 +450,9 @@ Range parse_range(JsonObject& o, const std::string& key, double lo, double hi) {
 AnimationEntry parse_animation(JsonObject o, const Scene& s) {
     AnimationEntry a;
     a.frames = o.integer("frames", 2, 1, 100000);
+    const std::string strokes = o.string("strokes", "carry");
+    if (strokes != "carry" && strokes != "reseed") o.fail("strokes", "\"carry\" or \"reseed\"");
+    a.carry_strokes = strokes == "carry";
     if (o.has("camera")) {
         JsonObject c = o.object("camera");
         if (!s.camera.orbit)

@@ -129,6 +129,9 @@ struct AnimationEntry {
     int frames = 0;
     Range azimuth_deg, elevation_deg, distance_mm;
     std::vector<Range> isovalue, isovalue_percent;  // per surface (empty: not animated)
+    // "strokes": "carry" (true) moves each frame's stroke centres onto the next frame's surface;
+    // "reseed" (false) places them afresh, as a still at that frame would.
+    bool carry_strokes = true;
 };
 
 struct ImageEntry {

@@ -121,35 +121,38 @@ std::vector<vec3> triangle_centres(const TriangleMesh& mesh) {
 }
 
 std::vector<vec3> select_centres(const std::vector<vec3>& candidates, double d_min,
-                                 std::uint64_t seed) {
+                                 std::uint64_t seed, const std::vector<vec3>& first,
+                                 std::size_t* first_kept) {
     if (!(d_min > 0.0) || !std::isfinite(d_min))
         throw InputError("stroke spacing must be a positive number of mm, found " +
                          std::to_string(d_min));
-    // Fisher–Yates with the project's generator, so the order is the same everywhere.
+    // Fisher–Yates with the project's generator, so the order is the same everywhere; `first`
+    // goes before the shuffled candidates, unshuffled.
+    const std::size_t nf = first.size(), n = nf + candidates.size();
     std::vector<std::uint32_t> order(candidates.size());
     for (std::size_t i = 0; i < order.size(); ++i) order[i] = std::uint32_t(i);
     std::uint64_t state = seed;
     for (std::size_t i = order.size(); i > 1; --i)
         std::swap(order[i - 1], order[splitmix64(state) % i]);
-    CellGrid grid(candidates, d_min);
+    // The points in the order they are tried (the grid is over all of them).
+    std::vector<vec3> point(n);
+    tbb::parallel_for(std::size_t(0), n, [&](std::size_t i) {
+        point[i] = i < nf ? first[i] : candidates[order[i - nf]];
+    });
+    CellGrid grid(point, d_min);
     std::vector<vec3> accepted;
     const double d2 = d_min * d_min;
-    // The greedy pass in the shuffled order, in blocks: first, in parallel, every candidate of
-    // the block that an earlier block's centre already excludes is dropped (the grid is only
-    // read); then the rest are taken in order, each against every centre accepted so far. A
-    // candidate is accepted exactly when the serial pass would accept it, so the set is the
-    // serial one at any thread count.
-    // The candidates and their cells in the shuffled order, so the passes read them in a row.
-    std::vector<vec3> point(order.size());
-    std::vector<std::uint32_t> cell_at(order.size());
-    tbb::parallel_for(std::size_t(0), order.size(), [&](std::size_t i) {
-        point[i] = candidates[order[i]];
-        cell_at[i] = grid.cell_of[order[i]];
-    });
-    const std::size_t block = std::clamp<std::size_t>(order.size() / 64, 1024, 1 << 16);
+    // The greedy pass in that order, in blocks: first, in parallel, every point of the block
+    // that an earlier block's centre already excludes is dropped (the grid is only read); then
+    // the rest are taken in order, each against every centre accepted so far. A point is
+    // accepted exactly when the serial pass would accept it, so the set is the serial one at any
+    // thread count.
+    const std::vector<std::uint32_t>& cell_at = grid.cell_of;
+    std::size_t kept_of_first = 0;
+    const std::size_t block = std::clamp<std::size_t>(n / 64, 1024, 1 << 16);
     std::vector<std::uint8_t> excluded(block);
-    for (std::size_t b0 = 0; b0 < order.size(); b0 += block) {
-        const std::size_t b1 = std::min(order.size(), b0 + block);
+    for (std::size_t b0 = 0; b0 < n; b0 += block) {
+        const std::size_t b1 = std::min(n, b0 + block);
         tbb::parallel_for(tbb::blocked_range<std::size_t>(b0, b1, 256),
                           [&](const tbb::blocked_range<std::size_t>& r) {
                               for (std::size_t i = r.begin(); i < r.end(); ++i)
@@ -161,8 +164,10 @@ std::vector<vec3> select_centres(const std::vector<vec3>& candidates, double d_m
             ISOINK_CHECK(grid.count[cell] < 8);
             grid.slots[cell][grid.count[cell]++] = std::uint32_t(accepted.size());
             accepted.push_back(point[i]);
+            kept_of_first += i < nf;
         }
     }
+    if (first_kept) *first_kept = kept_of_first;
     return accepted;
 }
 

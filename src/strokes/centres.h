@@ -19,7 +19,12 @@ namespace isoink {
 std::vector<vec3> triangle_centres(const TriangleMesh& mesh);
 
 // The accepted subset of `candidates`, in acceptance order. Throws InputError when d_min ≤ 0.
+// `first` (an earlier frame's centres carried onto this surface) are tried before the candidates,
+// in their own order and unshuffled, by the same rule: the accepted ones among them come first in
+// the result, and `first_kept` (when given) receives how many. With `first` empty the result is
+// the still's.
 std::vector<vec3> select_centres(const std::vector<vec3>& candidates, double d_min_mm,
-                                 std::uint64_t seed);
+                                 std::uint64_t seed, const std::vector<vec3>& first = {},
+                                 std::size_t* first_kept = nullptr);
 
 }  // namespace isoink
