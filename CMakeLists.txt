@@ -36,6 +36,7 @@ find_package(DCMTK REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 pkg_check_modules(DEFLATE REQUIRED IMPORTED_TARGET libdeflate)
+find_package(PNG REQUIRED)
 
 # Debian's OpenImageIO config names /usr/include/opencv4 even when OpenCV is absent.
 get_target_property(_oiio_inc OpenImageIO::OpenImageIO INTERFACE_INCLUDE_DIRECTORIES)
@@ -115,10 +116,11 @@ add_library(isoink_core STATIC
     src/io/line_drawing.cpp
     src/io/annotations.cpp
     src/io/plot.cpp
+    src/io/png_writer.cpp
 )
 target_include_directories(isoink_core PUBLIC src ${TEEM_INCLUDE_DIR} ${NIFTI_INCLUDE_DIR})
 target_link_libraries(isoink_core PUBLIC glm::glm TBB::tbb ${CMAKE_DL_LIBS}
-    nlohmann_json::nlohmann_json embree DCMTK::dcmdata DCMTK::oflog DCMTK::ofstd PkgConfig::CAIRO PkgConfig::DEFLATE ${TEEM_LIBRARY} ${NIFTIIO_LIBRARY} ${ZNZ_LIBRARY} ZLIB::ZLIB)
+    nlohmann_json::nlohmann_json embree DCMTK::dcmdata DCMTK::oflog DCMTK::ofstd PkgConfig::CAIRO PkgConfig::DEFLATE PNG::PNG ${TEEM_LIBRARY} ${NIFTIIO_LIBRARY} ${ZNZ_LIBRARY} ZLIB::ZLIB)
 target_compile_options(isoink_core PRIVATE -Wall -Wextra)
 
 # Image I/O through OpenImageIO, in a module loaded on first use (src/io/image_module.h): its

@@ -1,4 +1,6 @@
 // The command line end to end: exit codes, messages, no output left by a failed run, --help.
+#include "io/image_reader.h"
+#include "io/image_writer.h"
 #include "test_util.h"
 
 #include <OpenImageIO/imageio.h>
@@ -343,9 +345,10 @@ TEST(Cli, AnimationsWriteNumberedFramesAndReportRecallPerFrame) {
     EXPECT_NE(r.err.find("frame number"), std::string::npos) << r.err;
 }
 
-// OpenImageIO (some 260 shared libraries) is loaded only by commands that read or write a raster
-// image: with its module made unfindable, info, phantom and a render to SVG still work, and a
-// render to PNG fails naming the module and writes nothing.
+// OpenImageIO (some 260 shared libraries) is loaded only by commands that read or write an EXR or
+// TIFF (or draw a figure's text): with its module made unfindable, info, phantom, a render to SVG
+// and one to PNG (libpng) still work, and a render to EXR fails naming the module and writes
+// nothing.
 TEST(Cli, ImageLibrariesLoadOnlyForRasterImages) {
 #ifdef ISOINK_IMAGE_MODULE_LINKED
     GTEST_SKIP() << "sanitizer build: the image module is linked into the program";
@@ -353,27 +356,41 @@ TEST(Cli, ImageLibrariesLoadOnlyForRasterImages) {
     const std::string dir = test::scratch_dir("lazyio");
     ASSERT_EQ(test::run_isoink("phantom sphere -p size=16 --raw -o " + dir + "/s.nrrd").exit_code,
               0);
+    const std::string quick =
+        "render --volume " + dir + "/s.nrrd --iso 0 --set image.width=64 --set image.height=64 ";
     setenv("ISOINK_IMAGE_MODULE", (dir + "/missing.so").c_str(), 1);
     const auto info = test::run_isoink("info " + dir + "/s.nrrd");
-    const auto svg = test::run_isoink(
-        "render --volume " + dir + "/s.nrrd --iso 0 --set " +
-        "image.width=64 --set image.height=64 --set image.vector_raster=true -o " + dir + "/a.svg");
-    const auto png = test::run_isoink("render --volume " + dir + "/s.nrrd --iso 0 --set " +
-                                      "image.width=64 --set image.height=64 -o " + dir + "/a.png");
+    const auto svg =
+        test::run_isoink(quick + "--set image.vector_raster=true -o " + dir + "/a.svg");
+    const auto png = test::run_isoink(quick + "-o " + dir + "/a.png");
+    const auto exr = test::run_isoink(quick + "-o " + dir + "/a.exr");
     unsetenv("ISOINK_IMAGE_MODULE");
     EXPECT_EQ(info.exit_code, 0) << info.err;
     EXPECT_EQ(svg.exit_code, 0) << svg.err;
     EXPECT_TRUE(std::filesystem::exists(dir + "/a.svg"));
-    EXPECT_EQ(png.exit_code, 1);
-    EXPECT_NE(png.err.find("libisoink_image_io.so"), std::string::npos) << png.err;
-    EXPECT_NE(png.err.find("missing.so"), std::string::npos) << png.err;
-    EXPECT_FALSE(std::filesystem::exists(dir + "/a.png"));
-    // Found again, the same render writes its PNG.
-    EXPECT_EQ(test::run_isoink("render --volume " + dir + "/s.nrrd --iso 0 --set " +
-                               "image.width=64 --set image.height=64 -o " + dir + "/a.png")
-                  .exit_code,
-              0);
-    EXPECT_TRUE(std::filesystem::exists(dir + "/a.png"));
+    EXPECT_EQ(png.exit_code, 0) << png.err;
+    EXPECT_EQ(exr.exit_code, 1);
+    EXPECT_NE(exr.err.find("libisoink_image_io.so"), std::string::npos) << exr.err;
+    EXPECT_NE(exr.err.find("missing.so"), std::string::npos) << exr.err;
+    EXPECT_FALSE(std::filesystem::exists(dir + "/a.exr"));
+    // Found again, the same render writes its EXR, and its pixels are the PNG's.
+    EXPECT_EQ(test::run_isoink(quick + "-o " + dir + "/a.exr").exit_code, 0);
+    EXPECT_TRUE(std::filesystem::exists(dir + "/a.exr"));
+    auto in = OIIO::ImageInput::open(dir + "/a.png");
+    ASSERT_TRUE(in);
+    ASSERT_EQ(in->spec().width, 64);
+    ASSERT_EQ(in->spec().nchannels, 4);
+    std::vector<unsigned char> pixels(64 * 64 * 4);
+    ASSERT_TRUE(in->read_image(0, 0, 0, 4, OIIO::TypeDesc::UINT8, pixels.data()));
+    const Film film = read_exr(dir + "/a.exr");
+    double worst = 0.0;
+    for (int y = 0; y < 64; ++y)
+        for (int x = 0; x < 64; ++x) {
+            const fvec4 d = display_pixel(film.rgba(x, y));
+            for (int c = 0; c < 4; ++c)
+                worst = std::max(worst, std::abs(pixels[(y * 64 + x) * 4 + c] / 255.0 - d[c]));
+        }
+    EXPECT_LE(worst, 0.5 / 255 + 1e-6);
 }
 
 }  // namespace

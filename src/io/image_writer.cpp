@@ -3,6 +3,7 @@
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "io/image_module.h"
+#include "io/png_writer.h"
 
 #include <tbb/parallel_for.h>
 
@@ -49,9 +50,10 @@ void write_display(const Film& film, const std::string& temp, int type, double s
     o.colorspace = "sRGB";
     o.unassociated_alpha = 1;  // the pixels are already straight alpha
     if (type == 0) {
+        // PNG through libpng: no image module to load.
         std::vector<unsigned char> px(std::size_t(w) * h * 4);
         convert(px.data());
-        write_pixels(temp, IsoinkImage{w, h, 4, 0, px.data()}, o);
+        write_png_rgba8(temp, w, h, px.data());
     } else {
         std::vector<std::uint16_t> px(std::size_t(w) * h * 4);
         convert(px.data());

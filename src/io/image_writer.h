@@ -1,6 +1,6 @@
-// Writes a film through OpenImageIO, atomically, the format chosen by extension:
-// .png → 8-bit sRGB RGBA (straight alpha); .exr → float RGBA (premultiplied, linear) + Z + id;
-// .tif/.tiff → 16-bit sRGB RGBA.
+// Writes a film atomically, the format chosen by extension: .png → 8-bit sRGB RGBA (straight
+// alpha; libpng, io/png_writer.h); .exr → float RGBA (premultiplied, linear) + Z + id and
+// .tif/.tiff → 16-bit sRGB RGBA (both through OpenImageIO's module).
 #pragma once
 
 #include "core/color.h"
