@@ -250,25 +250,23 @@ std::vector<Polyline> run_line_stages(const LinesEntry& le, const FramePlan& pla
     // A surface's setup is reused from the previous frame while its isovalue is unchanged, and
     // in a batch from any earlier job with the same key.
     std::vector<std::shared_ptr<const SurfaceLines>> sls;
-    std::map<std::pair<int, double>, std::shared_ptr<const SurfaceLineSetup>> setups;
+    std::map<std::uint64_t, std::shared_ptr<const SurfaceLineSetup>> setups;
     std::uint64_t reused = 0;
+    auto find = [](const std::map<std::uint64_t, std::shared_ptr<const SurfaceLineSetup>>& m,
+                   std::uint64_t key) {
+        const auto it = m.find(key);
+        return it != m.end() ? it->second : nullptr;
+    };
     for (int i : plan.line_surfaces) {
-        const auto key = std::make_pair(i, layers[std::size_t(i)].isovalue);
+        const std::uint64_t key = plan.surfaces[std::size_t(i)].lines_key;
         std::shared_ptr<const SurfaceLineSetup> setup;
-        if (seeds) {
-            const auto it = seeds->setups.find(key);
-            if (it != seeds->setups.end()) setup = it->second;
-        }
-        const std::uint64_t shared_key = plan.surfaces[std::size_t(i)].lines_key;
-        if (!setup && shared) {
-            const auto it = shared->setups.find(shared_key);
-            if (it != shared->setups.end()) setup = it->second;
-        }
+        if (seeds) setup = find(seeds->setups, key);
+        if (!setup && shared) setup = find(shared->setups, key);
         if (setup)
             ++reused;
         else
             setup = surface_lines(le, i, layers[std::size_t(i)]);
-        if (shared) shared->setups[shared_key] = setup;
+        if (shared) shared->setups[key] = setup;
         sls.push_back(setup);
         setups[key] = setup;
     }

@@ -23,8 +23,9 @@ namespace isoink {
 struct SurfaceLineSetup;  // a surface's reconstruction and scale (line_stages.cpp)
 struct LineSeeds {
     std::map<std::pair<int, int>, std::vector<std::uint64_t>> cells;
-    // Per (surface, isovalue): what its lines read whatever the view, kept while it is unchanged.
-    std::map<std::pair<int, double>, std::shared_ptr<const SurfaceLineSetup>> setups;
+    // The previous frame's setups (what a surface's lines read whatever the view), by the plan's
+    // lines_key: kept while the surface's isovalue and the line settings are unchanged.
+    std::map<std::uint64_t, std::shared_ptr<const SurfaceLineSetup>> setups;
 };
 
 // A batch's line setups by the plan's lines_key, for every view of the same surface. A setup

@@ -156,10 +156,14 @@ Film render_scene(const Scene& scene, Report& report, const PipelineOptions& opt
     return std::move(render_products(scene, report, options).film);
 }
 
-LoadedVolumes load_volumes(const Scene& scene, Report& report) {
+void check_film_size(const Scene& scene) {
     check_allocation(film_bytes(scene.image.width, scene.image.height),
                      "image of " + std::to_string(scene.image.width) + "×" +
                          std::to_string(scene.image.height) + " pixels");
+}
+
+LoadedVolumes load_volumes(const Scene& scene, Report& report) {
+    check_film_size(scene);
     // Only the volumes a surface uses are loaded (and the grids their structures are sampled on).
     LoadedVolumes out;
     report.begin_stage("load");

@@ -66,6 +66,8 @@ RenderProducts render_products(const Scene& scene, Report& report,
                                const PipelineOptions& options = {}, SharedWork* shared = nullptr);
 // The stages load and macrocells (checks the image size against the memory limit first).
 LoadedVolumes load_volumes(const Scene& scene, Report& report);
+// Throws InputError when the scene's film would exceed the memory limit.
+void check_film_size(const Scene& scene);
 // One planned frame from loaded volumes. `cache` (may be null) keeps the view-independent
 // texture products by key, for later frames and views.
 RenderProducts render_frame(const Scene& scene, const LoadedVolumes& loaded, const FramePlan& plan,

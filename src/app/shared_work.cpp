@@ -42,9 +42,7 @@ const LoadedVolumes& SharedWork::volumes(const Scene& scene, Report& report) {
         if (it->key != key) continue;
         entries_.splice(entries_.begin(), entries_, it);
         LoadedVolumes& l = *entries_.front().loaded;
-        check_allocation(film_bytes(scene.image.width, scene.image.height),
-                         "image of " + std::to_string(scene.image.width) + "×" +
-                             std::to_string(scene.image.height) + " pixels");
+        check_film_size(scene);
         report.reuse_stage("load", reused_reason);
         report.reuse_stage("macrocells", reused_reason);
         // The same volumes, but what this scene asks of them (prescriptions, slice points).
