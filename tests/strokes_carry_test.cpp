@@ -4,6 +4,7 @@
 // and an animation's frames do not depend on where a part of it starts.
 #include "strokes/carry_centres.h"
 #include "strokes/centres.h"
+#include "strokes/slabs.h"
 #include "surface/marching_cubes.h"
 #include "test_util.h"
 #include "volume/macrocells.h"
@@ -15,6 +16,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <set>
 
 namespace isoink {
 namespace {
@@ -107,6 +109,40 @@ TEST(CarryCentres, MostStrokesPersistThroughAOnePercentStepAndReseedingKeepsFew)
     const CentreCarry reseeded = match_centres(before, select_centres(cand, d, 1), 0.5);
     EXPECT_LT(double(reseeded.persisted), 0.2 * double(before.size()))
         << reseeded.persisted << " of " << before.size();
+}
+
+TEST(CarryCentres, CarriedCentresKeepTheirIdsAndRandomStrokesTheirDirections) {
+    const DoseStep step(64, 5.0, 2, 30.6);
+    std::vector<std::uint64_t> first_ids(step.before.size());
+    for (std::size_t i = 0; i < first_ids.size(); ++i) first_ids[i] = 1000 + 3 * i;
+    std::vector<std::uint64_t> ids;
+    CentreCarry c;
+    const std::vector<vec3> after = carry_centres(step.before, step.probe, 30.6, 1e-9,
+                                                  step.candidates, 5.0, 2, &c, &first_ids, &ids);
+    ASSERT_EQ(ids.size(), after.size());
+    ASSERT_GT(c.persisted, 0u);
+    ASSERT_GT(c.added, 0u);
+    const std::uint64_t max_first = first_ids.back();
+    std::set<std::uint64_t> seen;
+    for (std::size_t k = 0; k < after.size(); ++k) {
+        EXPECT_TRUE(seen.insert(ids[k]).second) << "ids are unique";
+        if (k < c.persisted)
+            EXPECT_TRUE(ids[k] >= 1000 && ids[k] <= max_first && (ids[k] - 1000) % 3 == 0);
+        else
+            EXPECT_GT(ids[k], max_first) << "a new centre gets an unused id";
+    }
+    // A random stroke's direction depends on its id, not on where it sits in the list; without
+    // ids the indices are the ids (a still's strokes).
+    const std::vector<vec3> centres = {vec3(0, 0, 0), vec3(10, 0, 0), vec3(20, 0, 0)};
+    const std::vector<vec3> normals(3, vec3(0, 0, 1));
+    StrokeStyle style;
+    const Slabs all = random_slabs(centres, normals, style, 7);
+    const std::vector<std::uint64_t> same = {0, 1, 2}, later = {2};
+    const Slabs indexed = random_slabs(centres, normals, style, 7, &same);
+    const Slabs one = random_slabs({centres[2]}, {normals[2]}, style, 7, &later);
+    EXPECT_EQ(all.axis_l, indexed.axis_l);
+    EXPECT_EQ(one.axis_l[0], all.axis_l[2]);
+    EXPECT_NE(all.axis_l[0], all.axis_l[1]);
 }
 
 TEST(CarryCentres, AreTheSameAtAnyThreadCount) {

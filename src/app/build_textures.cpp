@@ -69,6 +69,8 @@ void note_carry(const FramePlan& plan, const TextureCache& cache, StrokeCarry& c
         c.still_key = c.next_still_key;
         c.chain_key = s.centres_key;
         c.centres = now;
+        const auto ids = cache.centre_ids.find(s.centres_key);
+        c.ids = ids != cache.centre_ids.end() ? ids->second : nullptr;
     }
 }
 
@@ -117,10 +119,14 @@ void centres_stages(const FramePlan& plan, const std::vector<SurfaceLayer>& laye
             // Newton steps on the field the raycaster draws (trilinear).
             const FieldProbe probe(*layers[i].volume, Kernel::trilinear);
             CentreCarry c;
+            std::vector<std::uint64_t> ids;
+            const StrokeCarry::Surface& from = carry->surfaces[i];
             centres = std::make_shared<const std::vector<vec3>>(
-                carry_centres(*carry->surfaces[i].centres, probe, layers[i].isovalue,
+                carry_centres(*from.centres, probe, layers[i].isovalue,
                               gradient_floor(*layers[i].volume, *layers[i].blocks), candidates[i],
-                              s.params->spacing_mm, s.params->seed, &c));
+                              s.params->spacing_mm, s.params->seed, &c, from.ids.get(), &ids));
+            cache.centre_ids[s.centres_key] =
+                std::make_shared<const std::vector<std::uint64_t>>(std::move(ids));
             carried[i] = c;
             moved += c.persisted;
         } else {
@@ -192,9 +198,11 @@ void texture_stage(const FramePlan& plan, const std::vector<SurfaceLayer>& layer
         t->color = s.texture_color;
         if (kind.needs.centres) t->centres = cache.centres.at(s.centres_key);
         if (kind.needs.curvature) t->curvature = cache.curvature.at(s.curvature_key);
+        const auto ids = cache.centre_ids.find(s.centres_key);
         const TextureInputs inputs{*s.params, *layers[i].volume,
                                    t->centres ? *t->centres : no_centres,
-                                   t->curvature ? *t->curvature : no_curvature};
+                                   t->curvature ? *t->curvature : no_curvature,
+                                   ids != cache.centre_ids.end() ? ids->second.get() : nullptr};
         if (kind.make_slabs) {
             SlabStats st;
             auto slabs = std::make_shared<const Slabs>(kind.make_slabs(inputs, &st));
@@ -233,6 +241,7 @@ void TextureCache::keep_only(const FramePlan& plan) {
             it = keys.count(it->first) ? std::next(it) : map.erase(it);
     };
     prune(centres);
+    prune(centre_ids);
     prune(curvature);
     prune(textures);
 }

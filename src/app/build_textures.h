@@ -22,6 +22,8 @@ namespace isoink {
 // View-independent texture products by key (FramePlan's centres, curvature and texture keys).
 struct TextureCache {
     std::map<std::uint64_t, std::shared_ptr<const std::vector<vec3>>> centres;
+    // The ids of carried centres (an animation's), by the same key; absent: 0, 1, ….
+    std::map<std::uint64_t, std::shared_ptr<const std::vector<std::uint64_t>>> centre_ids;
     std::map<std::uint64_t, std::shared_ptr<const std::vector<Curvature>>> curvature;
     std::map<std::uint64_t, std::shared_ptr<const SurfaceTexture>> textures;
     // Drops every entry the plan does not name: an animation holds one frame's products.
@@ -40,8 +42,9 @@ struct StrokeCarry {
     struct Surface {
         std::uint64_t still_key = 0, chain_key = 0;  // the centres held, and the still's key
         std::shared_ptr<const std::vector<vec3>> centres;
-        std::uint64_t next_still_key = 0;  // this frame's, set by rekey
-        bool moves = false;                // this frame's centres come from `centres`
+        std::shared_ptr<const std::vector<std::uint64_t>> ids;  // null: 0, 1, …
+        std::uint64_t next_still_key = 0;                       // this frame's, set by rekey
+        bool moves = false;  // this frame's centres come from `centres`
     };
     std::vector<Surface> surfaces;  // per planned surface
     // This frame's measures for each surface with centres (empty where it has none).

@@ -4,6 +4,7 @@
 
 #include <tbb/parallel_for.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <unordered_map>
@@ -38,7 +39,9 @@ bool newton_onto_isosurface(const FieldProbe& probe, double isovalue, vec3& p, d
 std::vector<vec3> carry_centres(const std::vector<vec3>& previous, const FieldProbe& probe,
                                 double isovalue, double gradient_floor,
                                 const std::vector<vec3>& candidates, double d_min_mm,
-                                std::uint64_t seed, CentreCarry* carry) {
+                                std::uint64_t seed, CentreCarry* carry,
+                                const std::vector<std::uint64_t>* previous_ids,
+                                std::vector<std::uint64_t>* ids) {
     // A hundredth of the smallest voxel side: well inside any stroke's half-height.
     const vec3 s = probe.volume().grid().spacing;
     const double tolerance = 0.01 * std::min({s.x, s.y, s.z});
@@ -49,23 +52,31 @@ std::vector<vec3> carry_centres(const std::vector<vec3>& previous, const FieldPr
                                        tolerance);
     });
     std::vector<vec3> moved, from;
-    for (std::size_t i = 0; i < previous.size(); ++i)
-        if (ok[i]) {
-            moved.push_back(moved_all[i]);
-            from.push_back(previous[i]);
-        }
+    std::vector<std::uint64_t> moved_ids;
+    std::uint64_t next_id = 0;
+    for (std::size_t i = 0; i < previous.size(); ++i) {
+        const std::uint64_t id = previous_ids ? (*previous_ids)[i] : i;
+        next_id = std::max(next_id, id + 1);
+        if (!ok[i]) continue;
+        moved.push_back(moved_all[i]);
+        from.push_back(previous[i]);
+        moved_ids.push_back(id);
+    }
     std::size_t kept = 0;
     std::vector<vec3> out = select_centres(candidates, d_min_mm, seed, moved, &kept);
-    if (carry) {
-        // The kept moved centres are a prefix of `out` and a subsequence of `moved`.
-        double shift = 0.0;
-        for (std::size_t k = 0, j = 0; k < kept; ++k, ++j) {
-            while (moved[j] != out[k]) ++j;
-            shift += glm::length(out[k] - from[j]);
-        }
+    // The kept moved centres are a prefix of `out` and a subsequence of `moved`.
+    double shift = 0.0;
+    if (ids) ids->resize(out.size());
+    for (std::size_t k = 0, j = 0; k < kept; ++k, ++j) {
+        while (moved[j] != out[k]) ++j;
+        shift += glm::length(out[k] - from[j]);
+        if (ids) (*ids)[k] = moved_ids[j];
+    }
+    if (ids)
+        for (std::size_t k = kept; k < out.size(); ++k) (*ids)[k] = next_id++;
+    if (carry)
         *carry = CentreCarry{out.size(), kept, out.size() - kept, previous.size() - kept,
                              kept ? shift / double(kept) : 0.0};
-    }
     return out;
 }
 

@@ -34,10 +34,14 @@ bool newton_onto_isosurface(const FieldProbe& probe, double isovalue, vec3& p, d
 // `d_min_mm` first (in their order), then the new mesh's `candidates` in seeded random order,
 // each kept when no kept centre lies within d_min. `probe` reads the volume as the raycaster
 // does (trilinear). Deterministic at any thread count.
+// `previous_ids` (null: 0, 1, …) name the previous centres; `ids` (when given) receives the
+// result's: a carried centre keeps its id, a new one gets the next unused (above every previous).
 std::vector<vec3> carry_centres(const std::vector<vec3>& previous, const FieldProbe& probe,
                                 double isovalue, double gradient_floor,
                                 const std::vector<vec3>& candidates, double d_min_mm,
-                                std::uint64_t seed, CentreCarry* carry = nullptr);
+                                std::uint64_t seed, CentreCarry* carry = nullptr,
+                                const std::vector<std::uint64_t>* previous_ids = nullptr,
+                                std::vector<std::uint64_t>* ids = nullptr);
 
 // The same measures for two independent sets (a re-seeded frame against the previous one): a
 // centre persists when one of the previous frame's lies within `radius_mm` of it (each previous

@@ -70,15 +70,18 @@ Slabs curvature_slabs(const std::vector<vec3>& centres, const std::vector<Curvat
 }
 
 Slabs random_slabs(const std::vector<vec3>& centres, const std::vector<vec3>& normals,
-                   const StrokeStyle& style, std::uint64_t seed) {
+                   const StrokeStyle& style, std::uint64_t seed,
+                   const std::vector<std::uint64_t>* ids) {
     Slabs s;
-    std::uint64_t state = seed ^ 0x5EED5EEDull;
+    const std::uint64_t base = seed ^ 0x5EED5EEDull;
     const double l = 0.25 * style.length_mm, w = 0.5 * style.width_mm;
     // With no curvature to hand, the half-height allows a radius of curvature down to 2l.
     const double h = 0.25 * l + style.height_margin_mm;
     for (std::size_t i = 0; i < centres.size(); ++i) {
+        // The id-th value of the generator started at `base` (splitmix64 is a counter).
+        const std::uint64_t id = ids ? (*ids)[i] : i;
         const double angle =
-            2.0 * std::numbers::pi * double(splitmix64(state) >> 11) / 9007199254740992.0;
+            2.0 * std::numbers::pi * unit_double(hash64(base + id * 0x9E3779B97F4A7C15ull));
         if (!(glm::length(normals[i]) > 0.5)) continue;
         vec3 u, v;
         tangent_basis(normals[i], u, v);

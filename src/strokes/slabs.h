@@ -50,8 +50,11 @@ Slabs curvature_slabs(const std::vector<vec3>& centres, const std::vector<Curvat
                       const StrokeStyle& style, SlabStats* stats = nullptr);
 
 // The control texture: a seeded random tangent direction and a constant full length of
-// length_mm / 2 at each centre with a defined normal (zero normals get no slab).
+// length_mm / 2 at each centre with a defined normal (zero normals get no slab). Each centre's
+// angle is a function of the seed and its id (ids[i], or i when `ids` is null), so a centre an
+// animation carries to the next frame keeps its direction.
 Slabs random_slabs(const std::vector<vec3>& centres, const std::vector<vec3>& normals,
-                   const StrokeStyle& style, std::uint64_t seed);
+                   const StrokeStyle& style, std::uint64_t seed,
+                   const std::vector<std::uint64_t>* ids = nullptr);
 
 }  // namespace isoink

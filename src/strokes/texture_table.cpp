@@ -55,7 +55,7 @@ Slabs random_stroke_slabs(const TextureInputs& in, SlabStats*) {
         const double len = glm::length(g);
         normals[k] = len > 0.0 ? -g / len : vec3(0.0);
     }
-    return random_slabs(in.centres, normals, in.params.stroke_style(), in.params.seed);
+    return random_slabs(in.centres, normals, in.params.stroke_style(), in.params.seed, in.ids);
 }
 
 class SpotCoverage final : public TextureCoverage {

@@ -87,6 +87,8 @@ struct TextureInputs {
     const Volume& volume;
     const std::vector<vec3>& centres;
     const std::vector<Curvature>& curvature;
+    // The centres' ids (an animation's carried centres keep theirs), or null: their indices.
+    const std::vector<std::uint64_t>* ids = nullptr;
 };
 
 // Coverage of a surface point (world mm) in [0, 1], for textures answered without slabs.
