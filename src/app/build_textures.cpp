@@ -77,6 +77,7 @@ void note_carry(const FramePlan& plan, const TextureCache& cache, StrokeCarry& c
 void centres_stages(const FramePlan& plan, const std::vector<SurfaceLayer>& layers,
                     const Work& work, TextureCache& cache, Report& report, StrokeCarry* carry) {
     const PlannedStage& mc = plan.stage("marching_cubes");
+    if (carry) carry->frame.assign(plan.surfaces.size(), std::nullopt);
     if (!mc.runs) {
         report.skip_stage("marching_cubes", mc.reason);
         report.skip_stage("centres", plan.stage("centres").reason);
