@@ -99,29 +99,31 @@ inline int mirror_tap(int i, int n) {
 }
 
 // The tensor product of one N-tap kernel; `weights(t)` gives its TapWeights<N>, `tap(i, n)` the
-// index read for a tap outside the lattice. With `hessian` false the Hessian is left zero and its
-// sums are skipped (half the work).
+// index read for a tap outside the lattice (taken once per axis). With `hessian` false the
+// Hessian is left zero and its sums are skipped (half the work).
 template <int N, class Sample, class Weights>
 Derivatives separable_at(const Sample& sample, const ivec3& dims, const vec3& p,
                          const Weights& weights, bool hessian, int (*tap)(int, int)) {
     constexpr int first = 1 - N / 2;
-    int i[3];
-    double t[3];
+    int at[3][N];
     TapWeights<N> w[3];
     for (int a = 0; a < 3; ++a) {
-        split(p[a], dims[a], i[a], t[a]);
-        w[a] = weights(t[a]);
+        int i;
+        double t;
+        split(p[a], dims[a], i, t);
+        w[a] = weights(t);
+        for (int k = 0; k < N; ++k) at[a][k] = tap(i + k + first, dims[a]);
     }
     Derivatives d;
     double h[6] = {0, 0, 0, 0, 0, 0};  // xx yy zz xy xz yz
     for (int c = 0; c < N; ++c) {
-        const int z = tap(i[2] + c + first, dims.z);
+        const int z = at[2][c];
         for (int b = 0; b < N; ++b) {
-            const int y = tap(i[1] + b + first, dims.y);
+            const int y = at[1][b];
             // Sums over x of v·w, v·w', v·w'' for this row.
             double r0 = 0, r1 = 0, r2 = 0;
             for (int a = 0; a < N; ++a) {
-                const double v = sample(tap(i[0] + a + first, dims.x), y, z);
+                const double v = sample(at[0][a], y, z);
                 r0 += v * w[0].w[a];
                 r1 += v * w[0].d1[a];
                 if (hessian) r2 += v * w[0].d2[a];
