@@ -59,7 +59,7 @@ void note_carry(const FramePlan& plan, const TextureCache& cache, StrokeCarry& c
         StrokeCarry::Surface& c = carry.surfaces[i];
         if (!s.centres_key || !s.texture->marks()) continue;
         const auto now = cache.centres.at(s.centres_key);
-        if (!c.centres || c.still_key == c.next_still_key) {
+        if (!c.moves) {
             // The first frame, or nothing moved: every centre stays where it was.
             carry.frame[i] = CentreCarry{now->size(), c.centres ? now->size() : 0,
                                          c.centres ? 0 : now->size(), 0, 0.0};

@@ -44,7 +44,8 @@ struct StrokeCarry {
         std::shared_ptr<const std::vector<vec3>> centres;
         std::shared_ptr<const std::vector<std::uint64_t>> ids;  // null: 0, 1, …
         std::uint64_t next_still_key = 0;                       // this frame's, set by rekey
-        bool moves = false;  // this frame's centres come from `centres`
+        bool moves = false;  // this frame's centres change: carried from `centres`, or measured
+                             // against them
     };
     std::vector<Surface> surfaces;  // per planned surface
     // This frame's measures for each surface with centres (empty where it has none).
