@@ -100,9 +100,9 @@ void write_pareto_plot(const std::vector<PlotPoint>& points, const std::string& 
         k == 0 ? cairo_move_to(cr, X(p.x), Y(p.y)) : cairo_line_to(cr, X(p.x), Y(p.y));
     }
     cairo_stroke(cr);
-    // Labels go beside their point where they overlap no label already placed and stay inside
-    // the image (right, then left, above then below, then further off), else where they overlap
-    // least.
+    // Labels go beside their point where they overlap no label already placed and no other
+    // point, and stay inside the image (right, then left, above then below, then further off),
+    // else where they overlap least.
     struct Box {
         double x0, y0, x1, y1;
     };
@@ -112,6 +112,11 @@ void write_pareto_plot(const std::vector<PlotPoint>& points, const std::string& 
                      h = std::min(a.y1, b.y1) - std::max(a.y0, b.y0);
         return w > 0 && h > 0 ? w * h : 0.0;
     };
+    // Every other point is kept clear too, with a margin, so a label never sits beside a
+    // point that is not its own.
+    std::vector<Box> markers;
+    for (const PlotPoint& p : points)
+        markers.push_back(Box{X(p.x) - 12, Y(p.y) - 12, X(p.x) + 12, Y(p.y) + 12});
     for (std::size_t i = 0; i < points.size(); ++i) {
         const bool on_front = std::find(front.begin(), front.end(), i) != front.end();
         const PlotPoint& p = points[i];
@@ -130,6 +135,8 @@ void write_pareto_plot(const std::vector<PlotPoint>& points, const std::string& 
                 const Box b{px + dx, py + dy - asc, px + dx + w, py + dy + desc};
                 double cost = 0.0;
                 for (const Box& o : placed) cost += overlap(b, o);
+                for (std::size_t j = 0; j < markers.size(); ++j)
+                    if (j != i) cost += 4.0 * overlap(b, markers[j]);
                 if (b.x0 < 2 || b.x1 > W - 2 || b.y0 < 2 || b.y1 > H - 2) cost += 1e6;
                 if (cost < best_cost) best_cost = cost, best_x = px + dx, best_y = py + dy;
             }
