@@ -117,6 +117,7 @@ add_library(isoink_core STATIC
     src/io/annotations.cpp
     src/io/plot.cpp
     src/io/png_writer.cpp
+    src/io/srgb8.cpp
 )
 target_include_directories(isoink_core PUBLIC src ${TEEM_INCLUDE_DIR} ${NIFTI_INCLUDE_DIR})
 target_link_libraries(isoink_core PUBLIC glm::glm TBB::tbb ${CMAKE_DL_LIBS}

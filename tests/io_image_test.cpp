@@ -1,13 +1,18 @@
 // Images as written: PNG is sRGB-encoded straight alpha, EXR keeps linear premultiplied RGBA
 // with the Z and id channels; failed writes leave nothing.
 #include "core/error.h"
+#include "core/random.h"
 #include "io/image_writer.h"
+#include "io/srgb8.h"
 #include "test_util.h"
 
 #include <OpenImageIO/imageio.h>
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <cstdint>
 #include <filesystem>
+#include <vector>
 
 namespace isoink {
 namespace {
@@ -39,6 +44,44 @@ TEST(ImageWriter, PngIsSrgbWithStraightAlpha) {
     // The half-transparent pixel un-premultiplies to the same colour, alpha 128.
     EXPECT_EQ(px[4], 188);
     EXPECT_EQ(px[7], 128);
+}
+
+// The 8-bit table gives the bytes of its defining function (a pow per value) everywhere:
+// around each of its 255 steps (64 doubles either side), at 2 M uniform and 1 M log-uniform
+// values, at the ends; and every byte occurs.
+TEST(ImageWriter, SrgbTableEqualsThePowCurveToTheByte) {
+    for (double q : {0.0, -0.0, 1.0, 1e-300, 0.0031308, 0.5, std::nextafter(1.0, 0.0)})
+        EXPECT_EQ(srgb8_encode(q), srgb8_reference(q)) << q;
+    EXPECT_EQ(srgb8_encode(-1.0), 0);
+    EXPECT_EQ(srgb8_encode(2.0), 255);
+    EXPECT_EQ(srgb8_encode(std::nan("")), 0);
+    std::vector<bool> seen(256, false);
+    std::uint64_t state = 11;
+    for (int n = 0; n < 3000000; ++n) {
+        const double u = unit_double(splitmix64(state));
+        const double q = n % 3 == 2 ? std::pow(10.0, -8.0 * u) : u;
+        const std::uint8_t b = srgb8_encode(q);
+        ASSERT_EQ(b, srgb8_reference(q)) << q;
+        seen[b] = true;
+    }
+    for (int k = 0; k < 256; ++k) EXPECT_TRUE(seen[std::size_t(k)]) << k;
+    // Each step: the least q of each byte, found by a search that does not use the table.
+    int steps = 0;
+    double q = 0.0;
+    for (int k = 1; k <= 255; ++k) {
+        double lo = q, hi = 1.0;
+        for (int it = 0; it < 200 && std::nextafter(lo, 2.0) < hi; ++it) {
+            const double mid = 0.5 * (lo + hi);
+            (srgb8_reference(mid) >= k ? hi : lo) = mid;
+        }
+        q = hi;
+        double x = q;
+        for (int i = 0; i < 64; ++i) x = std::nextafter(x, 0.0);
+        for (int i = 0; i < 129; ++i, x = std::nextafter(x, 2.0))
+            ASSERT_EQ(srgb8_encode(x), srgb8_reference(x)) << "byte " << k << " at " << x;
+        ++steps;
+    }
+    EXPECT_EQ(steps, 255);
 }
 
 TEST(ImageWriter, ExrHoldsLinearRgbaDepthAndId) {

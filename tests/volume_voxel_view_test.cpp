@@ -1,8 +1,12 @@
 // The line functions' derivatives in VoxelView against closed forms: central differences are
 // exact for quadratics away from the border, and the trilinear gradient is the interpolant's own.
+#include "core/random.h"
 #include "volume/voxel_view.h"
 
 #include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdint>
 
 namespace isoink {
 namespace {
@@ -46,6 +50,40 @@ TEST(VoxelView, TrilinearGradientIsTheInterpolantsDerivative) {
         hi[a] += h;
         EXPECT_NEAR(g[a], (view.value(hi) - view.value(lo)) / (2 * h), 1e-6) << a;
     }
+}
+
+// The gradient's interior path (fixed offsets, no clamps) gives the general path's bits, and the
+// border path still clamps: random points over the whole lattice, a few on its faces and
+// outside, float and integer samples.
+template <class T>
+void expect_gradient_paths_agree(SampleType type) {
+    Grid g;
+    g.dims = ivec3(7, 5, 9);
+    Volume v(g, type);
+    std::uint64_t state = 7;
+    for (int k = 0; k < g.dims.z; ++k)
+        for (int j = 0; j < g.dims.y; ++j)
+            for (int i = 0; i < g.dims.x; ++i)
+                v.set_value(i, j, k, std::floor(1000.0 * unit_double(splitmix64(state))) - 300.0);
+    const VoxelView<T> view(v);
+    int interior = 0;
+    for (int n = 0; n < 4000; ++n) {
+        vec3 p;
+        for (int a = 0; a < 3; ++a)
+            p[a] = -0.5 + (g.dims[a] + 0.0) * unit_double(splitmix64(state));
+        if (n % 10 == 0) p.x = std::floor(p.x);  // on a lattice plane
+        const vec3 fast = view.gradient(p);
+        const vec3 general = view.template interpolate<vec3>(
+            p, [&](int i, int j, int k) { return view.voxel_gradient(i, j, k); });
+        for (int a = 0; a < 3; ++a) ASSERT_EQ(fast[a], general[a]) << n << " axis " << a;
+        interior += p.x > 1 && p.x < 5 && p.y > 1 && p.y < 3 && p.z > 1 && p.z < 7;
+    }
+    EXPECT_GT(interior, 200);  // both paths were taken
+}
+
+TEST(VoxelView, GradientsInsideEqualTheClampedDifferencesBitForBit) {
+    expect_gradient_paths_agree<float>(SampleType::float32);
+    expect_gradient_paths_agree<std::int16_t>(SampleType::int16);
 }
 
 }  // namespace

@@ -4,6 +4,7 @@
 #include "core/error.h"
 #include "io/image_module.h"
 #include "io/png_writer.h"
+#include "io/srgb8.h"
 
 #include <tbb/parallel_for.h>
 
@@ -35,14 +36,22 @@ void write_pixels(const std::string& temp, IsoinkImage image, const IsoinkWriteO
 
 void write_display(const Film& film, const std::string& temp, int type, double scale) {
     const int w = film.width(), h = film.height();
-    // Rows in parallel: the sRGB curve is a pow per channel, 3 M of them at 1024².
+    // Rows in parallel: the sRGB curve is a pow per channel, 3 M of them at 1024², or for 8 bits
+    // a table lookup that gives the same bytes.
     auto convert = [&](auto* px) {
         using P = std::remove_pointer_t<decltype(px)>;
         tbb::parallel_for(0, h, [&](int y) {
             for (int x = 0; x < w; ++x) {
-                const fvec4 d = display_pixel(film.rgba(x, y));
-                for (int c = 0; c < 4; ++c)
-                    px[(std::size_t(y) * w + x) * 4 + c] = P(std::lround(d[c] * scale));
+                P* out = &px[(std::size_t(y) * w + x) * 4];
+                if constexpr (std::is_same_v<P, unsigned char>) {
+                    const fvec4& p = film.rgba(x, y);
+                    const double a = std::clamp(double(p.a), 0.0, 1.0);
+                    for (int c = 0; c < 3; ++c) out[c] = a > 0.0 ? srgb8_encode(p[c] / a) : 0;
+                    out[3] = P(std::lround(double(float(a)) * scale));
+                } else {
+                    const fvec4 d = display_pixel(film.rgba(x, y));
+                    for (int c = 0; c < 4; ++c) out[c] = P(std::lround(d[c] * scale));
+                }
             }
         });
     };

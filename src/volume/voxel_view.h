@@ -39,7 +39,9 @@ public:
     ivec3 locate(const vec3& p_index, vec3& local) const {
         ivec3 c;
         for (int a = 0; a < 3; ++a) {
-            const double x = std::fmin(std::fmax(p_index[a], 0.0), double(d_[a] - 1));
+            // Comparisons, not fmin/fmax (library calls without -ffast-math); NaN goes to 0.
+            const double lo = p_index[a] > 0.0 ? p_index[a] : 0.0, top = double(d_[a] - 1);
+            const double x = lo < top ? lo : top;
             c[a] = std::min(int(x), d_[a] - 2);
             local[a] = x - c[a];
         }
@@ -68,8 +70,21 @@ public:
 
     // Central-difference gradients at the 8 corners, interpolated trilinearly (index units).
     vec3 gradient(const vec3& p_index) const {
-        return interpolate<vec3>(p_index,
-                                 [&](int i, int j, int k) { return voxel_gradient(i, j, k); });
+        vec3 u;
+        const ivec3 c = locate(p_index, u);
+        auto at_voxel = [&](int i, int j, int k) { return voxel_gradient(i, j, k); };
+        bool interior = true;
+        for (int a = 0; a < 3; ++a) interior = interior && c[a] >= 1 && c[a] + 3 <= d_[a];
+        if (!interior) return interpolate_cell<vec3>(c, u, at_voxel);
+        // No corner's differences reach the border: fixed offsets, the same arithmetic as
+        // voxel_gradient's (hence the same bits), without its clamps.
+        const T* p0 = s_ + c.x + sy_ * c.y + sz_ * c.z;
+        const std::ptrdiff_t y = std::ptrdiff_t(sy_), z = std::ptrdiff_t(sz_);
+        return interpolate_cell<vec3>(c, u, [&](int i, int j, int k) {
+            const T* q = p0 + (i - c.x) + y * (j - c.y) + z * (k - c.z);
+            return vec3((double(q[1]) - double(q[-1])) / 2.0, (double(q[y]) - double(q[-y])) / 2.0,
+                        (double(q[z]) - double(q[-z])) / 2.0);
+        });
     }
 
     // Σ w_n f(corner n) over the corners of the cell holding p_index, with trilinear weights.
@@ -77,6 +92,12 @@ public:
     R interpolate(const vec3& p_index, F f) const {
         vec3 u;
         const ivec3 c = locate(p_index, u);
+        return interpolate_cell<R>(c, u, f);
+    }
+
+    // The same over cell c at local coordinates u.
+    template <class R, class F>
+    R interpolate_cell(const ivec3& c, const vec3& u, F f) const {
         R sum(0.0);
         for (int n = 0; n < 8; ++n) {
             const double w = ((n & 1) ? u.x : 1.0 - u.x) * ((n & 2) ? u.y : 1.0 - u.y) *
