@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <random>
 #include <vector>
 
@@ -60,6 +61,42 @@ bool clip_to_cell(const vec3& p, const vec3& d, CellSegment& s) {
     s.dir = d;
     s.s_max = t1 - t0;
     return true;
+}
+
+// The cubic along the ray, as the sum over corners of v · (a_x + b_x s)(a_y + b_y s)(a_z + b_z s)
+// written out one coefficient at a time: the SSE2 lanes of cell_cubic must give these bits (the
+// crossings, and so the images, depend on them), and the cubic must equal the interpolant.
+TEST(TrilinearRoots, CellCubicLanesGiveTheScalarSumsBits) {
+    std::mt19937_64 rng(5);
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    for (int trial = 0; trial < 20000; ++trial) {
+        CellSegment s;
+        for (double& v : s.v) v = trial % 4 == 0 ? std::round(8.0 * u(rng)) : u(rng);
+        s.entry = 0.5 * (vec3(u(rng), u(rng), u(rng)) + 1.0);
+        s.dir = vec3(u(rng), u(rng), u(rng)) * (trial % 3 == 0 ? 1e-3 : 2.0);
+        s.s_max = 0.25 + 0.5 * (u(rng) + 1.0);
+        double want[4] = {0.0, 0.0, 0.0, 0.0};
+        for (int n = 0; n < 8; ++n) {
+            const vec3& e = s.entry;
+            const vec3& d = s.dir;
+            const double ax = (n & 1) ? e.x : 1.0 - e.x, bx = (n & 1) ? d.x : -d.x;
+            const double ay = (n & 2) ? e.y : 1.0 - e.y, by = (n & 2) ? d.y : -d.y;
+            const double az = (n & 4) ? e.z : 1.0 - e.z, bz = (n & 4) ? d.z : -d.z;
+            const double v = s.v[n];
+            want[0] += v * ax * ay * az;
+            want[1] += v * (bx * ay * az + ax * by * az + ax * ay * bz);
+            want[2] += v * (ax * by * bz + bx * ay * bz + bx * by * az);
+            want[3] += v * bx * by * bz;
+        }
+        double c[4];
+        cell_cubic(s, c);
+        for (int k = 0; k < 4; ++k) ASSERT_EQ(c[k], want[k]) << "trial " << trial << " c" << k;
+        const double t = 0.3 * s.s_max;
+        const vec3 p = s.entry + t * s.dir;
+        if (glm::all(glm::greaterThanEqual(p, vec3(0.0))) &&
+            glm::all(glm::lessThanEqual(p, vec3(1.0))))
+            EXPECT_NEAR(((c[3] * t + c[2]) * t + c[1]) * t + c[0], eval(s, t), 1e-12);
+    }
 }
 
 TEST(TrilinearRoots, MatchBruteForceOnRandomCells) {

@@ -68,20 +68,31 @@ double refine(const CellSegment& seg, const double c[4], double lo, double hi, b
 }  // namespace
 
 void cell_cubic(const CellSegment& seg, double c[4]) {
-    c[0] = c[1] = c[2] = c[3] = 0.0;
-    // Each corner weight is a product of three linear factors (a + b s) along the ray.
+    // Each corner weight is a product of three linear factors (a + b s) along the ray. The four
+    // sums run as two pairs of SSE2 lanes, (c0, c3) and (c1, c2), each lane with the operations
+    // of the scalar sum in the same order, so the coefficients are those bits.
+    using pair = double __attribute__((vector_size(16)));
     const vec3& e = seg.entry;
     const vec3& d = seg.dir;
+    const pair lo_x = {1.0 - e.x, -d.x}, hi_x = {e.x, d.x};
+    const pair lo_y = {1.0 - e.y, -d.y}, hi_y = {e.y, d.y};
+    const pair lo_z = {1.0 - e.z, -d.z}, hi_z = {e.z, d.z};
+    pair c03 = {0.0, 0.0}, c12 = {0.0, 0.0};
     for (int n = 0; n < 8; ++n) {
-        const double ax = (n & 1) ? e.x : 1.0 - e.x, bx = (n & 1) ? d.x : -d.x;
-        const double ay = (n & 2) ? e.y : 1.0 - e.y, by = (n & 2) ? d.y : -d.y;
-        const double az = (n & 4) ? e.z : 1.0 - e.z, bz = (n & 4) ? d.z : -d.z;
+        const pair x = (n & 1) ? hi_x : lo_x;  // (a_x, b_x)
+        const pair y = (n & 2) ? hi_y : lo_y;
+        const pair z = (n & 4) ? hi_z : lo_z;
+        const pair xs = {x[1], x[0]}, ys = {y[1], y[0]}, zs = {z[1], z[0]};
         const double v = seg.v[n];
-        c[0] += v * ax * ay * az;
-        c[1] += v * (bx * ay * az + ax * by * az + ax * ay * bz);
-        c[2] += v * (ax * by * bz + bx * ay * bz + bx * by * az);
-        c[3] += v * bx * by * bz;
+        // c0 += v·ax·ay·az, c3 += v·bx·by·bz
+        c03 += v * x * y * z;
+        // c1 += v·(bx·ay·az + ax·by·az + ax·ay·bz), c2 += v·(ax·by·bz + bx·ay·bz + bx·by·az)
+        c12 += v * (xs * y * z + x * ys * z + x * y * zs);
     }
+    c[0] = c03[0];
+    c[1] = c12[0];
+    c[2] = c12[1];
+    c[3] = c03[1];
 }
 
 int cell_roots(const CellSegment& seg, bool& positive, double roots[3], bool rising[3]) {
