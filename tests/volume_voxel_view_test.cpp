@@ -86,5 +86,20 @@ TEST(VoxelView, GradientsInsideEqualTheClampedDifferencesBitForBit) {
     expect_gradient_paths_agree<std::int16_t>(SampleType::int16);
 }
 
+// Trilinear values in SSE2 lanes give the scalar lerps' bits.
+TEST(VoxelView, TrilinearLanesGiveTheScalarLerpsBits) {
+    std::uint64_t state = 3;
+    auto u01 = [&] { return unit_double(splitmix64(state)); };
+    for (int n = 0; n < 100000; ++n) {
+        double v[8];
+        for (double& x : v) x = n % 5 == 0 ? std::floor(16.0 * u01()) - 8.0 : 2.0 * u01() - 1.0;
+        const vec3 u(u01(), u01(), n % 7 == 0 ? 0.0 : u01());
+        const double x0 = v[0] + (v[1] - v[0]) * u.x, x1 = v[2] + (v[3] - v[2]) * u.x;
+        const double x2 = v[4] + (v[5] - v[4]) * u.x, x3 = v[6] + (v[7] - v[6]) * u.x;
+        const double y0 = x0 + (x1 - x0) * u.y, y1 = x2 + (x3 - x2) * u.y;
+        ASSERT_EQ(VoxelView<float>::trilinear(v, u), y0 + (y1 - y0) * u.z) << n;
+    }
+}
+
 }  // namespace
 }  // namespace isoink

@@ -148,11 +148,15 @@ public:
 
     // Trilinear interpolation of corner values v at local coordinates u ∈ [0, 1]³, written as a
     // convex combination so that one-signed corners give a value of the same sign.
+    // Two SSE2 lanes, (x0, x2) then (x1, x3), each with the scalar lerps' operations:
+    //   x0 = v0 + (v1 − v0) u_x, x1 = v2 + (v3 − v2) u_x, x2 = v4 + …, x3 = v6 + …,
+    //   y0 = x0 + (x1 − x0) u_y, y1 = x2 + (x3 − x2) u_y, value = y0 + (y1 − y0) u_z.
     static double trilinear(const double v[8], const vec3& u) {
-        const double x0 = v[0] + (v[1] - v[0]) * u.x, x1 = v[2] + (v[3] - v[2]) * u.x;
-        const double x2 = v[4] + (v[5] - v[4]) * u.x, x3 = v[6] + (v[7] - v[6]) * u.x;
-        const double y0 = x0 + (x1 - x0) * u.y, y1 = x2 + (x3 - x2) * u.y;
-        return y0 + (y1 - y0) * u.z;
+        using pair = double __attribute__((vector_size(16)));
+        const pair a = {v[0], v[4]}, b = {v[1], v[5]}, c = {v[2], v[6]}, d = {v[3], v[7]};
+        const pair x02 = a + (b - a) * u.x, x13 = c + (d - c) * u.x;
+        const pair y = x02 + (x13 - x02) * u.y;
+        return y[0] + (y[1] - y[0]) * u.z;
     }
 
 private:
