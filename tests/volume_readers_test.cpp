@@ -74,6 +74,22 @@ TEST(NrrdReader, RoundTripsEveryTypeEncodingAndByteOrder) {
             }
 }
 
+// Raw samples larger than one read chunk (8 MiB) arrive whole and in place, whatever the byte
+// order: 21 MB of uint32 whose every sample is its own index, with a header of odd length before.
+TEST(NrrdReader, LargeRawBlocksReadInChunksArriveInPlace) {
+    const std::string dir = test::scratch_dir("nrrd_large");
+    Grid g;
+    g.dims = ivec3(181, 173, 171);  // 5.35 M samples: two whole chunks and part of a third
+    Volume v(g, SampleType::uint32);
+    std::uint32_t* p = v.samples<std::uint32_t>();
+    for (std::uint64_t n = 0; n < g.voxel_count(); ++n) p[n] = std::uint32_t(n * 2654435761u);
+    for (bool big : {false, true}) {
+        SCOPED_TRACE(big ? "big endian" : "little endian");
+        write_nrrd(v, dir + "/v.nrrd", {false, big});
+        expect_same(v, read_nrrd(dir + "/v.nrrd"));
+    }
+}
+
 TEST(NrrdReader, DetachedHeaderWithByteSkipAndBigEndianPlacesSamples) {
     const std::string dir = test::scratch_dir("nhdr");
     // 3×2×2 int16, big-endian, after 13 junk bytes; axes stored k-fastest-in-world (a permutation).

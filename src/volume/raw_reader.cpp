@@ -7,10 +7,13 @@
 #include <libdeflate.h>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
+#include <unistd.h>
 #include <zlib.h>
 
 #include <algorithm>
+#include <atomic>
 #include <bit>
+#include <cerrno>
 #include <cstdio>
 #include <memory>
 #include <vector>
@@ -85,10 +88,27 @@ void read_raw_samples(std::FILE* f, std::uint64_t offset, const std::string& pat
                          sample_type_name(volume.type()) + " samples after byte " +
                          std::to_string(offset) + " but the file holds " + std::to_string(have) +
                          " (truncated?)");
-    // One read straight into the volume (stdio passes a read this large to the kernel whole).
-    if (std::fseek(f, long(offset), SEEK_SET) != 0 ||
-        std::fread(volume.data(), 1, needed, f) != needed)
-        throw InputError(path + ": read failed after byte " + std::to_string(offset));
+    // Straight into the volume, in chunks read in parallel (pread, so the threads share the file
+    // without sharing a position): each thread's copy out of the page cache and its page faults
+    // on the fresh buffer run beside the other's.
+    constexpr std::uint64_t chunk = std::uint64_t(8) << 20;
+    const int fd = fileno(f);
+    unsigned char* out = static_cast<unsigned char*>(volume.data());
+    std::atomic<bool> failed{false};
+    tbb::parallel_for(std::uint64_t(0), (needed + chunk - 1) / chunk, [&](std::uint64_t c) {
+        std::uint64_t at = c * chunk;
+        const std::uint64_t end = std::min(needed, at + chunk);
+        while (at < end && !failed) {
+            const ssize_t n = pread(fd, out + at, end - at, off_t(offset + at));
+            if (n <= 0) {
+                if (n < 0 && errno == EINTR) continue;
+                failed = true;
+                break;
+            }
+            at += std::uint64_t(n);
+        }
+    });
+    if (failed) throw InputError(path + ": read failed after byte " + std::to_string(offset));
     if (big_endian != host_is_big_endian()) swap_bytes(volume);
 }
 
