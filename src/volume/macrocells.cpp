@@ -2,6 +2,7 @@
 
 #include "core/memory.h"
 
+#include <tbb/combinable.h>
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
@@ -63,12 +64,18 @@ std::vector<ivec3> Macrocells::spanning(double iso) const {
 }
 
 bool Macrocells::surface_bounds(const Volume& volume, double iso, Box& world) const {
-    ivec3 lo(std::numeric_limits<int>::max()), hi(-1);
     const ivec3 d = volume.dims();
+    // Slabs of macrocells in parallel; the box is their union (min and max: the same at any
+    // thread count).
+    struct Bounds {
+        ivec3 lo{std::numeric_limits<int>::max()}, hi{-1};
+    };
+    tbb::combinable<Bounds> slabs;
     dispatch_sample_type(volume.type(), [&](auto tag) {
         using T = std::remove_const_t<std::remove_pointer_t<decltype(tag)>>;
         const T* s = volume.samples<T>();
-        for (int bz = 0; bz < blocks_.z; ++bz)
+        tbb::parallel_for(0, blocks_.z, [&](int bz) {
+            Bounds& box = slabs.local();
             for (int by = 0; by < blocks_.y; ++by)
                 for (int bx = 0; bx < blocks_.x; ++bx) {
                     const ivec3 b(bx, by, bz);
@@ -87,11 +94,17 @@ bool Macrocells::surface_bounds(const Volume& volume, double iso, Box& world) co
                                     (k < e.z &&
                                      (double(s[volume.linear_index(i, j, k + 1)]) >= iso) != above);
                                 if (!crossed) continue;
-                                lo = glm::min(lo, ivec3(i, j, k));
-                                hi = glm::max(hi, ivec3(i, j, k) + 1);
+                                box.lo = glm::min(box.lo, ivec3(i, j, k));
+                                box.hi = glm::max(box.hi, ivec3(i, j, k) + 1);
                             }
                 }
+        });
         return 0;
+    });
+    ivec3 lo(std::numeric_limits<int>::max()), hi(-1);
+    slabs.combine_each([&](const Bounds& b) {
+        lo = glm::min(lo, b.lo);
+        hi = glm::max(hi, b.hi);
     });
     if (hi.x < 0) return false;
     const vec3 a = vec3(lo), b = glm::min(vec3(hi), vec3(d - 1));
