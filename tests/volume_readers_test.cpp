@@ -391,6 +391,46 @@ TEST(NanPolicy, RefusesByDefaultAndReplacesOnRequest) {
     EXPECT_EQ(v.value(4, 0, 2), -7.0);
 }
 
+// Over many chunks (2^16 samples each) of float and double samples: every kind of non-finite
+// value is counted wherever it sits (first, last, on a chunk's edges), the largest, smallest and
+// subnormal finite values are not, and the first bad voxel is named.
+TEST(NanPolicy, EveryNonFiniteValueIsFoundInEveryChunk) {
+    for (SampleType type : {SampleType::float32, SampleType::float64}) {
+        SCOPED_TRACE(sample_type_name(type));
+        Grid g;
+        g.dims = ivec3(64, 64, 50);  // 204 800 samples: 4 chunks, the last partial
+        Volume v(g, type);
+        v.source = "big.nrrd";
+        const double big = type == SampleType::float32 ? std::numeric_limits<float>::max()
+                                                       : std::numeric_limits<double>::max();
+        const double tiny = type == SampleType::float32 ? std::numeric_limits<float>::denorm_min()
+                                                        : std::numeric_limits<double>::denorm_min();
+        for (int n = 0; n < 1000; ++n)
+            v.set_value(n % 64, (n / 64) % 64, 10 + n % 40, n % 2 ? big : -tiny);
+        const std::uint64_t bad_at[] = {65535, 65536, 131071, 150000, 204799};
+        const double bad_values[] = {std::numeric_limits<double>::quiet_NaN(),
+                                     std::numeric_limits<double>::infinity(),
+                                     -std::numeric_limits<double>::infinity(),
+                                     -std::numeric_limits<double>::quiet_NaN(), 1.0 / 0.0};
+        for (int b = 0; b < 5; ++b) {
+            const std::uint64_t i = bad_at[b];
+            v.set_value(int(i % 64), int(i / 64 % 64), int(i / 4096), bad_values[b]);
+        }
+        try {
+            apply_nan_policy(v, {});
+            FAIL() << "expected an error";
+        } catch (const InputError& e) {
+            const std::string m = e.what();
+            EXPECT_NE(m.find("big.nrrd: 5 samples"), std::string::npos) << m;
+            EXPECT_NE(m.find("voxel 63,63,15"), std::string::npos) << m;  // sample 65535
+        }
+        EXPECT_EQ(apply_nan_policy(v, {true, 3.0}), 5u);
+        for (std::uint64_t i : bad_at)
+            EXPECT_EQ(v.value(int(i % 64), int(i / 64 % 64), int(i / 4096)), 3.0) << i;
+        EXPECT_EQ(apply_nan_policy(v, {}), 0u);
+    }
+}
+
 TEST(LoadVolume, UnknownExtensionAndMissingFileAreClearErrors) {
     EXPECT_THROW(load_volume("/nonexistent/x.nrrd"), InputError);
     const std::string dir = test::scratch_dir("ext");

@@ -5,14 +5,28 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstdint>
+#include <type_traits>
 #include <vector>
 
 namespace isoink {
 namespace {
 
+// Whether any of n samples is NaN or infinite (exponent bits all set): a count over the bit
+// patterns, without branches, which the compiler vectorises; the samples are read once.
+template <class T>
+bool any_non_finite(const T* s, std::uint64_t n) {
+    using U = std::conditional_t<sizeof(T) == 4, std::uint32_t, std::uint64_t>;
+    constexpr U exponent = sizeof(T) == 4 ? U(0x7f800000u) : U(0x7ff0000000000000ull);
+    U bad = 0;
+    for (std::uint64_t i = 0; i < n; ++i) bad += U((std::bit_cast<U>(s[i]) & exponent) == exponent);
+    return bad != 0;
+}
+
 // In fixed chunks, in parallel: the count and the first bad sample do not depend on the
-// thread count.
+// thread count. A chunk is read sample by sample only when it holds a bad one.
 template <class T>
 std::uint64_t scan(Volume& volume, const NanPolicy& policy) {
     T* s = volume.samples<T>();
@@ -22,6 +36,7 @@ std::uint64_t scan(Volume& volume, const NanPolicy& policy) {
     std::vector<std::uint64_t> count(chunks, 0), first_in(chunks, 0);
     tbb::parallel_for(std::uint64_t(0), chunks, [&](std::uint64_t c) {
         const std::uint64_t end = std::min(n, (c + 1) * chunk);
+        if (!any_non_finite(s + c * chunk, end - c * chunk)) return;
         for (std::uint64_t i = c * chunk; i < end; ++i) {
             if (std::isfinite(s[i])) continue;
             if (count[c]++ == 0) first_in[c] = i;
