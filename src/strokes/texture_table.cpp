@@ -160,11 +160,20 @@ std::vector<TextureKind> make_kinds() {
     return k;
 }
 
+// open + body + close, appended rather than "…" + string: GCC 12 warns falsely (-Wrestrict) on
+// const char* + std::string&&.
+std::string enclosed(const char* open, const std::string& body, const char* close) {
+    std::string text(open);
+    text += body;
+    text += close;
+    return text;
+}
+
 // A key's JSON kind and allowed values, for the docs, by the type of the member it sets.
 struct KeyDocs {
     const TextureKey& k;
     std::pair<std::string, std::string> operator()(double P::*) const {
-        return {"number", "[" + number_text(k.lo) + ", " + number_text(k.hi) + "]"};
+        return {"number", enclosed("[", number_text(k.lo) + ", " + number_text(k.hi), "]")};
     }
     std::pair<std::string, std::string> operator()(std::uint64_t P::*) const {
         return {"integer", "[0, 2⁵³]"};
@@ -227,12 +236,13 @@ std::string TextureKey::value_text(const TextureParams& p) const {
         std::string operator()(std::optional<vec3> P::*m) const {
             if (!(p.*m)) return key.default_text ? key.default_text : "";
             const vec3 c = *(p.*m);
-            return "[" + number_text(c.r) + ", " + number_text(c.g) + ", " + number_text(c.b) + "]";
+            return enclosed(
+                "[", number_text(c.r) + ", " + number_text(c.g) + ", " + number_text(c.b), "]");
         }
         std::string operator()(Kernel P::*m) const {
-            return "\"" + std::string(kernel_name(p.*m)) + "\"";
+            return enclosed("\"", kernel_name(p.*m), "\"");
         }
-        std::string operator()(std::string P::*m) const { return "\"" + p.*m + "\""; }
+        std::string operator()(std::string P::*m) const { return enclosed("\"", p.*m, "\""); }
     };
     return std::visit(Visitor{p, *this}, member);
 }
