@@ -23,6 +23,12 @@ echo
 bash "$root/bench/still_vs_vtk.sh" "$reps"
 echo
 
+# Loading against numpy's read of the same bytes, side by side.
+echo "## Loading against numpy (median of $reps)"
+echo
+ISOINK_BUILD_DIR=$bin /usr/bin/python3 "$root/bench/load_vs_numpy.py" "$reps"
+echo
+
 # Batch stills: one process against one process per still, and shards under GNU parallel.
 bash "$root/bench/batch_vs_processes.sh" "$reps"
 echo
