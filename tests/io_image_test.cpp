@@ -84,6 +84,28 @@ TEST(ImageWriter, SrgbTableEqualsThePowCurveToTheByte) {
     EXPECT_EQ(steps, 255);
 }
 
+// A PNG's bytes from the table are those of display_pixel scaled and rounded, for random
+// premultiplied pixels: transparent, opaque, faint, and colours above their alpha (clamped).
+TEST(ImageWriter, PngBytesAreTheDisplayPixelRounded) {
+    std::uint64_t state = 17;
+    for (int n = 0; n < 200000; ++n) {
+        const double u = unit_double(splitmix64(state));
+        const float a = n % 10 == 0   ? 0.0f
+                        : n % 10 == 1 ? 1.0f
+                        : n % 10 == 2 ? float(1e-4 * u)
+                                      : float(u);
+        fvec4 p(0.0f, 0.0f, 0.0f, a);
+        for (int c = 0; c < 3; ++c)
+            p[c] = float(a * unit_double(splitmix64(state)) * (n % 7 == 0 ? 1.5 : 1.0));
+        unsigned char bytes[4];
+        display_pixel8(p, bytes);
+        const fvec4 d = display_pixel(p);
+        for (int c = 0; c < 4; ++c)
+            ASSERT_EQ(int(bytes[c]), int(std::lround(d[c] * 255.0)))
+                << "pixel " << n << " channel " << c;
+    }
+}
+
 TEST(ImageWriter, ExrHoldsLinearRgbaDepthAndId) {
     const std::string dir = test::scratch_dir("exr");
     write_image(test_film(), dir + "/a.exr");

@@ -23,6 +23,12 @@ fvec4 display_pixel(const fvec4& p) {
     return out;
 }
 
+void display_pixel8(const fvec4& p, unsigned char out[4]) {
+    const double a = std::clamp(double(p.a), 0.0, 1.0);
+    for (int c = 0; c < 3; ++c) out[c] = a > 0.0 ? srgb8_encode(p[c] / a) : 0;
+    out[3] = (unsigned char)(std::lround(255.0 * double(float(a))));
+}
+
 namespace {
 
 // Through the image module: a create or open failure names the file, OpenImageIO's own message
@@ -44,10 +50,7 @@ void write_display(const Film& film, const std::string& temp, int type, double s
             for (int x = 0; x < w; ++x) {
                 P* out = &px[(std::size_t(y) * w + x) * 4];
                 if constexpr (std::is_same_v<P, unsigned char>) {
-                    const fvec4& p = film.rgba(x, y);
-                    const double a = std::clamp(double(p.a), 0.0, 1.0);
-                    for (int c = 0; c < 3; ++c) out[c] = a > 0.0 ? srgb8_encode(p[c] / a) : 0;
-                    out[3] = P(std::lround(double(float(a)) * scale));
+                    display_pixel8(film.rgba(x, y), out);
                 } else {
                     const fvec4 d = display_pixel(film.rgba(x, y));
                     for (int c = 0; c < 4; ++c) out[c] = P(std::lround(d[c] * scale));

@@ -14,6 +14,10 @@ namespace isoink {
 // holds.
 fvec4 display_pixel(const fvec4& p);
 
+// The same pixel as a PNG's 4 bytes, lround(255 · display_pixel(p)) per channel, with the sRGB
+// curve read from a table (io/srgb8.h) instead of a pow per channel.
+void display_pixel8(const fvec4& p, unsigned char out[4]);
+
 // Throws InputError for an unknown extension or a failed write; leaves no partial file.
 void write_image(const Film& film, const std::string& path);
 
