@@ -57,6 +57,7 @@ add_library(isoink_core STATIC
     src/core/camera.cpp
     src/core/error.cpp
     src/core/memory.cpp
+    src/core/utf8.cpp
     src/volume/volume.cpp
     src/volume/sample_type.cpp
     src/volume/nan_policy.cpp

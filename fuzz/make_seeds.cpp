@@ -39,6 +39,10 @@ void nrrd_seeds(const std::string& dir) {
         write_nrrd(v, dir + "/tiny_" + std::to_string(int(t)) + ".nrrd",
                    NrrdWriteOptions{false, false});
     }
+    // Sizes whose byte count wraps to 0 in 64 bits (2^29 · 2^29 · 32 · 2 bytes).
+    write_file(dir + "/size_wraps.nrrd",
+               "NRRD0004\ntype: ushort\ndimension: 3\nsizes: 536870912 536870912 32\n"
+               "endian: little\nencoding: raw\n\n0123456789");
 }
 
 void metaimage_seeds(const std::string& dir) {
@@ -54,6 +58,9 @@ void metaimage_seeds(const std::string& dir) {
                "ObjectType = Image\nNDims = 3\nBinaryData = True\nBinaryDataByteOrderMSB = True\n"
                "DimSize = 2 2 2\nElementType = MET_SHORT\nElementDataFile = LOCAL\n" +
                    shorts);
+    write_file(dir + "/size_wraps.mha",
+               "ObjectType = Image\nNDims = 3\nDimSize = 536870912 536870912 32\n"
+               "ElementType = MET_USHORT\nElementDataFile = LOCAL\n0123456789");
 }
 
 void nifti_seeds(const std::string& dir) {

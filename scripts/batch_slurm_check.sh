@@ -103,5 +103,26 @@ arrayed=$(cd "$work/out" && ls *.png | sort)
 for f in $one; do
     cmp -s "$work/one/$f" "$work/out/$f" || fail "$f differs between one process and the Slurm array"
 done
+# Re-submitting some tasks (as after a node failure): the outputs of the last shard are removed
+# and only that task is submitted again, --array=K with --shard-count N; it must render exactly
+# that shard's jobs again, and the whole folder must equal the one-process run once more.
+last=$((shards - 1))
+n=0
+for f in $one; do
+    [ $((n % shards)) -eq "$last" ] && rm -f "$work/out/$f" "$work/out/$f.job"
+    n=$((n + 1))
+done
+sed -e "s/^#SBATCH --array=.*/#SBATCH --array=$last/" \
+    -e "s/--resume -q/--resume -q --shard-count $shards/" "$work/array.sh" >"$work/again.sh"
+sbatch --wait --parsable "$work/again.sh" >/dev/null ||
+    { cat "$work"/task_*.log >&2 || true; fail "the re-submitted task failed (task logs above)"; }
+for f in $one; do
+    cmp -s "$work/one/$f" "$work/out/$f" ||
+        fail "$f differs from the one-process run after re-submitting task $last alone"
+done
+again=$(/usr/bin/python3 -c "import json,sys; s=json.load(open(sys.argv[1])); print(s['done'], s['skipped'], s['shard']['index'], s['shard']['count'])" "$work/summary_$last.json")
+expected="$(( ($(echo "$one" | wc -l) + shards - 1 - last) / shards )) 0 $last $shards"
+[ "$again" = "$expected" ] ||
+    fail "the re-submitted task $last rendered/skipped/index/count '$again', expected '$expected'"
 from=$(/usr/bin/python3 -c "import json,sys; print(json.load(open(sys.argv[1]))['shard']['from'])" "$work/summary_0.json")
-echo "batch_slurm_check: $(echo "$one" | wc -l) outputs from a $shards-task Slurm array (job $(cat "$work/jobid"), shard from: $from; $(sbatch --version)) equal the one-process run bit for bit"
+echo "batch_slurm_check: $(echo "$one" | wc -l) outputs from a $shards-task Slurm array (job $(cat "$work/jobid"), shard from: $from; $(sbatch --version)) equal the one-process run bit for bit, also after re-submitting task $last alone with --shard-count $shards"

@@ -4,8 +4,10 @@
 // the batch, and the summary.
 #include "test_util.h"
 
+#include <fcntl.h>
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
+#include <sys/file.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -163,7 +165,28 @@ TEST(Batch, TheManifestIsCheckedBeforeAnythingRenders) {
     refused(R"({"scene": "s.json", "output": "out/0.png"})", "bad.jsonl:5: writes");
     refused(R"({"scene": "s.json", "output": "out/x.png", "set": {"surfaces[3].isovalue": 1}})",
             "bad.jsonl:5");
-    refused("{not json", "bad.jsonl:5: not a JSON object");
+    refused("{not json", "bad.jsonl:5: not valid JSON");
+    // Deep nesting is refused while parsing (300 000 levels overflowed the stack before).
+    const std::string deep(300000, '[');
+    refused(R"({"scene": "s.json", "output": "out/x.png", "set": {"a": )" + deep + "}}",
+            "bad.jsonl:5: nests deeper than 64 levels");
+    // Outputs and reports stay inside the manifest's folder, also through a symbolic link.
+    const std::string victim = test::scratch_dir("batch_victim") + "/notes.txt";
+    test::write_text(victim, "keep me");
+    refused(R"({"scene": "s.json", "output": "out/x.png", "report": ")" + victim + "\"}",
+            "\"report\": " + victim + " lies outside the manifest's folder");
+    refused(R"({"scene": "s.json", "output": "../batch_victim/x.png"})", "lies outside");
+    fs::create_symlink(fs::path(victim).parent_path(), b.dir + "/link");
+    refused(R"({"scene": "s.json", "output": "link/notes.png"})", "lies outside");
+    EXPECT_EQ(slurp(victim), "keep me");
+    // --output-root names the folder that outputs may be written in.
+    const std::string elsewhere = fs::path(victim).parent_path().string();
+    test::write_text(b.dir + "/up.jsonl",
+                     R"({"scene": "s.json", "output": ")" + elsewhere + "/ok.png\"}");
+    const auto allowed =
+        test::run_isoink("batch " + b.dir + "/up.jsonl --output-root " + elsewhere);
+    EXPECT_EQ(allowed.exit_code, 0) << allowed.err;
+    EXPECT_TRUE(fs::exists(fs::path(victim).parent_path() / "ok.png"));
     refused(R"({"output": "out/x.png"})", "bad.jsonl:5: expected \"scene\"");
 }
 
@@ -174,14 +197,36 @@ TEST(Batch, ShardsFromTheFlagAndFromSlurmCoverTheBatchOnce) {
             .exit_code,
         0);
     for (int i = 0; i < 5; ++i) EXPECT_EQ(fs::exists(b.out(i)), i % 2 == 0) << i;
-    setenv("SLURM_ARRAY_TASK_ID", "11", 1);  // sbatch --array=10-11: MIN 10, MAX 11
-    setenv("SLURM_ARRAY_TASK_MIN", "10", 1);
-    setenv("SLURM_ARRAY_TASK_MAX", "11", 1);
-    const auto r = test::run_isoink("batch " + b.dir + "/m.jsonl --summary " + b.dir + "/b.json");
-    unsetenv("SLURM_ARRAY_TASK_ID");
-    unsetenv("SLURM_ARRAY_TASK_MIN");
-    unsetenv("SLURM_ARRAY_TASK_MAX");
+    // Task 1 of sbatch --array=0-1, re-submitted alone as --array=1: MIN = MAX = 1, COUNT 1.
+    // Its size cannot say N (it would make task 1 shard 0/1, all five jobs): refused until
+    // --shard-count gives N, and then the task id is the shard index.
+    const auto slurm = [&](const char* id, const char* min, const char* max, const char* count,
+                           const char* step, const std::string& args) {
+        setenv("SLURM_ARRAY_TASK_ID", id, 1);
+        setenv("SLURM_ARRAY_TASK_MIN", min, 1);
+        setenv("SLURM_ARRAY_TASK_MAX", max, 1);
+        setenv("SLURM_ARRAY_TASK_COUNT", count, 1);
+        if (step) setenv("SLURM_ARRAY_TASK_STEP", step, 1);
+        const auto r = test::run_isoink("batch " + b.dir + "/m.jsonl " + args);
+        for (const char* v : {"ID", "MIN", "MAX", "COUNT", "STEP"})
+            unsetenv(("SLURM_ARRAY_TASK_" + std::string(v)).c_str());
+        return r;
+    };
+    const auto partial = slurm("1", "1", "1", "1", nullptr, "");
+    EXPECT_EQ(partial.exit_code, 2);
+    EXPECT_NE(partial.err.find("--shard-count"), std::string::npos) << partial.err;
+    for (int i = 0; i < 5; ++i) EXPECT_EQ(fs::exists(b.out(i)), i % 2 == 0) << i;
+    // A stepped array (--array=0-4:2) is not the whole batch either.
+    EXPECT_EQ(slurm("2", "0", "4", "3", "2", "").exit_code, 2);
+    for (int i = 0; i < 5; ++i) EXPECT_EQ(fs::exists(b.out(i)), i % 2 == 0) << i;
+    const auto r =
+        slurm("1", "1", "1", "1", nullptr, "--shard-count 2 --summary " + b.dir + "/b.json");
     ASSERT_EQ(r.exit_code, 0) << r.err;
+    // The whole array 0-1 needs no --shard-count: its task 1 is shard 1/2 again.
+    const auto whole_array = slurm("1", "0", "1", "2", "1", "--summary " + b.dir + "/c.json");
+    ASSERT_EQ(whole_array.exit_code, 0) << whole_array.err;
+    EXPECT_EQ(b.summary("c.json")["shard"]["count"], 2);
+    EXPECT_EQ(b.summary("c.json")["shard"]["index"], 1);
     for (int i = 0; i < 5; ++i) EXPECT_TRUE(fs::exists(b.out(i))) << i;
     EXPECT_EQ(b.summary("a.json")["done"], 3);
     EXPECT_EQ(b.summary("b.json")["done"], 2);
@@ -226,6 +271,46 @@ TEST(Batch, ResumeSkipsFinishedJobsAndRendersChangedOnes) {
     EXPECT_EQ(b.summary("r4.json")["done"], 3);  // and back with the first build
 }
 
+// The issue's sequence: render, edit the scene, get killed somewhere in writing the outputs,
+// revert the edit, resume. Wherever the kill lands (before the image's rename, between image and
+// report, between report and hash, or not at all), the resumed batch ends with the first run's
+// image, its report and its hash: a hash is never left beside outputs of other inputs.
+TEST(Batch, ResumeAfterAKillAtEachPointOfTheOutputSequence) {
+    const Batch b("batch_kill_points", 1);
+    test::write_text(b.dir + "/m.jsonl",
+                     R"({"scene": "s.json", "output": "out/0.png", "report": "out/0.json"})");
+    ASSERT_EQ(test::run_isoink("batch " + b.dir + "/m.jsonl -q").exit_code, 0);
+    const std::string image = slurp(b.out(0)), hash = slurp(b.out(0) + ".job");
+    const std::string scene = slurp(b.dir + "/s.json");
+    std::string edited = scene;
+    edited.replace(edited.find("0.5"), 3, "0.9");
+    // Commits in a job: 1 the image, 2 the report, 3 the hash; 4 is never reached.
+    for (const char* point : {"1", "2", "3", "4"}) {
+        test::write_text(b.dir + "/s.json", edited);
+        setenv("ISOINK_TEST_KILL_BEFORE_COMMIT", point, 1);
+        const auto killed = test::run_isoink("batch " + b.dir + "/m.jsonl -q");
+        unsetenv("ISOINK_TEST_KILL_BEFORE_COMMIT");
+        EXPECT_EQ(killed.exit_code == 0, std::string(point) == "4") << point;
+        test::write_text(b.dir + "/s.json", scene);
+        const auto resumed = test::run_isoink("batch " + b.dir + "/m.jsonl --resume -q --summary " +
+                                              b.dir + "/r.json");
+        ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
+        EXPECT_EQ(b.summary("r.json")["done"], 1) << "killed before commit " << point;
+        EXPECT_EQ(slurp(b.out(0)), image) << "killed before commit " << point;
+        EXPECT_EQ(slurp(b.out(0) + ".job"), hash) << point;
+        EXPECT_NE(slurp(b.dir + "/out/0.json").find("\"opacity\": 0.5,"), std::string::npos)
+            << point;
+    }
+    // A deleted report is rendered again too (the hash names it).
+    fs::remove(b.dir + "/out/0.json");
+    ASSERT_EQ(
+        test::run_isoink("batch " + b.dir + "/m.jsonl --resume -q --summary " + b.dir + "/r.json")
+            .exit_code,
+        0);
+    EXPECT_EQ(b.summary("r.json")["done"], 1);
+    EXPECT_TRUE(fs::exists(b.dir + "/out/0.json"));
+}
+
 TEST(Batch, AKilledBatchResumesToTheSameOutputs) {
     const Batch b("batch_kill", 8);
     const Batch clean("batch_kill_clean", 8);
@@ -245,16 +330,18 @@ TEST(Batch, AKilledBatchResumesToTheSameOutputs) {
     int finished = 0;
     for (int i = 0; i < 8; ++i) finished += fs::exists(b.out(i) + ".job");
     ASSERT_GE(finished, 1);
-    // What a killed writer leaves: a temporary named for a process that is gone is removed on
-    // resume; one of a process still running (this test's) is left alone.
-    const pid_t gone = fork();
-    if (gone == 0) _exit(0);
-    ASSERT_GT(gone, 0);
-    waitpid(gone, nullptr, 0);
-    const std::string dead = b.dir + "/out/.7.tmp-" + std::to_string(gone) + "-0.png";
-    const std::string alive = b.dir + "/out/.7.tmp-" + std::to_string(getpid()) + "-0.png";
+    // What a killed writer leaves: a temporary that no live process holds locked is removed on
+    // resume, whatever its name says (a PID of another namespace, PID 1 of a container, another
+    // host); one that a live process holds locked (here this test) is left alone.
+    const std::string dead = b.dir + "/out/.7.tmp-otherhost-1-00000000deadbeef.png";
+    const std::string old_style = b.dir + "/out/.7.tmp-1-0.png";
+    const std::string alive = b.dir + "/out/.7.tmp-thishost-1-00000000cafef00d.png";
     test::write_text(dead, "half");
+    test::write_text(old_style, "half");
     test::write_text(alive, "half");
+    const int held = ::open(alive.c_str(), O_RDONLY);
+    ASSERT_GE(held, 0);
+    ASSERT_EQ(flock(held, LOCK_EX | LOCK_NB), 0);
     ASSERT_EQ(
         test::run_isoink("batch " + b.dir + "/m.jsonl --resume --summary " + b.dir + "/s.json")
             .exit_code,
@@ -263,9 +350,11 @@ TEST(Batch, AKilledBatchResumesToTheSameOutputs) {
     EXPECT_GE(int(s["skipped"]), finished);  // the finished ones were not rendered again
     EXPECT_EQ(int(s["skipped"]) + int(s["done"]), 8);
     EXPECT_GE(int(s["done"]), 1) << "the batch had finished before it was killed";
-    EXPECT_GE(int(s["stale_temps_removed"]), 1);
+    EXPECT_GE(int(s["stale_temps_removed"]), 2);
     EXPECT_FALSE(fs::exists(dead));
+    EXPECT_FALSE(fs::exists(old_style));
     EXPECT_TRUE(fs::exists(alive));
+    ::close(held);
     fs::remove(alive);
     for (int i = 0; i < 8; ++i) EXPECT_EQ(slurp(b.out(i)), slurp(clean.out(i))) << i;
     // Nothing half-written: only outputs, hash files and the summary are left.

@@ -1,17 +1,22 @@
 // Outputs are written to a temporary file and renamed: a render killed while it writes leaves the
 // previous image (byte for byte) or, when there was none, no image, never a partial file.
+#include "core/atomic_file.h"
+#include "core/error.h"
 #include "test_util.h"
 
 #include <fcntl.h>
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <spawn.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <memory>
+#include <set>
 #include <sstream>
 #include <thread>
 
@@ -109,6 +114,76 @@ TEST(AtomicOutput, AKilledRenderLeavesTheOldImageOrNone) {
     EXPECT_GT(mid_write, 0)
         << "no kill landed while the output was being written; the test proved nothing";
     std::printf("killed %d runs, %d of them while writing\n", killed, mid_write);
+}
+
+// Temporary names are unique without trusting PIDs (another PID namespace, another host), are
+// created exclusively, and are held locked while their writer lives: the stale-file sweep
+// removes a killed writer's file and leaves a live one's alone.
+TEST(AtomicOutput, TemporariesAreUniqueExclusiveAndLockedWhileTheirWriterLives) {
+    const std::string dir = test::scratch_dir("atomic_names");
+    const std::string target = dir + "/a.png";
+    std::set<std::string> names;
+    {
+        std::vector<std::unique_ptr<AtomicOutput>> outs;
+        for (int i = 0; i < 200; ++i) {
+            outs.push_back(std::make_unique<AtomicOutput>(target));
+            names.insert(outs.back()->temp_path());
+            EXPECT_TRUE(fs::is_regular_file(outs.back()->temp_path()));
+        }
+        EXPECT_EQ(names.size(), 200u);
+        // A killed writer's file (nobody holds it locked), named as another host would name it,
+        // or with PID 1 as a container's first process has: removed. The live 200: kept.
+        test::write_text(dir + "/.a.tmp-otherhost-1-0123456789abcdef.png", "half");
+        test::write_text(dir + "/.a.tmp-1-0.png", "half");
+        EXPECT_EQ(remove_stale_temps(target), 2);
+        for (const std::string& n : names) EXPECT_TRUE(fs::exists(n)) << n;
+    }
+    for (const std::string& n : names) EXPECT_FALSE(fs::exists(n)) << n;  // none committed
+    EXPECT_FALSE(fs::exists(target));
+}
+
+// A temporary file replaced by a link (to a file the writer must not touch) is not moved into
+// place, and what the link points at is left as it was.
+TEST(AtomicOutput, ATemporaryReplacedByALinkIsNotCommitted) {
+    const std::string dir = test::scratch_dir("atomic_link");
+    const std::string victim = dir + "/victim.txt", target = dir + "/a.txt";
+    test::write_text(victim, "keep me");
+    AtomicOutput out(target);
+    fs::remove(out.temp_path());
+    fs::create_symlink(victim, out.temp_path());
+    EXPECT_THROW(out.commit(), InputError);
+    EXPECT_FALSE(fs::exists(target));
+    EXPECT_EQ(read_all(victim), "keep me");
+}
+
+// A write that fails (here the file-size limit, as a full disk would) is an error, and the old
+// file stays: the text is written through the descriptor, every write and the fsync checked,
+// instead of leaving an ofstream's last buffer to its destructor.
+TEST(AtomicOutput, AWriteThatFailsIsAnErrorAndKeepsTheOldFile) {
+    const std::string dir = test::scratch_dir("atomic_full");
+    const std::string path = dir + "/report.json";
+    test::write_text(path, "old");
+    const pid_t child = fork();
+    if (child == 0) {
+        signal(SIGXFSZ, SIG_IGN);  // writes past the limit fail with EFBIG instead
+        struct rlimit limit {
+            1000, 1000
+        };
+        setrlimit(RLIMIT_FSIZE, &limit);
+        try {
+            write_text_file(path, std::string(5000, 'x'));
+        } catch (const InputError& e) {
+            _exit(std::string(e.what()).find(path) != std::string::npos ? 42 : 43);
+        }
+        _exit(0);
+    }
+    int status = 0;
+    waitpid(child, &status, 0);
+    ASSERT_TRUE(WIFEXITED(status));
+    EXPECT_EQ(WEXITSTATUS(status), 42) << "0: the failed write was committed as the report";
+    EXPECT_EQ(read_all(path), "old");
+    for (const auto& e : fs::directory_iterator(dir))
+        EXPECT_EQ(e.path().filename(), "report.json") << "a temporary was left: " << e.path();
 }
 
 }  // namespace

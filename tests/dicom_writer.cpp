@@ -144,9 +144,11 @@ std::vector<std::vector<vec3>> circle_stack(vec3 centre, double radius, double z
 }
 
 void write_structure_set(const std::string& path, const std::vector<TestRoi>& rois,
-                         const DicomRefs& refs) {
+                         const DicomRefs& refs, const std::string& character_set) {
     DcmFileFormat f;
     DcmDataset* ds = f.getDataset();
+    if (!character_set.empty())
+        ds->putAndInsertString(DCM_SpecificCharacterSet, character_set.c_str());
     common(ds, "RTSTRUCT", UID_RTStructureSetStorage, refs, false);
     ds->putAndInsertString(DCM_StructureSetLabel, "test");
     // As planning systems write it: the frame and the CT series in the Referenced Frame of

@@ -49,8 +49,10 @@ struct TestRoi {
 std::vector<std::vector<vec3>> circle_stack(vec3 centre, double radius, double z0, double dz,
                                             int planes, int points = 48);
 
+// `character_set`: the Specific Character Set written (none when ""); ROI names are stored as
+// their bytes, so a Latin-1 name is given in Latin-1.
 void write_structure_set(const std::string& path, const std::vector<TestRoi>& rois,
-                         const DicomRefs& refs = {});
+                         const DicomRefs& refs = {}, const std::string& character_set = "");
 
 // prescription_gy ≤ 0: the plan states none.
 void write_rt_plan(const std::string& path, double prescription_gy, const vec3& isocentre,

@@ -5,6 +5,8 @@
 #include "app/scene.h"
 #include "core/error.h"
 #include "dicom_writer.h"
+#include "io/annotations.h"
+#include "render/film.h"
 #include "test_util.h"
 #include "volume/dicom_file.h"
 #include "volume/dicom_rt.h"
@@ -112,12 +114,91 @@ TEST(FigureCommand, ChoosesTheFilesByTheirReferencesAndReportsTheChoice) {
     EXPECT_NE(slurp(out + "/scene.json").find("// RT Plan "), std::string::npos);
 }
 
+// ROI names as European and other planning systems write them: ISO_IR 100 (Latin-1), ISO_IR 144
+// (Cyrillic), ISO 2022 IR 100 (Latin-1 with code extensions), and 8-bit bytes in a file that
+// declares no set. Each reaches the legend and the report as UTF-8 (the report is valid JSON,
+// the annotate stage ran with every entry); the undeclared one is read as Latin-1 with a
+// warning. Japanese in ISO 2022 IR 87 is beyond Debian's dcmdata + glibc (glibc's iconv has no
+// "ISO-IR-87", the name dcmdata asks for): a warning names the set, and the run still succeeds.
+TEST(FigureCommand, RoiNamesInAnyCharacterSetReachTheLegendAndReportAsUtf8) {
+    struct Case {
+        const char* set;
+        std::string stored, utf8;
+        const char* warning;  // "" = none
+    };
+    const Case cases[] = {
+        {"ISO_IR 100",
+         "R\xFC"
+         "ckenmark",
+         "Rückenmark", ""},
+        {"ISO 2022 IR 100",
+         "R\xFC"
+         "ckenmark",
+         "Rückenmark", ""},
+        {"ISO_IR 144", "\xBF\xE0\xEF\xDC\xD0\xEF \xDA\xD8\xE8\xDA\xD0", "Прямая кишка", ""},
+        {"",
+         "R\xFC"
+         "ckenmark",
+         "Rückenmark", "read as Latin-1"},
+        {"\\ISO 2022 IR 87", "\x1b$BD>D2\x1b(B", "", "'\\\\ISO 2022 IR 87' could not be converted"},
+    };
+    for (const Case& c : cases) {
+        const std::string d = export_folder();
+        test::TestRoi spinal = organ();
+        spinal.name = c.stored;
+        // Replace the referenced structure set with one in this character set.
+        test::write_structure_set(d + "/" + scrambled(5002), {ptv(), spinal},
+                                  {"1.2.826.0.1.3680043.2.1143.777.401", "", frame, "",
+                                   "1.2.826.0.1.3680043.2.1143.777.100"},
+                                  c.set);
+        const std::string out = test::scratch_dir("export_charset");
+        const auto r = test::run_isoink("figure " + d + " -o " + out + "/fig.png --report " + out +
+                                        "/r.json --width 200 --height 150 --samples 1 -q");
+        ASSERT_EQ(r.exit_code, 0) << c.set << ": " << r.err;
+        json report;
+        ASSERT_NO_THROW(report = json::parse(slurp(out + "/r.json"))) << c.set;
+        if (!c.utf8.empty()) EXPECT_NE(report.dump().find(c.utf8), std::string::npos) << c.set;
+        std::size_t entries = 0;
+        for (const json& st : report["stages"])
+            if (st["name"] == "annotate") entries = st.value("legend_entries", std::size_t(0));
+        EXPECT_GE(entries, 3u) << c.set << ": the legend was drawn with its entries";
+        const std::string warnings = report.value("warnings", json::array()).dump();
+        if (*c.warning)
+            EXPECT_NE(warnings.find(c.warning), std::string::npos) << c.set << warnings;
+        else
+            EXPECT_TRUE(warnings.find("Latin-1") == std::string::npos &&
+                        warnings.find("converted") == std::string::npos)
+                << c.set << warnings;
+    }
+}
+
+// cairo refuses text that is not UTF-8 by putting its context in a sticky error state: that must
+// be an error naming what was drawn, not an image whose legend silently vanished.
+TEST(FigureCommand, AnAnnotationCairoCannotDrawIsAnError) {
+    CameraSpec spec;
+    const Camera camera(spec, 64, 48);
+    Film film(64, 48);
+    Annotations a;
+    a.legend.push_back({vec3(1, 0, 0), "PTV", false});
+    EXPECT_NO_THROW(draw_annotations_on_film(a, camera, film));
+    a.legend.push_back({vec3(0, 1, 0),
+                        "R\xFC"
+                        "ckenmark",
+                        false});  // Latin-1 bytes
+    try {
+        draw_annotations_on_film(a, camera, film);
+        ADD_FAILURE() << "expected an error";
+    } catch (const InputError& e) {
+        EXPECT_NE(std::string(e.what()).find("legend"), std::string::npos) << e.what();
+    }
+}
+
 TEST(FigureCommand, ADoseGivenFromElsewhereStandsInForTheFolders) {
     // An RT Dose without an extension, outside the folder: known by its header; the folder's CT
     // and structures still come with it.
     const std::string d = export_folder();
     const std::string out = test::scratch_dir("export_dose");
-    test::write_rt_dose(out + "/RD_no_extension", grid, dose_gy, 0.002);
+    test::write_rt_dose(out + "/RD_no_extension", grid, dose_gy, 0.002, {"", "", frame, "", ""});
     const auto r = test::run_isoink("figure " + d + " --dose " + out + "/RD_no_extension -o " +
                                     out + "/fig.png --report " + out +
                                     "/r.json --width 96 --height 72 --samples 1 -q");
@@ -128,6 +209,20 @@ TEST(FigureCommand, ADoseGivenFromElsewhereStandsInForTheFolders) {
     EXPECT_NE(choices.find("CT series 1.2.826.0.1.3680043.2.1143.777.100"), std::string::npos)
         << choices;
     EXPECT_EQ(report["settings"]["slices"].size(), 1u);
+    // Another patient's dose (another Frame of Reference) is refused like a folder's would be,
+    // naming both frames; so is a --dose that is not an RT Dose.
+    test::write_rt_dose(out + "/RD_other", grid, dose_gy, 0.002, {"", "", other_frame, "", ""});
+    const auto other = test::run_isoink("figure " + d + " --dose " + out + "/RD_other -o " + out +
+                                        "/other.png --width 96 --height 72 --samples 1 -q");
+    EXPECT_EQ(other.exit_code, 1);
+    EXPECT_NE(other.err.find(other_frame), std::string::npos) << other.err;
+    EXPECT_NE(other.err.find(frame), std::string::npos) << other.err;
+    EXPECT_FALSE(fs::exists(out + "/other.png"));
+    const auto plan_as_dose =
+        test::run_isoink("figure " + d + " --dose " + d + "/" + scrambled(5001) + " -o " + out +
+                         "/p.png --width 96 --height 72 --samples 1 -q");
+    EXPECT_EQ(plan_as_dose.exit_code, 1);
+    EXPECT_NE(plan_as_dose.err.find("expected an RT Dose"), std::string::npos) << plan_as_dose.err;
 }
 
 TEST(FigureCommand, BadFoldersNameWhatIsMissing) {

@@ -220,13 +220,23 @@ TEST(NrrdReader, GzipMembersExtraDataAndCutStreams) {
 TEST(NrrdReader, HugeClaimsAreRefusedBeforeAllocating) {
     const std::string dir = test::scratch_dir("huge");
     test::write_text(dir + "/v.nrrd",
-                     "NRRD0004\ntype: float\ndimension: 3\nsizes: 100000 100000 100000\n"
+                     "NRRD0004\ntype: float\ndimension: 3\nsizes: 4000 4000 4000\n"
                      "endian: little\nencoding: raw\n\n0123456789");
     try {
         read_nrrd(dir + "/v.nrrd");
         FAIL() << "expected an error";
     } catch (const InputError& e) {
         EXPECT_NE(std::string(e.what()).find("memory limit"), std::string::npos) << e.what();
+    }
+    // Beyond isoink's cap of 2^36 voxels, whatever the memory limit.
+    test::write_text(dir + "/u.nrrd",
+                     "NRRD0004\ntype: float\ndimension: 3\nsizes: 100000 100000 100000\n"
+                     "endian: little\nencoding: raw\n\n0123456789");
+    try {
+        read_nrrd(dir + "/u.nrrd");
+        FAIL() << "expected an error";
+    } catch (const InputError& e) {
+        EXPECT_NE(std::string(e.what()).find("2^36 voxels"), std::string::npos) << e.what();
     }
     // Under the limit but far more than the file: the size check names both.
     test::write_text(dir + "/w.nrrd",
@@ -238,6 +248,50 @@ TEST(NrrdReader, HugeClaimsAreRefusedBeforeAllocating) {
     } catch (const InputError& e) {
         EXPECT_NE(std::string(e.what()).find("compressed bytes"), std::string::npos) << e.what();
     }
+}
+
+// 2^29 × 2^29 × 32 uint16 samples are 2^64 bytes: a product that wraps to 0 in 64 bits. Every
+// reader, and every Volume however made, must refuse it by the one checked count.
+TEST(VolumeSize, ByteCountsThatWouldWrapAreRefusedEverywhere) {
+    Grid g;
+    g.dims = ivec3(1 << 29, 1 << 29, 32);
+    EXPECT_EQ(g.voxel_count() * 2, 0u)
+        << "the unchecked product wraps, so the test means something";
+    EXPECT_THROW(g.byte_count(SampleType::uint16, "g"), InputError);
+    g.dims = ivec3(1 << 12, 1 << 12, 1 << 12);  // exactly 2^36: the largest volume accepted
+    EXPECT_EQ(g.byte_count(SampleType::float64, "g"), std::uint64_t(1) << 39);
+    g.dims.z += 1;
+    EXPECT_THROW(g.checked_voxel_count("g"), InputError);
+    g.dims = ivec3(4, 0, 4);
+    EXPECT_THROW(g.checked_voxel_count("g"), InputError);
+    // Samples owned elsewhere (the Python module's numpy arrays) are checked as well.
+    g.dims = ivec3(1 << 29, 1 << 29, 32);
+    std::shared_ptr<void> one(std::malloc(1), std::free);
+    EXPECT_THROW(Volume(g, SampleType::uint16, one), InputError);
+    EXPECT_THROW(Volume(g, SampleType::uint16, std::malloc(1)), InputError);  // freed, not leaked
+
+    const std::string dir = test::scratch_dir("wrap");
+    test::write_text(dir + "/v.nrrd",
+                     "NRRD0004\ntype: ushort\ndimension: 3\nsizes: 536870912 536870912 32\n"
+                     "endian: little\nencoding: raw\n\n0123456789");
+    test::write_text(dir + "/v.mha",
+                     "ObjectType = Image\nNDims = 3\nDimSize = 536870912 536870912 32\n"
+                     "ElementType = MET_USHORT\nElementDataFile = LOCAL\n0123456789");
+    for (const char* name : {"v.nrrd", "v.mha"}) {
+        try {
+            load_volume(dir + "/" + name);
+            ADD_FAILURE() << name << ": expected an error";
+        } catch (const InputError& e) {
+            EXPECT_NE(std::string(e.what()).find(name), std::string::npos) << e.what();
+            EXPECT_NE(std::string(e.what()).find("2^36"), std::string::npos) << e.what();
+        }
+    }
+    RawLayout layout;
+    layout.dims = ivec3(1 << 29, 1 << 29, 32);
+    layout.type = SampleType::uint16;
+    LoadOptions raw;
+    raw.raw = layout;
+    EXPECT_THROW(load_volume(dir + "/v.nrrd", raw), InputError);
 }
 
 TEST(NrrdReader, MalformedHeadersNameTheFile) {

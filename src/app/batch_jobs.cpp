@@ -83,10 +83,34 @@ const char* env(const char* name) {
 
 }  // namespace
 
-std::vector<BatchJob> read_manifest(const std::string& path) {
+// Whether `path`, with symbolic links in its existing part resolved, lies inside `root`.
+bool inside(const fs::path& path, const fs::path& root) {
+    std::error_code ec;
+    const fs::path p = fs::weakly_canonical(fs::absolute(path), ec);
+    const fs::path r = fs::weakly_canonical(fs::absolute(root), ec);
+    if (ec) return false;
+    auto pi = p.begin();
+    for (auto ri = r.begin(); ri != r.end(); ++ri, ++pi) {
+        if (ri->empty()) continue;  // a trailing separator
+        if (pi == p.end() || *pi != *ri) return false;
+    }
+    return true;
+}
+
+std::vector<BatchJob> read_manifest(const std::string& path, const std::string& output_root) {
     std::ifstream in(path);
     if (!in) throw InputError(path + ": cannot read the manifest");
     const fs::path base = fs::path(path).parent_path();
+    const fs::path root =
+        output_root.empty() ? (base.empty() ? fs::path(".") : base) : fs::path(output_root);
+    const auto confine = [&](const BatchJob& job, const char* key, const std::string& file) {
+        if (!file.empty() && !inside(file, root))
+            throw InputError(job.where + ": \"" + key + "\": " + file + " lies outside " +
+                             (output_root.empty() ? "the manifest's folder " : "--output-root ") +
+                             fs::absolute(root).lexically_normal().string() +
+                             "; a manifest writes only there (give --output-root DIR to allow "
+                             "another folder)");
+    };
     std::vector<BatchJob> jobs;
     std::string line;
     for (int n = 1; std::getline(in, line); ++n) {
@@ -95,12 +119,7 @@ std::vector<BatchJob> read_manifest(const std::string& path) {
         BatchJob job;
         job.line = n;
         job.where = path + ":" + std::to_string(n);
-        json j;
-        try {
-            j = json::parse(line);
-        } catch (const json::exception& e) {
-            throw InputError(job.where + ": not a JSON object: " + e.what());
-        }
+        const json j = parse_json(line, job.where);
         if (!j.is_object())
             throw InputError(job.where + ": expected a JSON object, found " + j.dump());
         for (auto it = j.begin(); it != j.end(); ++it)
@@ -112,6 +131,8 @@ std::vector<BatchJob> read_manifest(const std::string& path) {
         job.output = resolve(text_field(j, "output", job.where, true), base);
         const std::string report = text_field(j, "report", job.where, false);
         if (!report.empty()) job.report = resolve(report, base);
+        confine(job, "output", job.output);
+        confine(job, "report", job.report);
         if (j.contains("set")) {
             if (!j["set"].is_object())
                 throw InputError(job.where + ": \"set\": expected an object of key paths, found " +
@@ -138,8 +159,10 @@ std::vector<BatchJob> grid_jobs(const std::string& scene, const std::vector<std:
         std::stringstream ss(g.substr(eq + 1));
         for (std::string v; std::getline(ss, v, ',');) {
             try {
-                values.push_back(json::parse(v));
-            } catch (const json::exception&) {
+                values.push_back(parse_json(v, "batch --grid " + g));
+            } catch (const JsonDepthError&) {
+                throw;
+            } catch (const InputError&) {  // not JSON: the text itself
                 values.emplace_back(v);
             }
         }
@@ -225,23 +248,31 @@ Shard choose_shard(const std::string& flag, int shard_count) {
         s.count = parse_int(flag.substr(slash + 1), "batch --shard");
         s.from = "--shard";
     } else if (const char* id = env("SLURM_ARRAY_TASK_ID")) {
-        const int task = parse_int(id, "SLURM_ARRAY_TASK_ID");
-        if (const char* count = env("SLURM_ARRAY_TASK_COUNT")) {
-            const char* min = env("SLURM_ARRAY_TASK_MIN");
-            s.index = task - (min ? parse_int(min, "SLURM_ARRAY_TASK_MIN") : 0);
-            s.count = parse_int(count, "SLURM_ARRAY_TASK_COUNT");
+        // The task id is the shard index itself: a re-submitted subset of tasks keeps its ids.
+        s.index = parse_int(id, "SLURM_ARRAY_TASK_ID");
+        s.from = "Slurm array";
+        if (shard_count > 0) {
+            s.count = shard_count;
         } else {
+            // N from the array only when the array is the whole batch: 0 … N−1, step 1.
             const char* min = env("SLURM_ARRAY_TASK_MIN");
             const char* max = env("SLURM_ARRAY_TASK_MAX");
-            if (!min || !max)
-                throw UsageError(
-                    "batch: SLURM_ARRAY_TASK_ID is set but neither SLURM_ARRAY_TASK_COUNT nor "
-                    "SLURM_ARRAY_TASK_MIN and _MAX are; give --shard K/N");
-            const int lo = parse_int(min, "SLURM_ARRAY_TASK_MIN");
-            s.index = task - lo;
-            s.count = parse_int(max, "SLURM_ARRAY_TASK_MAX") - lo + 1;
+            const char* count = env("SLURM_ARRAY_TASK_COUNT");
+            const char* step = env("SLURM_ARRAY_TASK_STEP");
+            const int lo = min ? parse_int(min, "SLURM_ARRAY_TASK_MIN") : -1;
+            const int hi = max ? parse_int(max, "SLURM_ARRAY_TASK_MAX") : -1;
+            const int n = count ? parse_int(count, "SLURM_ARRAY_TASK_COUNT") : -1;
+            const int by = step ? parse_int(step, "SLURM_ARRAY_TASK_STEP") : 1;
+            if (!(lo == 0 && hi >= 0 && n == hi + 1 && by == 1))
+                throw UsageError("batch: this Slurm array (tasks " + std::string(min ? min : "?") +
+                                 "…" + (max ? max : "?") + ", " + (count ? count : "?") +
+                                 " of them" +
+                                 (step ? ", step " + std::string(step) : std::string()) +
+                                 ") is not the whole batch 0…N−1, so its size does not say N: give "
+                                 "--shard-count N, the shard count of the whole batch (e.g. 8 for "
+                                 "--array=0-7, also when re-submitting --array=3,5)");
+            s.count = n;
         }
-        s.from = "Slurm array";
     } else if (const char* index = env("JOB_COMPLETION_INDEX")) {
         if (shard_count < 1)
             throw UsageError(
@@ -257,9 +288,10 @@ Shard choose_shard(const std::string& flag, int shard_count) {
     return s;
 }
 
-std::string job_hash(const json& document, const Scene& scene) {
+std::string job_hash(const BatchJob& job, const json& document, const Scene& scene) {
     std::ostringstream text;
     text << "isoink " << ISOINK_VERSION << '\n' << document.dump() << '\n';
+    text << "output " << job.output << "\nreport " << job.report << '\n';
     for (const VolumeEntry& v : scene.volumes) {
         if (!v.file.empty()) describe_input(v.file, text);
         if (!v.plan.empty()) describe_input(v.plan, text);

@@ -23,7 +23,7 @@ namespace {
 struct BatchArgs {
     std::string input;  // manifest, or the scene with --grid
     std::vector<std::string> grids;
-    std::string output, shard, summary;
+    std::string output, shard, summary, output_root;
     int shard_count = 0, threads = 0;
     bool resume = false, quiet = false;
 };
@@ -46,8 +46,8 @@ void run_batch(const BatchArgs& a) {
         throw UsageError("batch: -o names the outputs of a --grid; a manifest names its own");
     if (!a.grids.empty() && a.output.empty())
         throw UsageError("batch --grid: give -o PATTERN, e.g. -o 'out/{index:04d}.png'");
-    const std::vector<BatchJob> jobs =
-        a.grids.empty() ? read_manifest(a.input) : grid_jobs(a.input, a.grids, a.output);
+    const std::vector<BatchJob> jobs = a.grids.empty() ? read_manifest(a.input, a.output_root)
+                                                       : grid_jobs(a.input, a.grids, a.output);
     // The whole list is checked on every shard, so every shard refuses the same bad batch.
     check_jobs(jobs);
     const Shard shard = choose_shard(a.shard, a.shard_count);
@@ -96,12 +96,20 @@ void run_batch(const BatchArgs& a) {
             Scene scene = parse_scene(doc, job.scene,
                                       std::filesystem::path(job.scene).parent_path().string());
             refuse_animation(job, scene);
-            const std::string hash = job_hash(doc, scene);
+            const std::string hash = job_hash(job, doc, scene);
             if (a.resume && std::filesystem::exists(job.output) &&
+                (job.report.empty() || std::filesystem::exists(job.report)) &&
                 read_small_file(hash_path(job.output)) == hash) {
                 ++skipped;
                 continue;
             }
+            // The hash is the last thing written: removed first, so a run killed anywhere after
+            // this leaves outputs without a hash, which --resume renders again.
+            std::error_code gone;
+            std::filesystem::remove(hash_path(job.output), gone);
+            if (gone)
+                throw InputError(hash_path(job.output) +
+                                 ": cannot remove the old hash: " + gone.message());
             RenderRequest request;
             request.output = job.output;
             request.report = job.report;
@@ -165,8 +173,13 @@ void add_batch_command(CLI::App& root) {
                     "K/N: run the jobs i with i mod N = K (default: Slurm array or Kubernetes "
                     "Indexed Job environment, else all)");
     cmd->add_option("--shard-count", args->shard_count,
-                    "N, with a Kubernetes Indexed Job's JOB_COMPLETION_INDEX")
+                    "N, the shard count of the whole batch: with a Kubernetes Indexed Job's "
+                    "JOB_COMPLETION_INDEX, and with a Slurm array that is not 0…N−1 (a "
+                    "re-submitted subset, a stepped array)")
         ->check(CLI::Range(1, 1 << 20));
+    cmd->add_option("--output-root", args->output_root,
+                    "A manifest's outputs and reports must lie in this folder (default: the "
+                    "manifest's folder; / allows any)");
     cmd->add_flag("--resume", args->resume,
                   "Skip jobs whose output exists with the hash of the same inputs");
     cmd->add_option("--summary", args->summary,

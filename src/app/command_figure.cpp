@@ -47,12 +47,15 @@ void run_figure(const FigureArgs& a) {
     }
     if (!a.quiet)
         for (const std::string& c : choices) std::fprintf(stderr, "isoink: %s\n", c.c_str());
+    for (const std::string& w : figure.warnings)
+        std::fprintf(stderr, "isoink: warning: %s\n", w.c_str());
     RenderRequest request;
     request.output = fs::absolute(a.output).string();
     request.report = a.report;
     request.threads = a.threads;
     request.quiet = a.quiet;
-    request.extra["figure"] = {{"folder", o.folder}, {"choices", choices}};
+    request.extra["figure"] = {
+        {"folder", o.folder}, {"choices", choices}, {"warnings", figure.warnings}};
     render_document(doc, "figure " + o.folder, o.scene_dir, request);
 }
 

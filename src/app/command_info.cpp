@@ -62,6 +62,8 @@ void run_dicom_info(const std::string& path) {
         std::printf("mean       %.6g\n", st.mean);
     } else if (modality == "RTSTRUCT") {
         const StructureSet s = read_structure_set(path);
+        for (const std::string& w : s.warnings)
+            std::fprintf(stderr, "isoink: warning: %s\n", w.c_str());
         std::printf("ROIs       %zu\n", s.rois.size());
         for (const Roi& r : s.rois) {
             std::size_t closed = 0, other = 0;

@@ -38,7 +38,16 @@ FigureScene figure_scene(const FigureOptions& a) {
     if (!a.dose.empty()) {
         // A dose from elsewhere (an RT Dose or a volume file) stands in for the folder's doses;
         // the folder gives the rest. (The catalogue outlives the choice: files.ct points into it.)
+        // An RT Dose brings its Frame of Reference and plan reference, checked against the
+        // folder's like a dose found in it; a volume file has neither.
         DicomObject d;
+        if (is_dicom_file(a.dose)) {
+            d = describe_dicom_file(a.dose, &catalog.warnings);
+            if (d.kind != DicomKind::rt_dose)
+                throw InputError(a.dose + ": --dose: is a " +
+                                 (d.modality.empty() ? std::string("DICOM object") : d.modality) +
+                                 " file; expected an RT Dose (or a volume file)");
+        }
         d.kind = DicomKind::rt_dose;
         d.path = a.dose;
         d.summation = "PLAN";
@@ -49,7 +58,11 @@ FigureScene figure_scene(const FigureOptions& a) {
     PlanFiles files = choose_plan_files(catalog);
     if (!a.dose.empty())
         for (std::string& c : files.choices)
-            if (c.rfind("RT Dose ", 0) == 0) c = "dose " + a.dose + ": given with --dose";
+            if (c.rfind("RT Dose ", 0) == 0)
+                c = "dose " + a.dose + ": given with --dose" +
+                    (is_dicom_file(a.dose)
+                         ? std::string()
+                         : std::string(" (a volume file: no Frame of Reference to check it by)"));
     // Paths relative to the scene file when it is written, else absolute.
     const fs::path scene_dir = a.scene_dir.empty() ? fs::path() : fs::path(a.scene_dir);
     const auto path = [&](const std::string& p) {
@@ -106,6 +119,7 @@ FigureScene figure_scene(const FigureOptions& a) {
                           {"caption", caption}};
     if (!a.output.empty()) doc["output"] = path(a.output);
     out.choices = files.choices;
+    out.warnings = catalog.warnings;
     return out;
 }
 

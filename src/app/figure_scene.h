@@ -22,7 +22,8 @@ struct FigureOptions {
 
 struct FigureScene {
     json doc;
-    std::vector<std::string> choices;  // how each file was chosen, one line each
+    std::vector<std::string> choices;   // how each file was chosen, one line each
+    std::vector<std::string> warnings;  // text the headers' reading had to guess
 };
 
 // Throws InputError naming the folder or file when no figure can be made (no dose, no

@@ -6,6 +6,23 @@
 
 namespace isoink {
 
+json parse_json(const std::string& text, const std::string& context, bool comments) {
+    // The callback sees each value's depth as the parser reaches it: refused there, before the
+    // rest is built.
+    const json::parser_callback_t limit = [&](int depth, json::parse_event_t, json&) {
+        if (depth > max_json_depth)
+            throw JsonDepthError(context + ": nests deeper than " + std::to_string(max_json_depth) +
+                                 " levels of arrays and objects");
+        return true;
+    };
+    try {
+        return json::parse(text, limit, true, comments);
+    } catch (const json::exception& e) {
+        // parse_error, and out_of_range for numbers such as 4e22222222 (a fuzz finding).
+        throw InputError(context + ": not valid JSON: " + e.what());
+    }
+}
+
 std::string describe_json(const json& j) {
     switch (j.type()) {
         case json::value_t::null:

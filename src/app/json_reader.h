@@ -2,6 +2,7 @@
 // known, and errors name the JSON path ("surfaces[1].opacity: expected a number in [0, 1]").
 #pragma once
 
+#include "core/error.h"
 #include "core/math.h"
 
 #include <nlohmann/json.hpp>
@@ -12,6 +13,24 @@
 namespace isoink {
 
 using nlohmann::json;
+
+// The deepest nesting any JSON that isoink reads may have (scenes, manifest lines, --set and
+// --grid values, the Python module's dicts): far beyond a real scene (6 levels), and shallow
+// enough that no recursive walk over the value (dump, merge, the parser's checks) can exhaust
+// the stack.
+constexpr int max_json_depth = 64;
+
+// JSON nested deeper than max_json_depth: refused even where text that is not JSON is taken as a
+// plain string (--set, --grid).
+class JsonDepthError : public InputError {
+public:
+    using InputError::InputError;
+};
+
+// Parses `text` as JSON (with // and /* */ comments when `comments`); throws InputError
+// "context: not valid JSON: …", or JsonDepthError "context: nests deeper than 64 levels" before
+// building more.
+json parse_json(const std::string& text, const std::string& context, bool comments = false);
 
 // Describes a JSON value's type for messages: "a string \"abc\"", "an array", ...
 std::string describe_json(const json& j);

@@ -492,12 +492,7 @@ void parse_shading(JsonObject o, ShadingParams& p) {
 }  // namespace
 
 json parse_scene_text(const std::string& text, const std::string& context) {
-    try {
-        return json::parse(text, nullptr, true, /*ignore_comments=*/true);
-    } catch (const json::exception& e) {
-        // parse_error, and out_of_range for numbers such as 4e22222222 (a fuzz finding).
-        throw InputError(context + ": not valid JSON: " + e.what());
-    }
+    return parse_json(text, context, /*comments=*/true);
 }
 
 json read_scene_json(const std::string& path) {

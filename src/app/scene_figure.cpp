@@ -216,6 +216,7 @@ void parse_structures(JsonObject o, Scene& s, const std::string& base_dir) {
     } catch (const InputError& e) {
         throw InputError(o.context() + ": " + o.where("file") + ": " + e.what());
     }
+    s.warnings.insert(s.warnings.end(), set.warnings.begin(), set.warnings.end());
     VolumeEntry proto;
     proto.source = VolumeSource::dicom_structure;
     proto.file = file;

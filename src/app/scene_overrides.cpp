@@ -91,8 +91,10 @@ void apply_override(json& doc, const std::string& assignment) {
     const std::string path = assignment.substr(0, eq), text = assignment.substr(eq + 1);
     json value;
     try {
-        value = json::parse(text);
-    } catch (const json::exception&) {  // not JSON (or a number out of range): the text itself
+        value = parse_json(text, "--set " + path);
+    } catch (const JsonDepthError&) {
+        throw;
+    } catch (const InputError&) {  // not JSON (or a number out of range): the text itself
         value = text;
     }
     set_override(doc, path, value, assignment);

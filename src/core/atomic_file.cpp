@@ -2,17 +2,22 @@
 
 #include "core/error.h"
 
+#include <fcntl.h>
 #include <signal.h>
+#include <sys/file.h>
+#include <sys/random.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <atomic>
 #include <cctype>
 #include <cerrno>
+#include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
-#include <fstream>
 
 namespace isoink {
 namespace fs = std::filesystem;
@@ -33,7 +38,7 @@ std::string file_extension(const std::string& path) {
 
 namespace {
 
-// A temporary file is ".STEM.tmp-PID-N.EXT" beside the target.
+// A temporary file is ".STEM.tmp-HOST-PID-RANDOM.EXT" beside the target.
 struct TempName {
     fs::path dir;
     std::string prefix, ext;  // ".STEM.tmp-" and ".EXT"
@@ -46,16 +51,64 @@ TempName temp_name(const std::string& final_path) {
     return {p.has_parent_path() ? p.parent_path() : fs::path("."), "." + stem + ".tmp-", ext};
 }
 
+// The host's name in characters safe in a file name, at most 32 of them.
+std::string host_tag() {
+    char name[256] = "";
+    if (gethostname(name, sizeof name - 1) != 0 || !name[0]) return "host";
+    std::string out;
+    for (const char* c = name; *c && out.size() < 32; ++c)
+        out += std::isalnum(static_cast<unsigned char>(*c)) || *c == '-' ? *c : '_';
+    return out;
+}
+
+// 64 random bits in hex, from the kernel (no seed to share between processes or hosts).
+std::string random_tag() {
+    std::uint64_t r = 0;
+    if (getrandom(&r, sizeof r, 0) != ssize_t(sizeof r)) {
+        static std::atomic<std::uint64_t> counter{0};
+        r = std::uint64_t(std::chrono::steady_clock::now().time_since_epoch().count()) * 31 +
+            counter++;
+    }
+    char hex[17];
+    std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(r));
+    return hex;
+}
+
+// A test hook, to kill the process at each point of an output sequence:
+// ISOINK_TEST_KILL_BEFORE_COMMIT=N sends SIGKILL just before the N-th commit's rename.
+void maybe_killed_before_commit() {
+    static const long target = [] {
+        const char* v = std::getenv("ISOINK_TEST_KILL_BEFORE_COMMIT");
+        return v ? std::strtol(v, nullptr, 10) : 0L;
+    }();
+    static std::atomic<long> commits{0};
+    if (target > 0 && ++commits == target) raise(SIGKILL);
+}
+
 }  // namespace
 
 AtomicOutput::AtomicOutput(const std::string& final_path) : final_(final_path) {
-    static std::atomic<int> counter{0};
     const TempName t = temp_name(final_path);
     if (!fs::is_directory(t.dir))
         throw InputError(final_path + ": the folder " + t.dir.string() + " does not exist");
-    temp_ =
-        (t.dir / (t.prefix + std::to_string(getpid()) + "-" + std::to_string(counter++) + t.ext))
-            .string();
+    static const std::string host = host_tag();
+    for (int attempt = 0; attempt < 8 && fd_ < 0; ++attempt) {
+        temp_ = (t.dir /
+                 (t.prefix + host + "-" + std::to_string(getpid()) + "-" + random_tag() + t.ext))
+                    .string();
+        fd_ = ::open(temp_.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0666);
+        if (fd_ < 0 && errno != EEXIST)
+            throw InputError(final_path + ": cannot create a file in " + t.dir.string() + ": " +
+                             std::strerror(errno));
+    }
+    if (fd_ < 0) throw InputError(final_path + ": cannot find a free temporary name");
+    // Held until this object goes: a file nobody holds locked is a killed writer's.
+    if (flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+        const int err = errno;
+        ::close(fd_);
+        std::remove(temp_.c_str());
+        throw InputError(final_path + ": cannot lock its temporary file: " + std::strerror(err));
+    }
 }
 
 int remove_stale_temps(const std::string& final_path) {
@@ -64,43 +117,70 @@ int remove_stale_temps(const std::string& final_path) {
     int removed = 0;
     for (const fs::directory_entry& e : fs::directory_iterator(t.dir, ec)) {
         const std::string name = e.path().filename().string();
-        if (name.compare(0, t.prefix.size(), t.prefix) != 0 || name.size() < t.ext.size() ||
+        if (name.size() < t.prefix.size() + t.ext.size() ||
+            name.compare(0, t.prefix.size(), t.prefix) != 0 ||
             name.compare(name.size() - t.ext.size(), t.ext.size(), t.ext) != 0)
             continue;
-        // PID-N between the prefix and the extension; the process must be gone.
         const std::string middle =
             name.substr(t.prefix.size(), name.size() - t.prefix.size() - t.ext.size());
-        const auto dash = middle.find('-');
-        if (dash == std::string::npos || dash == 0 ||
-            middle.find_first_not_of("0123456789-") != std::string::npos)
+        if (middle.empty() || middle.find('-') == std::string::npos ||
+            middle.find_first_of("./") != std::string::npos)
             continue;
-        const long pid = std::strtol(middle.substr(0, dash).c_str(), nullptr, 10);
-        if (pid <= 0 || kill(pid_t(pid), 0) == 0 || errno != ESRCH) continue;
-        if (fs::remove(e.path(), ec)) ++removed;
+        // A live writer holds its file locked (flock, which NFS carries between hosts too).
+        const int fd = ::open(e.path().c_str(), O_RDONLY | O_NOFOLLOW | O_CLOEXEC | O_NONBLOCK);
+        if (fd < 0) continue;
+        struct stat st {};
+        const bool stale =
+            fstat(fd, &st) == 0 && S_ISREG(st.st_mode) && flock(fd, LOCK_EX | LOCK_NB) == 0;
+        if (stale && fs::remove(e.path(), ec)) ++removed;
+        ::close(fd);
     }
     return removed;
 }
 
 AtomicOutput::~AtomicOutput() {
     if (!committed_) std::remove(temp_.c_str());
+    if (fd_ >= 0) ::close(fd_);
 }
 
 void write_text_file(const std::string& path, const std::string& text) {
     AtomicOutput out(path);
-    {
-        std::ofstream f(out.temp_path());
-        f << text;
-        if (!f) throw InputError(path + ": could not write");
+    const char* p = text.data();
+    std::size_t left = text.size();
+    while (left > 0) {
+        const ssize_t n = ::write(out.fd(), p, left);
+        if (n < 0 && errno == EINTR) continue;
+        if (n <= 0) throw InputError(path + ": could not write: " + std::strerror(errno));
+        p += n;
+        left -= std::size_t(n);
     }
     out.commit();
 }
 
 void AtomicOutput::commit() {
-    std::error_code ec;
-    fs::rename(temp_, final_, ec);
-    if (ec)
-        throw InputError(final_ + ": could not move the finished file into place: " + ec.message());
+    struct stat held {
+    }, named{};
+    if (fstat(fd_, &held) != 0 || lstat(temp_.c_str(), &named) != 0 || !S_ISREG(named.st_mode) ||
+        held.st_ino != named.st_ino || held.st_dev != named.st_dev)
+        throw InputError(final_ + ": its temporary file " + temp_ +
+                         " was removed or replaced while it was written; nothing was moved into "
+                         "place");
+    // fsync covers what every descriptor of the file wrote; ENOSPC and EIO surface here.
+    if (fsync(fd_) != 0)
+        throw InputError(final_ + ": could not write it out: " + std::strerror(errno));
+    maybe_killed_before_commit();
+    if (std::rename(temp_.c_str(), final_.c_str()) != 0)
+        throw InputError(final_ +
+                         ": could not move the finished file into place: " + std::strerror(errno));
     committed_ = true;
+    // The rename itself is made durable by syncing the folder (not every file system can).
+    const fs::path dir =
+        fs::path(final_).has_parent_path() ? fs::path(final_).parent_path() : fs::path(".");
+    const int d = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+    if (d >= 0) {
+        fsync(d);
+        ::close(d);
+    }
 }
 
 }  // namespace isoink

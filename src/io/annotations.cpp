@@ -1,6 +1,7 @@
 #include "io/annotations.h"
 
 #include "core/color.h"
+#include "io/cairo_status.h"
 
 #include <algorithm>
 #include <cmath>
@@ -231,7 +232,12 @@ AnnotationLayout draw_annotations_on_film(const Annotations& a, const Camera& ca
         cairo_image_surface_create(CAIRO_FORMAT_ARGB32, film.width(), film.height());
     cairo_t* cr = cairo_create(surface);
     const AnnotationLayout layout = draw_annotations(cr, a, camera);
-    cairo_destroy(cr);
+    try {
+        destroy_checked(cr, "the figure's legend, orientation marker and scale bar");
+    } catch (...) {
+        cairo_surface_destroy(surface);
+        throw;
+    }
     cairo_surface_flush(surface);
     // Premultiplied sRGB in native-endian ARGB words; composited over the film in linear light.
     const unsigned char* data = cairo_image_surface_get_data(surface);

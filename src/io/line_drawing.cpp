@@ -2,6 +2,7 @@
 
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "io/cairo_status.h"
 #include "io/image_writer.h"
 
 #include <cairo-pdf.h>
@@ -92,7 +93,12 @@ void draw_lines_on_film(const std::vector<Polyline>& lines, const LineStyle& sty
         cairo_t* cr = cairo_create(mask);
         cairo_set_antialias(cr, CAIRO_ANTIALIAS_GOOD);
         stroke_pieces(cr, s, r.pieces[k], camera, false);
-        cairo_destroy(cr);
+        try {
+            destroy_checked(cr, "lines");
+        } catch (...) {
+            cairo_surface_destroy(mask);
+            throw;
+        }
         cairo_surface_flush(mask);
         const unsigned char* data = cairo_image_surface_get_data(mask);
         const int stride = cairo_image_surface_get_stride(mask);
@@ -156,7 +162,12 @@ void write_vector_lines(const std::vector<Polyline>& lines, const LineStyle& sty
     for (std::size_t k = 0; k < r.strokes.size(); ++k)
         stroke_pieces(cr, r.strokes[k], r.pieces[k], camera, true);
     if (annotations) draw_annotations(cr, *annotations, camera);
-    cairo_destroy(cr);
+    try {
+        destroy_checked(cr, path);
+    } catch (...) {
+        cairo_surface_destroy(surface);
+        throw;
+    }
     cairo_surface_finish(surface);
     const cairo_status_t st = cairo_surface_status(surface);
     cairo_surface_destroy(surface);

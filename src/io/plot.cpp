@@ -2,6 +2,7 @@
 
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "io/cairo_status.h"
 
 #include <cairo.h>
 
@@ -145,7 +146,12 @@ void write_pareto_plot(const std::vector<PlotPoint>& points, const std::string& 
         cairo_move_to(cr, best_x, best_y);
         cairo_show_text(cr, p.label.c_str());
     }
-    cairo_destroy(cr);
+    try {
+        destroy_checked(cr, path);
+    } catch (...) {
+        cairo_surface_destroy(s);
+        throw;
+    }
     AtomicOutput out(path);
     const cairo_status_t st = cairo_surface_write_to_png(s, out.temp_path().c_str());
     cairo_surface_destroy(s);

@@ -127,7 +127,7 @@ json to_json(const py::handle& scene) {
     if (py::isinstance<py::str>(scene))
         return isoink::parse_scene_text(scene.cast<std::string>(), "scene");
     const py::module_ pyjson = py::module_::import("json");
-    return json::parse(pyjson.attr("dumps")(scene).cast<std::string>());
+    return isoink::parse_json(pyjson.attr("dumps")(scene).cast<std::string>(), "scene");
 }
 
 isoink::ProvidedVolumes provided_of(const py::dict& volumes) {

@@ -99,6 +99,13 @@ const DicomObject* by_instance(const std::vector<const DicomObject*>& list,
 
 }  // namespace
 
+DicomObject describe_dicom_file(const std::string& path, std::vector<std::string>* warnings) {
+    const DicomFile f(path, true);
+    DicomObject o = describe(f);
+    if (warnings) warnings->insert(warnings->end(), f.warnings().begin(), f.warnings().end());
+    return o;
+}
+
 DicomCatalog read_dicom_catalog(const std::string& folder) {
     namespace fs = std::filesystem;
     if (!fs::is_directory(folder)) throw InputError(folder + ": not a folder");
@@ -122,6 +129,7 @@ DicomCatalog read_dicom_catalog(const std::string& folder) {
             continue;
         }
         DicomObject o = describe(*f);
+        c.warnings.insert(c.warnings.end(), f->warnings().begin(), f->warnings().end());
         if (o.kind == DicomKind::ct) {
             auto it = series_index.find(o.series);
             if (it == series_index.end()) {
@@ -208,6 +216,12 @@ PlanFiles choose_plan_files(const DicomCatalog& c) {
                               std::to_string(plans.size()) + " in the folder (" + names(plans) +
                               ")");
     }
+    if (plan && !dose->frame_of_reference.empty() && !plan->frame_of_reference.empty() &&
+        plan->frame_of_reference != dose->frame_of_reference)
+        throw InputError(plan->path + ": the plan's Frame of Reference " +
+                         plan->frame_of_reference + " differs from the dose's " +
+                         dose->frame_of_reference + " (" + dose->path +
+                         "); they are not of one patient frame");
     if (plan) out.plan = plan->path;
     // The structure set.
     const std::string frame = dose->frame_of_reference;

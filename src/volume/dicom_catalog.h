@@ -33,11 +33,17 @@ struct DicomCatalog {
     // Files whose SOP Instance UID another file already has (the same object, e.g. in another
     // transfer syntax): the one nearest the folder's top is kept.
     std::vector<std::string> duplicates;
+    // Text that reading the headers had to guess (a character set it could not convert).
+    std::vector<std::string> warnings;
 };
 
 // Reads the headers (up to Pixel Data) of every DICOM file under `folder`, recursively. Throws
 // InputError for a folder that does not exist or holds no DICOM files.
 DicomCatalog read_dicom_catalog(const std::string& folder);
+
+// One file's header as a catalogue entry (kind, UIDs, references). Throws InputError when the
+// file is not DICOM. `warnings` receives what reading its text had to guess.
+DicomObject describe_dicom_file(const std::string& path, std::vector<std::string>* warnings);
 
 // The files of one plan, and how each was chosen (one line each, for the report).
 struct PlanFiles {

@@ -1,6 +1,7 @@
 #include "volume/dicom_file.h"
 
 #include "core/error.h"
+#include "core/utf8.h"
 
 #include <dcmtk/config/osconfig.h>
 #include <dcmtk/dcmdata/dcdeftag.h>
@@ -8,6 +9,7 @@
 #include <dcmtk/dcmdata/dcitem.h>
 #include <dcmtk/dcmdata/dcrledrg.h>
 #include <dcmtk/dcmdata/dcstack.h>
+#include <dcmtk/dcmdata/dctag.h>
 #include <dcmtk/dcmdata/dcvrds.h>
 #include <dcmtk/dcmdata/dcxfer.h>
 #include <dcmtk/oflog/oflog.h>
@@ -143,6 +145,29 @@ DicomFile::DicomFile(const std::string& path, bool headers_only)
     if (file_->getDataset()->containsUnknownVR()) unknown_vr_ = retype_unknown_vr(*file_) > 0;
     const E_TransferSyntax xfer = file_->getDataset()->getOriginalXfer();
     big_endian_ = DcmXfer(xfer).getByteOrder() == EBO_BigEndian;
+    decode_text();
+}
+
+void DicomFile::decode_text() {
+    OFString declared;
+    dataset().findAndGetOFStringArray(DCM_SpecificCharacterSet, declared);
+    std::string set = declared.c_str();
+    while (!set.empty() && (set.back() == ' ' || set.front() == ' '))
+        set.erase(set.back() == ' ' ? set.end() - 1 : set.begin());
+    if (set.empty() || set == "ISO_IR 6" || set == "ISO_IR 192") return;
+    OFCondition st = file_->convertToUTF8();
+    // "ISO 2022 IR 100" alone (a single-byte set with code extensions, its G1 set from the
+    // start) is the same text as "ISO_IR 100" until an escape changes it; dcmdata takes only
+    // the latter as a first value.
+    if (st.bad() && set.rfind("ISO 2022 IR ", 0) == 0 && set.find('\\') == std::string::npos) {
+        const std::string plain = "ISO_IR " + set.substr(12);
+        dataset().putAndInsertString(DCM_SpecificCharacterSet, plain.c_str());
+        st = file_->convertToUTF8();
+    }
+    if (st.bad())
+        warnings_.push_back(path_ + ": its text in Specific Character Set '" + set +
+                            "' could not be converted to UTF-8 (" + st.text() +
+                            "); what is not UTF-8 is read as Latin-1");
 }
 
 DicomFile::~DicomFile() = default;
@@ -180,6 +205,14 @@ std::optional<std::string> DicomFile::text(const DcmItem& item, const DcmTagKey&
     }
     while (!out.empty() && (out.back() == ' ' || out.back() == '\0')) out.pop_back();
     while (!out.empty() && out.front() == ' ') out.erase(out.begin());
+    if (!is_utf8(out)) {
+        if (!latin1_warned_)
+            warnings_.push_back(path_ + ": " + DcmTag(tag).getTagName() +
+                                " holds bytes that are not UTF-8 in its character set; read as "
+                                "Latin-1");
+        latin1_warned_ = true;
+        out = latin1_to_utf8(out);
+    }
     return out;
 }
 

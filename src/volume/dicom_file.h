@@ -36,7 +36,14 @@ public:
     // Converts encapsulated pixel data to native little endian; throws InputError on failure.
     void decode_pixels();
 
+    // An attribute's value, trimmed, always in UTF-8: text in a Specific Character Set other
+    // than the default repertoire is converted when the file is read (DCMTK through iconv: the
+    // ISO 8859 family, ISO 2022 code extensions, GB18030, …); text that still is not UTF-8
+    // (an unknown set, or 8-bit bytes in a file that declares none) is read as Latin-1 and a
+    // warning says so.
     std::optional<std::string> text(const DcmItem& item, const DcmTagKey& tag) const;
+    // What reading the file's text had to guess, each naming the file (for reports).
+    const std::vector<std::string>& warnings() const { return warnings_; }
     std::vector<double> numbers(const DcmItem& item, const DcmTagKey& tag, const char* name,
                                 std::size_t count,
                                 bool required = true) const;  // exactly `count` (0: any number ≥ 1)
@@ -45,7 +52,10 @@ public:
 private:
     std::string path_;
     std::unique_ptr<DcmFileFormat> file_;
+    void decode_text();
     bool big_endian_ = false, unknown_vr_ = false;
+    mutable bool latin1_warned_ = false;
+    mutable std::vector<std::string> warnings_;
 };
 
 // Whether the file is DICOM Part 10 ("DICM" at byte 128).

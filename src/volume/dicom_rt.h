@@ -53,6 +53,7 @@ struct Roi {
 struct StructureSet {
     std::string path;
     std::vector<Roi> rois;
+    std::vector<std::string> warnings;  // text that reading had to guess (DicomFile::warnings)
     const Roi& find(
         const std::string& name) const;  // throws InputError listing the names there are
 };

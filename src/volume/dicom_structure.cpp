@@ -141,6 +141,7 @@ StructureSet read_structure_set(const std::string& path) {
                 roi.contours.push_back(std::move(contour));
             }
         }
+    s.warnings = f.warnings();
     return s;
 }
 
@@ -191,7 +192,15 @@ Grid roi_grid(const Roi& roi, const Grid& base, int supersample) {
     Grid g = base;
     g.origin = base.index_to_world(first);
     g.spacing = base.spacing / double(s);
-    g.dims = ivec3(last - first) * s + 1;
+    const vec3 samples = (last - first) * double(s) + 1.0;
+    // A contour point at 1e30 mm must not become an int that wraps: refuse the extent first.
+    for (int a = 0; a < 3; ++a)
+        if (!(samples[a] <= double(1 << 30)))
+            throw InputError("ROI '" + roi.name + "': its contours span " +
+                             std::to_string((hi[a] - lo[a]) * base.spacing[a]) + " mm along axis " +
+                             std::to_string(a) + ", more than a field grid can sample");
+    g.dims = ivec3(samples);
+    g.checked_voxel_count("ROI '" + roi.name + "'");
     return g;
 }
 

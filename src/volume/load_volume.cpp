@@ -18,10 +18,8 @@ std::uint64_t file_size_or_throw(const std::string& path) {
 }
 
 void check_grid(const Grid& grid, const std::string& source) {
+    grid.checked_voxel_count(source);
     for (int a = 0; a < 3; ++a) {
-        if (grid.dims[a] < 1)
-            throw InputError(source + ": axis " + std::to_string(a) + " has " +
-                             std::to_string(grid.dims[a]) + " samples; expected at least 1");
         if (!(std::isfinite(grid.spacing[a]) && grid.spacing[a] > 0.0))
             throw InputError(source + ": spacing of axis " + std::to_string(a) + " is " +
                              std::to_string(grid.spacing[a]) + "; expected a positive number");

@@ -145,7 +145,7 @@ Volume read_metaimage(const std::string& path) {
         data_path = (std::filesystem::path(path).parent_path() / data_file).string();
         data_offset = 0;
     }
-    const std::uint64_t needed = grid.voxel_count() * sample_size(type);
+    const std::uint64_t needed = grid.byte_count(type, path);
     check_allocation(needed, path);
     if (!get("HeaderSize").empty()) {
         const double hs = numbers(path, "HeaderSize", get("HeaderSize"), 1)[0];

@@ -91,7 +91,7 @@ Volume read_nifti(const std::string& path) {
             path + ": NIfTI datatype " + std::to_string(nim->datatype) +
             " is not supported; expected an 8/16/32-bit integer or float/double scalar");
     const Grid grid = nifti_grid(nim.get(), path);
-    const std::uint64_t needed = grid.voxel_count() * sample_size(type);
+    const std::uint64_t needed = grid.byte_count(type, path);
     check_allocation(needed, path);
     if (nim->iname) {
         const std::uint64_t have = file_size_or_throw(nim->iname);

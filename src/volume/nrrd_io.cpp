@@ -242,8 +242,7 @@ Volume read_nrrd(const std::string& path) {
                              std::string(airEnumStr(nrrdType, header->type)) +
                              "' is not supported; expected (u)int8/16/32, float or double");
         const Grid grid = nrrd_grid(header.get(), path);
-        const std::uint64_t needed =
-            std::uint64_t(nrrdElementNumber(header.get())) * sample_size(type);
+        const std::uint64_t needed = grid.byte_count(type, path);
         // Raw or gzip samples in one data file, with no skips: read straight into the volume
         // (one read, or one libdeflate inflate); Teem reads everything else.
         const NrrdEncoding* enc = nio->encoding;

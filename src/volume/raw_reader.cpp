@@ -179,7 +179,7 @@ Volume read_raw(const std::string& path, const RawLayout& layout) {
     grid.spacing = layout.spacing;
     grid.origin = layout.origin;
     check_grid(grid, path);
-    const std::uint64_t needed = grid.voxel_count() * sample_size(layout.type);
+    const std::uint64_t needed = grid.byte_count(layout.type, path);
     const std::uint64_t have = file_size_or_throw(path);
     if (have < layout.header_bytes || have - layout.header_bytes < needed)
         throw InputError(path + ": the raw layout needs " + std::to_string(needed) +

@@ -35,23 +35,51 @@ Box Grid::world_bounds() const {
     return box;
 }
 
+std::uint64_t Grid::checked_voxel_count(const std::string& what) const {
+    std::uint64_t n = 1;
+    for (int a = 0; a < 3; ++a) {
+        if (dims[a] < 1)
+            throw InputError(what + ": axis " + std::to_string(a) + " has " +
+                             std::to_string(dims[a]) + " samples; expected at least 1");
+        // n ≤ max_voxels < 2^37 and dims[a] < 2^31, so the product cannot wrap before the test.
+        n *= std::uint64_t(dims[a]);
+        if (n > max_voxels)
+            throw InputError(what + ": " + std::to_string(dims.x) + " × " + std::to_string(dims.y) +
+                             " × " + std::to_string(dims.z) +
+                             " samples is more than isoink's limit of 2^36 voxels");
+    }
+    return n;
+}
+
+std::uint64_t Grid::byte_count(SampleType type, const std::string& what) const {
+    return checked_voxel_count(what) * sample_size(type);
+}
+
 Volume::Volume(const Grid& grid, SampleType type, const std::string& what)
     : grid_(grid), type_(type) {
-    const std::uint64_t bytes = grid.voxel_count() * sample_size(type);
+    const std::uint64_t bytes = grid.byte_count(type, what);
     check_allocation(bytes, what);
     void* p = std::calloc(bytes ? bytes : 1, 1);
     if (!p) throw InputError(what + ": could not allocate " + format_bytes(bytes));
     storage_.reset(p, std::free);
 }
 
+// The storage is taken before the check, so a refused grid still frees the reader's buffer.
 Volume::Volume(const Grid& grid, SampleType type, void* malloced_samples)
-    : grid_(grid), type_(type), storage_(malloced_samples, std::free) {}
+    : grid_(grid), type_(type), storage_(malloced_samples, std::free) {
+    grid.byte_count(type, "volume");
+}
 
 Volume::Volume(const Grid& grid, SampleType type, std::shared_ptr<void> samples)
-    : grid_(grid), type_(type), storage_(std::move(samples)) {}
+    : grid_(grid), type_(type), storage_(std::move(samples)) {
+    grid.byte_count(type, "volume");
+}
 
 Volume Volume::share() const {
-    Volume v(grid_, type_, storage_);
+    Volume v;  // this grid was checked when it was made (and an empty Volume has none to check)
+    v.grid_ = grid_;
+    v.type_ = type_;
+    v.storage_ = storage_;
     v.source = source;
     return v;
 }

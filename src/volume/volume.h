@@ -18,9 +18,21 @@ struct Grid {
     vec3 origin{0.0};     // world position of voxel (0, 0, 0), mm
     mat3 direction{1.0};  // columns: unit world directions of the i, j, k axes
 
+    // The cap on a volume's size: 2^36 voxels (64 Gi; 512 GiB of doubles), beyond any memory
+    // limit, so that below it every voxel count, byte count and linear index fits in 64 bits.
+    static constexpr std::uint64_t max_voxels = std::uint64_t(1) << 36;
+
+    // The product of dims, unchecked: for grids that checked_voxel_count has passed (every
+    // Volume's grid has).
     std::uint64_t voxel_count() const {
         return std::uint64_t(dims.x) * std::uint64_t(dims.y) * std::uint64_t(dims.z);
     }
+    // The voxel count, checked: every axis at least 1 sample and the product at most max_voxels,
+    // else InputError naming `what`. Never wraps.
+    std::uint64_t checked_voxel_count(const std::string& what) const;
+    // checked_voxel_count() samples of `type` in bytes: the one byte count that readers,
+    // allocations and derived volumes use.
+    std::uint64_t byte_count(SampleType type, const std::string& what) const;
     // The linear part of index → world: direction · diag(spacing).
     mat3 index_to_world_linear() const;
     vec3 index_to_world(const vec3& p_index) const;
@@ -34,6 +46,8 @@ struct Grid {
 class Volume {
 public:
     Volume() = default;
+    // Every constructor checks the grid's byte count (Grid::byte_count), so byte_count() below
+    // never wraps.
     // Allocates dims voxels of `type`, zeroed; checks the memory limit first (names `what`).
     Volume(const Grid& grid, SampleType type, const std::string& what = "volume");
     // Takes ownership of malloc'd samples (a reader's buffer), freed with std::free.
@@ -48,7 +62,9 @@ public:
     Grid& grid() { return grid_; }
     const ivec3& dims() const { return grid_.dims; }
     SampleType type() const { return type_; }
-    std::uint64_t byte_count() const { return grid_.voxel_count() * sample_size(type_); }
+    std::uint64_t byte_count() const {
+        return grid_.voxel_count() * sample_size(type_);
+    }  // checked
 
     const void* data() const { return storage_.get(); }
     void* data() { return storage_.get(); }
