@@ -27,6 +27,7 @@ add_executable(isoink_tests
     dicom_rt_test.cpp
     lines_contours_test.cpp
     lines_search_test.cpp
+    cancel_test.cpp
     lines_style_test.cpp
     lines_drawing_test.cpp
     volume_stats_test.cpp

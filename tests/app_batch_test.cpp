@@ -384,5 +384,31 @@ TEST(Batch, AFailingJobIsReportedAndTheBatchGoesOn) {
     EXPECT_NE(s["failed"][1]["message"].get<std::string>().find("opacty"), std::string::npos);
 }
 
+// A job over --job-time-limit is stopped at its next check (here inside its raycast, which alone
+// would take seconds), leaves no output, and is reported as failed; the small jobs around it
+// still render.
+TEST(Batch, AJobOverItsTimeLimitIsStoppedAndTheBatchGoesOn) {
+    const Batch b("batch_time_limit", 2);
+    test::write_text(b.dir + "/m.jsonl",
+                     slurp(b.dir + "/m.jsonl") +
+                         R"({"scene": "s.json", "output": "out/big.png", "set": )"
+                         R"({"image.width": 3000, "image.height": 3000, "image.samples": 16}})" +
+                         "\n");
+    const auto start = std::chrono::steady_clock::now();
+    const auto r = test::run_isoink("batch " + b.dir + "/m.jsonl --job-time-limit 0.5 --summary " +
+                                    b.dir + "/s.json");
+    const double seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    EXPECT_EQ(r.exit_code, 1) << r.err;
+    EXPECT_NE(r.err.find("time limit"), std::string::npos) << r.err;
+    EXPECT_LT(seconds, 20.0);
+    EXPECT_TRUE(fs::exists(b.out(0)));
+    EXPECT_TRUE(fs::exists(b.out(1)));
+    EXPECT_FALSE(fs::exists(b.dir + "/out/big.png"));
+    const auto s = b.summary("s.json");
+    EXPECT_EQ(s["done"], 2);
+    ASSERT_EQ(s["failed"].size(), 1u);
+}
+
 }  // namespace
 }  // namespace isoink

@@ -309,6 +309,52 @@ TEST(FigureLayers, StructureNamesAreCheckedAgainstTheFile) {
     EXPECT_THROW(parse(R"({"file": "rs.dcm", "style": {"Nope": {"opacity": 1}}})"), InputError);
 }
 
+// A cube ROI contoured on odd millimetres 2 mm apart with its sides on whole millimetres, sampled
+// on the default 1 mm grid: its caps (half a gap beyond the first and last contour) and its
+// sides fall on lattice planes, so whole faces of the field are exactly 0, the isovalue (the
+// shared water phantom's cubes are such). Transparent at 0.5 and seen obliquely, every ray
+// through the inside of its silhouette crosses exactly two faces, so its alpha is exactly
+// 1 − 0.5² = 0.75: a ray that lost a crossing to rounding at a face of zeros (0.5) or found one
+// twice (0.875) is a speck.
+TEST(FigureLayers, FacesOnLatticePlanesRenderCleanly) {
+    const std::string d = test::scratch_dir("cube_faces");
+    test::TestRoi cube{"Cube", "ORGAN", {200, 120, 40}, true, {}};
+    for (int z = 1; z <= 19; z += 2)
+        cube.contours.push_back(
+            {vec3(-10, -10, z), vec3(10, -10, z), vec3(10, 10, z), vec3(-10, 10, z)});
+    test::write_structure_set(d + "/rs.dcm", {cube});
+    for (const char* view : {"oblique", "superior", "anterior"}) {
+        const std::string text = R"({"volumes": {"unused": {"phantom": "sphere", "size": 8}},
+            "structures": {"file": "rs.dcm", "style": {"Cube": {"opacity": 0.5}}},
+            "camera": {"view": ")" +
+                                 std::string(view) +
+                                 R"("},
+            "image": {"width": 160, "height": 160, "samples": 1, "background": [0, 0, 0, 0]}})";
+        Scene scene = parse_scene(parse_scene_text(text, "test"), "test", d);
+        scene.lines.enabled = false;  // the outlines would cover the film's alpha at the edges
+        Report report;
+        const RenderProducts r = render_products(scene, report);
+        const Film& film = r.film;
+        const auto covered = [&](int x, int y) {
+            return x >= 0 && y >= 0 && x < film.width() && y < film.height() &&
+                   film.rgba(x, y).a > 0.0f;
+        };
+        int inside = 0, specks = 0;
+        for (int y = 0; y < film.height(); ++y)
+            for (int x = 0; x < film.width(); ++x) {
+                bool deep = true;  // three pixels or more inside the silhouette
+                for (int dy = -3; dy <= 3 && deep; ++dy)
+                    for (int dx = -3; dx <= 3 && deep; ++dx) deep = covered(x + dx, y + dy);
+                if (!deep) continue;
+                ++inside;
+                specks += std::abs(film.rgba(x, y).a - 0.75f) > 1e-4f;
+            }
+        EXPECT_GT(inside, 2000) << view;
+        EXPECT_EQ(specks, 0) << view << ": " << specks << " of " << inside
+                             << " rays inside the silhouette crossed other than two faces";
+    }
+}
+
 TEST(FigureLayers, NoPatientNameUnlessAsked) {
     const std::string base = R"({"volumes": {"ct": {"dicom_ct": "CT"},
         "dose": {"dicom_dose": "dose.dcm"}},

@@ -2,6 +2,7 @@
 // transparent spheres, identical bits at any thread count, and the marcher approaching exact.
 #include "render/render.h"
 
+#include "core/random.h"
 #include "test_util.h"
 #include "volume/phantoms.h"
 
@@ -97,6 +98,44 @@ TEST(Render, NestedTransparentSpheresGiveTheClosedFormColour) {
     // A corner ray misses everything: the background.
     for (int c = 0; c < 3; ++c) EXPECT_NEAR(film.rgba(0, 0)[c], bg[c], 1e-6);
     EXPECT_EQ(film.surface_id(0, 0), -1.0f);
+}
+
+// Two opaque surfaces in one place (two structures that share a face): the second is the first
+// with each sample moved by ±1e-9, so which crossing is nearer is decided pixel by pixel by that
+// noise. Within 1e-5 mm they are one place and the lower surface index is in front, everywhere.
+TEST(Render, CoincidentSurfacesDrawInSurfaceOrder) {
+    const SphereScene scene;
+    Volume twin(scene.volume.grid(), SampleType::float64);
+    std::uint64_t state = 12345;
+    const ivec3 d = scene.volume.dims();
+    for (int k = 0; k < d.z; ++k)
+        for (int j = 0; j < d.y; ++j)
+            for (int i = 0; i < d.x; ++i)
+                twin.set_value(
+                    i, j, k,
+                    scene.volume.value(i, j, k) + 1e-9 * (unit_double(splitmix64(state)) - 0.5));
+    const Macrocells twin_blocks(twin);
+    std::vector<SurfaceLayer> layers = scene.layers({{0.0, 1.0}}, {vec3(1, 0, 0)});
+    SurfaceLayer second = layers[0];
+    second.volume = &twin;
+    second.blocks = &twin_blocks;
+    second.color = vec3(0, 1, 0);
+    layers.push_back(second);
+    CameraSpec spec;
+    spec.eye = vec3(0, -150, 0);
+    spec.target = vec3(0);
+    const Camera cam(spec, 48, 48);
+    Film film(48, 48);
+    render(layers, cam, ShadingParams{}, RenderSettings{}, film);
+    int hit = 0, second_in_front = 0;
+    for (int y = 0; y < 48; ++y)
+        for (int x = 0; x < 48; ++x) {
+            if (film.surface_id(x, y) < 0) continue;
+            ++hit;
+            second_in_front += film.surface_id(x, y) != 0.0f;
+        }
+    EXPECT_GT(hit, 300);
+    EXPECT_EQ(second_in_front, 0) << "of " << hit << " pixels on the sphere";
 }
 
 TEST(Render, LayersOfOneOpacityCompositeToOneMinusPowerN) {

@@ -75,7 +75,8 @@ void note_carry(const FramePlan& plan, const TextureCache& cache, StrokeCarry& c
 }
 
 void centres_stages(const FramePlan& plan, const std::vector<SurfaceLayer>& layers,
-                    const Work& work, TextureCache& cache, Report& report, StrokeCarry* carry) {
+                    const Work& work, TextureCache& cache, Report& report, StrokeCarry* carry,
+                    const CancelToken* cancel) {
     const PlannedStage& mc = plan.stage("marching_cubes");
     if (carry) carry->frame.assign(plan.surfaces.size(), std::nullopt);
     if (!mc.runs) {
@@ -97,8 +98,8 @@ void centres_stages(const FramePlan& plan, const std::vector<SurfaceLayer>& laye
     for (std::size_t i = 0; i < n; ++i) {
         if (!work.centres[i]) continue;
         MarchingCubesCounters c;
-        const TriangleMesh mesh =
-            marching_cubes(*layers[i].volume, *layers[i].blocks, layers[i].isovalue, &c);
+        const TriangleMesh mesh = marching_cubes(*layers[i].volume, *layers[i].blocks,
+                                                 layers[i].isovalue, &c, false, cancel);
         triangles += mesh.triangle_count();
         active += c.blocks_active;
         total += c.blocks_total;
@@ -110,6 +111,7 @@ void centres_stages(const FramePlan& plan, const std::vector<SurfaceLayer>& laye
     st["blocks_active"] = active;
     st["blocks_total"] = total;
 
+    check_cancel(cancel);
     report.begin_stage("centres");
     std::uint64_t count = 0, moved = 0;
     for (std::size_t i = 0; i < n; ++i) {
@@ -131,8 +133,8 @@ void centres_stages(const FramePlan& plan, const std::vector<SurfaceLayer>& laye
             carried[i] = c;
             moved += c.persisted;
         } else {
-            centres = std::make_shared<const std::vector<vec3>>(
-                select_centres(candidates[i], s.params->spacing_mm, s.params->seed));
+            centres = std::make_shared<const std::vector<vec3>>(select_centres(
+                candidates[i], s.params->spacing_mm, s.params->seed, {}, nullptr, cancel));
         }
         count += centres->size();
         cache.centres[s.centres_key] = std::move(centres);
@@ -147,7 +149,8 @@ void centres_stages(const FramePlan& plan, const std::vector<SurfaceLayer>& laye
 }
 
 void curvature_stage(const FramePlan& plan, const std::vector<SurfaceLayer>& layers,
-                     const Work& work, TextureCache& cache, Report& report) {
+                     const Work& work, TextureCache& cache, Report& report,
+                     const CancelToken* cancel) {
     const PlannedStage& stage = plan.stage("curvature");
     if (!stage.runs) return report.skip_stage("curvature", stage.reason);
     if (!work.any(work.curvature)) return report.reuse_stage("curvature", reused_reason);
@@ -161,6 +164,7 @@ void curvature_stage(const FramePlan& plan, const std::vector<SurfaceLayer>& lay
         const double floor = gradient_floor(*layers[i].volume, *layers[i].blocks);
         std::vector<Curvature> curvature(centres.size());
         tbb::parallel_for(std::size_t(0), centres.size(), [&](std::size_t k) {
+            if ((k & 1023) == 0) check_cancel(cancel);
             const Derivatives d = probe.at_world(centres[k]);
             curvature[k] = curvature_from_derivatives(d.gradient, d.hessian, floor);
         });
@@ -283,13 +287,17 @@ json StrokeCarry::frame_json() const {
 
 std::vector<std::shared_ptr<const SurfaceTexture>> build_textures(
     const FramePlan& plan, const std::vector<SurfaceLayer>& layers, TextureCache& cache,
-    Report& report, StrokeCarry* carry) {
+    Report& report, StrokeCarry* carry, const CancelToken* cancel) {
     ISOINK_CHECK(layers.size() == plan.surfaces.size());
     const Work work = work_of(plan, cache);
     if (carry) ISOINK_CHECK(carry->surfaces.size() == plan.surfaces.size());
-    centres_stages(plan, layers, work, cache, report, carry);
-    curvature_stage(plan, layers, work, cache, report);
+    check_cancel(cancel);
+    centres_stages(plan, layers, work, cache, report, carry, cancel);
+    check_cancel(cancel);
+    curvature_stage(plan, layers, work, cache, report, cancel);
+    check_cancel(cancel);
     texture_stage(plan, layers, work, cache, report);
+    check_cancel(cancel);
     std::vector<std::shared_ptr<const SurfaceTexture>> out(plan.surfaces.size());
     for (std::size_t i = 0; i < plan.surfaces.size(); ++i)
         if (plan.surfaces[i].texture->marks())

@@ -5,6 +5,7 @@
 #pragma once
 
 #include "app/frame_plan.h"
+#include "core/cancel.h"
 #include "io/report.h"
 #include "render/render.h"
 #include "strokes/carry_centres.h"
@@ -60,9 +61,10 @@ struct StrokeCarry {
 
 // One entry per planned surface (null where the texture marks nothing). layers[i] gives surface
 // i's volume and macrocells. `carry` (an animation's, may be null) carries centres between
-// frames, after rekey.
+// frames, after rekey. `cancel` is checked between the stages and inside marching cubes, the
+// centres and the curvature probes.
 std::vector<std::shared_ptr<const SurfaceTexture>> build_textures(
     const FramePlan& plan, const std::vector<SurfaceLayer>& layers, TextureCache& cache,
-    Report& report, StrokeCarry* carry = nullptr);
+    Report& report, StrokeCarry* carry = nullptr, const CancelToken* cancel = nullptr);
 
 }  // namespace isoink

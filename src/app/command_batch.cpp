@@ -4,6 +4,7 @@
 #include "app/commands.h"
 #include "app/shared_work.h"
 #include "core/atomic_file.h"
+#include "core/cancel.h"
 #include "core/error.h"
 #include "core/memory.h"
 
@@ -11,11 +12,14 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <condition_variable>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <memory>
+#include <mutex>
 #include <sstream>
+#include <thread>
 
 namespace isoink {
 namespace {
@@ -25,6 +29,7 @@ struct BatchArgs {
     std::vector<std::string> grids;
     std::string output, shard, summary, output_root;
     int shard_count = 0, threads = 0;
+    double job_time_limit = 0.0;  // seconds, 0 = none
     bool resume = false, quiet = false;
 };
 
@@ -36,6 +41,37 @@ std::string read_small_file(const std::string& path) {
     while (!s.empty() && (s.back() == '\n' || s.back() == '\r')) s.pop_back();
     return s;
 }
+
+// Cancels `token` when `seconds` (> 0) pass before this object is destroyed: a job's time limit.
+class TimeLimit {
+public:
+    TimeLimit(CancelToken& token, double seconds) {
+        if (!(seconds > 0.0)) return;
+        watcher_ = std::thread([this, &token, seconds] {
+            std::unique_lock<std::mutex> lock(mutex_);
+            if (!done_cv_.wait_for(lock, std::chrono::duration<double>(seconds),
+                                   [this] { return done_; }))
+                token.cancel("over the job's time limit (--job-time-limit)");
+        });
+    }
+    ~TimeLimit() {
+        if (!watcher_.joinable()) return;
+        {
+            std::lock_guard<std::mutex> lock(mutex_);
+            done_ = true;
+        }
+        done_cv_.notify_one();
+        watcher_.join();
+    }
+    TimeLimit(const TimeLimit&) = delete;
+    TimeLimit& operator=(const TimeLimit&) = delete;
+
+private:
+    std::mutex mutex_;
+    std::condition_variable done_cv_;
+    bool done_ = false;
+    std::thread watcher_;
+};
 
 void run_batch(const BatchArgs& a) {
     const auto start = std::chrono::steady_clock::now();
@@ -116,6 +152,9 @@ void run_batch(const BatchArgs& a) {
             request.quiet = true;
             request.extra = {{"batch_job", job.where}};
             request.shared = &shared;
+            CancelToken token;
+            request.cancel = &token;
+            const TimeLimit limit(token, a.job_time_limit);
             render_parsed(std::move(scene), job.scene, request);
             write_text_file(hash_path(job.output), hash + "\n");
             ++done;
@@ -180,6 +219,10 @@ void add_batch_command(CLI::App& root) {
     cmd->add_option("--output-root", args->output_root,
                     "A manifest's outputs and reports must lie in this folder (default: the "
                     "manifest's folder; / allows any)");
+    cmd->add_option("--job-time-limit", args->job_time_limit,
+                    "Seconds a job may take; one over it is stopped at its next check (a tile, "
+                    "a macrocell, a stage) and reported as failed, and the batch goes on")
+        ->check(CLI::Range(0.0, 1e9));
     cmd->add_flag("--resume", args->resume,
                   "Skip jobs whose output exists with the hash of the same inputs");
     cmd->add_option("--summary", args->summary,

@@ -198,6 +198,7 @@ void render_parsed(Scene scene, const std::string& context, const RenderRequest&
     Report report;
     PipelineOptions options;
     options.progress = !a.quiet && isatty(STDERR_FILENO);
+    options.cancel = a.cancel;
     const std::string ext = file_extension(output);
     const bool vector = ext == ".svg" || ext == ".pdf";
     // A vector page holds lines and annotations; the raycast image only when asked.

@@ -8,8 +8,9 @@
 
 namespace isoink {
 
-struct Scene;      // app/scene.h
-class SharedWork;  // app/shared_work.h
+struct Scene;       // app/scene.h
+class SharedWork;   // app/shared_work.h
+class CancelToken;  // core/cancel.h
 
 void add_render_command(CLI::App& root);
 void add_info_command(CLI::App& root);
@@ -29,7 +30,8 @@ struct RenderRequest {
     int threads = 0;     // 0 = all cores
     bool quiet = false;
     nlohmann::json extra = nlohmann::json::object();  // added to the report's top level
-    SharedWork* shared = nullptr;  // a batch's volumes and texture products (stills only)
+    SharedWork* shared = nullptr;         // a batch's volumes and texture products (stills only)
+    const CancelToken* cancel = nullptr;  // a batch job's time limit (PipelineOptions::cancel)
 };
 void render_document(const nlohmann::json& doc, const std::string& context,
                      const std::string& base_dir, const RenderRequest& request);

@@ -141,7 +141,8 @@ struct Extraction {
 Extraction extract(const LinesEntry& le, const FramePlan& plan,
                    const std::vector<SurfaceLayer>& layers,
                    const std::vector<std::shared_ptr<const SurfaceLines>>& sls,
-                   const Camera& camera, const LineSeeds* seeds, bool keep_runs) {
+                   const Camera& camera, const LineSeeds* seeds, bool keep_runs,
+                   const CancelToken* cancel) {
     Extraction e;
     const std::uint64_t frame = std::uint64_t(plan.frame);
     Hysteresis h = le.hysteresis;
@@ -170,11 +171,13 @@ Extraction extract(const LinesEntry& le, const FramePlan& plan,
                 const ivec3 d = layer.volume->dims();
                 o.probes = le.probes.value_or(std::max({d.x, d.y, d.z}));
                 o.seed = hash64(frame * 0x100000001B3ull + std::uint64_t(i) * 7919 + k);
+                o.cancel = cancel;
                 segs =
                     find_segments_seeded(*layer.volume, *layer.blocks, layer.isovalue, fn, o, &c);
                 ++e.seeded_runs;
             } else {
-                segs = find_segments_brute(*layer.volume, *layer.blocks, layer.isovalue, fn, &c);
+                segs = find_segments_brute(*layer.volume, *layer.blocks, layer.isovalue, fn, &c,
+                                           cancel);
                 ++e.brute_runs;
             }
             e.next.cells[key] = segment_cells(segs);
@@ -237,7 +240,7 @@ std::uint64_t setup_bytes(const SurfaceLineSetup& setup) {
 std::vector<Polyline> run_line_stages(const LinesEntry& le, const FramePlan& plan,
                                       const std::vector<SurfaceLayer>& layers, const Camera& camera,
                                       Report& report, LineSeeds* seeds, LineFrameStats* stats,
-                                      LineSetupCache* shared) {
+                                      LineSetupCache* shared, const CancelToken* cancel) {
     std::vector<Polyline> lines;
     if (!plan.runs("lines")) {
         for (const char* s : {"lines", "lines_reference", "visibility", "line_coherence"})
@@ -266,13 +269,14 @@ std::vector<Polyline> run_line_stages(const LinesEntry& le, const FramePlan& pla
             ++reused;
         else
             setup = surface_lines(le, i, layers[std::size_t(i)]);
+        check_cancel(cancel);
         if (shared) shared->setups[key] = setup;
         sls.push_back(setup);
         setups[key] = setup;
     }
     if (seeds) seeds->setups = std::move(setups);
     const double setup_seconds = seconds_since(t0);
-    Extraction ex = extract(le, plan, layers, sls, camera, seeds, le.recall);
+    Extraction ex = extract(le, plan, layers, sls, camera, seeds, le.recall, cancel);
     lines = std::move(ex.lines);
     const LineCounters& total = ex.total;
     fs.lines_seconds = seconds_since(t0);
@@ -335,8 +339,8 @@ std::vector<Polyline> run_line_stages(const LinesEntry& le, const FramePlan& pla
                 reference_segments += run.found.size();
                 continue;
             }
-            const std::vector<LineSegment> ref =
-                find_segments_brute(*layer.volume, *layer.blocks, layer.isovalue, run.fn);
+            const std::vector<LineSegment> ref = find_segments_brute(
+                *layer.volume, *layer.blocks, layer.isovalue, run.fn, nullptr, cancel);
             agreement.add(compare_lines(run.found, ref));
             reference_segments += ref.size();
         }
@@ -361,7 +365,8 @@ std::vector<Polyline> run_line_stages(const LinesEntry& le, const FramePlan& pla
     } else {
         report.begin_stage("visibility");
         VisibilityCounters vc;
-        compute_visibility(lines, occluders, camera, le.visibility_stride, offset, &vc);
+        check_cancel(cancel);
+        compute_visibility(lines, occluders, camera, le.visibility_stride, offset, &vc, cancel);
         for (const Polyline& l : lines) ISOINK_CHECK(l.visible.size() == l.points.size());
         json& vs = report.end_stage();
         vs["vertices"] = vc.vertices;
@@ -378,8 +383,10 @@ std::vector<Polyline> run_line_stages(const LinesEntry& le, const FramePlan& pla
     }
     report.begin_stage("line_coherence");
     const Camera other = turned(camera, 1.0);
-    Extraction ox = extract(le, plan, layers, sls, other, nullptr, false);
-    if (visibility) compute_visibility(ox.lines, occluders, other, le.visibility_stride, offset);
+    Extraction ox = extract(le, plan, layers, sls, other, nullptr, false, cancel);
+    if (visibility)
+        compute_visibility(ox.lines, occluders, other, le.visibility_stride, offset, nullptr,
+                           cancel);
     double voxel = 0.0;
     std::vector<vec3> surface_points;
     for (const auto& setup : sls) {

@@ -5,6 +5,7 @@
 
 #include "app/frame_plan.h"
 #include "app/scene.h"
+#include "core/cancel.h"
 #include "io/report.h"
 #include "lines/line_types.h"
 #include "metrics/line_agreement.h"
@@ -47,11 +48,13 @@ struct LineFrameStats {
 // The lines, lines_reference and visibility stages as the plan says, for plan.line_surfaces.
 // `seeds` (may be null) carries the previous frame's cells in and this frame's out; the plan's
 // frame number varies the probes' random sequence. `shared` (may be null) gives and keeps setups
-// by key; the lines are the same bits with or without it.
+// by key; the lines are the same bits with or without it. `cancel` is checked between the stages
+// and inside the searches and the visibility test.
 std::vector<Polyline> run_line_stages(const LinesEntry& lines, const FramePlan& plan,
                                       const std::vector<SurfaceLayer>& layers, const Camera& camera,
                                       Report& report, LineSeeds* seeds,
                                       LineFrameStats* stats = nullptr,
-                                      LineSetupCache* shared = nullptr);
+                                      LineSetupCache* shared = nullptr,
+                                      const CancelToken* cancel = nullptr);
 
 }  // namespace isoink

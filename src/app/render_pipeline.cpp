@@ -183,12 +183,15 @@ LoadedVolumes load_volumes(const Scene& scene, Report& report) {
 
 RenderProducts render_products(const Scene& scene, Report& report, const PipelineOptions& options,
                                SharedWork* shared) {
+    check_cancel(options.cancel);
     if (!shared) {
         const LoadedVolumes loaded = load_volumes(scene, report);
+        check_cancel(options.cancel);
         const FramePlan plan = plan_frame(scene, loaded.facts, 0, options.lines_only);
         return render_frame(scene, loaded, plan, report, options);
     }
     const LoadedVolumes& loaded = shared->volumes(scene, report);
+    check_cancel(options.cancel);
     const FramePlan plan = plan_frame(scene, loaded.facts, 0, options.lines_only);
     PipelineOptions o = options;
     o.line_setups = &shared->line_setups();
@@ -258,14 +261,15 @@ RenderProducts render_frame(const Scene& scene, const LoadedVolumes& loaded,
     const std::vector<PlaneLayer> planes = plane_layers(scene, loaded);
     if (!planes.empty()) report.settings()["slices"] = slices_json(scene, loaded);
     TextureCache local;
-    const std::vector<std::shared_ptr<const SurfaceTexture>> textures =
-        build_textures(plan, layers, cache ? *cache : local, report, options.strokes);
+    const std::vector<std::shared_ptr<const SurfaceTexture>> textures = build_textures(
+        plan, layers, cache ? *cache : local, report, options.strokes, options.cancel);
     for (std::size_t i = 0; i < layers.size(); ++i) layers[i].texture = textures[i].get();
     if (options.textures_only) return products;
 
     std::vector<Polyline> lines =
         run_line_stages(scene.lines, plan, layers, camera, report, options.seeds,
-                        options.line_stats, options.line_setups);
+                        options.line_stats, options.line_setups, options.cancel);
+    check_cancel(options.cancel);
     // Only when visible and hidden pieces are drawn differently (the visibility stage runs).
     if (!planes.empty() && plan.runs("visibility")) hide_behind_planes(lines, planes, camera);
     if (plan.runs("lines")) {
@@ -292,6 +296,7 @@ RenderProducts render_frame(const Scene& scene, const LoadedVolumes& loaded,
         products.lines = std::move(lines);
         return products;
     }
+    check_cancel(options.cancel);
     if (options.progress_hook) options.progress_hook(0.0);
     products.film = Film(scene.image.width, scene.image.height);
     Film& film = products.film;
@@ -302,10 +307,12 @@ RenderProducts render_frame(const Scene& scene, const LoadedVolumes& loaded,
     {
         ProgressBar bar(options.progress);
         c = render(layers, planes, camera, scene.shading, settings, film, [&](double f) {
+            check_cancel(options.cancel);
             bar.update(f);
             if (options.progress_hook) options.progress_hook(f);
         });
     }
+    check_cancel(options.cancel);
     json& st = report.end_stage();
     st["rays"] = c.rays;
     st["hits"] = c.hits;

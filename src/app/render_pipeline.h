@@ -31,9 +31,13 @@ struct PipelineOptions {
     LineSetupCache* line_setups = nullptr;  // a batch's line setups, by key
     StrokeCarry* strokes = nullptr;         // an animation's stroke centres, frame to frame
     bool textures_only = false;  // stop after the texture stages (an animation's earlier frames)
-    // Called between stages and between tiles of the raycast (from worker threads); it may
-    // throw to stop the render (the Python module's Ctrl-C).
+    // Called before the raycast and after each of its tiles (from worker threads).
     std::function<void(double)> progress_hook;
+    // Stops the work when cancelled (the Python module's Ctrl-C, a batch job's time limit): it is
+    // checked at every stage boundary, after each tile of the raycast and inside the long loops
+    // (marching cubes, centres, curvature, line searches, visibility); the render then throws
+    // Cancelled.
+    const CancelToken* cancel = nullptr;
 };
 
 // A scene's volumes, their macrocells and what loading resolved (identities, prescriptions),

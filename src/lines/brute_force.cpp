@@ -27,7 +27,7 @@ bool plane_crosses_block(const Volume& volume, const ivec3& lo, const ivec3& hi,
 
 std::vector<LineSegment> find_segments_brute(const Volume& volume, const Macrocells& blocks,
                                              double iso, const LineFunction& fn,
-                                             LineCounters* counters) {
+                                             LineCounters* counters, const CancelToken* cancel) {
     const ivec3 d = volume.dims();
     if (d.x < 2 || d.y < 2 || d.z < 2) {
         if (counters) *counters = LineCounters{};
@@ -41,6 +41,7 @@ std::vector<LineSegment> find_segments_brute(const Volume& volume, const Macroce
     tbb::parallel_for(std::size_t(0), count, [&](std::size_t n) {
         const ivec3 b(int(n % nb.x), int((n / nb.x) % nb.y), int(n / (std::size_t(nb.x) * nb.y)));
         if (!blocks.spans(b, iso)) return;
+        check_cancel(cancel);
         const ivec3 lo = b * Macrocells::block_cells,
                     hi = glm::min(lo + Macrocells::block_cells, d - 1);
         if (!plane_crosses_block(volume, lo, hi, fn)) return;

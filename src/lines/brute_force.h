@@ -4,15 +4,18 @@
 // depend on the thread count.
 #pragma once
 
+#include "core/cancel.h"
 #include "lines/line_types.h"
 #include "volume/macrocells.h"
 #include "volume/volume.h"
 
 namespace isoink {
 
+// `cancel` is checked for every macrocell.
 std::vector<LineSegment> find_segments_brute(const Volume& volume, const Macrocells& blocks,
                                              double isovalue, const LineFunction& function,
-                                             LineCounters* counters = nullptr);
+                                             LineCounters* counters = nullptr,
+                                             const CancelToken* cancel = nullptr);
 
 // Brute-force search, then chaining; the polylines carry the function's type and plane.
 std::vector<Polyline> extract_lines(const Volume& volume, const Macrocells& blocks, double isovalue,

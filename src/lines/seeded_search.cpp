@@ -116,7 +116,9 @@ std::vector<LineSegment> find_segments_seeded(const Volume& volume, const Macroc
     if (options.previous_cells) {
         const std::uint64_t cell_count = std::uint64_t(d.x - 1) * (d.y - 1) * (d.z - 1);
         std::size_t lost = 0;
+        std::size_t tried = 0;
         for (std::uint64_t id : *options.previous_cells) {
+            if ((tried++ & 255) == 0) check_cancel(options.cancel);
             const ivec3 q = tracer.cell_of(id);
             if (q.x > d.x - 2 || q.y > d.y - 2 || q.z > d.z - 2 || cell_count == 0) continue;
             if (tracer.seed(id)) {
@@ -134,6 +136,7 @@ std::vector<LineSegment> find_segments_seeded(const Volume& volume, const Macroc
         const std::vector<ivec3> active = blocks.spanning(iso);
         std::uint64_t state = options.seed ^ 0x5EEDED11E5ull;
         for (int i = 0; i < options.probes && !active.empty(); ++i) {
+            check_cancel(options.cancel);
             const ivec3 b = active[splitmix64(state) % active.size()];
             vec3 p;
             for (int a = 0; a < 3; ++a) {

@@ -6,6 +6,7 @@
 // (a probe elsewhere cannot reach the surface in a few steps), at seeded random points.
 #pragma once
 
+#include "core/cancel.h"
 #include "lines/line_types.h"
 #include "volume/macrocells.h"
 #include "volume/volume.h"
@@ -19,6 +20,7 @@ struct SeedingOptions {
     int descent_iterations = 5;  // rounds of (f step, g step)
     int previous_descent_stride =
         4;  // every k-th previous cell that lost its line also starts a descent
+    const CancelToken* cancel = nullptr;  // checked every 256 seeds and at every probe
 };
 
 std::vector<LineSegment> find_segments_seeded(const Volume& volume, const Macrocells& blocks,

@@ -33,7 +33,7 @@ bool visible_from_eye(const vec3& p, int surface, const std::vector<Occluder>& o
 
 void compute_visibility(std::vector<Polyline>& lines, const std::vector<Occluder>& occluders,
                         const Camera& camera, int stride, double offset_mm,
-                        VisibilityCounters* counters) {
+                        VisibilityCounters* counters, const CancelToken* cancel) {
     std::vector<IsoTracer> tracers;
     std::vector<Box> bounds;
     for (const Occluder& o : occluders) {
@@ -43,6 +43,7 @@ void compute_visibility(std::vector<Polyline>& lines, const std::vector<Occluder
     stride = std::max(1, stride);
     std::atomic<std::uint64_t> tested{0}, hidden{0}, total{0};
     tbb::parallel_for(std::size_t(0), lines.size(), [&](std::size_t li) {
+        check_cancel(cancel);
         Polyline& l = lines[li];
         const std::size_t n = l.points.size();
         l.visible.assign(n, true);

@@ -6,6 +6,7 @@
 #pragma once
 
 #include "core/camera.h"
+#include "core/cancel.h"
 #include "lines/line_types.h"
 #include "volume/macrocells.h"
 
@@ -30,8 +31,10 @@ struct VisibilityCounters {
 };
 
 // Fills every polyline's `visible`. offset_mm: how far toward the eye the march starts.
+// `cancel` is checked for every polyline.
 void compute_visibility(std::vector<Polyline>& lines, const std::vector<Occluder>& occluders,
                         const Camera& camera, int stride, double offset_mm,
-                        VisibilityCounters* counters = nullptr);
+                        VisibilityCounters* counters = nullptr,
+                        const CancelToken* cancel = nullptr);
 
 }  // namespace isoink

@@ -5,6 +5,7 @@
 #include "app/render_pipeline.h"
 #include "app/scene.h"
 #include "app/scene_volumes.h"
+#include "core/cancel.h"
 #include "core/error.h"
 #include "io/image_reader.h"
 #include "io/report.h"
@@ -27,11 +28,6 @@ namespace py = pybind11;
 using isoink::json;
 
 namespace {
-
-// Raised by a render whose caller pressed Ctrl-C (checked between tiles).
-struct Interrupted : std::exception {
-    const char* what() const noexcept override { return "interrupted"; }
-};
 
 struct PyVolume {
     std::shared_ptr<const isoink::Volume> volume;
@@ -142,15 +138,13 @@ isoink::ProvidedVolumes provided_of(const py::dict& volumes) {
     return out;
 }
 
-// Runs `work` with the GIL released on a worker thread while this thread, the interpreter's,
-// checks for Ctrl-C every 50 ms; an interrupt stops the work at its next progress call.
+// Runs `work(token)` with the GIL released on a worker thread while this thread, the
+// interpreter's, checks for Ctrl-C every 50 ms; an interrupt cancels the token, which the
+// pipeline checks at every stage boundary and inside its long loops.
 template <class F>
 auto interruptible(int threads, F&& work) {
-    std::atomic<bool> stop{false};
-    auto check = [&stop] {
-        if (stop) throw Interrupted();
-    };
-    using R = decltype(work(check));
+    isoink::CancelToken token;
+    using R = decltype(work(token));
     std::future<R> result;
     {
         py::gil_scoped_release release;
@@ -159,17 +153,17 @@ auto interruptible(int threads, F&& work) {
             if (threads > 0)
                 limit = std::make_unique<tbb::global_control>(
                     tbb::global_control::max_allowed_parallelism, std::size_t(threads));
-            return work(check);
+            return work(token);
         });
         while (result.wait_for(std::chrono::milliseconds(50)) != std::future_status::ready) {
             py::gil_scoped_acquire gil;
-            if (PyErr_CheckSignals() != 0) stop = true;
+            if (PyErr_CheckSignals() != 0) token.cancel("interrupted");
         }
     }
-    if (stop) {
+    if (token.cancelled()) {
         try {
             result.get();
-        } catch (const Interrupted&) {
+        } catch (const isoink::Cancelled&) {
         }
         throw py::error_already_set();  // the KeyboardInterrupt PyErr_CheckSignals raised
     }
@@ -179,11 +173,11 @@ auto interruptible(int threads, F&& work) {
 isoink::RenderProducts products_of(const isoink::Scene& s, int threads, bool lines_only) {
     if (s.animation.frames > 0)
         throw isoink::InputError(s.path + ": an animation; isoink renders stills");
-    return interruptible(threads, [&](const auto& check) {
+    return interruptible(threads, [&](const isoink::CancelToken& token) {
         isoink::Report report;
         isoink::PipelineOptions options;
         options.lines_only = lines_only;
-        options.progress_hook = [&check](double) { check(); };
+        options.cancel = &token;
         return isoink::render_products(s, report, options);
     });
 }

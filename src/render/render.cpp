@@ -65,6 +65,13 @@ bool plane_hit(const PlaneLayer& p, const Ray& ray, double t_max, double& t, dou
 
 namespace {
 
+// Crossings of different surfaces closer than this along a ray (mm) are one place: two
+// structures that share a face (the shared water phantom's cubes share their caps) cross it at
+// depths that differ only by rounding in their own grids (roots are refined to 1e-6 of a cell),
+// and which is nearer must not be decided by that rounding, pixel by pixel — a speckle. Within
+// it the lower surface index is in front, as for equal depths.
+constexpr double coincident_mm = 1e-5;
+
 // What each surface needs per ray, built once per render.
 struct PreparedSurface {
     IsoTracer tracer;
@@ -99,7 +106,7 @@ SampleResult trace(const std::vector<SurfaceLayer>& surfaces,
             const SurfaceLayer& s = surfaces[i];
             const bool opaque = s.opacity >= 1.0;
             if (opaque != (pass == 0)) continue;
-            double t0 = 0.0, t1 = t_limit;
+            double t0 = 0.0, t1 = t_limit < 1e300 ? t_limit + coincident_mm : t_limit;
             if (!clip_ray_to_box(ray, prepared[i].bounds, t0, t1)) continue;
             const IsoTracer& tracer = prepared[i].tracer;
             const int want = (opaque || s.first_crossing_only) ? 1 : cap;
@@ -123,6 +130,19 @@ SampleResult trace(const std::vector<SurfaceLayer>& surfaces,
     std::sort(m.begin(), m.end(), [](const SurfaceHit& a, const SurfaceHit& b) {
         return a.t_world != b.t_world ? a.t_world < b.t_world : a.surface < b.surface;
     });
+    // Coincident crossings (each run within coincident_mm of its first) in surface order.
+    for (std::size_t a = 0; a < m.size();) {
+        std::size_t b = a + 1;
+        while (b < m.size() && m[b].t_world - m[a].t_world <= coincident_mm) ++b;
+        if (b - a > 1)
+            std::sort(m.begin() + std::ptrdiff_t(a), m.begin() + std::ptrdiff_t(b),
+                      [](const SurfaceHit& x, const SurfaceHit& y) {
+                          return x.surface != y.surface ? x.surface < y.surface
+                                                        : x.t_world < y.t_world;
+                      });
+        a = b;
+    }
+    if (t_limit < 1e300) t_limit += coincident_mm;
     SampleResult r;
     double alpha = 0.0;
     vec3 color(0.0);

@@ -122,7 +122,7 @@ std::vector<vec3> triangle_centres(const TriangleMesh& mesh) {
 
 std::vector<vec3> select_centres(const std::vector<vec3>& candidates, double d_min,
                                  std::uint64_t seed, const std::vector<vec3>& first,
-                                 std::size_t* first_kept) {
+                                 std::size_t* first_kept, const CancelToken* cancel) {
     if (!(d_min > 0.0) || !std::isfinite(d_min))
         throw InputError("stroke spacing must be a positive number of mm, found " +
                          std::to_string(d_min));
@@ -152,6 +152,7 @@ std::vector<vec3> select_centres(const std::vector<vec3>& candidates, double d_m
     const std::size_t block = std::clamp<std::size_t>(n / 64, 1024, 1 << 16);
     std::vector<std::uint8_t> excluded(block);
     for (std::size_t b0 = 0; b0 < n; b0 += block) {
+        check_cancel(cancel);
         const std::size_t b1 = std::min(n, b0 + block);
         tbb::parallel_for(tbb::blocked_range<std::size_t>(b0, b1, 256),
                           [&](const tbb::blocked_range<std::size_t>& r) {

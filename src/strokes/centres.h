@@ -6,6 +6,7 @@
 // an accepted centre.
 #pragma once
 
+#include "core/cancel.h"
 #include "core/math.h"
 #include "core/random.h"
 #include "surface/marching_cubes.h"
@@ -23,8 +24,10 @@ std::vector<vec3> triangle_centres(const TriangleMesh& mesh);
 // in their own order and unshuffled, by the same rule: the accepted ones among them come first in
 // the result, and `first_kept` (when given) receives how many. With `first` empty the result is
 // the still's.
+// `cancel` is checked for every block of candidates (1024 … 65536 of them).
 std::vector<vec3> select_centres(const std::vector<vec3>& candidates, double d_min_mm,
                                  std::uint64_t seed, const std::vector<vec3>& first = {},
-                                 std::size_t* first_kept = nullptr);
+                                 std::size_t* first_kept = nullptr,
+                                 const CancelToken* cancel = nullptr);
 
 }  // namespace isoink

@@ -144,14 +144,27 @@ int exact_walk(const Volume& volume, const Macrocells& blocks, const SkipMap* sk
     bool positive = view.value(r.o + r.t0 * r.d) - iso >= 0.0;
     int count = 0;
     const int capacity = int(hits.size());
+    // A region whose samples all lie on one side (a masked cell, a skipped macrocell) holds no
+    // crossing, but the side carried into it may be the other one: the rule of cell_roots for a
+    // one-signed cell (a crossing at the entry face, never lost), applied to the region.
+    auto enter_one_sided = [&](bool side, double t_entry) {
+        if (side == positive) return;
+        positive = side;
+        if (count < capacity) {
+            SurfaceHit& h = hits[count++];
+            h.t_world = t_entry;
+            h.p_index = r.o + t_entry * r.d;
+            h.rising = side;
+        }
+    };
     // One cell: its mask first (when it has one), then the roots of its corners.
     const SkipMap::CellMask* mask = nullptr;
     ivec3 mask_origin(0);
     auto cell = [&](const ivec3& c, double ca, double cb) {
         if (mask && !mask->mixed(c - mask_origin)) {
             ++counters.cells_skipped;
-            positive = mask->positive(c - mask_origin);
-            return true;
+            enter_one_sided(mask->positive(c - mask_origin), ca);
+            return count < capacity;
         }
         ++counters.cells;
         CellSegment seg;
@@ -179,8 +192,8 @@ int exact_walk(const Volume& volume, const Macrocells& blocks, const SkipMap* sk
         ++counters.blocks;
         if (!blocks.spans(b, iso)) {
             ++counters.blocks_skipped;
-            positive = blocks.lo(b) > iso;
-            return true;
+            enter_one_sided(blocks.lo(b) > iso, ta);
+            return count < capacity;
         }
         const ivec3 lo = b * B, hi = glm::min(lo + B, cells) - 1;
         mask = skip && options.cell_masks ? skip->cell_mask(b) : nullptr;

@@ -53,7 +53,8 @@ void for_crossed_cells(const Volume& volume, const ivec3& b, double iso, std::ui
 }  // namespace
 
 TriangleMesh marching_cubes(const Volume& volume, const Macrocells& blocks, double iso,
-                            MarchingCubesCounters* counters, bool edge_ids) {
+                            MarchingCubesCounters* counters, bool edge_ids,
+                            const CancelToken* cancel) {
     const CaseTable& table = case_table();
     const CubeEdges& edges = cube_edges();
     const ivec3 nb = blocks.blocks();
@@ -70,6 +71,7 @@ TriangleMesh marching_cubes(const Volume& volume, const Macrocells& blocks, doub
     dispatch_sample_type(volume.type(), [&](auto tag) {
         using T = std::remove_const_t<std::remove_pointer_t<decltype(tag)>>;
         tbb::parallel_for(std::size_t(0), active.size(), [&](std::size_t i) {
+            check_cancel(cancel);
             std::size_t n = 0;
             for_crossed_cells<T>(volume, active[i], iso, cells[i],
                                  [&](const ivec3&, const double*, int config) {
@@ -83,6 +85,7 @@ TriangleMesh marching_cubes(const Volume& volume, const Macrocells& blocks, doub
         const Grid& grid = volume.grid();
         const mat3 m = grid.index_to_world_linear();
         tbb::parallel_for(std::size_t(0), active.size(), [&](std::size_t i) {
+            check_cancel(cancel);
             std::size_t out = 3 * first[i];
             std::uint64_t unused = 0;
             for_crossed_cells<T>(

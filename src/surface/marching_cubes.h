@@ -5,6 +5,7 @@
 // is watertight), the pairs are chained into loops, and the loops fanned into triangles.
 #pragma once
 
+#include "core/cancel.h"
 #include "core/math.h"
 #include "volume/macrocells.h"
 #include "volume/volume.h"
@@ -47,8 +48,10 @@ struct MarchingCubesCounters {
 
 // Triangles wind counter-clockwise seen from the side of lower values (their normal points
 // along n = −∇φ). `edge_ids` also fills vertex_edges (for welding and closedness checks).
+// `cancel` is checked for every active macrocell.
 TriangleMesh marching_cubes(const Volume& volume, const Macrocells& blocks, double isovalue,
-                            MarchingCubesCounters* counters = nullptr, bool edge_ids = false);
+                            MarchingCubesCounters* counters = nullptr, bool edge_ids = false,
+                            const CancelToken* cancel = nullptr);
 
 // Surface area (mm²) and enclosed volume (mm³, by the divergence theorem; meaningful for a
 // closed mesh) of a mesh.

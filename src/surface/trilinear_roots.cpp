@@ -102,8 +102,16 @@ int cell_roots(const CellSegment& seg, bool& positive, double roots[3], bool ris
         any_neg |= seg.v[n] < 0.0;
     }
     if (!any_neg || !any_pos) {
+        // No root inside, but the side carried in may be the other one: it was evaluated in the
+        // previous cell at the shared face, and where that face's samples are exactly the
+        // isovalue (a face of zeros in a structure's field) its rounding decides the side. The
+        // face's samples are this cell's, all on one side, so the crossing is at the entry
+        // face: reported here, once, instead of lost between the two cells.
+        if (positive == any_pos) return 0;
         positive = any_pos;
-        return 0;
+        roots[0] = 0.0;
+        if (rising) rising[0] = any_pos;
+        return 1;
     }
     double c[4];
     cell_cubic(seg, c);

@@ -26,7 +26,10 @@ void cell_cubic(const CellSegment& seg, double c[4]);
 // lost or counted twice, and the sign at s_max on return. Writes up to 3 roots (s values) and
 // returns how many; `rising` (optional) tells whether f goes from negative to non-negative.
 // Signs come from the convex-combination form of the interpolant, so a cell whose corners are
-// all on one side never reports a root. Refinement is bracketed with a fixed iteration bound.
+// all on one side never reports a root inside it; when the sign carried in is the other side (the
+// previous cell's rounding at a shared face whose samples are exactly the isovalue), it reports
+// the crossing at s = 0, so that no crossing is lost between two cells. Refinement is bracketed
+// with a fixed iteration bound.
 int cell_roots(const CellSegment& seg, bool& positive, double roots[3], bool rising[3] = nullptr);
 
 }  // namespace isoink

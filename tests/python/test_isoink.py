@@ -174,6 +174,30 @@ def test_ctrl_c_interrupts_a_long_render():
     assert time.monotonic() - start < 10.0
 
 
+def test_ctrl_c_interrupts_the_line_stages_too():
+    # Brute-force contours and suggestive contours with visibility on a busy 224³ field: seconds
+    # of line work and no raycast, so only checks inside the line stages can stop it early.
+    n = 224
+    z, y, x = np.mgrid[0:n, 0:n, 0:n].astype(np.float32)
+    field = (np.sin(x / 5.0) * np.cos(y / 6.0) + 0.7 * np.sin(z / 4.0) - 0.2).astype(np.float32)
+    vol = isoink.Volume(field)
+    scene = {"surfaces": [{"volume": "s", "isovalue": 0, "opacity": 0.5}],
+             "lines": {"surfaces": [0], "suggestive": True, "seeding": "brute_force",
+                       "visibility_stride": 1},
+             "image": {"width": 800, "height": 800, "samples": 1}}
+    start = time.monotonic()
+    whole = isoink.lines(scene, {"s": vol})
+    full = time.monotonic() - start
+    assert len(whole["segments"]) > 10000 and full > 1.5, "the work must outlast the interrupt"
+    timer = threading.Timer(0.3, _thread.interrupt_main)
+    start = time.monotonic()
+    timer.start()
+    with pytest.raises(KeyboardInterrupt):
+        isoink.lines(scene, {"s": vol})
+    stopped = time.monotonic() - start
+    assert stopped < 0.3 + 0.5 * (full - 0.3), f"stopped after {stopped:.2f} s of {full:.2f} s"
+
+
 def test_the_render_releases_the_interpreter():
     vol = isoink.Volume(sphere(n=64, radius=20))
     scene = {"surfaces": [{"volume": "s", "isovalue": 0}],
