@@ -53,77 +53,121 @@ find_library(NIFTIIO_LIBRARY NAMES niftiio REQUIRED)
 find_library(ZNZ_LIBRARY NAMES znz REQUIRED)
 find_path(NIFTI_INCLUDE_DIR nifti1_io.h PATH_SUFFIXES nifti REQUIRED)
 
+# One static library per room (src/<room>/), each linking only the rooms below it, in the order
+# of DESIGN.md's map and README's "Where things are": core · volume · dicom, surface · strokes,
+# lines · render · metrics, io · scene · pipeline · figure, batch · cli (and the Python module).
+# An include that runs up a room fails to link (the lower library is resolved before the upper
+# one), and the test Architecture.IncludesRunDownward names any such include.
 add_library(isoink_core STATIC
+    src/core/atomic_file.cpp
     src/core/camera.cpp
     src/core/error.cpp
     src/core/memory.cpp
     src/core/utf8.cpp
-    src/volume/volume.cpp
-    src/volume/sample_type.cpp
-    src/volume/nan_policy.cpp
-    src/volume/nrrd_io.cpp
-    src/volume/nifti_reader.cpp
-    src/volume/metaimage_reader.cpp
-    src/volume/raw_reader.cpp
-    src/volume/load_volume.cpp
-    src/volume/phantoms.cpp
-    src/volume/volume_stats.cpp
-    src/volume/macrocells.cpp
-    src/volume/kernels.cpp
+)
+target_include_directories(isoink_core PUBLIC src ${TEEM_INCLUDE_DIR} ${NIFTI_INCLUDE_DIR})
+target_link_libraries(isoink_core PUBLIC glm::glm TBB::tbb)
+target_compile_options(isoink_core PRIVATE -Wall -Wextra)
+
+add_library(isoink_volume STATIC
     src/volume/gaussian_crop.cpp
-    src/volume/dicom_file.cpp
-    src/volume/dicom_dose.cpp
-    src/volume/dicom_structure.cpp
-    src/volume/dicom_catalog.cpp
-    src/surface/trilinear_roots.cpp
-    src/surface/crossings.cpp
-    src/surface/skip_map.cpp
-    src/surface/curvature.cpp
+    src/volume/kernels.cpp
+    src/volume/load_volume.cpp
+    src/volume/macrocells.cpp
+    src/volume/metaimage_reader.cpp
+    src/volume/nan_policy.cpp
+    src/volume/nifti_reader.cpp
+    src/volume/nrrd_io.cpp
+    src/volume/phantoms.cpp
+    src/volume/raw_reader.cpp
+    src/volume/sample_type.cpp
+    src/volume/volume.cpp
+    src/volume/volume_stats.cpp
+)
+target_link_libraries(isoink_volume PUBLIC isoink_core ${TEEM_LIBRARY} ${NIFTIIO_LIBRARY} ${ZNZ_LIBRARY} ZLIB::ZLIB PkgConfig::DEFLATE)
+target_compile_options(isoink_volume PRIVATE -Wall -Wextra)
+
+add_library(isoink_dicom STATIC
+    src/dicom/dicom_catalog.cpp
+    src/dicom/dicom_dose.cpp
+    src/dicom/dicom_file.cpp
+    src/dicom/dicom_structure.cpp
+)
+target_link_libraries(isoink_dicom PUBLIC isoink_volume DCMTK::dcmdata DCMTK::oflog DCMTK::ofstd)
+target_compile_options(isoink_dicom PRIVATE -Wall -Wextra)
+
+add_library(isoink_surface STATIC
     src/surface/analytic_shapes.cpp
+    src/surface/crossings.cpp
     src/surface/cube_cases.cpp
+    src/surface/curvature.cpp
     src/surface/marching_cubes.cpp
+    src/surface/skip_map.cpp
+    src/surface/trilinear_roots.cpp
+)
+target_link_libraries(isoink_surface PUBLIC isoink_volume)
+target_compile_options(isoink_surface PRIVATE -Wall -Wextra)
+
+add_library(isoink_strokes STATIC
     src/strokes/carry_centres.cpp
     src/strokes/centres.cpp
-    src/strokes/slabs.cpp
-    src/strokes/slab_bvh.cpp
-    src/strokes/embree_device.cpp
     src/strokes/contour_planes.cpp
-    src/strokes/spots.cpp
+    src/strokes/embree_device.cpp
     src/strokes/hatch.cpp
+    src/strokes/slab_bvh.cpp
+    src/strokes/slabs.cpp
+    src/strokes/spots.cpp
     src/strokes/texture_table.cpp
+)
+target_link_libraries(isoink_strokes PUBLIC isoink_surface embree)
+target_compile_options(isoink_strokes PRIVATE -Wall -Wextra)
+
+add_library(isoink_lines STATIC
     src/lines/brute_force.cpp
     src/lines/cell_lines.cpp
     src/lines/chain.cpp
-    src/lines/seeded_search.cpp
-    src/lines/visibility.cpp
-    src/lines/line_families.cpp
-    src/lines/style.cpp
-    src/lines/line_field.cpp
     src/lines/hysteresis.cpp
+    src/lines/line_families.cpp
+    src/lines/line_field.cpp
+    src/lines/seeded_search.cpp
+    src/lines/style.cpp
     src/lines/surface_scale.cpp
+    src/lines/visibility.cpp
+)
+target_link_libraries(isoink_lines PUBLIC isoink_surface)
+target_compile_options(isoink_lines PRIVATE -Wall -Wextra)
+
+add_library(isoink_render STATIC
     src/render/film.cpp
-    src/render/shading.cpp
     src/render/render.cpp
-    src/core/atomic_file.cpp
-    src/metrics/image_error.cpp
+    src/render/shading.cpp
+)
+target_link_libraries(isoink_render PUBLIC isoink_strokes)
+target_compile_options(isoink_render PRIVATE -Wall -Wextra)
+
+add_library(isoink_metrics STATIC
     src/metrics/curvature_error.cpp
+    src/metrics/image_error.cpp
     src/metrics/line_agreement.cpp
     src/metrics/line_drawing_metrics.cpp
-    src/io/image_writer.cpp
-    src/io/image_reader.cpp
-    src/io/report.cpp
-    src/io/montage.cpp
-    src/io/image_module.cpp
-    src/io/line_drawing.cpp
+)
+target_link_libraries(isoink_metrics PUBLIC isoink_lines isoink_render)
+target_compile_options(isoink_metrics PRIVATE -Wall -Wextra)
+
+add_library(isoink_io STATIC
     src/io/annotations.cpp
+    src/io/image_module.cpp
+    src/io/image_reader.cpp
+    src/io/image_writer.cpp
+    src/io/line_drawing.cpp
+    src/io/montage.cpp
     src/io/plot.cpp
     src/io/png_writer.cpp
+    src/io/report.cpp
     src/io/srgb8.cpp
 )
-target_include_directories(isoink_core PUBLIC src ${TEEM_INCLUDE_DIR} ${NIFTI_INCLUDE_DIR})
-target_link_libraries(isoink_core PUBLIC glm::glm TBB::tbb ${CMAKE_DL_LIBS}
-    nlohmann_json::nlohmann_json embree DCMTK::dcmdata DCMTK::oflog DCMTK::ofstd PkgConfig::CAIRO PkgConfig::DEFLATE PNG::PNG ${TEEM_LIBRARY} ${NIFTIIO_LIBRARY} ${ZNZ_LIBRARY} ZLIB::ZLIB)
-target_compile_options(isoink_core PRIVATE -Wall -Wextra)
+target_link_libraries(isoink_io PUBLIC isoink_lines isoink_render nlohmann_json::nlohmann_json PkgConfig::CAIRO PNG::PNG ZLIB::ZLIB ${CMAKE_DL_LIBS})
+target_compile_options(isoink_io PRIVATE -Wall -Wextra)
 
 # Image I/O through OpenImageIO, in a module loaded on first use (src/io/image_module.h): its
 # ~260 shared libraries no longer load with every process. Sanitizer builds link the same code
@@ -132,48 +176,70 @@ target_compile_options(isoink_core PRIVATE -Wall -Wextra)
 if(ISOINK_SANITIZE)
     add_library(isoink_image_io STATIC src/io/image_module_oiio.cpp)
     target_link_libraries(isoink_image_io PUBLIC OpenImageIO::OpenImageIO)
-    target_link_libraries(isoink_core PUBLIC isoink_image_io)
-    target_compile_definitions(isoink_core PRIVATE ISOINK_IMAGE_MODULE_LINKED)
+    target_link_libraries(isoink_io PUBLIC isoink_image_io)
+    target_compile_definitions(isoink_io PRIVATE ISOINK_IMAGE_MODULE_LINKED)
 else()
     add_library(isoink_image_io MODULE src/io/image_module_oiio.cpp)
     target_link_libraries(isoink_image_io PRIVATE OpenImageIO::OpenImageIO)
     set_target_properties(isoink_image_io PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
-    add_dependencies(isoink_core isoink_image_io)
-    target_compile_definitions(isoink_core PRIVATE
+    add_dependencies(isoink_io isoink_image_io)
+    target_compile_definitions(isoink_io PRIVATE
         ISOINK_IMAGE_MODULE_BUILT="$<TARGET_FILE:isoink_image_io>")
 endif()
 target_include_directories(isoink_image_io PRIVATE src)
 target_compile_options(isoink_image_io PRIVATE -Wall -Wextra -fvisibility=hidden)
 
-add_library(isoink_app STATIC
-    src/app/json_reader.cpp
-    src/app/scene.cpp
-    src/app/scene_figure.cpp
-    src/app/scene_overrides.cpp
-    src/app/scene_volumes.cpp
-    src/app/frame_plan.cpp
-    src/app/figure_annotations.cpp
-    src/app/build_textures.cpp
-    src/app/line_stages.cpp
-    src/app/render_pipeline.cpp
-    src/app/shared_work.cpp
-    src/app/command_render.cpp
-    src/app/command_info.cpp
-    src/app/command_phantom.cpp
-    src/app/command_probe.cpp
-    src/app/command_compare.cpp
-    src/app/command_study.cpp
-    src/app/figure_scene.cpp
-    src/app/command_figure.cpp
-    src/app/batch_jobs.cpp
-    src/app/command_batch.cpp
+add_library(isoink_scene STATIC
+    src/scene/json_reader.cpp
+    src/scene/scene.cpp
+    src/scene/scene_figure.cpp
+    src/scene/scene_overrides.cpp
 )
-target_link_libraries(isoink_app PUBLIC isoink_core CLI11::CLI11)
-target_compile_options(isoink_app PRIVATE -Wall -Wextra)
-target_compile_definitions(isoink_app PRIVATE ISOINK_VERSION="${PROJECT_VERSION}")
+target_link_libraries(isoink_scene PUBLIC isoink_io isoink_metrics isoink_dicom)
+target_compile_options(isoink_scene PRIVATE -Wall -Wextra)
 
-add_executable(isoink src/app/main.cpp)
-target_link_libraries(isoink PRIVATE isoink_app)
+add_library(isoink_pipeline STATIC
+    src/pipeline/build_textures.cpp
+    src/pipeline/figure_annotations.cpp
+    src/pipeline/frame_plan.cpp
+    src/pipeline/line_stages.cpp
+    src/pipeline/render_pipeline.cpp
+    src/pipeline/scene_volumes.cpp
+    src/pipeline/shared_work.cpp
+)
+target_link_libraries(isoink_pipeline PUBLIC isoink_scene)
+target_compile_options(isoink_pipeline PRIVATE -Wall -Wextra)
+
+add_library(isoink_figure STATIC
+    src/figure/figure_scene.cpp
+)
+target_link_libraries(isoink_figure PUBLIC isoink_scene)
+target_compile_options(isoink_figure PRIVATE -Wall -Wextra)
+
+add_library(isoink_batch STATIC
+    src/batch/batch_jobs.cpp
+)
+target_link_libraries(isoink_batch PUBLIC isoink_scene)
+target_compile_options(isoink_batch PRIVATE -Wall -Wextra)
+target_compile_definitions(isoink_batch PRIVATE ISOINK_VERSION="${PROJECT_VERSION}")
+
+add_library(isoink_cli STATIC
+    src/cli/command_batch.cpp
+    src/cli/command_compare.cpp
+    src/cli/command_figure.cpp
+    src/cli/command_info.cpp
+    src/cli/command_phantom.cpp
+    src/cli/command_probe.cpp
+    src/cli/command_render.cpp
+    src/cli/command_study.cpp
+)
+target_link_libraries(isoink_cli PUBLIC isoink_pipeline isoink_figure isoink_batch CLI11::CLI11)
+target_compile_options(isoink_cli PRIVATE -Wall -Wextra)
+target_compile_definitions(isoink_cli PRIVATE ISOINK_VERSION="${PROJECT_VERSION}")
+
+add_executable(isoink src/cli/main.cpp)
+target_link_libraries(isoink PRIVATE isoink_cli)
+target_compile_definitions(isoink PRIVATE ISOINK_VERSION="${PROJECT_VERSION}")
 
 # The Python module (pybind11 from Debian's pybind11-dev, for Debian's /usr/bin/python3, whose
 # python3-numpy it is used with): build/python/isoink*.so. Not in sanitizer or fuzz builds (an
@@ -190,11 +256,13 @@ endif()
 option(ISOINK_PYTHON "Build the Python module (needs pybind11-dev and python3-dev)" ${_isoink_python_default})
 if(ISOINK_PYTHON)
     find_package(pybind11 2.10 CONFIG REQUIRED)
-    set_target_properties(isoink_core isoink_app PROPERTIES POSITION_INDEPENDENT_CODE ON)
+    set_target_properties(isoink_core isoink_volume isoink_dicom isoink_surface isoink_strokes
+        isoink_lines isoink_render isoink_metrics isoink_io isoink_scene isoink_pipeline
+        isoink_figure isoink_batch isoink_cli PROPERTIES POSITION_INDEPENDENT_CODE ON)
     pybind11_add_module(isoink_python src/python/isoink_module.cpp)
     set_target_properties(isoink_python PROPERTIES OUTPUT_NAME isoink
         LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python)
-    target_link_libraries(isoink_python PRIVATE isoink_app)
+    target_link_libraries(isoink_python PRIVATE isoink_pipeline isoink_figure)
     target_compile_options(isoink_python PRIVATE -Wall -Wextra)
     target_compile_definitions(isoink_python PRIVATE ISOINK_VERSION="${PROJECT_VERSION}")
 endif()

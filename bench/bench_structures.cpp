@@ -6,7 +6,7 @@
 //
 // usage: isoink_bench_structures DATA_DIR [REPS] [SPACING_MM]
 #include "bench_timing.h"
-#include "volume/dicom_rt.h"
+#include "dicom/dicom_rt.h"
 
 #include <tbb/global_control.h>
 #include <tbb/parallel_for.h>

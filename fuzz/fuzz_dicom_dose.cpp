@@ -1,7 +1,7 @@
 // RT Dose through DCMTK and isoink's checks (frames, offsets, scaling, geometry).
 #include "core/error.h"
+#include "dicom/dicom_rt.h"
 #include "fuzz_input.h"
-#include "volume/dicom_rt.h"
 #include "volume/volume_stats.h"
 
 #include <cstdint>

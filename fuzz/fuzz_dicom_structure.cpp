@@ -1,8 +1,8 @@
 // RT Structure Sets: the reader, then every ROI sampled as a signed-distance field on a small
 // grid (the polygon rasterisation and the interpolation between planes see the fuzzed points).
 #include "core/error.h"
+#include "dicom/dicom_rt.h"
 #include "fuzz_input.h"
-#include "volume/dicom_rt.h"
 
 #include <cstdint>
 

@@ -1,9 +1,9 @@
 // The scene parser: any JSON document either parses into a scene or is refused with an
 // InputError naming its path; a parsed scene's frames and camera resolve without trouble.
-#include "app/frame_plan.h"
-#include "app/scene.h"
 #include "core/error.h"
 #include "fuzz_input.h"
+#include "pipeline/frame_plan.h"
+#include "scene/scene.h"
 
 #include <cstdint>
 #include <string>

@@ -42,7 +42,7 @@ add_executable(isoink_tests
     texture_pixel_sizes_test.cpp
 )
 # The tests read images with OpenImageIO themselves (the program only through its module).
-target_link_libraries(isoink_tests PRIVATE isoink_app OpenImageIO::OpenImageIO GTest::gtest GTest::gtest_main)
+target_link_libraries(isoink_tests PRIVATE isoink_cli OpenImageIO::OpenImageIO GTest::gtest GTest::gtest_main)
 target_include_directories(isoink_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 if(ISOINK_SANITIZE)
     target_compile_definitions(isoink_tests PRIVATE ISOINK_IMAGE_MODULE_LINKED)
@@ -65,5 +65,8 @@ if(ISOINK_PYTHON)
     set_tests_properties(Python.Module PROPERTIES ENVIRONMENT
         "PYTHONPATH=${PROJECT_BINARY_DIR}/python;ISOINK_BINARY=$<TARGET_FILE:isoink>;ISOINK_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
 endif()
+# Includes run down the rooms only; every header says what it holds; no room is over a fifth.
+add_test(NAME Architecture.IncludesRunDownward
+         COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/check_rooms.py ${PROJECT_SOURCE_DIR}/src)
 # The tree is clang-formatted; a failure names the files (scripts/format.sh rewrites them).
 add_test(NAME Format.TreeIsClangFormatted COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/format.sh --check)

@@ -1,8 +1,8 @@
 // The frame plan: which stages run and why the others do not, the frame's resolved values, and
 // stage keys that let an animation reuse view-independent products (and only those).
-#include "app/frame_plan.h"
-#include "app/render_pipeline.h"
 #include "core/error.h"
+#include "pipeline/frame_plan.h"
+#include "pipeline/render_pipeline.h"
 #include "test_util.h"
 
 #include <gtest/gtest.h>

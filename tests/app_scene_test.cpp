@@ -1,9 +1,9 @@
 // Scene files: every key checked, errors that name the JSON path, overrides, the skipped stages
 // the report lists.
-#include "app/render_pipeline.h"
-#include "app/scene.h"
-#include "app/scene_overrides.h"
 #include "core/error.h"
+#include "pipeline/render_pipeline.h"
+#include "scene/scene.h"
+#include "scene/scene_overrides.h"
 #include "test_util.h"
 
 #include <gtest/gtest.h>

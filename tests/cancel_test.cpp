@@ -5,10 +5,10 @@
 // tokens from outside while the work runs.
 #include "core/cancel.h"
 
-#include "app/render_pipeline.h"
-#include "app/scene.h"
 #include "lines/brute_force.h"
 #include "lines/seeded_search.h"
+#include "pipeline/render_pipeline.h"
+#include "scene/scene.h"
 #include "strokes/centres.h"
 #include "surface/marching_cubes.h"
 #include "volume/phantoms.h"

@@ -2,11 +2,11 @@
 // transfer syntax, dose at the PTV in the range the plan was made for, structure fields whose
 // slices have the polygons' areas and whose surface passes through the contour points, and the
 // errors bad input gives.
-#include "volume/dicom_rt.h"
+#include "dicom/dicom_rt.h"
 
-#include "app/render_pipeline.h"
-#include "app/scene.h"
 #include "core/error.h"
+#include "pipeline/render_pipeline.h"
+#include "scene/scene.h"
 #include "test_util.h"
 #include "volume/load_volume.h"
 #include "volume/voxel_view.h"

@@ -1,15 +1,15 @@
 // `isoink figure` on folders the tests write as clinics export them — random file names, two CT
 // series in one folder, a stray second structure set — and DICOM as converters write it: VR UN
 // elements, a dose grid offset from the CT by a fraction of a voxel, every patient position.
-#include "app/render_pipeline.h"
-#include "app/scene.h"
 #include "core/error.h"
+#include "dicom/dicom_file.h"
+#include "dicom/dicom_rt.h"
 #include "dicom_writer.h"
 #include "io/annotations.h"
+#include "pipeline/render_pipeline.h"
 #include "render/film.h"
+#include "scene/scene.h"
 #include "test_util.h"
-#include "volume/dicom_file.h"
-#include "volume/dicom_rt.h"
 #include "volume/voxel_view.h"
 
 #include <gtest/gtest.h>

@@ -2,11 +2,11 @@
 // is the colour its surface shows, the legend's swatches are the surfaces' colours, the patient's
 // left is on the image's right in an anterior view and so is the L label, the scale bar is as
 // long as it says to a pixel, and a CT plane's pixel is the windowed trilinear CT value.
-#include "app/render_pipeline.h"
-#include "app/scene.h"
 #include "core/color.h"
 #include "core/error.h"
 #include "dicom_writer.h"
+#include "pipeline/render_pipeline.h"
+#include "scene/scene.h"
 #include "test_util.h"
 
 #include <gtest/gtest.h>

@@ -1,10 +1,10 @@
 // Every input a fuzzer found crashing (kept in tests/fuzz_inputs/<target>/ after the fix) goes
 // through the same reader again: it must load or be refused with an InputError, and under the
 // sanitizer build (.ci/run's second half) without any sanitizer report.
-#include "app/scene.h"
 #include "core/error.h"
+#include "dicom/dicom_rt.h"
+#include "scene/scene.h"
 #include "test_util.h"
-#include "volume/dicom_rt.h"
 #include "volume/load_volume.h"
 
 #include <gtest/gtest.h>

@@ -1,13 +1,13 @@
 // The line-drawing machinery for real scans (issue: smooth reconstruction, scale-free
 // thresholds, fading and hysteresis, metrics) against brute force and analytic truth.
-#include "app/render_pipeline.h"
-#include "app/scene.h"
 #include "lines/brute_force.h"
 #include "lines/cell_lines.h"
 #include "lines/hysteresis.h"
 #include "lines/line_field.h"
 #include "lines/surface_scale.h"
 #include "metrics/line_drawing_metrics.h"
+#include "pipeline/render_pipeline.h"
+#include "scene/scene.h"
 #include "volume/gaussian_crop.h"
 #include "volume/macrocells.h"
 #include "volume/phantoms.h"

@@ -1,9 +1,9 @@
 // Real volumes from the shared data folder ($ISOINK_DATA): each loads with the dims, type,
 // spacing and range its README states, lands in the right place in the world, and renders
 // through the quick-look scene with no NaN and a visible surface.
-#include "app/render_pipeline.h"
-#include "app/scene.h"
 #include "core/error.h"
+#include "pipeline/render_pipeline.h"
+#include "scene/scene.h"
 #include "test_util.h"
 #include "volume/load_volume.h"
 #include "volume/volume_stats.h"

@@ -8,12 +8,12 @@
 // Coverage is binary per sample, so a rounding change can flip single samples at a stroke's
 // edge (1/4 of a pixel at 4 samples); anything that moves, adds or removes marks exceeds it.
 // Line vertices: every vertex within 1e-3 mm of one in the snapshot and back.
-#include "app/render_pipeline.h"
 #include "core/atomic_file.h"
 #include "io/image_reader.h"
 #include "io/image_writer.h"
 #include "lines/line_families.h"
 #include "metrics/image_error.h"
+#include "pipeline/render_pipeline.h"
 #include "strokes/texture_table.h"
 
 #include <gtest/gtest.h>

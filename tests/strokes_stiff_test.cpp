@@ -2,8 +2,8 @@
 // (zero gradients), umbilics (a sphere), one-voxel tubes and uint8 terraces with an isovalue equal
 // to sample values. Each must give a finite image, strokes where the surface is defined, and a
 // report that accounts for every centre.
-#include "app/render_pipeline.h"
-#include "app/scene.h"
+#include "pipeline/render_pipeline.h"
+#include "scene/scene.h"
 #include "test_util.h"
 #include "volume/load_volume.h"
 

@@ -1,3 +1,5 @@
+// Chaining: segments that share a cell-edge key joined into polylines (chain_segments,
+// line_types.h).
 #include "lines/line_types.h"
 
 #include <algorithm>

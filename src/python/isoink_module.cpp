@@ -1,14 +1,14 @@
 // The Python module `isoink` (pybind11): numpy volumes in, scenes as dicts in the shape of the
 // JSON scene, images and lines out as numpy arrays. The scene model, its checks and its messages
 // are the command line's; a volume passed by name stands for the scene's entry of that name.
-#include "app/figure_scene.h"
-#include "app/render_pipeline.h"
-#include "app/scene.h"
-#include "app/scene_volumes.h"
 #include "core/cancel.h"
 #include "core/error.h"
+#include "figure/figure_scene.h"
 #include "io/image_reader.h"
 #include "io/report.h"
+#include "pipeline/render_pipeline.h"
+#include "pipeline/scene_volumes.h"
+#include "scene/scene.h"
 #include "volume/volume.h"
 
 #include <pybind11/numpy.h>

@@ -1,9 +1,9 @@
 // The stiff and extreme cases of DESIGN.md, one test each, through the whole pipeline (strokes,
 // contours and suggestive contours with visibility, over the raycast image). Each asserts its
 // documented behaviour (docs/stability.md) and that the image and the lines hold no NaN or Inf.
-#include "app/render_pipeline.h"
 #include "core/error.h"
 #include "core/memory.h"
+#include "pipeline/render_pipeline.h"
 #include "test_util.h"
 #include "volume/load_volume.h"
 #include "volume/phantoms.h"

@@ -1,0 +1,102 @@
+// `isoink figure DIR`: the standard figure of a plan from its export folder. The folder's files
+// are told apart by their headers and chosen by following their references
+// (dicom/dicom_catalog.h); the figure is an ordinary scene — isodose levels of the
+// prescription, the structures in their colours, a CT plane through the isocentre, legend,
+// orientation and scale — which `--write-scene` saves for `isoink render`.
+#include "cli/commands.h"
+#include "core/atomic_file.h"
+#include "core/error.h"
+#include "figure/figure_scene.h"
+#include "scene/scene.h"
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+
+namespace isoink {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct FigureArgs {
+    FigureOptions figure;
+    std::string output = "figure.png", write_scene, report;
+    int threads = 0;
+    bool quiet = false;
+};
+
+void run_figure(const FigureArgs& a) {
+    FigureOptions o = a.figure;
+    o.output = a.output;
+    // Paths relative to the scene file when it is written, else absolute.
+    if (!a.write_scene.empty()) o.scene_dir = fs::absolute(a.write_scene).parent_path().string();
+    FigureScene figure = figure_scene(o);
+    json& doc = figure.doc;
+    const std::vector<std::string>& choices = figure.choices;
+    if (!a.write_scene.empty()) {
+        AtomicOutput out(a.write_scene);
+        std::ofstream f(out.temp_path());
+        // How the files were chosen, as comments (scenes allow them).
+        f << "// isoink figure " << o.folder << "\n";
+        for (const std::string& c : choices) f << "// " << c << "\n";
+        f << doc.dump(2) << "\n";
+        f.close();
+        if (!f) throw InputError(a.write_scene + ": cannot write the scene");
+        out.commit();
+    }
+    if (!a.quiet)
+        for (const std::string& c : choices) std::fprintf(stderr, "isoink: %s\n", c.c_str());
+    for (const std::string& w : figure.warnings)
+        std::fprintf(stderr, "isoink: warning: %s\n", w.c_str());
+    RenderRequest request;
+    request.output = fs::absolute(a.output).string();
+    request.report = a.report;
+    request.threads = a.threads;
+    request.quiet = a.quiet;
+    request.extra["figure"] = {
+        {"folder", o.folder}, {"choices", choices}, {"warnings", figure.warnings}};
+    render_document(doc, "figure " + o.folder, o.scene_dir, request);
+}
+
+}  // namespace
+
+void add_figure_command(CLI::App& root) {
+    auto args = std::make_shared<FigureArgs>();
+    CLI::App* cmd =
+        root.add_subcommand("figure",
+                            "The standard figure of a plan from its export folder (RT Dose, Plan, "
+                            "Structure Set, CT)");
+    cmd->add_option("folder", args->figure.folder,
+                    "The plan's export folder (searched recursively)")
+        ->required();
+    cmd->add_option("-o,--output", args->output,
+                    "Output: .png, .exr, .tif, or .svg/.pdf (vector text over the image)");
+    cmd->add_option("--view", args->figure.view,
+                    "anterior, posterior, left, right, superior, inferior or oblique")
+        ->check(CLI::IsMember(
+            {"anterior", "posterior", "left", "right", "superior", "inferior", "oblique"}));
+    cmd->add_option("--plane", args->figure.plane,
+                    "CT plane: auto (the one facing the view), axial, coronal, sagittal, none")
+        ->check(CLI::IsMember({"auto", "axial", "coronal", "sagittal", "none"}));
+    cmd->add_option("--levels", args->figure.levels,
+                    "Isodose levels in % (default 107,100,95,90,80,50)")
+        ->delimiter(',');
+    cmd->add_option("--prescription-gy", args->figure.prescription_gy,
+                    "The prescription, when the folder's RT Plan states none (or there is none)")
+        ->check(CLI::PositiveNumber);
+    cmd->add_option("--dose", args->figure.dose,
+                    "The dose to draw, when the folder holds none or several");
+    cmd->add_option("--width", args->figure.width, "Pixels")->check(CLI::Range(16, 32768));
+    cmd->add_option("--height", args->figure.height, "Pixels")->check(CLI::Range(16, 32768));
+    cmd->add_option("--samples", args->figure.samples, "Rays per pixel")
+        ->check(CLI::Range(1, 4096));
+    cmd->add_option("--write-scene", args->write_scene,
+                    "Also write the scene used, to edit and render again with isoink render");
+    cmd->add_option("--report", args->report, "Write a JSON report (with the files chosen)");
+    cmd->add_option("--threads", args->threads, "Worker threads")->check(CLI::Range(1, 1024));
+    cmd->add_flag("-q,--quiet", args->quiet, "No progress, no list of the files chosen");
+    cmd->callback([args] { run_figure(*args); });
+}
+
+}  // namespace isoink

@@ -1,0 +1,344 @@
+// RT Structure Sets: ROIs and contours, a signed-distance field per ROI, and RT Plan prescriptions.
+#include "core/error.h"
+#include "dicom/dicom_file.h"
+#include "dicom/dicom_rt.h"
+
+#include <dcmtk/config/osconfig.h>
+#include <dcmtk/dcmdata/dcdeftag.h>
+#include <dcmtk/dcmdata/dcitem.h>
+#include <dcmtk/dcmdata/dcsequen.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <map>
+
+namespace isoink {
+namespace {
+
+// The closed planar contours of one plane, in 2-D coordinates of the field's grid (u along i,
+// v along j, both from the grid's origin).
+struct PlaneContours {
+    double w = 0.0;  // position along the grid's third axis, mm from its origin
+    std::vector<std::vector<vec2>> polygons;
+};
+
+// The signed distance (positive inside, even–odd) to a plane's polygons on the grid's nx × ny
+// lattice, exact within `band` of an edge and ± band beyond it. Each row takes its inside runs
+// from the edges it crosses and its distances from the edges within the band only.
+std::vector<float> plane_distance_image(const PlaneContours& plane, int nx, int ny, double sx,
+                                        double sy, double band) {
+    struct Edge {
+        vec2 a, b;
+    };
+    std::vector<Edge> edges;
+    for (const auto& poly : plane.polygons)
+        for (std::size_t i = 0, j = poly.size() - 1; i < poly.size(); j = i++)
+            edges.push_back(Edge{poly[j], poly[i]});
+    std::vector<float> image(std::size_t(nx) * ny);
+    tbb::parallel_for(0, ny, [&](int row) {
+        const double y = row * sy;
+        std::vector<double> crossings, dist(std::size_t(nx), band);
+        for (const Edge& e : edges) {
+            if ((e.b.y > y) != (e.a.y > y))
+                crossings.push_back((e.a.x - e.b.x) * (y - e.b.y) / (e.a.y - e.b.y) + e.b.x);
+            if (std::min(e.a.y, e.b.y) - band > y || std::max(e.a.y, e.b.y) + band < y) continue;
+            const int i0 = std::max(0, int(std::floor((std::min(e.a.x, e.b.x) - band) / sx)));
+            const int i1 = std::min(nx - 1, int(std::ceil((std::max(e.a.x, e.b.x) + band) / sx)));
+            const vec2 ab = e.b - e.a;
+            const double len2 = glm::dot(ab, ab);
+            for (int i = i0; i <= i1; ++i) {
+                const vec2 p(i * sx, y);
+                const double t =
+                    len2 > 0 ? std::clamp(glm::dot(p - e.a, ab) / len2, 0.0, 1.0) : 0.0;
+                dist[std::size_t(i)] =
+                    std::min(dist[std::size_t(i)], glm::length(p - (e.a + t * ab)));
+            }
+        }
+        std::sort(crossings.begin(), crossings.end());
+        float* out = image.data() + std::size_t(row) * nx;
+        std::size_t next = 0;
+        bool inside = false;
+        for (int i = 0; i < nx; ++i) {
+            const double x = i * sx;
+            // Even–odd: inside after an odd number of crossings left of the point.
+            while (next < crossings.size() && crossings[next] < x) {
+                inside = !inside;
+                ++next;
+            }
+            out[i] = float(inside ? dist[std::size_t(i)] : -dist[std::size_t(i)]);
+        }
+    });
+    return image;
+}
+
+// The band beyond which a field holds ± the band only: 4 voxels of the base grid.
+double field_band(const Grid& base) {
+    return 4.0 * std::max({base.spacing.x, base.spacing.y, base.spacing.z});
+}
+
+}  // namespace
+
+const Roi& StructureSet::find(const std::string& name) const {
+    for (const Roi& r : rois)
+        if (r.name == name) return r;
+    std::string names;
+    for (const Roi& r : rois) names += (names.empty() ? "" : ", ") + r.name;
+    throw InputError(path + ": no ROI named '" + name + "'; the structure set has: " + names);
+}
+
+StructureSet read_structure_set(const std::string& path) {
+    DicomFile f(path);
+    if (f.modality() != "RTSTRUCT") f.fail("is a " + f.modality() + " object; expected RTSTRUCT");
+    DcmItem& ds = f.dataset();
+    StructureSet s;
+    s.path = path;
+    DcmSequenceOfItems* rois = nullptr;
+    if (ds.findAndGetSequence(DCM_StructureSetROISequence, rois).bad() || !rois)
+        f.fail("has no Structure Set ROI Sequence");
+    std::map<int, std::size_t> by_number;
+    for (unsigned long i = 0; i < rois->card(); ++i) {
+        DcmItem* item = rois->getItem(i);
+        Roi r;
+        r.number = int(f.numbers(*item, DCM_ROINumber, "ROI Number", 1)[0]);
+        r.name = f.text(*item, DCM_ROIName).value_or("ROI " + std::to_string(r.number));
+        by_number[r.number] = s.rois.size();
+        s.rois.push_back(r);
+    }
+    DcmSequenceOfItems* obs = nullptr;
+    if (ds.findAndGetSequence(DCM_RTROIObservationsSequence, obs).good() && obs)
+        for (unsigned long i = 0; i < obs->card(); ++i) {
+            DcmItem* item = obs->getItem(i);
+            const auto n =
+                f.numbers(*item, DCM_ReferencedROINumber, "Referenced ROI Number", 1, false);
+            if (!n.empty() && by_number.count(int(n[0])))
+                s.rois[by_number[int(n[0])]].interpreted_type =
+                    f.text(*item, DCM_RTROIInterpretedType).value_or("");
+        }
+    DcmSequenceOfItems* contours = nullptr;
+    if (ds.findAndGetSequence(DCM_ROIContourSequence, contours).good() && contours)
+        for (unsigned long i = 0; i < contours->card(); ++i) {
+            DcmItem* item = contours->getItem(i);
+            const auto n = f.numbers(*item, DCM_ReferencedROINumber, "Referenced ROI Number", 1);
+            if (!by_number.count(int(n[0]))) continue;
+            Roi& roi = s.rois[by_number[int(n[0])]];
+            const auto rgb = f.numbers(*item, DCM_ROIDisplayColor, "ROI Display Color", 3, false);
+            if (rgb.size() == 3)
+                roi.display_color = glm::clamp(vec3(rgb[0], rgb[1], rgb[2]) / 255.0, 0.0, 1.0);
+            DcmSequenceOfItems* cs = nullptr;
+            if (item->findAndGetSequence(DCM_ContourSequence, cs).bad() || !cs) continue;
+            for (unsigned long k = 0; k < cs->card(); ++k) {
+                DcmItem* c = cs->getItem(k);
+                Contour contour;
+                contour.type = f.text(*c, DCM_ContourGeometricType).value_or("");
+                const auto xyz = f.numbers(*c, DCM_ContourData, "Contour Data", 0, false);
+                if (xyz.size() % 3 != 0)
+                    f.fail("a contour of " + roi.name + " has " + std::to_string(xyz.size()) +
+                           " coordinates, not a multiple of 3");
+                for (std::size_t q = 0; q + 2 < xyz.size(); q += 3)
+                    contour.points.emplace_back(xyz[q], xyz[q + 1], xyz[q + 2]);
+                roi.contours.push_back(std::move(contour));
+            }
+        }
+    s.warnings = f.warnings();
+    return s;
+}
+
+double contours_area(const std::vector<const Contour*>& contours) {
+    // Even–odd: a contour's area counts with the sign of (−1)^(number of contours enclosing it).
+    double total = 0.0;
+    for (const Contour* c : contours) {
+        double a = 0.0;
+        const auto& p = c->points;
+        for (std::size_t i = 0, j = p.size() - 1; i < p.size(); j = i++)
+            a += p[j].x * p[i].y - p[i].x * p[j].y;
+        int depth = 0;
+        for (const Contour* o : contours) {
+            if (o == c || o->points.empty()) continue;
+            const vec3 q = c->points[0];
+            bool in = false;
+            for (std::size_t i = 0, j = o->points.size() - 1; i < o->points.size(); j = i++) {
+                const vec3 u = o->points[j], v = o->points[i];
+                if ((v.y > q.y) != (u.y > q.y) &&
+                    q.x < (u.x - v.x) * (q.y - v.y) / (u.y - v.y) + v.x)
+                    in = !in;
+            }
+            depth += in;
+        }
+        total += (depth % 2 ? -1.0 : 1.0) * std::abs(0.5 * a);
+    }
+    return total;
+}
+
+std::size_t Roi::closed_planar_count() const {
+    std::size_t n = 0;
+    for (const Contour& c : contours) n += c.type == "CLOSED_PLANAR" && c.points.size() >= 3;
+    return n;
+}
+
+Grid roi_grid(const Roi& roi, const Grid& base, int supersample) {
+    vec3 lo(1e300), hi(-1e300);
+    for (const Contour& c : roi.contours)
+        for (const vec3& p : c.points) {
+            const vec3 q = base.world_to_index(p);
+            lo = glm::min(lo, q);
+            hi = glm::max(hi, q);
+        }
+    if (lo.x > hi.x) lo = hi = vec3(0.0);
+    const int s = std::max(1, supersample);
+    const vec3 margin = field_band(base) / base.spacing + 1.0;  // in base voxels
+    const vec3 first = glm::floor(lo - margin), last = glm::ceil(hi + margin);
+    Grid g = base;
+    g.origin = base.index_to_world(first);
+    g.spacing = base.spacing / double(s);
+    const vec3 samples = (last - first) * double(s) + 1.0;
+    // A contour point at 1e30 mm must not become an int that wraps: refuse the extent first.
+    for (int a = 0; a < 3; ++a)
+        if (!(samples[a] <= double(1 << 30)))
+            throw InputError("ROI '" + roi.name + "': its contours span " +
+                             std::to_string((hi[a] - lo[a]) * base.spacing[a]) + " mm along axis " +
+                             std::to_string(a) + ", more than a field grid can sample");
+    g.dims = ivec3(samples);
+    g.checked_voxel_count("ROI '" + roi.name + "'");
+    return g;
+}
+
+Volume structure_field(const Roi& roi, const Grid& base, int supersample,
+                       const std::string& source) {
+    const Grid g = roi_grid(roi, base, supersample);
+    // Closed planar contours grouped by plane, in the field grid's frame: u, v in the plane, w
+    // along its normal (the grid's third axis).
+    const vec3 u = g.direction[0], v = g.direction[1], w = g.direction[2];
+    std::map<long long, PlaneContours> by_plane;  // key: w rounded to 1e-3 mm
+    std::size_t skipped = 0;
+    for (const Contour& c : roi.contours) {
+        if (c.type != "CLOSED_PLANAR" || c.points.size() < 3) {
+            ++skipped;
+            continue;
+        }
+        std::vector<vec2> poly;
+        double wsum = 0, wlo = 1e300, whi = -1e300;
+        for (const vec3& p : c.points) {
+            poly.emplace_back(glm::dot(p - g.origin, u), glm::dot(p - g.origin, v));
+            const double wp = glm::dot(p - g.origin, w);
+            wsum += wp;
+            wlo = std::min(wlo, wp);
+            whi = std::max(whi, wp);
+        }
+        // Planar contours must lie in the grid's slice planes (a tilted grid would mix them).
+        if (whi - wlo > 0.01)
+            throw InputError(source + ": ROI '" + roi.name + "': a contour spans " +
+                             std::to_string(whi - wlo) +
+                             " mm across the grid's slices; its planes are not the grid's (sample "
+                             "it on an axis-aligned grid: \"spacing_mm\")");
+        const long long key = std::llround(1000.0 * wsum / double(c.points.size()));
+        by_plane[key].w = double(key) / 1000.0;
+        by_plane[key].polygons.push_back(std::move(poly));
+    }
+    if (by_plane.empty())
+        throw InputError(source + ": ROI '" + roi.name + "' has no closed planar contours" +
+                         (skipped ? " (only " + std::to_string(skipped) + " point or open contours)"
+                                  : std::string()));
+    std::vector<const PlaneContours*> planes;
+    for (const auto& [key, plane] : by_plane) planes.push_back(&plane);
+    const double band = field_band(base);
+    // Each plane's distance image once; the slices between two planes interpolate them.
+    std::vector<std::vector<float>> images(planes.size());
+    tbb::parallel_for(std::size_t(0), planes.size(), [&](std::size_t i) {
+        images[i] =
+            plane_distance_image(*planes[i], g.dims.x, g.dims.y, g.spacing.x, g.spacing.y, band);
+    });
+    const double half_gap =
+        planes.size() > 1 ? 0.5 * (planes.back()->w - planes.front()->w) / double(planes.size() - 1)
+                          : 0.5 * base.spacing.z;
+    Volume out(g, SampleType::float32, source + " field of " + roi.name);
+    out.source = source + " (" + roi.name + ")";
+    float* field = out.samples<float>();
+    const std::size_t per = std::size_t(g.dims.x) * g.dims.y;
+    tbb::parallel_for(0, g.dims.z, [&](int k) {
+        const double wk = k * g.spacing.z;
+        // The neighbouring contour planes, interpolated (shape-based interpolation).
+        const auto hi = std::lower_bound(planes.begin(), planes.end(), wk,
+                                         [](const PlaneContours* p, double x) { return p->w < x; });
+        std::size_t a = 0, b = 0;
+        double t = 0.0;
+        if (hi == planes.begin())
+            a = b = 0;
+        else if (hi == planes.end())
+            a = b = planes.size() - 1;
+        else {
+            b = std::size_t(hi - planes.begin());
+            a = b - 1;
+            t = (wk - planes[a]->w) / (planes[b]->w - planes[a]->w);
+        }
+        // Distance inside the slab from the first to the last plane, widened by half a gap.
+        const double cap =
+            std::min(wk - (planes.front()->w - half_gap), (planes.back()->w + half_gap) - wk);
+        float* slice = field + std::size_t(k) * per;
+        const float* ia = images[a].data();
+        const float* ib = images[b].data();
+        for (std::size_t q = 0; q < per; ++q) {
+            const double d = (1.0 - t) * ia[q] + t * ib[q];
+            slice[q] = float(std::clamp(std::min(d, cap), -band, band));
+        }
+    });
+    return out;
+}
+
+std::vector<Volume> structure_fields(const std::vector<const Roi*>& rois, const Grid& base,
+                                     int supersample, const std::string& source) {
+    std::vector<Volume> out(rois.size());
+    tbb::parallel_for(std::size_t(0), rois.size(), [&](std::size_t i) {
+        out[i] = structure_field(*rois[i], base, supersample, source);
+    });
+    return out;
+}
+
+std::optional<vec3> read_isocentre(const std::string& path) {
+    DicomFile f(path);
+    if (f.modality() != "RTPLAN") f.fail("is a " + f.modality() + " object; expected RTPLAN");
+    for (const DcmTagKey& beams : {DCM_IonBeamSequence, DCM_BeamSequence}) {
+        DcmSequenceOfItems* seq = nullptr;
+        if (f.dataset().findAndGetSequence(beams, seq).bad() || !seq) continue;
+        for (unsigned long i = 0; i < seq->card(); ++i) {
+            DcmItem* beam = seq->getItem(i);
+            const DcmTagKey points = beams == DCM_IonBeamSequence ? DCM_IonControlPointSequence
+                                                                  : DCM_ControlPointSequence;
+            DcmSequenceOfItems* cps = nullptr;
+            if (beam->findAndGetSequence(points, cps).bad() || !cps || cps->card() == 0) continue;
+            const auto p =
+                f.numbers(*cps->getItem(0), DCM_IsocenterPosition, "Isocenter Position", 3, false);
+            if (p.size() == 3) return vec3(p[0], p[1], p[2]);
+        }
+    }
+    return std::nullopt;
+}
+
+PatientFacts read_patient_facts(const std::string& path) {
+    DicomFile f(std::filesystem::is_directory(path) ? dicom_files_in(path).front() : path);
+    PatientFacts p;
+    p.position = f.text(f.dataset(), DCM_PatientPosition).value_or("");
+    p.name = f.text(f.dataset(), DCM_PatientName).value_or("");
+    p.id = f.text(f.dataset(), DCM_PatientID).value_or("");
+    return p;
+}
+
+std::optional<double> read_prescription_gy(const std::string& path) {
+    DicomFile f(path);
+    const std::string m = f.modality();
+    if (m != "RTPLAN") f.fail("is a " + m + " object; expected RTPLAN");
+    DcmSequenceOfItems* refs = nullptr;
+    if (f.dataset().findAndGetSequence(DCM_DoseReferenceSequence, refs).bad() || !refs)
+        return std::nullopt;
+    for (unsigned long i = 0; i < refs->card(); ++i) {
+        DcmItem* item = refs->getItem(i);
+        for (const DcmTagKey& tag : {DCM_TargetPrescriptionDose, DCM_DeliveryMaximumDose}) {
+            const auto v = f.numbers(*item, tag, "Target Prescription Dose", 1, false);
+            if (!v.empty() && v[0] > 0) return v[0];
+        }
+    }
+    return std::nullopt;
+}
+
+}  // namespace isoink

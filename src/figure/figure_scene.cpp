@@ -1,0 +1,126 @@
+// The standard figure of a plan as a scene: the export folder's files told apart by their headers
+// and chosen by following their references (dicom/dicom_catalog.h), then isodose levels of the
+// prescription, the structures in their colours, a CT plane through the isocentre, legend,
+// orientation and scale.
+#include "figure/figure_scene.h"
+
+#include "core/error.h"
+#include "dicom/dicom_catalog.h"
+#include "dicom/dicom_file.h"
+#include "dicom/dicom_rt.h"
+
+#include <filesystem>
+
+namespace isoink {
+namespace {
+
+namespace fs = std::filesystem;
+
+// The plane that faces the view: axial from above (oblique, superior, inferior), coronal from
+// the front or back, sagittal from the sides.
+std::string plane_for(const std::string& view, const std::string& asked) {
+    if (asked != "auto") return asked;
+    if (view == "anterior" || view == "posterior") return "coronal";
+    if (view == "left" || view == "right") return "sagittal";
+    return "axial";
+}
+
+std::string title_of(const PlanFiles& files, const DicomCatalog& catalog) {
+    for (const DicomObject& o : catalog.objects)
+        if (o.path == files.plan && !o.description.empty()) return "RT Plan " + o.description;
+    return "Plan in " + fs::path(catalog.folder).filename().string();
+}
+
+}  // namespace
+
+FigureScene figure_scene(const FigureOptions& a) {
+    DicomCatalog catalog = read_dicom_catalog(a.folder);
+    if (!a.dose.empty()) {
+        // A dose from elsewhere (an RT Dose or a volume file) stands in for the folder's doses;
+        // the folder gives the rest. (The catalogue outlives the choice: files.ct points into it.)
+        // An RT Dose brings its Frame of Reference and plan reference, checked against the
+        // folder's like a dose found in it; a volume file has neither.
+        DicomObject d;
+        if (is_dicom_file(a.dose)) {
+            d = describe_dicom_file(a.dose, &catalog.warnings);
+            if (d.kind != DicomKind::rt_dose)
+                throw InputError(a.dose + ": --dose: is a " +
+                                 (d.modality.empty() ? std::string("DICOM object") : d.modality) +
+                                 " file; expected an RT Dose (or a volume file)");
+        }
+        d.kind = DicomKind::rt_dose;
+        d.path = a.dose;
+        d.summation = "PLAN";
+        std::erase_if(catalog.objects,
+                      [](const DicomObject& o) { return o.kind == DicomKind::rt_dose; });
+        catalog.objects.push_back(d);
+    }
+    PlanFiles files = choose_plan_files(catalog);
+    if (!a.dose.empty())
+        for (std::string& c : files.choices)
+            if (c.rfind("RT Dose ", 0) == 0)
+                c = "dose " + a.dose + ": given with --dose" +
+                    (is_dicom_file(a.dose)
+                         ? std::string()
+                         : std::string(" (a volume file: no Frame of Reference to check it by)"));
+    // Paths relative to the scene file when it is written, else absolute.
+    const fs::path scene_dir = a.scene_dir.empty() ? fs::path() : fs::path(a.scene_dir);
+    const auto path = [&](const std::string& p) {
+        const fs::path abs = fs::absolute(p).lexically_normal();
+        return scene_dir.empty() ? abs.string() : abs.lexically_relative(scene_dir).string();
+    };
+    // Levels are percent of the prescription: without one there is no figure to draw.
+    if (!(a.prescription_gy > 0.0)) {
+        if (files.plan.empty())
+            throw InputError(a.folder +
+                             ": no RT Plan gives the prescription that the isodose "
+                             "levels are percent of; give it with --prescription-gy GY");
+        if (!read_prescription_gy(files.plan))
+            throw InputError(files.plan +
+                             ": the RT Plan states no prescription (no Target "
+                             "Prescription Dose or Delivery Maximum Dose); give it with "
+                             "--prescription-gy GY");
+    }
+    json dose;
+    // By its header, not its name: clinics' exports often have no extension.
+    const bool dicom_dose = a.dose.empty() || is_dicom_file(a.dose);
+    dose[dicom_dose ? "dicom_dose" : "file"] = path(files.dose);
+    if (a.prescription_gy > 0.0)
+        dose["prescription_gy"] = a.prescription_gy;
+    else if (!files.plan.empty())
+        dose["plan"] = path(files.plan);
+    FigureScene out;
+    json& doc = out.doc;
+    doc["volumes"]["dose"] = dose;
+    json levels = json::array();
+    for (double l : a.levels) levels.push_back(l);
+    doc["isodoses"] = {{"volume", "dose"}};
+    if (!levels.empty()) doc["isodoses"]["levels"] = levels;
+    if (!files.structures.empty())
+        doc["structures"] = {{"file", path(files.structures)}, {"external", false}};
+    const std::string plane = plane_for(a.view, a.plane);
+    std::string caption = "isodoses in % of the prescription";
+    if (files.ct && plane != "none") {
+        doc["volumes"]["ct"] = {{"dicom_ct", path(files.ct->folder)}, {"series", files.ct->uid}};
+        doc["slices"] = json::array({{{"volume", "ct"},
+                                      {"orientation", plane},
+                                      {"window", "soft_tissue"},
+                                      {"opacity", 0.85}}});
+        caption += " · " + plane + " CT through the isocentre, W400/L40";
+    }
+    doc["camera"] = {{"view", a.view}, {"projection", "orthographic"}};
+    doc["image"] = {{"width", a.width}, {"height", a.height}, {"samples", a.samples}};
+    const std::string ext = fs::path(a.output).extension().string();
+    if (ext == ".svg" || ext == ".pdf") doc["image"]["vector_raster"] = true;  // the figure whole
+    doc["annotations"] = {{"legend", true},
+                          {"orientation", true},
+                          {"scale_bar", true},
+                          {"title", title_of(files, catalog)},
+                          {"caption", caption}};
+    if (!a.output.empty()) doc["output"] = path(a.output);
+    out.choices = files.choices;
+    out.warnings = catalog.warnings;
+    return out;
+}
+
+}  // namespace isoink

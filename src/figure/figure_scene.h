@@ -1,0 +1,33 @@
+// The standard figure of a plan from its export folder, as an ordinary scene (`isoink figure`,
+// and the Python module's isoink.figure).
+#pragma once
+
+#include "scene/json_reader.h"
+
+#include <string>
+#include <vector>
+
+namespace isoink {
+
+struct FigureOptions {
+    std::string folder;  // the export folder (searched recursively)
+    std::string view = "oblique", plane = "auto";
+    std::string dose;              // a dose from elsewhere (RT Dose or volume file), or ""
+    std::string output;            // the scene's output ("" = none); .svg/.pdf embed the raster
+    std::string scene_dir;         // paths relative to this folder, "" = absolute
+    double prescription_gy = 0.0;  // > 0: given (else the RT Plan's)
+    std::vector<double> levels;    // isodose levels in %, empty = the default set
+    int width = 1200, height = 900, samples = 4;
+};
+
+struct FigureScene {
+    json doc;
+    std::vector<std::string> choices;   // how each file was chosen, one line each
+    std::vector<std::string> warnings;  // text the headers' reading had to guess
+};
+
+// Throws InputError naming the folder or file when no figure can be made (no dose, no
+// prescription).
+FigureScene figure_scene(const FigureOptions& options);
+
+}  // namespace isoink

@@ -1,0 +1,330 @@
+#include "pipeline/render_pipeline.h"
+
+#include "core/error.h"
+#include "core/memory.h"
+#include "io/line_drawing.h"
+#include "metrics/line_drawing_metrics.h"
+#include "pipeline/build_textures.h"
+#include "pipeline/figure_annotations.h"
+#include "pipeline/line_stages.h"
+#include "pipeline/scene_volumes.h"
+#include "pipeline/shared_work.h"
+#include "volume/macrocells.h"
+
+#include <chrono>
+#include <cstdio>
+#include <map>
+#include <mutex>
+
+namespace isoink {
+namespace {
+
+// A bar on stderr that appears only for renders longer than half a second.
+class ProgressBar {
+public:
+    explicit ProgressBar(bool enabled)
+        : enabled_(enabled), start_(std::chrono::steady_clock::now()) {}
+    ~ProgressBar() {
+        if (shown_) std::fprintf(stderr, "\r%60s\r", "");
+    }
+    void update(double fraction) {
+        if (!enabled_) return;
+        std::lock_guard<std::mutex> lock(mutex_);
+        const double elapsed =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+        const int percent = int(fraction * 100.0);
+        if (elapsed < 0.5 || percent == last_) return;
+        last_ = percent;
+        shown_ = true;
+        const int filled = percent * 40 / 100;
+        std::fprintf(stderr, "\rraycast [%.*s%*s] %3d%%", filled,
+                     "########################################", 40 - filled, "", percent);
+        std::fflush(stderr);
+    }
+
+private:
+    bool enabled_, shown_ = false;
+    int last_ = -1;
+    std::mutex mutex_;
+    std::chrono::steady_clock::time_point start_;
+};
+
+const char* method_name(IntersectMethod m) {
+    return m == IntersectMethod::exact ? "exact" : "march";
+}
+
+// The texture's type and every key it reads, as the texture table lists them; the marks'
+// colour is the one used (the scene's or the default), which the plan resolved.
+json texture_settings(const TextureEntry& t, const PlannedSurface& p) {
+    json j = {{"type", texture_kind(t.type).name}};
+    for (const TextureKey& key : texture_keys()) {
+        if (!key.used_by_type(t.type)) continue;
+        if (std::holds_alternative<std::optional<vec3> TextureParams::*>(key.member))
+            j[key.name] = {p.texture_color.r, p.texture_color.g, p.texture_color.b};
+        else  // numbers and booleans are JSON already, strings come quoted
+            j[key.name] = json::parse(key.value_text(*p.params));
+    }
+    return j;
+}
+
+// The scene's slices as plane layers through their resolved points.
+std::vector<PlaneLayer> plane_layers(const Scene& scene, const LoadedVolumes& loaded) {
+    std::vector<PlaneLayer> out;
+    for (std::size_t i = 0; i < scene.slices.size(); ++i) {
+        const SliceEntry& s = scene.slices[i];
+        PlaneLayer p;
+        p.volume = &loaded.volumes.at(s.volume);
+        p.normal = vec3(0.0);
+        // Axial planes are normal to z (superior), coronal to y, sagittal to x (LPS).
+        p.normal[s.orientation == SliceOrientation::axial     ? 2
+                 : s.orientation == SliceOrientation::coronal ? 1
+                                                              : 0] = 1.0;
+        p.offset = glm::dot(p.normal, loaded.figure.slice_points[i]);
+        p.window_width = s.window_width;
+        p.window_level = s.window_level;
+        p.opacity = s.opacity;
+        out.push_back(p);
+    }
+    return out;
+}
+
+// A line vertex behind an opaque slice plane is hidden, as behind an opaque surface.
+void hide_behind_planes(std::vector<Polyline>& lines, const std::vector<PlaneLayer>& planes,
+                        const Camera& camera) {
+    for (Polyline& l : lines)
+        for (std::size_t i = 0; i < l.points.size(); ++i) {
+            if (!l.visible[i]) continue;
+            const vec2 px = camera.project(l.points[i]);
+            const Ray ray = camera.ray(px.x, px.y);
+            const double t_vertex = glm::dot(l.points[i] - ray.origin, ray.dir);
+            for (const PlaneLayer& p : planes) {
+                double t = 0.0, grey = 0.0;
+                if (p.opacity >= 1.0 && plane_hit(p, ray, t_vertex - 1e-6, t, grey)) {
+                    l.visible[i] = false;
+                    break;
+                }
+            }
+        }
+}
+
+json slices_json(const Scene& scene, const LoadedVolumes& loaded) {
+    json out = json::array();
+    for (std::size_t i = 0; i < scene.slices.size(); ++i) {
+        const SliceEntry& s = scene.slices[i];
+        const vec3 p = loaded.figure.slice_points[i];
+        static const char* names[] = {"axial", "coronal", "sagittal"};
+        out.push_back({{"volume", s.volume},
+                       {"orientation", names[int(s.orientation)]},
+                       {"through", {p.x, p.y, p.z}},
+                       {"through_from", loaded.figure.slice_from[i]},
+                       {"window", s.window.empty() ? "explicit" : s.window},
+                       {"window_width", s.window_width},
+                       {"window_level", s.window_level},
+                       {"opacity", s.opacity}});
+    }
+    return out;
+}
+
+}  // namespace
+
+json scene_settings_json(const Scene& s, const FramePlan& plan) {
+    json j;
+    j["image"] = {{"width", s.image.width}, {"height", s.image.height}};
+    j["samples"] = s.render.samples;
+    j["seed"] = s.render.seed;
+    j["intersection"] = method_name(s.render.method);
+    if (s.render.method == IntersectMethod::march) j["step_mm"] = s.render.step_mm;
+    j["normal_kernel"] = "central differences, trilinear";
+    j["termination_alpha"] = s.render.termination_alpha;
+    j["max_crossings"] = s.render.max_crossings;
+    j["macrocell_cells"] = Macrocells::block_cells;
+    j["memory_limit_bytes"] = memory_limit_bytes();
+    json surfaces = json::array();
+    for (const PlannedSurface& p : plan.surfaces) {
+        const SurfaceEntry& e = s.surfaces[std::size_t(p.index)];
+        surfaces.push_back({{"volume", e.volume},
+                            {"isovalue", p.isovalue},
+                            {"opacity", e.opacity},
+                            {"first_crossing_only", e.first_crossing_only},
+                            {"texture", texture_settings(e.texture, p)}});
+    }
+    j["surfaces"] = surfaces;
+    return j;
+}
+
+Film render_scene(const Scene& scene, Report& report, const PipelineOptions& options) {
+    return std::move(render_products(scene, report, options).film);
+}
+
+RenderProducts render_products(const Scene& scene, Report& report, const PipelineOptions& options,
+                               SharedWork* shared) {
+    check_cancel(options.cancel);
+    if (!shared) {
+        const LoadedVolumes loaded = load_volumes(scene, report);
+        check_cancel(options.cancel);
+        const FramePlan plan = plan_frame(scene, loaded.facts, 0, options.lines_only);
+        return render_frame(scene, loaded, plan, report, options);
+    }
+    const LoadedVolumes& loaded = shared->volumes(scene, report);
+    check_cancel(options.cancel);
+    const FramePlan plan = plan_frame(scene, loaded.facts, 0, options.lines_only);
+    PipelineOptions o = options;
+    o.line_setups = &shared->line_setups();
+    RenderProducts products = render_frame(scene, loaded, plan, report, o, &shared->textures());
+    shared->finish_job(products.plan);
+    return products;
+}
+
+RenderProducts render_frame(const Scene& scene, const LoadedVolumes& loaded,
+                            const FramePlan& planned, Report& report,
+                            const PipelineOptions& options, TextureCache* cache) {
+    RenderProducts products{Film(1, 1), {}, Camera(CameraSpec{}, 1, 1), {}, {}, {}, planned, {}};
+    // The plan as this frame renders it: pixel sizes resolved once the camera is known.
+    FramePlan& plan = products.plan;
+    std::vector<SurfaceLayer> layers;
+    std::vector<bool> reached;  // whether the surface crosses any cell
+    Box bounds{vec3(1e300), vec3(-1e300)};
+    for (const PlannedSurface& s : plan.surfaces) {
+        SurfaceLayer l;
+        l.volume = &loaded.volumes.at(s.volume);
+        l.blocks = &loaded.blocks.at(s.volume);
+        l.isovalue = s.isovalue;
+        l.color = s.color;
+        l.opacity = s.opacity;
+        l.first_crossing_only = s.first_crossing_only;
+        layers.push_back(l);
+        // The camera frames where the surfaces can be, not the whole grid.
+        Box b;
+        reached.push_back(l.blocks->surface_bounds(*l.volume, l.isovalue, b));
+        if (reached.back()) {
+            bounds.lo = glm::min(bounds.lo, b.lo);
+            bounds.hi = glm::max(bounds.hi, b.hi);
+        }
+    }
+    for (std::size_t i = 0; i < layers.size(); ++i) {
+        if (!reached[i] && bounds.lo.x <= bounds.hi.x) {
+            const PlannedSurface& p = plan.surfaces[i];
+            report.warn("surfaces[" + std::to_string(p.index) + "]" +
+                        (p.legend.empty() ? "" : " (" + p.legend + ")") + ": no voxel of volume '" +
+                        p.volume + "' reaches " + std::to_string(p.isovalue) +
+                        "; the surface is empty");
+        }
+    }
+    if (bounds.lo.x > bounds.hi.x) {
+        report.warn(
+            "no surface: no isovalue crosses a cell of its volume; the image shows only "
+            "the background");
+        bounds = layers.front().volume->grid().world_bounds();
+    }
+    const double aspect = double(scene.image.width) / scene.image.height;
+    products.camera =
+        Camera(resolve_camera(plan.camera, bounds, aspect), scene.image.width, scene.image.height);
+    const Camera& camera = products.camera;
+    resolve_pixel_sizes(plan, loaded.facts, 1.0 / camera.pixels_per_mm(), products.params);
+    if (options.strokes) {
+        options.strokes->mm_per_pixel = 1.0 / camera.pixels_per_mm();
+        options.strokes->rekey(plan, loaded.facts);
+    }
+    report.settings() = scene_settings_json(scene, plan);
+    report.settings()["camera"] = {
+        {"projection",
+         camera.spec().projection == Projection::perspective ? "perspective" : "orthographic"},
+        {"eye", {camera.spec().eye.x, camera.spec().eye.y, camera.spec().eye.z}},
+        {"target", {camera.spec().target.x, camera.spec().target.y, camera.spec().target.z}},
+        {"fov_deg", camera.spec().fov_deg},
+        {"mm_per_pixel", 1.0 / camera.pixels_per_mm()}};
+    const std::vector<PlaneLayer> planes = plane_layers(scene, loaded);
+    if (!planes.empty()) report.settings()["slices"] = slices_json(scene, loaded);
+    TextureCache local;
+    const std::vector<std::shared_ptr<const SurfaceTexture>> textures = build_textures(
+        plan, layers, cache ? *cache : local, report, options.strokes, options.cancel);
+    for (std::size_t i = 0; i < layers.size(); ++i) layers[i].texture = textures[i].get();
+    if (options.textures_only) return products;
+
+    std::vector<Polyline> lines =
+        run_line_stages(scene.lines, plan, layers, camera, report, options.seeds,
+                        options.line_stats, options.line_setups, options.cancel);
+    check_cancel(options.cancel);
+    // Only when visible and hidden pieces are drawn differently (the visibility stage runs).
+    if (!planes.empty() && plan.runs("visibility")) hide_behind_planes(lines, planes, camera);
+    if (plan.runs("lines")) {
+        const DrawingMetrics m = drawing_metrics(lines, scene.lines.style, camera);
+        report.extra()["line_drawing"] = {{"ink", m.ink},
+                                          {"drawn_length_px", m.drawn_length_px},
+                                          {"runs", m.runs},
+                                          {"short_runs", m.short_runs},
+                                          {"short_share", m.short_share},
+                                          {"short_px", 10.0}};
+    }
+
+    if (plan.runs("annotate"))
+        products.annotations = build_annotations(scene, plan, loaded.figure, reached);
+    for (const std::string& w : scene.warnings) report.warn(w);
+    for (const auto& t : textures)
+        products.curvature.push_back(t && t->curvature ? *t->curvature : std::vector<Curvature>{});
+    const PlannedStage& raycast = plan.stage("raycast");
+    if (!raycast.runs) {
+        report.skip_stage("raycast", raycast.reason);
+        report.skip_stage("composite", plan.stage("composite").reason);
+        // A vector page's annotations are drawn when it is written.
+        if (!plan.runs("annotate")) report.skip_stage("annotate", plan.stage("annotate").reason);
+        products.lines = std::move(lines);
+        return products;
+    }
+    check_cancel(options.cancel);
+    if (options.progress_hook) options.progress_hook(0.0);
+    products.film = Film(scene.image.width, scene.image.height);
+    Film& film = products.film;
+    RenderSettings settings = scene.render;
+    settings.serial = options.serial;
+    report.begin_stage("raycast");
+    RenderCounters c;
+    {
+        ProgressBar bar(options.progress);
+        c = render(layers, planes, camera, scene.shading, settings, film, [&](double f) {
+            check_cancel(options.cancel);
+            bar.update(f);
+            if (options.progress_hook) options.progress_hook(f);
+        });
+    }
+    check_cancel(options.cancel);
+    json& st = report.end_stage();
+    st["rays"] = c.rays;
+    st["hits"] = c.hits;
+    st["cells_visited"] = c.cells;
+    st["blocks_visited"] = c.blocks;
+    st["blocks_skipped"] = c.blocks_skipped;
+    st["cells_skipped"] = c.cells_skipped;
+    st["macrocell_leaps"] = c.leaps;
+    if (settings.method == IntersectMethod::march) st["field_samples"] = c.samples;
+    st["zero_gradient_normals"] = c.zero_gradient_normals;
+    st["early_terminations"] = c.early_terminations;
+    st["texture_queries"] = c.texture_queries;
+    st["texture_covered"] = c.texture_covered;
+    if (!planes.empty()) st["plane_hits"] = c.plane_hits;
+    st["rays_per_second"] =
+        st["seconds"].get<double>() > 0 ? double(c.rays) / st["seconds"].get<double>() : 0.0;
+    const PlannedStage& composite = plan.stage("composite");
+    if (composite.runs) {
+        report.begin_stage("composite");
+        draw_lines_on_film(lines, scene.lines.style, camera, film);
+        report.end_stage();
+    } else {
+        report.skip_stage("composite", composite.reason);
+    }
+    const PlannedStage& annotate = plan.stage("annotate");
+    if (annotate.runs) {
+        report.begin_stage("annotate");
+        products.annotation_layout = draw_annotations_on_film(*products.annotations, camera, film);
+        report.end_stage()["legend_entries"] = products.annotations->legend.size();
+    } else {
+        report.skip_stage("annotate", annotate.reason);
+    }
+    if (c.zero_gradient_normals)
+        report.warn(std::to_string(c.zero_gradient_normals) +
+                    " crossings had a zero gradient; their normals face the viewer");
+    products.lines = std::move(lines);
+    return products;
+}
+
+}  // namespace isoink
