@@ -232,6 +232,7 @@ add_library(isoink_cli STATIC
     src/cli/command_probe.cpp
     src/cli/command_render.cpp
     src/cli/command_study.cpp
+    src/cli/common_flags.cpp
 )
 target_link_libraries(isoink_cli PUBLIC isoink_pipeline isoink_figure isoink_batch CLI11::CLI11)
 target_compile_options(isoink_cli PRIVATE -Wall -Wextra)

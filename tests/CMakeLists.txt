@@ -50,7 +50,8 @@ endif()
 target_compile_definitions(isoink_tests PRIVATE
     ISOINK_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     ISOINK_BUILD_DIR="${PROJECT_BINARY_DIR}"
-    ISOINK_BINARY="$<TARGET_FILE:isoink>")
+    ISOINK_BINARY="$<TARGET_FILE:isoink>"
+    ISOINK_VERSION="${PROJECT_VERSION}")
 add_dependencies(isoink_tests isoink)
 gtest_discover_tests(isoink_tests DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES PROPERTIES TIMEOUT 600)
 

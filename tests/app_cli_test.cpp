@@ -6,6 +6,7 @@
 #include <OpenImageIO/imageio.h>
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
+#include <sys/wait.h>
 
 #include <filesystem>
 #include <fstream>
@@ -17,11 +18,20 @@ namespace {
 namespace fs = std::filesystem;
 
 TEST(Cli, HelpOnEverySubcommand) {
-    for (const char* sub : {"", "render ", "info ", "phantom ", "probe ", "compare ", "study "}) {
+    for (const char* sub : {"", "render ", "info ", "phantom ", "probe ", "compare ", "study ",
+                            "figure ", "batch "}) {
         const auto r = test::run_isoink(std::string(sub) + "--help");
         EXPECT_EQ(r.exit_code, 0) << sub;
         EXPECT_NE(r.out.find("Usage"), std::string::npos) << sub << r.out;
+        // The same common flags on every subcommand.
+        if (*sub) {
+            EXPECT_NE(r.out.find("--threads"), std::string::npos) << sub;
+            EXPECT_NE(r.out.find("-q,--quiet"), std::string::npos) << sub;
+        }
     }
+    const auto v = test::run_isoink("--version");
+    EXPECT_EQ(v.exit_code, 0);
+    EXPECT_EQ(v.out, "isoink " ISOINK_VERSION "\n");
 }
 
 TEST(Cli, BadCommandLinesExitWithTwo) {
@@ -53,6 +63,55 @@ TEST(Cli, PhantomInfoAndQuickLookRender) {
                          dir + "/q.exr");
     ASSERT_EQ(r.exit_code, 0) << r.err;
     EXPECT_TRUE(fs::exists(dir + "/q.exr"));
+}
+
+// Outputs are checked before the work and committed together after it: a folder that does not
+// exist is made (the README's own `render data/scenes/orbit_lines.json` writes into out/orbit/);
+// an output without a format, or a report that cannot be made, fails at once — before the
+// volume (here a missing file) is even looked at; and a report that fails after the render
+// leaves no image behind.
+TEST(Cli, OutputsAreCheckedBeforeTheWorkAndCommittedTogether) {
+    const std::string dir = test::scratch_dir("cli_outputs");
+    test::write_text(dir + "/s.json", R"({"volumes": {"s": {"phantom": "sphere", "size": 12}},
+        "surfaces": [{"volume": "s", "isovalue": 0}], "image": {"width": 24, "height": 24}})");
+    auto r = test::run_isoink("render " + dir + "/s.json -o " + dir +
+                              "/new/deeper/a.png --report " + dir + "/reports/a.json -q");
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_TRUE(fs::exists(dir + "/new/deeper/a.png"));
+    EXPECT_TRUE(fs::exists(dir + "/reports/a.json"));
+    // Before the work: the volume is missing, and the output's error is the one given.
+    test::write_text(dir + "/missing.json", R"({"volumes": {"s": {"file": "none.nrrd"}},
+        "surfaces": [{"volume": "s", "isovalue": 0}]})");
+    r = test::run_isoink("render " + dir + "/missing.json -o " + dir + "/noext -q");
+    EXPECT_EQ(r.exit_code, 1);
+    EXPECT_NE(r.err.find("noext: image: no extension to say its format; expected .png"),
+              std::string::npos)
+        << r.err;
+    test::write_text(dir + "/file", "a file, not a folder");
+    r = test::run_isoink("render " + dir + "/missing.json -o " + dir + "/b.png --report " + dir +
+                         "/file/r.json -q");
+    EXPECT_EQ(r.exit_code, 1);
+    EXPECT_NE(r.err.find("cannot make the folder"), std::string::npos) << r.err;
+    EXPECT_EQ(r.err.find("none.nrrd"), std::string::npos) << r.err;
+    fs::create_directories(dir + "/taken.json");
+    r = test::run_isoink("render " + dir + "/missing.json -o " + dir + "/b.png --report " + dir +
+                         "/taken.json -q");
+    EXPECT_EQ(r.exit_code, 1);
+    EXPECT_NE(r.err.find("taken.json: report: a folder has that name"), std::string::npos) << r.err;
+    // After the work: the report (3 kB) cannot be written under a 2 kB file-size limit while
+    // the image (under 1 kB) could be; the image, written first, is not moved into place either.
+    const std::string cmd = "ulimit -f 4; " + std::string(ISOINK_BINARY) + " render " + dir +
+                            "/s.json -o " + dir + "/c.png --report " + dir + "/c.json -q 2>" + dir +
+                            "/err.txt";
+    const int status = std::system(cmd.c_str());
+    EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 1) << status;
+    EXPECT_NE(test::read_file(dir + "/err.txt").find("c.json: could not write"), std::string::npos)
+        << test::read_file(dir + "/err.txt");
+    fs::remove(dir + "/err.txt");
+    EXPECT_FALSE(fs::exists(dir + "/c.png")) << "a failed run left its image";
+    EXPECT_FALSE(fs::exists(dir + "/c.json"));
+    for (const auto& e : fs::directory_iterator(dir))
+        EXPECT_EQ(e.path().filename().string().find(".tmp-"), std::string::npos) << e.path();
 }
 
 TEST(Cli, FailedRunsExitWithOneAndLeaveNoOutput) {
@@ -111,6 +170,9 @@ TEST(Cli, VectorOutputsHoldTheLinesAlone) {
     std::stringstream ss;
     ss << svg.rdbuf();
     EXPECT_NE(ss.str().find("viewBox=\"0 0 80 60\""), std::string::npos) << ss.str().substr(0, 300);
+    // In pixels: a browser shows the 80×60 image as 80×60 pixels (cairo's default is points).
+    EXPECT_NE(ss.str().find("width=\"80px\" height=\"60px\""), std::string::npos)
+        << ss.str().substr(0, 300);
     EXPECT_NE(ss.str().find("<path"), std::string::npos);
     EXPECT_NE(ss.str().find("stroke-dasharray"), std::string::npos) << "hidden lines dashed";
     const std::string report = [&] {

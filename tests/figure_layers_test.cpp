@@ -324,11 +324,12 @@ TEST(FigureLayers, FacesOnLatticePlanesRenderCleanly) {
             {vec3(-10, -10, z), vec3(10, -10, z), vec3(10, 10, z), vec3(-10, 10, z)});
     test::write_structure_set(d + "/rs.dcm", {cube});
     for (const char* view : {"oblique", "superior", "anterior"}) {
-        const std::string text = R"({"volumes": {"unused": {"phantom": "sphere", "size": 8}},
-            "structures": {"file": "rs.dcm", "style": {"Cube": {"opacity": 0.5}}},
+        // Figure layers alone: a scene of structures needs no "volumes" of its own.
+        const std::string text =
+            R"({"structures": {"file": "rs.dcm", "style": {"Cube": {"opacity": 0.5}}},
             "camera": {"view": ")" +
-                                 std::string(view) +
-                                 R"("},
+            std::string(view) +
+            R"("},
             "image": {"width": 160, "height": 160, "samples": 1, "background": [0, 0, 0, 0]}})";
         Scene scene = parse_scene(parse_scene_text(text, "test"), "test", d);
         scene.lines.enabled = false;  // the outlines would cover the film's alpha at the edges

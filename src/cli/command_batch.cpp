@@ -28,9 +28,10 @@ struct BatchArgs {
     std::string input;  // manifest, or the scene with --grid
     std::vector<std::string> grids;
     std::string output, shard, summary, output_root;
-    int shard_count = 0, threads = 0;
+    int shard_count = 0;
+    CommonFlags common;
     double job_time_limit = 0.0;  // seconds, 0 = none
-    bool resume = false, quiet = false;
+    bool resume = false;
 };
 
 std::string read_small_file(const std::string& path) {
@@ -87,10 +88,7 @@ void run_batch(const BatchArgs& a) {
     // The whole list is checked on every shard, so every shard refuses the same bad batch.
     check_jobs(jobs);
     const Shard shard = choose_shard(a.shard, a.shard_count);
-    std::unique_ptr<tbb::global_control> threads;
-    if (a.threads > 0)
-        threads = std::make_unique<tbb::global_control>(
-            tbb::global_control::max_allowed_parallelism, a.threads);
+    const ThreadLimit threads(a.common.threads);
 
     // Volumes and texture products carried from job to job, each within a quarter of the
     // memory limit.
@@ -115,7 +113,7 @@ void run_batch(const BatchArgs& a) {
             for (const std::string& path :
                  {jobs[i].output, jobs[i].report, hash_path(jobs[i].output)})
                 if (!path.empty()) stale += remove_stale_temps(path);
-    const bool progress = !a.quiet && isatty(STDERR_FILENO);
+    const bool progress = !a.common.quiet && isatty(STDERR_FILENO);
     int done = 0, skipped = 0;
     json failed = json::array();
     for (std::size_t n = 0; n < mine.size(); ++n) {
@@ -169,7 +167,7 @@ void run_batch(const BatchArgs& a) {
     }
     if (progress) std::fprintf(stderr, "\r");
     const double total = seconds();
-    if (!a.quiet)
+    if (!a.common.quiet)
         std::fprintf(stderr,
                      "batch: shard %d/%d: %d rendered, %d skipped, %zu failed in %.1f s (volume "
                      "sets loaded: %d)\n",
@@ -227,9 +225,7 @@ void add_batch_command(CLI::App& root) {
                   "Skip jobs whose output exists with the hash of the same inputs");
     cmd->add_option("--summary", args->summary,
                     "Write a JSON summary: jobs done, skipped, failed (with messages), seconds");
-    cmd->add_option("--threads", args->threads, "Worker threads (default: all cores)")
-        ->check(CLI::Range(1, 1024));
-    cmd->add_flag("-q,--quiet", args->quiet, "No progress line or final count");
+    add_common_flags(cmd, args->common);
     cmd->callback([args] { run_batch(*args); });
 }
 

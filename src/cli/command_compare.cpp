@@ -1,6 +1,7 @@
 // `isoink compare SCENE.json -o MONTAGE.png`: the same view once per texture on one surface,
 // laid out and labelled, as in the strokes paper's figures 3–5.
 #include "cli/commands.h"
+#include "core/atomic_file.h"
 #include "core/error.h"
 #include "io/montage.h"
 #include "pipeline/render_pipeline.h"
@@ -20,6 +21,7 @@ struct CompareArgs {
     std::string scene, output, report, textures = "none,opaque,strokes,random_strokes";
     std::vector<std::string> sets, with;
     int surface = -1, columns = 0;
+    CommonFlags common;
 };
 
 // Plans side by side: each scene as it is, all through the first one's camera (its resolved
@@ -75,8 +77,8 @@ const char* label(const std::string& t) {
     return kind ? kind->label : "opaque";
 }
 
-void run_compare(const CompareArgs& a) {
-    if (!a.with.empty()) return run_compare_scenes(a);
+// One panel per texture of one scene.
+void run_compare_textures(const CompareArgs& a) {
     json doc = read_scene_json(a.scene);
     for (const std::string& s : a.sets) apply_override(doc, s);
     const Scene base =
@@ -147,6 +149,22 @@ void run_compare(const CompareArgs& a) {
     }
 }
 
+const std::vector<std::string> montage_formats = {".png", ".jpg", ".jpeg", ".tif", ".tiff"};
+
+// Outputs checked before anything loads; the montage and the report appear together or not at
+// all.
+void run_compare(const CompareArgs& a) {
+    const ThreadLimit limit(a.common.threads);
+    prepare_output(a.output, "montage", montage_formats);
+    if (!a.report.empty()) prepare_output(a.report, "report");
+    OutputGroup outputs;
+    if (a.with.empty())
+        run_compare_textures(a);
+    else
+        run_compare_scenes(a);
+    outputs.commit();
+}
+
 }  // namespace
 
 void add_compare_command(CLI::App& root) {
@@ -166,6 +184,7 @@ void add_compare_command(CLI::App& root) {
                     "Other scenes (e.g. a second plan) side by side with SCENE, through SCENE's "
                     "camera, each as it is (no texture panels)");
     cmd->add_option("--report", args->report, "JSON with the report of each render");
+    add_common_flags(cmd, args->common);
     cmd->callback([args] { run_compare(*args); });
 }
 

@@ -22,11 +22,16 @@ namespace fs = std::filesystem;
 struct FigureArgs {
     FigureOptions figure;
     std::string output = "figure.png", write_scene, report;
-    int threads = 0;
-    bool quiet = false;
+    CommonFlags common;
 };
 
 void run_figure(const FigureArgs& a) {
+    // Every output checked before the folder is read; the scene, image and report appear
+    // together or not at all.
+    prepare_output(a.output, "image", image_formats());
+    if (!a.write_scene.empty()) prepare_output(a.write_scene, "scene", {".json"});
+    if (!a.report.empty()) prepare_output(a.report, "report");
+    OutputGroup outputs;
     FigureOptions o = a.figure;
     o.output = a.output;
     // Paths relative to the scene file when it is written, else absolute.
@@ -45,18 +50,19 @@ void run_figure(const FigureArgs& a) {
         if (!f) throw InputError(a.write_scene + ": cannot write the scene");
         out.commit();
     }
-    if (!a.quiet)
+    if (!a.common.quiet)
         for (const std::string& c : choices) std::fprintf(stderr, "isoink: %s\n", c.c_str());
     for (const std::string& w : figure.warnings)
         std::fprintf(stderr, "isoink: warning: %s\n", w.c_str());
     RenderRequest request;
     request.output = fs::absolute(a.output).string();
     request.report = a.report;
-    request.threads = a.threads;
-    request.quiet = a.quiet;
+    request.threads = a.common.threads;
+    request.quiet = a.common.quiet;
     request.extra["figure"] = {
         {"folder", o.folder}, {"choices", choices}, {"warnings", figure.warnings}};
     render_document(doc, "figure " + o.folder, o.scene_dir, request);
+    outputs.commit();
 }
 
 }  // namespace
@@ -94,8 +100,7 @@ void add_figure_command(CLI::App& root) {
     cmd->add_option("--write-scene", args->write_scene,
                     "Also write the scene used, to edit and render again with isoink render");
     cmd->add_option("--report", args->report, "Write a JSON report (with the files chosen)");
-    cmd->add_option("--threads", args->threads, "Worker threads")->check(CLI::Range(1, 1024));
-    cmd->add_flag("-q,--quiet", args->quiet, "No progress, no list of the files chosen");
+    add_common_flags(cmd, args->common);
     cmd->callback([args] { run_figure(*args); });
 }
 

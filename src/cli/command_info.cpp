@@ -21,6 +21,7 @@ struct InfoArgs {
     std::string file;
     bool json_out = false;
     bool allow_nan = false;
+    CommonFlags common;
 };
 
 void print_grid(const Volume& v) {
@@ -98,6 +99,7 @@ void run_dicom_info(const std::string& path) {
 }
 
 void run_info(const InfoArgs& a) {
+    const ThreadLimit limit(a.common.threads);
     if (std::filesystem::is_directory(a.file) || is_dicom_file(a.file)) {
         run_dicom_info(a.file);
         return;
@@ -157,6 +159,7 @@ void add_info_command(CLI::App& root) {
     cmd->add_flag("--json", args->json_out, "Print JSON instead of text");
     cmd->add_flag("--allow-nan", args->allow_nan,
                   "Count NaN/Inf samples as 0 instead of refusing the file");
+    add_common_flags(cmd, args->common);
     cmd->callback([args] { run_info(*args); });
 }
 

@@ -19,6 +19,7 @@ struct PhantomArgs {
     double scale = 1.0;
     std::vector<std::string> params;
     bool raw = false, list = false;
+    CommonFlags common;
 };
 
 // Stores round(value · scale) in `type`, clamped to its range (float types are not rounded).
@@ -43,6 +44,7 @@ Volume convert(Volume v, SampleType type, double scale) {
 }
 
 void run_phantom(const PhantomArgs& a) {
+    const ThreadLimit limit(a.common.threads);
     if (a.list || a.name.empty()) {
         for (const PhantomInfo& p : phantom_catalogue()) {
             std::printf("%-15s %s\n   ", p.name, p.summary);
@@ -103,6 +105,7 @@ void add_phantom_command(CLI::App& root) {
     cmd->add_option("--scale", args->scale,
                     "Multiply values by this before storing (e.g. 100: Gy to cGy)");
     cmd->add_flag("--list", args->list, "List phantoms, their parameters and defaults");
+    add_common_flags(cmd, args->common);
     cmd->callback([args] { run_phantom(*args); });
 }
 

@@ -23,6 +23,7 @@ struct ProbeArgs {
     std::string volume, points, output, kernel = "catmull-rom",
                                         quantities = "value,gradient,k1,k2,e1";
     bool prefilter = false;
+    CommonFlags common;
 };
 
 std::vector<vec3> read_points(const std::string& path) {
@@ -52,6 +53,7 @@ std::vector<vec3> read_points(const std::string& path) {
 }
 
 void run_probe(const ProbeArgs& a) {
+    const ThreadLimit limit(a.common.threads);
     Kernel kernel;
     if (!parse_kernel(a.kernel, kernel))
         throw UsageError("probe: --kernel " + a.kernel + ": expected one of " + kernel_names());
@@ -146,6 +148,7 @@ void add_probe_command(CLI::App& root) {
                     "Comma list of value, gradient, normal, hessian, k1, k2, e1, e2, valid "
                     "(default value,gradient,k1,k2,e1)");
     cmd->add_option("-o,--output", args->output, "Output CSV (default: standard output)");
+    add_common_flags(cmd, args->common);
     cmd->callback([args] { run_probe(*args); });
 }
 

@@ -27,8 +27,7 @@ struct RenderArgs {
     std::vector<double> isovalues;
     std::vector<std::string> sets;
     std::string frames;
-    int threads = 0;
-    bool quiet = false;
+    CommonFlags common;
 };
 
 // The flag-only form as a scene: the highest isovalue opaque (the innermost surface of a blob
@@ -174,8 +173,8 @@ void run_render(const RenderArgs& a) {
     request.output = a.output;
     request.report = a.report;
     request.frames = a.frames;
-    request.threads = a.threads;
-    request.quiet = a.quiet;
+    request.threads = a.common.threads;
+    request.quiet = a.common.quiet;
     render_document(doc, context, base_dir, request);
 }
 
@@ -190,6 +189,10 @@ void render_parsed(Scene scene, const std::string& context, const RenderRequest&
     const std::string output = a.output.empty() ? scene.output : a.output;
     if (output.empty())
         throw UsageError("render: no output image: give -o FILE or \"output\" in the scene");
+    // Every output checked, and its folder made, before anything loads.
+    prepare_output(scene.animation.frames > 0 ? frame_output(output, 0) : output, "image",
+                   image_formats());
+    if (!a.report.empty()) prepare_output(a.report, "report");
 
     std::unique_ptr<tbb::global_control> threads;
     if (a.threads > 0)
@@ -218,9 +221,19 @@ void render_parsed(Scene scene, const std::string& context, const RenderRequest&
         return;
     }
     if (!a.frames.empty()) throw UsageError("render: --frames needs a scene with \"animation\"");
+    // The image and the report are moved into place together, after both are written: a run
+    // that fails leaves neither.
+    OutputGroup outputs;
     const RenderProducts products = render_products(scene, report, options, a.shared);
     write_products(products, scene, output, report);
     if (!a.report.empty()) report.write(a.report);
+    outputs.commit();
+}
+
+const std::vector<std::string>& image_formats() {
+    static const std::vector<std::string> formats = {".png",  ".exr", ".tif",
+                                                     ".tiff", ".svg", ".pdf"};
+    return formats;
 }
 
 void add_render_command(CLI::App& root) {
@@ -231,16 +244,13 @@ void add_render_command(CLI::App& root) {
     cmd->add_option("-o,--output", args->output,
                     "Output image: .png (sRGB), .exr (float RGBA + Z + id), .tif");
     cmd->add_option("--set", args->sets, "Override a scene key: key.path=value (repeatable)");
-    cmd->add_option("--threads", args->threads,
-                    "Worker threads (default: all cores); the image is the same")
-        ->check(CLI::Range(1, 1024));
     cmd->add_option("--report", args->report,
                     "Write a JSON report of stages, counters and settings");
     cmd->add_option("--frames", args->frames,
                     "Animation: render frames A:B only (inclusive, from 0)");
     cmd->add_option("--volume", args->volume, "Quick look: the volume file to render");
     cmd->add_option("--iso", args->isovalues, "Quick look: an isovalue (repeatable)");
-    cmd->add_flag("-q,--quiet", args->quiet, "No progress bar");
+    add_common_flags(cmd, args->common);
     cmd->callback([args] { run_render(*args); });
 }
 

@@ -29,6 +29,7 @@ struct StudyArgs {
     std::string scene, output, knob, reference;
     std::vector<std::string> sets;
     int repeat = 3;
+    CommonFlags common;
 };
 
 // The scene keys a knob sets. Aliases: samples, step_mm (the marcher's step; the reference is the
@@ -90,6 +91,7 @@ Row measure(std::string value, double seconds, const RenderProducts& p,
 }
 
 void run_study(const StudyArgs& a) {
+    const ThreadLimit limit(a.common.threads);
     const auto eq = a.knob.find('=');
     if (eq == std::string::npos || eq == 0)
         throw UsageError("study: --knob: expected NAME=V1,V2,...");
@@ -256,6 +258,7 @@ void add_study_command(CLI::App& root) {
     cmd->add_option("--set", args->sets, "Override a scene key: key.path=value (repeatable)");
     cmd->add_option("-o,--output", args->output, "Folder for study.csv, study.md, study.png")
         ->required();
+    add_common_flags(cmd, args->common);
     cmd->callback([args] { run_study(*args); });
 }
 

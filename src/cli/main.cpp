@@ -4,13 +4,18 @@
 #include "core/error.h"
 #include "core/memory.h"
 
+#include <csignal>
 #include <cstdio>
 
 int main(int argc, char** argv) {
+    // A file-size limit (ulimit -f, a quota) makes a write fail with EFBIG, reported as an error
+    // naming the file, instead of killing the process half-way.
+    std::signal(SIGXFSZ, SIG_IGN);
     CLI::App app{
         "isoink: transparent isosurfaces with curvature-directed strokes and line drawings"};
     app.require_subcommand(1);
     app.set_help_all_flag("--help-all", "Help for every subcommand");
+    app.set_version_flag("--version", "isoink " ISOINK_VERSION);
     app.add_option_function<std::string>(
         "--max-memory",
         [](const std::string& s) { isoink::set_memory_limit_bytes(isoink::parse_memory_size(s)); },
@@ -28,6 +33,8 @@ int main(int argc, char** argv) {
     } catch (const CLI::CallForHelp& e) {
         return app.exit(e);
     } catch (const CLI::CallForAllHelp& e) {
+        return app.exit(e);
+    } catch (const CLI::CallForVersion& e) {
         return app.exit(e);
     } catch (const CLI::ParseError& e) {
         app.exit(e);

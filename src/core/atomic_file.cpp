@@ -157,6 +157,62 @@ void write_text_file(const std::string& path, const std::string& text) {
     out.commit();
 }
 
+namespace {
+thread_local OutputGroup* current_group = nullptr;
+}
+
+OutputGroup::OutputGroup() : outer_(current_group) { current_group = this; }
+
+OutputGroup::~OutputGroup() { current_group = outer_; }
+
+void OutputGroup::hold(AtomicOutput&& out) {
+    std::unique_ptr<AtomicOutput> held(new AtomicOutput());
+    std::swap(held->final_, out.final_);
+    std::swap(held->temp_, out.temp_);
+    std::swap(held->fd_, out.fd_);
+    out.committed_ = true;  // the file is the group's now
+    held_.push_back(std::move(held));
+}
+
+void OutputGroup::commit() {
+    if (outer_) {
+        for (auto& h : held_) outer_->held_.push_back(std::move(h));
+        held_.clear();
+        return;
+    }
+    // Nothing is moved unless every target can take its file.
+    for (auto& h : held_)
+        if (fs::is_directory(h->final_))
+            throw InputError(h->final_ +
+                             ": a folder has that name; none of the run's outputs "
+                             "were moved into place");
+    for (auto& h : held_) h->rename_into_place();
+    held_.clear();
+}
+
+void prepare_output(const std::string& path, const std::string& what,
+                    const std::vector<std::string>& formats) {
+    if (!formats.empty()) {
+        const std::string ext = file_extension(path);
+        if (std::find(formats.begin(), formats.end(), ext) == formats.end()) {
+            std::string list;
+            for (std::size_t i = 0; i < formats.size(); ++i)
+                list += (i == 0 ? "" : i + 1 == formats.size() ? " or " : ", ") + formats[i];
+            throw InputError(path + ": " + what + ": " +
+                             (ext.empty() ? std::string("no extension to say its format")
+                                          : "unknown format '" + ext + "'") +
+                             "; expected " + list);
+        }
+    }
+    if (fs::is_directory(path))
+        throw InputError(path + ": " + what + ": a folder has that name; expected a file");
+    const fs::path folder = fs::path(path).parent_path();
+    std::error_code ec;
+    if (!folder.empty() && !fs::is_directory(folder) && !fs::create_directories(folder, ec) && ec)
+        throw InputError(path + ": cannot make the folder " + folder.string() + " for the " + what +
+                         ": " + ec.message());
+}
+
 void AtomicOutput::commit() {
     struct stat held {
     }, named{};
@@ -168,6 +224,11 @@ void AtomicOutput::commit() {
     // fsync covers what every descriptor of the file wrote; ENOSPC and EIO surface here.
     if (fsync(fd_) != 0)
         throw InputError(final_ + ": could not write it out: " + std::strerror(errno));
+    if (current_group) return current_group->hold(std::move(*this));
+    rename_into_place();
+}
+
+void AtomicOutput::rename_into_place() {
     maybe_killed_before_commit();
     if (std::rename(temp_.c_str(), final_.c_str()) != 0)
         throw InputError(final_ +

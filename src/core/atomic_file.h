@@ -2,7 +2,9 @@
 // failed or killed run leaves either the old file or none, never a partial one.
 #pragma once
 
+#include <memory>
 #include <string>
+#include <vector>
 
 namespace isoink {
 
@@ -30,10 +32,40 @@ public:
     void commit();
 
 private:
+    friend class OutputGroup;
+    AtomicOutput() = default;  // an OutputGroup's holder of a checked file
+    void rename_into_place();
     std::string final_, temp_;
     int fd_ = -1;
     bool committed_ = false;
 };
+
+// A run's outputs committed together: while an OutputGroup lives on this thread, each
+// AtomicOutput's commit() checks and fsyncs its file but leaves the rename to the group's
+// commit(), which moves them all into place at the end. A run that fails before then leaves
+// none of its outputs (and the old files where there were). Groups nest: an inner group's
+// commits wait for the outermost's.
+class OutputGroup {
+public:
+    OutputGroup();
+    ~OutputGroup();  // removes the temporaries of a group that was not committed
+    OutputGroup(const OutputGroup&) = delete;
+    OutputGroup& operator=(const OutputGroup&) = delete;
+    void commit();
+    // Takes a checked output whose rename waits for this group (AtomicOutput::commit).
+    void hold(AtomicOutput&& out);
+
+private:
+    OutputGroup* outer_ = nullptr;
+    std::vector<std::unique_ptr<AtomicOutput>> held_;
+};
+
+// Checks an output path before any work: its folder is made when it is missing (an InputError
+// names the folder when it cannot be), and with `formats` its extension must be one of them
+// (an InputError names the path, the extension found and the ones expected). `what` names the
+// output in messages ("image", "report").
+void prepare_output(const std::string& path, const std::string& what,
+                    const std::vector<std::string>& formats = {});
 
 // Removes the temporary files that AtomicOutputs of `final_path` left when their process was
 // killed: those no live AtomicOutput holds locked, whatever host or PID namespace made them

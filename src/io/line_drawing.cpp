@@ -151,6 +151,8 @@ void write_vector_lines(const std::vector<Polyline>& lines, const LineStyle& sty
         cairo_surface_destroy(surface);
         throw InputError(path + ": cairo could not create the file");
     }
+    // A W×H image is a W×H-pixel SVG (cairo's default unit is the point, 4/3 of a pixel).
+    if (ext == ".svg") cairo_svg_surface_set_document_unit(surface, CAIRO_SVG_UNIT_PX);
     cairo_t* cr = cairo_create(surface);
     if (raster) {
         cairo_surface_t* img = film_image(*raster);

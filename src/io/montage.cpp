@@ -25,9 +25,16 @@ void write_montage(const std::vector<const Film*>& films, const std::vector<std:
                    int columns, const std::string& path) {
     if (films.empty()) throw InputError(path + ": nothing to lay out");
     const int w = films[0]->width(), h = films[0]->height();
-    for (const Film* f : films)
-        if (f->width() != w || f->height() != h)
-            throw InputError(path + ": the images differ in size");
+    for (std::size_t n = 0; n < films.size(); ++n)
+        if (films[n]->width() != w || films[n]->height() != h)
+            throw InputError(
+                path + ": the panels differ in size: " +
+                (n < labels.size() ? "'" + labels[n] + "'" : "panel " + std::to_string(n + 1)) +
+                " is " + std::to_string(films[n]->width()) + "×" +
+                std::to_string(films[n]->height()) + ", " +
+                (labels.empty() ? "the first" : "'" + labels[0] + "'") + " " + std::to_string(w) +
+                "×" + std::to_string(h) +
+                " (give both scenes one image size, e.g. --set image.width=…)");
     const char* font = font_path();
     if (!font)
         throw InputError(

@@ -515,11 +515,14 @@ Scene parse_scene(const json& doc, const std::string& context, const std::string
             return it == provided->end() ? nullptr : it->second;
         };
         const bool any_provided = provided && !provided->empty();
+        // A structure set's ROIs are volumes of their own: a scene of structures needs no others.
+        const bool structures = top.has("structures");
         const json no_volumes = json::object();
-        JsonObject vols = any_provided && !top.has("volumes")
+        JsonObject vols = (any_provided || structures) && !top.has("volumes")
                               ? JsonObject(no_volumes, context, "volumes")
                               : top.object("volumes");
-        if (vols.value().empty() && !any_provided) top.fail("volumes", "at least one named volume");
+        if (vols.value().empty() && !any_provided && !structures)
+            top.fail("volumes", "at least one named volume");
         for (auto it = vols.value().begin(); it != vols.value().end(); ++it)
             s.volumes.push_back(
                 parse_volume(vols.object(it.key()), it.key(), base_dir, given(it.key())));
