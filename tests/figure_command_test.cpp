@@ -112,6 +112,14 @@ TEST(FigureCommand, ChoosesTheFilesByTheirReferencesAndReportsTheChoice) {
     ASSERT_EQ(again.exit_code, 0) << again.err;
     EXPECT_EQ(slurp(out + "/fig.png"), slurp(out + "/again.png"));
     EXPECT_NE(slurp(out + "/scene.json").find("// RT Plan "), std::string::npos);
+    // The export folder lies outside the scene's folder, so the scene names it absolutely and
+    // still renders the same image when moved.
+    EXPECT_EQ(slurp(out + "/scene.json").find("\"../"), std::string::npos);
+    const std::string moved = test::scratch_dir("export_moved");
+    fs::copy_file(out + "/scene.json", moved + "/scene.json");
+    ASSERT_EQ(
+        test::run_isoink("render " + moved + "/scene.json -o " + moved + "/m.png -q").exit_code, 0);
+    EXPECT_EQ(slurp(out + "/fig.png"), slurp(moved + "/m.png"));
 }
 
 // ROI names as European and other planning systems write them: ISO_IR 100 (Latin-1), ISO_IR 144
@@ -191,6 +199,26 @@ TEST(FigureCommand, AnAnnotationCairoCannotDrawIsAnError) {
     } catch (const InputError& e) {
         EXPECT_NE(std::string(e.what()).find("legend"), std::string::npos) << e.what();
     }
+}
+
+// `info --json` describes DICOM as it does volumes: a plan folder as its catalogue and the files
+// the figure would choose, a structure set as its ROIs.
+TEST(FigureCommand, InfoJsonDescribesDicomFoldersAndFiles) {
+    const std::string d = export_folder();
+    const auto r = test::run_isoink("info --json " + d);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const json folder = json::parse(r.out);
+    EXPECT_EQ(folder["objects"].size(), 4u);  // dose, plan, two structure sets
+    EXPECT_EQ(folder["ct_series"].size(), 2u);
+    EXPECT_NE(folder["plan_files"]["structures"].get<std::string>().find(scrambled(5002)),
+              std::string::npos);
+    const auto rs = test::run_isoink("info --json " + d + "/" + scrambled(5002));
+    ASSERT_EQ(rs.exit_code, 0) << rs.err;
+    const json set = json::parse(rs.out);
+    EXPECT_EQ(set["modality"], "RTSTRUCT");
+    ASSERT_EQ(set["rois"].size(), 2u);
+    EXPECT_EQ(set["rois"][1]["name"], "Bladder");
+    EXPECT_EQ(set["rois"][1]["display_color"], json({240, 200, 40}));
 }
 
 TEST(FigureCommand, ADoseGivenFromElsewhereStandsInForTheFolders) {

@@ -63,11 +63,15 @@ FigureScene figure_scene(const FigureOptions& a) {
                     (is_dicom_file(a.dose)
                          ? std::string()
                          : std::string(" (a volume file: no Frame of Reference to check it by)"));
-    // Paths relative to the scene file when it is written, else absolute.
-    const fs::path scene_dir = a.scene_dir.empty() ? fs::path() : fs::path(a.scene_dir);
+    // Paths relative to the scene file when it is written and they lie inside its folder (so
+    // the scene moves with them), else absolute (so a scene moved elsewhere still finds them).
+    const fs::path scene_dir =
+        a.scene_dir.empty() ? fs::path() : fs::absolute(fs::path(a.scene_dir)).lexically_normal();
     const auto path = [&](const std::string& p) {
         const fs::path abs = fs::absolute(p).lexically_normal();
-        return scene_dir.empty() ? abs.string() : abs.lexically_relative(scene_dir).string();
+        if (scene_dir.empty()) return abs.string();
+        const fs::path rel = abs.lexically_relative(scene_dir);
+        return rel.empty() || *rel.begin() == ".." ? abs.string() : rel.string();
     };
     // Levels are percent of the prescription: without one there is no figure to draw.
     if (!(a.prescription_gy > 0.0)) {
