@@ -1,6 +1,7 @@
 // The line functions' derivatives in VoxelView against closed forms: central differences are
 // exact for quadratics away from the border, and the trilinear gradient is the interpolant's own.
 #include "core/random.h"
+#include "volume/kernels.h"
 #include "volume/voxel_view.h"
 
 #include <gtest/gtest.h>
@@ -49,6 +50,43 @@ TEST(VoxelView, TrilinearGradientIsTheInterpolantsDerivative) {
         lo[a] -= h;
         hi[a] += h;
         EXPECT_NEAR(g[a], (view.value(hi) - view.value(lo)) / (2 * h), 1e-6) << a;
+    }
+}
+
+// The two trilinear reconstructions (voxel_view.h says which is which): the same value and
+// gradient everywhere, on random samples and on an anisotropic rotated grid; the same Hessian
+// where both are exact (a quadratic, away from the border).
+TEST(VoxelView, AgreesWithTheTrilinearFieldProbe) {
+    Grid g;
+    g.dims = ivec3(9, 7, 8);
+    g.spacing = vec3(0.7, 1.3, 2.5);
+    const double c = std::cos(0.4), s = std::sin(0.4);
+    g.direction = mat3(vec3(c, s, 0), vec3(-s, c, 0), vec3(0, 0, 1));
+    Volume v(g, SampleType::float32);
+    std::uint64_t state = 99;
+    for (int k = 0; k < 8; ++k)
+        for (int j = 0; j < 7; ++j)
+            for (int i = 0; i < 9; ++i) v.set_value(i, j, k, unit_double(splitmix64(state)) * 40);
+    const VoxelView<float> view(v);
+    const FieldProbe probe(v, Kernel::trilinear);
+    for (int n = 0; n < 200; ++n) {
+        const vec3 p(unit_double(splitmix64(state)) * 8, unit_double(splitmix64(state)) * 6,
+                     unit_double(splitmix64(state)) * 7);
+        const Derivatives d = probe.at_index(p);  // index units, as VoxelView's
+        EXPECT_NEAR(d.value, view.value(p), 1e-12 * 40) << n;
+        const vec3 gi = view.gradient(p);
+        for (int a = 0; a < 3; ++a) EXPECT_NEAR(d.gradient[a], gi[a], 1e-12 * 40) << n << " " << a;
+        // And in the world, through each one's own mapping.
+        const vec3 gw = g.gradient_to_world(gi), pw = probe.at_world(g.index_to_world(p)).gradient;
+        for (int a = 0; a < 3; ++a) EXPECT_NEAR(pw[a], gw[a], 1e-9 * 40) << n << " " << a;
+    }
+    const Volume q = quadratic(8);
+    const VoxelView<double> qv(q);
+    const FieldProbe qp(q, Kernel::trilinear);
+    for (const vec3 p : {vec3(2.3, 3.1, 2.8), vec3(3.5, 4.25, 4.9), vec3(4.0, 3.0, 2.0)}) {
+        const mat3 a = qv.hessian(p), b = qp.at_index(p).hessian;
+        for (int r = 0; r < 3; ++r)
+            for (int col = 0; col < 3; ++col) EXPECT_NEAR(a[col][r], b[col][r], 1e-9) << p.x;
     }
 }
 

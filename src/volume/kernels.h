@@ -38,6 +38,8 @@ struct Derivatives {
     mat3 hessian{0.0};
 };
 
+// With Kernel::trilinear its value and gradient are VoxelView's (volume/voxel_view.h says which
+// Hessian each has, and why).
 class FieldProbe {
 public:
     // The volume must outlive the probe. `prefilter` (for a kernel with prefilter poles; ignored

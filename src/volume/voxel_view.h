@@ -1,6 +1,13 @@
 // Typed, non-owning access to a volume's samples for hot loops: corner values of a cell,
 // trilinear values, central-difference gradients and Hessians in index space (the line
 // functions' derivatives; FieldProbe in kernels.h has the smooth kernels).
+// Which is which: FieldProbe with Kernel::trilinear and VoxelView define the same value and
+// gradient (trilinear interpolation of the samples and of their central differences; the
+// raycaster's normals); they differ only in the Hessian, on purpose. VoxelView interpolates the
+// voxels' central-difference Hessians (continuous across cells, which the suggestive contours'
+// D_w s test needs), FieldProbe differentiates its interpolated gradient (what a probe of
+// "trilinear" curvature reports, as gage's tent kernel does). Both are exact for quadratics
+// away from the border (VoxelView.AgreesWithTheTrilinearFieldProbe).
 #pragma once
 
 #include "volume/volume.h"
