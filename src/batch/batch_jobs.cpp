@@ -81,14 +81,12 @@ const char* env(const char* name) {
     return v && *v ? v : nullptr;
 }
 
-}  // namespace
-
 // Whether `path`, with symbolic links in its existing part resolved, lies inside `root`.
 bool inside(const fs::path& path, const fs::path& root) {
-    std::error_code ec;
-    const fs::path p = fs::weakly_canonical(fs::absolute(path), ec);
-    const fs::path r = fs::weakly_canonical(fs::absolute(root), ec);
-    if (ec) return false;
+    std::error_code ep, er;
+    const fs::path p = fs::weakly_canonical(fs::absolute(path), ep);
+    const fs::path r = fs::weakly_canonical(fs::absolute(root), er);
+    if (ep || er) return false;
     auto pi = p.begin();
     for (auto ri = r.begin(); ri != r.end(); ++ri, ++pi) {
         if (ri->empty()) continue;  // a trailing separator
@@ -96,6 +94,8 @@ bool inside(const fs::path& path, const fs::path& root) {
     }
     return true;
 }
+
+}  // namespace
 
 std::vector<BatchJob> read_manifest(const std::string& path, const std::string& output_root) {
     std::ifstream in(path);
