@@ -8,7 +8,6 @@
 #include "core/memory.h"
 #include "pipeline/shared_work.h"
 
-#include <tbb/global_control.h>
 #include <unistd.h>
 
 #include <chrono>

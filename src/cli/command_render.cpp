@@ -8,7 +8,6 @@
 #include "pipeline/scene_volumes.h"
 #include "scene/scene_overrides.h"
 
-#include <tbb/global_control.h>
 #include <tbb/info.h>
 #include <unistd.h>
 
@@ -194,10 +193,7 @@ void render_parsed(Scene scene, const std::string& context, const RenderRequest&
                    image_formats());
     if (!a.report.empty()) prepare_output(a.report, "report");
 
-    std::unique_ptr<tbb::global_control> threads;
-    if (a.threads > 0)
-        threads = std::make_unique<tbb::global_control>(
-            tbb::global_control::max_allowed_parallelism, a.threads);
+    const ThreadLimit threads(a.threads);
     Report report;
     PipelineOptions options;
     options.progress = !a.quiet && isatty(STDERR_FILENO);
