@@ -29,6 +29,7 @@ add_executable(isoink_tests
     lines_search_test.cpp
     cancel_test.cpp
     lines_style_test.cpp
+    lines_family_table_test.cpp
     lines_drawing_test.cpp
     volume_stats_test.cpp
     stability/stability_test.cpp

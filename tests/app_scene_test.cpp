@@ -274,7 +274,7 @@ TEST(LineRules, ParseCheckAndResolve) {
                             {"when": {"side": {"plane": 0, "side": "negative"}}, "dash_px": [2, 2]}]}})");
     const Scene s = parse_scene(doc, "scene.json", "/base");
     ASSERT_EQ(s.lines.style.rules.size(), 3u);
-    EXPECT_TRUE(s.lines.suggestive);
+    EXPECT_TRUE(s.lines.families.suggestive);
     EXPECT_TRUE(s.lines.style.uses_interior());
     EXPECT_EQ(*s.lines.style.rules[0].type, LineType::suggestive);
     EXPECT_FALSE(s.lines.style.rules[2].side_positive);

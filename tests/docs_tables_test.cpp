@@ -52,6 +52,7 @@ TEST(Docs, TextureTablesAreGeneratedFromTheTextureTable) {
 
 TEST(Docs, LineFamilyTableIsGeneratedFromTheFamilyTable) {
     check_block("line_families", line_families_markdown());
+    check_block("line_family_keys", line_family_keys_markdown());
 }
 
 TEST(Docs, EveryTextureKeyNamesADefaultAndAType) {

@@ -2,6 +2,7 @@
 
 #include "core/error.h"
 #include "core/stage_key.h"
+#include "lines/line_families.h"
 
 #include <algorithm>
 #include <cmath>
@@ -118,6 +119,14 @@ void resolve_pixel_sizes(FramePlan& plan, const std::map<std::string, VolumeFact
     }
 }
 
+bool line_setup_smooths(const LinesEntry& lines) {
+    return line_functions_read_smoothed(lines.families, lines.style.uses_interior());
+}
+
+bool line_setup_scales(const LinesEntry& lines) {
+    return line_families_need_scale(lines.families) || lines.coherence;
+}
+
 FramePlan plan_frame(const Scene& scene, const std::map<std::string, VolumeFacts>& facts, int frame,
                      bool lines_only) {
     FramePlan plan;
@@ -159,8 +168,7 @@ FramePlan plan_frame(const Scene& scene, const std::map<std::string, VolumeFacts
     }
 
     const LinesEntry& l = scene.lines;
-    const bool any_family = l.contours || l.suggestive || !l.planes.empty() || l.terminator;
-    if (l.enabled && any_family) plan.line_surfaces = l.surfaces;
+    if (l.enabled && any_line_family_drawn(l.families)) plan.line_surfaces = l.surfaces;
     const bool lines = !plan.line_surfaces.empty();
     // What a surface's line setup reads whatever the view (pipeline/line_stages.cpp,
     // surface_lines).
@@ -173,11 +181,8 @@ FramePlan plan_frame(const Scene& scene, const std::map<std::string, VolumeFacts
                           .add(std::uint64_t(i))
                           .add(std::string_view(line_kernel_name(l.reconstruction.kernel)))
                           .add(l.reconstruction.scale_mm)
-                          .add(l.contours)
-                          .add(l.suggestive)
-                          .add(l.coherence)
-                          .add(l.contour_confirm)
-                          .add(l.style.uses_interior())
+                          .add(line_setup_smooths(l))
+                          .add(line_setup_scales(l))
                           .value();
     }
 

@@ -63,6 +63,12 @@ struct FramePlan {
     const PlannedStage& stage(std::string_view name) const;
 };
 
+// What a surface's line setup (pipeline/line_stages.cpp) makes whatever the view, and so what
+// its key holds: the field smoothed at the scale, when a line function reads it; the surface's
+// scale, when a drawn family's strengths are relative to it or coherence needs its chance points.
+bool line_setup_smooths(const LinesEntry& lines);
+bool line_setup_scales(const LinesEntry& lines);
+
 // Throws InputError naming the surface when an isovalue in percent has no prescription.
 // `facts` holds at least every volume a surface uses.
 FramePlan plan_frame(const Scene& scene, const std::map<std::string, VolumeFacts>& facts,

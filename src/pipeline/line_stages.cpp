@@ -57,16 +57,12 @@ std::shared_ptr<const SurfaceLines> surface_lines(const LinesEntry& le, int i,
     if (le.reconstruction.kernel == LineKernel::bspline3) {
         ivec3 lo, hi;
         active_nodes(*layer.volume, *layer.blocks, layer.isovalue, lo, hi);
-        // The scale smooths only what s reads: nothing to smooth when no family needs s.
+        // The scale smooths only what the functions read of the smoothed field.
         LineReconstruction r = le.reconstruction;
-        if (!le.suggestive && !le.style.uses_interior() &&
-            !(le.contours && le.contour_confirm < 1.0))
-            r.scale_mm = 0.0;
+        if (!line_setup_smooths(le)) r.scale_mm = 0.0;
         if (hi.x >= lo.x) out.field = std::make_unique<LineField>(*layer.volume, r, lo, hi);
     }
-    // The scale makes contour and suggestive strengths relative and gives coherence its chance
-    // points; cutting planes alone read neither.
-    if (le.contours || le.suggestive || le.coherence) {
+    if (line_setup_scales(le)) {
         LineFunction probe;
         probe.kind = LineType::suggestive;  // reads the Hessian
         probe.field = out.field.get();
@@ -77,44 +73,15 @@ std::shared_ptr<const SurfaceLines> surface_lines(const LinesEntry& le, int i,
     return made;
 }
 
-// The line functions the scene asks for, for one surface.
+// The line functions the scene asks for, for one surface: its families' table rows make them.
 std::vector<LineFunction> line_functions(const LinesEntry& lines, const SurfaceLayer& layer,
                                          const SurfaceLines& sl, const Camera& camera) {
-    std::vector<LineFunction> out;
-    if (lines.contours) {
-        LineFunction f;
-        f.camera = &camera;
-        f.radial = lines.style.uses_interior();
-        f.confirm = lines.contour_confirm;
-        out.push_back(f);
-    }
-    if (lines.suggestive) {
-        LineFunction f;
-        f.kind = LineType::suggestive;
-        f.camera = &camera;
-        if (lines.suggestive_epsilon) {
-            const double diagonal = glm::length(layer.volume->grid().world_bounds().extent());
-            f.epsilon = *lines.suggestive_epsilon / (diagonal * diagonal);
-        } else {
-            const double k = sl.scale.curvedness;
-            f.epsilon = lines.suggestive_threshold * k * k;
-        }
-        out.push_back(f);
-    }
-    if (lines.terminator) {
-        LineFunction f;
-        f.kind = LineType::terminator;
-        f.normal = *lines.terminator;
-        out.push_back(f);
-    }
-    for (std::size_t k = 0; k < lines.planes.size(); ++k) {
-        LineFunction f;
-        f.kind = LineType::plane;
-        f.normal = lines.planes[k].first;
-        f.offset_mm = lines.planes[k].second;
-        f.plane = int(k);
-        out.push_back(f);
-    }
+    LineFamilyContext c;
+    c.camera = &camera;
+    c.interior = lines.style.uses_interior();
+    c.curvedness = sl.scale.curvedness;
+    c.diagonal_mm = glm::length(layer.volume->grid().world_bounds().extent());
+    std::vector<LineFunction> out = isoink::line_functions(lines.families, c);
     for (LineFunction& f : out) f.field = sl.field.get();
     return out;
 }
@@ -146,7 +113,7 @@ Extraction extract(const LinesEntry& le, const FramePlan& plan,
     Extraction e;
     const std::uint64_t frame = std::uint64_t(plan.frame);
     Hysteresis h = le.hysteresis;
-    if (le.suggestive_epsilon) h.suggestive.low = 0.0;  // the absolute test has decided
+    if (le.families.suggestive_epsilon) h.suggestive.low = 0.0;  // the absolute test has decided
     for (const auto& setup : sls) {
         const SurfaceLines& sl = *setup;
         const int i = sl.surface;

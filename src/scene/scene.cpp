@@ -342,6 +342,39 @@ StyleRule parse_rule(JsonObject o, std::size_t surface_count, std::size_t plane_
     return r;
 }
 
+// The scene's `lines` object as the line families read it (lines/line_family_options.h).
+// It reads through the scene's own JsonObject, so the keys it reads count as read there.
+class JsonLineKeys final : public LineKeyReader {
+public:
+    explicit JsonLineKeys(JsonObject& o) : o_(o) {}
+    // An element of an array: its own object.
+    explicit JsonLineKeys(std::unique_ptr<JsonObject> owned)
+        : owned_(std::move(owned)), o_(*owned_) {}
+    bool has(const std::string& key) const override { return o_.has(key); }
+    bool boolean(const std::string& key, bool fallback) override {
+        return o_.boolean(key, fallback);
+    }
+    double number(const std::string& key, double fallback, double lo, double hi) override {
+        return o_.number(key, fallback, lo, hi);
+    }
+    double number_required(const std::string& key) override { return o_.number_required(key); }
+    std::string string_required(const std::string& key) override { return o_.string_required(key); }
+    vec3 vector3(const std::string& key) override { return vec3(o_.numbers(key, 3, vec4(0.0))); }
+    std::size_t array_size(const std::string& key) override { return o_.array(key).size(); }
+    std::unique_ptr<LineKeyReader> element(const std::string& key, std::size_t i) override {
+        return std::make_unique<JsonLineKeys>(std::make_unique<JsonObject>(
+            o_.array(key)[i], o_.context(), o_.where(key) + "[" + std::to_string(i) + "]"));
+    }
+    void finish() const override { o_.finish(); }
+    [[noreturn]] void fail(const std::string& key, const std::string& expected) const override {
+        o_.fail(key, expected);
+    }
+
+private:
+    std::unique_ptr<JsonObject> owned_;  // an element's (the top level is the scene's)
+    JsonObject& o_;
+};
+
 LinesEntry parse_lines(JsonObject o, std::size_t surface_count) {
     LinesEntry l;
     l.enabled = true;
@@ -355,12 +388,9 @@ LinesEntry parse_lines(JsonObject o, std::size_t surface_count) {
     } else {
         for (std::size_t i = 0; i < surface_count; ++i) l.surfaces.push_back(int(i));
     }
-    l.contours = o.boolean("contours", true);
-    l.suggestive = o.boolean("suggestive", false);
-    if (o.has("suggestive_epsilon"))
-        l.suggestive_epsilon = o.number("suggestive_epsilon", 0.0, 0.0, 1e9);
-    l.suggestive_threshold = o.number("suggestive_threshold", l.suggestive_threshold, 0.0, 1e9);
-    l.hysteresis.suggestive.low = l.suggestive_threshold;
+    JsonLineKeys keys(o);
+    read_line_families(keys, l.families);
+    l.hysteresis.suggestive.low = l.families.suggestive_threshold;
     if (o.has("kernel")) {
         const std::string k = o.string("kernel", "bspline3");
         if (!parse_line_kernel(k, l.reconstruction.kernel))
@@ -382,7 +412,6 @@ LinesEntry parse_lines(JsonObject o, std::size_t surface_count) {
     }
     l.hysteresis.length_px = o.number("strong_length_px", l.hysteresis.length_px, 0.0, 1e6);
     l.hysteresis.fade = o.boolean("fade", true);
-    l.contour_confirm = o.number("contour_confirm", l.contour_confirm, 0.0, 1.0);
     l.coherence = o.boolean("coherence", false);
     const std::string seeding = o.string("seeding", "auto");
     if (seeding == "brute_force")
@@ -393,24 +422,6 @@ LinesEntry parse_lines(JsonObject o, std::size_t surface_count) {
         o.fail("seeding", "\"auto\", \"brute_force\" or \"seeded\"");
     if (o.has("probes")) l.probes = o.integer("probes", 0, 0, 100000000);
     l.recall = o.boolean("recall", false);
-    if (o.has("planes")) {
-        const json& planes = o.array("planes");
-        if (planes.size() > 6) o.fail("planes", "at most six cutting planes");
-        for (std::size_t i = 0; i < planes.size(); ++i) {
-            JsonObject p(planes[i], o.context(), o.where("planes") + "[" + std::to_string(i) + "]");
-            const std::string axis = p.string_required("axis");
-            if (axis != "x" && axis != "y" && axis != "z") p.fail("axis", "\"x\", \"y\" or \"z\"");
-            vec3 n(0.0);
-            n[axis[0] - 'x'] = 1.0;
-            l.planes.emplace_back(n, p.number_required("offset_mm"));
-            p.finish();
-        }
-    }
-    if (o.has("terminator")) {
-        const vec3 t(o.numbers("terminator", 3, vec4(0.0)));
-        if (!(glm::length(t) > 0.0)) o.fail("terminator", "a non-zero direction toward the light");
-        l.terminator = glm::normalize(t);
-    }
     l.visibility_stride = o.integer("visibility_stride", 1, 1, 1024);
     l.depth_offset_mm = o.number("depth_offset_mm", -1.0, -1.0, 1e6);
     l.style.min_length_px = o.number("min_length_px", 0.0, 0.0, 1e6);
@@ -425,11 +436,11 @@ LinesEntry parse_lines(JsonObject o, std::size_t surface_count) {
                 l.style.rules.push_back(
                     parse_rule(JsonObject(rules[i], o.context(),
                                           st.where("rules") + "[" + std::to_string(i) + "]"),
-                               surface_count, l.planes.size()));
+                               surface_count, l.families.planes.size()));
         }
         st.finish();
     }
-    l.style.planes = l.planes;
+    l.style.planes = l.families.planes;
     o.finish();
     return l;
 }

@@ -6,6 +6,7 @@
 #include "io/annotations.h"
 #include "io/line_drawing.h"
 #include "lines/hysteresis.h"
+#include "lines/line_family_options.h"
 #include "lines/line_field.h"
 #include "render/render.h"
 #include "render/shading.h"
@@ -100,21 +101,13 @@ enum class LineSeeding { automatic, brute_force, seeded };
 struct LinesEntry {
     bool enabled = false;
     std::vector<int> surfaces;  // indices into the scene's surfaces; default: all
-    bool contours = true;
-    bool suggestive = false;
+    // Each family's keys (contours, suggestive, planes, terminator), read by its table row
+    // (lines/line_families.h).
+    LineFamilyOptions families;
     // The reconstruction n̂ and s are read from (lines/line_field.h).
     LineReconstruction reconstruction;
-    // DeCarlo's ε relative to the surface's scale: D_w s > threshold × κ² (lines/surface_scale.h).
-    double suggestive_threshold = 0.1;
-    // The earlier absolute form, when given: D_w s > ε / (volume diagonal)².
-    std::optional<double> suggestive_epsilon;
     Hysteresis hysteresis{{0.0, 0.3}, {0.1, 0.3}, 10.0, true};
-    // Contours kept where the smoothed field's normal is within this of perpendicular to the view
-    // (|n̂_σ·v| ≤ confirm): silhouettes the surface still has at the scale. 1: every contour.
-    double contour_confirm = 0.5;
     bool coherence = false;  // measure coherence against the camera turned by 1° (a stage)
-    std::vector<std::pair<vec3, double>> planes;  // cutting planes: unit normal, offset (mm)
-    std::optional<vec3> terminator;               // unit direction toward a light: its terminator
     LineSeeding seeding = LineSeeding::automatic;
     std::optional<int> probes;  // default: the volume's largest dimension n
     bool recall = false;        // also run brute force and report recall per frame
