@@ -4,14 +4,14 @@
 # scenes, and runs the targets. Findings land in fuzz/findings/<target>/; keep each as a
 # regression input in tests/fuzz_inputs/<target>/ once fixed.
 #
-# usage: bash fuzz/run.sh [SECONDS_PER_TARGET] [JOBS] [TARGET...]   (defaults: 600, 2, all seven)
+# usage: bash fuzz/run.sh [SECONDS_PER_TARGET] [JOBS] [TARGET...]   (defaults: 600, 2, all ten)
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 seconds=${1:-600}
 jobs=${2:-2}
 shift $(( $# > 2 ? 2 : $# )) || true
 targets=("$@")
-[ ${#targets[@]} -gt 0 ] || targets=(nrrd metaimage nifti raw dicom_dose dicom_structure scene)
+[ ${#targets[@]} -gt 0 ] || targets=(nrrd metaimage nifti raw dicom_dose dicom_structure dicom_catalog scene batch python_scene)
 bash "$root/scripts/setup.sh" --fuzz
 build=$root/build-fuzz
 cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ \
@@ -31,6 +31,7 @@ else
     echo "fuzz: $data not found; corpora start from the generated seeds alone" >&2
 fi
 cp -f "$root"/data/scenes/*.json "$corpus/scene/"
+cp -f "$root"/data/scenes/*.json "$corpus/python_scene/"
 for t in "${targets[@]}"; do
     [ -d "$root/tests/fuzz_inputs/$t" ] && cp -f "$root/tests/fuzz_inputs/$t"/* "$corpus/$t/" 2>/dev/null || true
 done

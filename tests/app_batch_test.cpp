@@ -2,6 +2,9 @@
 // before anything renders, shards whose union is the whole batch (from --shard and from a Slurm
 // array's environment), resume by input hash (also after SIGKILL), failures that do not stop
 // the batch, and the summary.
+#include "batch/batch_jobs.h"
+#include "core/error.h"
+#include "scene/scene.h"
 #include "test_util.h"
 
 #include <fcntl.h>
@@ -188,6 +191,33 @@ TEST(Batch, TheManifestIsCheckedBeforeAnythingRenders) {
     EXPECT_EQ(allowed.exit_code, 0) << allowed.err;
     EXPECT_TRUE(fs::exists(fs::path(victim).parent_path() / "ok.png"));
     refused(R"({"output": "out/x.png"})", "bad.jsonl:5: expected \"scene\"");
+}
+
+TEST(Batch, GridsAndScenesOfAbsurdSizeAreRefused) {
+    // Found while writing fuzz_batch: four grids of 20 values make 160 000 jobs, each held,
+    // checked and hashed before anything renders; a width of 10⁹ digits allocated a gigabyte.
+    std::string values;
+    for (int i = 0; i < 20; ++i) values += (i ? "," : "") + std::to_string(i);
+    const std::vector<std::string> grids(4, "camera.orbit.azimuth_deg=" + values);
+    try {
+        grid_jobs("s.json", grids, "out/{index}.png");
+        ADD_FAILURE() << "160 000 jobs accepted";
+    } catch (const UsageError& e) {
+        EXPECT_NE(std::string(e.what()).find("more than 100000 jobs (20 × 20 × 20 × 20)"),
+                  std::string::npos)
+            << e.what();
+    }
+    EXPECT_EQ(grid_jobs("s.json", {grids[0], grids[0], grids[0]}, "{index}.png").size(), 8000u);
+    EXPECT_THROW(grid_jobs("s.json", {grids[0]}, "out/{index:0999999999d}.png"), UsageError);
+    EXPECT_EQ(grid_jobs("s.json", {grids[0]}, "{index:012d}.png")[3].output, "000000000003.png");
+    // A job's scene that is endless (or a volume named by mistake) is read only to 64 MiB.
+    try {
+        read_scene_json("/dev/zero");
+        ADD_FAILURE() << "/dev/zero read as a scene";
+    } catch (const InputError& e) {
+        EXPECT_NE(std::string(e.what()).find("/dev/zero: more than 64 MiB"), std::string::npos)
+            << e.what();
+    }
 }
 
 TEST(Batch, ShardsFromTheFlagAndFromSlurmCoverTheBatchOnce) {

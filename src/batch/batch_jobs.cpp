@@ -168,8 +168,19 @@ std::vector<BatchJob> grid_jobs(const std::string& scene, const std::vector<std:
         }
         axes.emplace_back(g.substr(0, eq), values);
     }
+    // A grid is a list the batch checks and hashes as a whole before it renders: its size is
+    // bounded (and no product of value counts can wrap).
+    constexpr std::size_t max_jobs = 100000;
     std::size_t total = 1;
-    for (const auto& a : axes) total *= a.second.size();
+    std::string sizes;
+    for (const auto& a : axes) {
+        sizes += (sizes.empty() ? "" : " × ") + std::to_string(a.second.size());
+        total *= a.second.size();
+        if (total > max_jobs)
+            throw UsageError("batch --grid: the grids make more than " + std::to_string(max_jobs) +
+                             " jobs (" + sizes + (&a == &axes.back() ? "" : " × …") +
+                             "); split the batch into several");
+    }
     std::vector<BatchJob> jobs;
     for (std::size_t i = 0; i < total; ++i) {
         BatchJob job;
@@ -192,6 +203,8 @@ std::vector<BatchJob> grid_jobs(const std::string& scene, const std::vector<std:
             if (spec.size() < 3 || spec[0] != ':' || spec.back() != 'd')
                 throw UsageError("batch: -o " + pattern + ": expected {index} or {index:0Nd}");
             width = parse_int(spec.substr(1, spec.size() - 2), "batch -o " + pattern);
+            if (width > 12)
+                throw UsageError("batch: -o " + pattern + ": at most 12 digits in {index:0Nd}");
         }
         std::string number = std::to_string(i);
         if (int(number.size()) < width) number.insert(0, std::size_t(width) - number.size(), '0');

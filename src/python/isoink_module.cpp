@@ -18,6 +18,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <cstring>
 #include <future>
 #include <memory>
@@ -119,11 +120,35 @@ py::array volume_array(const PyVolume& v, py::object self) {
     return view;
 }
 
-json to_json(const py::handle& scene) {
-    if (py::isinstance<py::str>(scene))
-        return isoink::parse_scene_text(scene.cast<std::string>(), "scene");
+// The path ("surfaces[0].isovalue") of the first float in a dict or list that is NaN or
+// infinite, or "": json.dumps would write it as NaN or Infinity, which is not JSON.
+std::string non_finite_path(const py::handle& h, const std::string& path) {
+    if (py::isinstance<py::float_>(h)) return std::isfinite(h.cast<double>()) ? "" : path;
+    if (py::isinstance<py::dict>(h))
+        for (const auto& [k, v] : h.cast<py::dict>()) {
+            const std::string key = py::str(k).cast<std::string>();
+            const std::string found = non_finite_path(v, path.empty() ? key : path + "." + key);
+            if (!found.empty()) return found;
+        }
+    if (py::isinstance<py::list>(h) || py::isinstance<py::tuple>(h)) {
+        std::size_t i = 0;
+        for (const py::handle v : h) {
+            const std::string found = non_finite_path(v, path + "[" + std::to_string(i++) + "]");
+            if (!found.empty()) return found;
+        }
+    }
+    return "";
+}
+
+// The scene as text: a string as given, a dict (or anything json.dumps takes) as it writes it.
+std::string scene_text(const py::handle& scene) {
+    if (py::isinstance<py::str>(scene)) return scene.cast<std::string>();
+    const std::string bad = non_finite_path(scene, "");
+    if (!bad.empty())
+        throw isoink::InputError("scene: " + bad +
+                                 ": expected a finite number, found NaN or infinity");
     const py::module_ pyjson = py::module_::import("json");
-    return isoink::parse_json(pyjson.attr("dumps")(scene).cast<std::string>(), "scene");
+    return pyjson.attr("dumps")(scene).cast<std::string>();
 }
 
 isoink::ProvidedVolumes provided_of(const py::dict& volumes) {
@@ -183,9 +208,7 @@ isoink::RenderProducts products_of(const isoink::Scene& s, int threads, bool lin
 }
 
 isoink::Scene scene_of(const py::handle& scene, const py::dict& volumes) {
-    const json doc = to_json(scene);
-    const isoink::ProvidedVolumes provided = provided_of(volumes);
-    return isoink::parse_scene(doc, "scene", "", &provided);
+    return isoink::parse_caller_scene(scene_text(scene), provided_of(volumes));
 }
 
 py::array_t<float> rgba_of(const isoink::Film& f) {

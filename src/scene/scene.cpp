@@ -506,12 +506,26 @@ json parse_scene_text(const std::string& text, const std::string& context) {
     return parse_json(text, context, /*comments=*/true);
 }
 
+Scene parse_caller_scene(const std::string& text, const ProvidedVolumes& provided) {
+    return parse_scene(parse_scene_text(text, "scene"), "scene", "", &provided);
+}
+
 json read_scene_json(const std::string& path) {
     std::ifstream in(path, std::ios::binary);
     if (!in) throw InputError(path + ": cannot open the scene file");
-    std::stringstream text;
-    text << in.rdbuf();
-    return parse_scene_text(text.str(), path);
+    // Read at most the limit and one byte more: a scene is a small JSON file, and a path such as
+    // /dev/zero (or a volume named by mistake) must not be read to its end.
+    constexpr std::size_t limit = std::size_t(64) << 20;
+    std::string text;
+    char chunk[1 << 16];
+    while (text.size() <= limit) {
+        in.read(chunk, sizeof chunk);
+        text.append(chunk, std::size_t(in.gcount()));
+        if (!in) break;
+    }
+    if (text.size() > limit)
+        throw InputError(path + ": more than 64 MiB; expected a scene, a small JSON file");
+    return parse_scene_text(text, path);
 }
 
 Scene parse_scene(const json& doc, const std::string& context, const std::string& base_dir,

@@ -190,6 +190,11 @@ json read_scene_json(const std::string& path);
 // Parses scene text (comments allowed); any JSON error becomes an InputError naming `context`.
 json parse_scene_text(const std::string& text, const std::string& context);
 
+// A caller's scene: the text the Python module is given (a string, or a dict as json.dumps
+// writes it), named "scene" in messages, with the caller's volumes; relative paths are the
+// working folder's. The one entry the module parses through (and fuzz_python_scene fuzzes).
+Scene parse_caller_scene(const std::string& text, const ProvidedVolumes& provided);
+
 // The camera of a scene, given the world bounds of what it shows.
 CameraSpec resolve_camera(const CameraEntry& camera, const Box& bounds, double aspect);
 

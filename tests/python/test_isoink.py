@@ -87,6 +87,12 @@ def test_a_wrong_key_raises_with_its_path():
         isoink.render({"surfaces": [{"volume": "missing", "isovalue": 0}]}, {"s": vol})
     with pytest.raises(TypeError, match="isoink.Volume"):
         isoink.render({"surfaces": [{"volume": "s", "isovalue": 0}]}, {"s": np.zeros((4, 4, 4))})
+    # json.dumps would write NaN, which is not JSON: the key is named instead of a syntax error.
+    with pytest.raises(isoink.InputError, match=r"surfaces\[0\]\.isovalue: expected a finite"):
+        isoink.render({"surfaces": [{"volume": "s", "isovalue": float("nan")}]}, {"s": vol})
+    with pytest.raises(isoink.InputError, match=r"camera\.orbit\.azimuth_deg: expected a finite"):
+        isoink.render({"surfaces": [{"volume": "s", "isovalue": 0}],
+                       "camera": {"orbit": {"azimuth_deg": float("inf")}}}, {"s": vol})
 
 
 def test_layouts_share_or_copy_as_documented():
