@@ -87,13 +87,21 @@ add_library(isoink_volume STATIC
 target_link_libraries(isoink_volume PUBLIC isoink_core ${TEEM_LIBRARY} ${NIFTIIO_LIBRARY} ${ZNZ_LIBRARY} ZLIB::ZLIB PkgConfig::DEFLATE)
 target_compile_options(isoink_volume PRIVATE -Wall -Wextra)
 
+add_library(isoink_contours STATIC
+    src/contours/contour_field.cpp
+    src/contours/plane_distance.cpp
+    src/contours/planar_contours.cpp
+)
+target_link_libraries(isoink_contours PUBLIC isoink_core TBB::tbb)
+target_compile_options(isoink_contours PRIVATE -Wall -Wextra)
+
 add_library(isoink_dicom STATIC
     src/dicom/dicom_catalog.cpp
     src/dicom/dicom_dose.cpp
     src/dicom/dicom_file.cpp
     src/dicom/dicom_structure.cpp
 )
-target_link_libraries(isoink_dicom PUBLIC isoink_volume DCMTK::dcmdata DCMTK::oflog DCMTK::ofstd)
+target_link_libraries(isoink_dicom PUBLIC isoink_volume isoink_contours DCMTK::dcmdata DCMTK::oflog DCMTK::ofstd)
 target_compile_options(isoink_dicom PRIVATE -Wall -Wextra)
 
 add_library(isoink_surface STATIC
@@ -257,7 +265,7 @@ endif()
 option(ISOINK_PYTHON "Build the Python module (needs pybind11-dev and python3-dev)" ${_isoink_python_default})
 if(ISOINK_PYTHON)
     find_package(pybind11 2.10 CONFIG REQUIRED)
-    set_target_properties(isoink_core isoink_volume isoink_dicom isoink_surface isoink_strokes
+    set_target_properties(isoink_core isoink_volume isoink_contours isoink_dicom isoink_surface isoink_strokes
         isoink_lines isoink_render isoink_metrics isoink_io isoink_scene isoink_pipeline
         isoink_figure isoink_batch isoink_cli PROPERTIES POSITION_INDEPENDENT_CODE ON)
     pybind11_add_module(isoink_python src/python/isoink_module.cpp)

@@ -1,8 +1,9 @@
 // Rasterising a pelvis's structure set into signed-distance fields on a 1 mm grid: 20 ROIs (the
 // ROIs with contours of the two shared prostate sets, repeated to 20), one thread against all,
-// and each ROI's field against the brute-force distance to every edge of its contour planes
-// (the exact answer within the band, where the isosurface and its derivatives live). Prints a
-// Markdown table of medians.
+// the cubic reconstruction against the linear one side by side (contours/contour_field.h), and
+// each ROI's field against the brute-force distance to every edge of its contour planes (the
+// exact answer within the band, where the isosurface and its derivatives live). Prints
+// Markdown tables of medians.
 //
 // usage: isoink_bench_structures DATA_DIR [REPS] [SPACING_MM]
 #include "bench_timing.h"
@@ -28,9 +29,9 @@ using bench::median;
 using bench::seconds;
 
 // The exact in-plane signed distance (even–odd) of every voxel of the field's grid on a contour
-// plane, by brute force over all of that plane's edges, capped as the field is near the end
-// planes; the largest difference to the field where either is inside the band.
-double worst_in_band(const Roi& roi, const Volume& f, double band) {
+// plane, by brute force over all of that plane's edges (capped as the linear field is near the
+// end planes); the largest difference to the field where either is inside the band.
+double worst_in_band(const Roi& roi, const Volume& f, double band, ContourInterpolation method) {
     const Grid& g = f.grid();
     std::map<long long, std::vector<const Contour*>> planes;
     for (const Contour& c : roi.contours)
@@ -43,7 +44,10 @@ double worst_in_band(const Roi& roi, const Volume& f, double band) {
     std::vector<double> worst(std::size_t(g.dims.z), 0.0);
     tbb::parallel_for(0, g.dims.z, [&](int k) {
         const double z = g.index_to_world(vec3(0, 0, k)).z;
-        const double cap = std::min(z - (first - half_gap), (last + half_gap) - z);
+        // The linear reconstruction's lid reaches the end planes; the cubic keeps their distances.
+        const double cap = method == ContourInterpolation::linear
+                               ? std::min(z - (first - half_gap), (last + half_gap) - z)
+                               : 1e300;
         const auto it = planes.find(std::llround(1000.0 * z));
         if (it == planes.end()) return;
         for (int j = 0; j < g.dims.y; ++j)
@@ -99,26 +103,39 @@ int main(int argc, char** argv) {
 
     std::uint64_t voxels = 0;
     for (const Roi* r : rois) voxels += roi_grid(*r, base, 1).voxel_count();
-    std::vector<double> one, all;
-    for (int rep = 0; rep < reps; ++rep) {
-        {
-            tbb::global_control serial(tbb::global_control::max_allowed_parallelism, 1);
-            one.push_back(seconds([&] { structure_fields(rois, base, 1, "bench"); }));
+    std::map<ContourInterpolation, std::pair<double, double>> times;  // one thread, all
+    for (ContourInterpolation m : {ContourInterpolation::linear, ContourInterpolation::cubic}) {
+        std::vector<double> one, all;
+        for (int rep = 0; rep < reps; ++rep) {
+            {
+                tbb::global_control serial(tbb::global_control::max_allowed_parallelism, 1);
+                one.push_back(seconds([&] { structure_fields(rois, base, 1, "bench", m); }));
+            }
+            all.push_back(seconds([&] { structure_fields(rois, base, 1, "bench", m); }));
         }
-        all.push_back(seconds([&] { structure_fields(rois, base, 1, "bench"); }));
+        times[m] = {median(one), median(all)};
     }
     std::printf("## Structure fields: %zu ROIs of two pelvis structure sets on a %g mm grid\n\n",
                 rois.size(), spacing);
     std::printf(
         "%zu distinct ROIs with contours, repeated to %zu; %.1f M voxels in all (each "
-        "ROI on its own grid, cropped to its contours plus the band). Median of %d.\n\n",
+        "ROI on its own grid, cropped to its contours plus the band). Median of %d, the two "
+        "reconstructions run alternately.\n\n",
         distinct, rois.size(), voxels / 1e6, reps);
-    std::printf("| threads | seconds | M voxels / s | speed-up |\n|---|---|---|---|\n");
-    std::printf("| 1 | %.2f | %.1f | 1.00× |\n", median(one), voxels / 1e6 / median(one));
+    const int threads =
+        int(tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism));
     std::printf(
-        "| all (%d) | %.2f | %.1f | %.2f× |\n\n",
-        int(tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism)),
-        median(all), voxels / 1e6 / median(all), median(one) / median(all));
+        "| reconstruction | threads | seconds | M voxels / s | speed-up | vs linear |\n"
+        "|---|---|---|---|---|---|\n");
+    const double base_all = times[ContourInterpolation::linear].second;
+    for (const auto& [m, t] : times) {
+        std::printf("| %s | 1 | %.2f | %.1f | 1.00× | |\n", contour_interpolation_name(m), t.first,
+                    voxels / 1e6 / t.first);
+        std::printf("| %s | all (%d) | %.2f | %.1f | %.2f× | %.2f× |\n",
+                    contour_interpolation_name(m), threads, t.second, voxels / 1e6 / t.second,
+                    t.first / t.second, t.second / base_all);
+    }
+    std::printf("\n");
 
     // Exactness within the band, against brute force over every edge, ROI by ROI.
     const double band = 4.0 * spacing;
@@ -130,7 +147,8 @@ int main(int argc, char** argv) {
         Volume f;
         const double tf = seconds([&] { f = structure_field(r, base, 1, "bench"); });
         double worst = 0.0;
-        const double tb = seconds([&] { worst = worst_in_band(r, f, band); });
+        const double tb =
+            seconds([&] { worst = worst_in_band(r, f, band, ContourInterpolation::cubic); });
         std::printf("| %s | %.1f M | %.3f | %.2f | %.0f× | %.2g |\n", r.name.c_str(),
                     f.grid().voxel_count() / 1e6, tf, tb, tb / tf, worst);
     }

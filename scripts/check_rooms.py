@@ -12,6 +12,7 @@ import sys
 LEVELS = [
     ["core"],
     ["volume"],
+    ["contours"],
     ["dicom", "surface"],
     ["strokes", "lines"],
     ["render"],

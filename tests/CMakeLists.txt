@@ -4,6 +4,8 @@ include(GoogleTest)
 add_executable(isoink_tests
     test_util.cpp
     dicom_writer.cpp
+    shapes/analytic_contours.cpp
+    contours_field_test.cpp
     figure_layers_test.cpp
     figure_command_test.cpp
     core_camera_test.cpp

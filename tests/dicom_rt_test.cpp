@@ -182,8 +182,8 @@ TEST(DicomRt, StructureSlicesHaveThePolygonsAreas) {
 
 TEST(DicomRt, StructureFieldIsTheInPlaneDistanceWithinItsBand) {
     // A sphere of radius 12 mm as 96-gons on planes 2 mm apart, on a 0.5 mm grid: on each
-    // contour plane the field is r_k − |p − c| (the polygon's sagitta is < 0.01 mm), capped at
-    // ± the band of 4 base voxels (2 mm) and at half a plane gap beyond the end planes.
+    // contour plane the field is r_k − |p − c| (the polygon's sagitta is < 0.01 mm), clamped at
+    // ± the band of 4 base voxels.
     Roi roi;
     roi.name = "sphere";
     const double r = 12.0;
@@ -200,27 +200,33 @@ TEST(DicomRt, StructureFieldIsTheInPlaneDistanceWithinItsBand) {
     Grid base;
     base.spacing = vec3(0.5, 0.5, 2.0);
     base.dims = ivec3(1);
-    const Volume f = structure_field(roi, base, 1, "test");
-    const Grid& g = f.grid();
     const double band = 8.0;  // 4 × the largest spacing
-    double worst = 0.0;
-    int checked = 0;
-    for (int k = 0; k < g.dims.z; ++k) {
-        const double z = g.index_to_world(vec3(0, 0, k)).z;
-        if (std::abs(z) > 10.0 + 1e-9) continue;
-        const double rk = std::sqrt(r * r - z * z);
-        const double cap = std::min(z + 11.0, 11.0 - z);
-        for (int j = 0; j < g.dims.y; ++j)
-            for (int i = 0; i < g.dims.x; ++i) {
-                const vec3 p = g.index_to_world(vec3(i, j, k));
-                const double truth =
-                    std::clamp(std::min(rk - glm::length(vec2(p)), cap), -band, band);
-                worst = std::max(worst, std::abs(f.value(i, j, k) - truth));
-                ++checked;
-            }
+    // Cubic (the default): on its planes the field is their distance, whole; linear (the earlier
+    // reconstruction) also caps it half a gap beyond the end planes, and so at them.
+    for (ContourInterpolation method :
+         {ContourInterpolation::cubic, ContourInterpolation::linear}) {
+        const Volume f = structure_field(roi, base, 1, "test", method);
+        const Grid& g = f.grid();
+        double worst = 0.0;
+        int checked = 0;
+        for (int k = 0; k < g.dims.z; ++k) {
+            const double z = g.index_to_world(vec3(0, 0, k)).z;
+            if (std::abs(z) > 10.0 + 1e-9) continue;
+            const double rk = std::sqrt(r * r - z * z);
+            const double cap =
+                method == ContourInterpolation::linear ? std::min(z + 11.0, 11.0 - z) : 1e9;
+            for (int j = 0; j < g.dims.y; ++j)
+                for (int i = 0; i < g.dims.x; ++i) {
+                    const vec3 p = g.index_to_world(vec3(i, j, k));
+                    const double truth =
+                        std::clamp(std::min(rk - glm::length(vec2(p)), cap), -band, band);
+                    worst = std::max(worst, std::abs(f.value(i, j, k) - truth));
+                    ++checked;
+                }
+        }
+        EXPECT_GT(checked, 11 * 40 * 40);
+        EXPECT_LT(worst, 0.01 + 1e-4) << contour_interpolation_name(method);
     }
-    EXPECT_GT(checked, 11 * 40 * 40);
-    EXPECT_LT(worst, 0.01 + 1e-4);
     // On a grid tilted 30° about x the contours cross its slices: refused, not mixed.
     Grid tilted = base;
     const double a = glm::radians(30.0);

@@ -4,6 +4,7 @@
 // prescription. World space is DICOM's patient frame (LPS), millimetres.
 #pragma once
 
+#include "contours/contour_field.h"
 #include "volume/volume.h"
 
 #include <optional>
@@ -67,16 +68,18 @@ Grid roi_grid(const Roi& roi, const Grid& base, int supersample);
 
 // The signed distance (mm, positive inside) to the ROI's surface, sampled on roi_grid(roi, base,
 // supersample): exact in each contour plane (distance to the polygons' edges, inside by the
-// even–odd rule) up to a band of 4 base voxels (the largest spacing), ± the band beyond it,
-// linearly interpolated between neighbouring planes, and capped half a plane spacing beyond the
-// first and last plane. Each plane's distance image is computed once, rows in parallel. A
-// contour that does not lie in one of the grid's slice planes (to 0.01 mm) is an InputError.
-Volume structure_field(const Roi& roi, const Grid& base, int supersample,
-                       const std::string& source);
+// even–odd rule) up to a band of 4 base voxels (the largest spacing), ± the band beyond it, and
+// reconstructed between and beyond the planes by `method` (contours/contour_field.h: a C1 cubic
+// with rounded caps, or the earlier linear interpolation with flat lids). A ROI on one plane is
+// given the base grid's slice spacing as its gap. A contour that does not lie in one of the
+// grid's slice planes (to 0.01 mm) is an InputError.
+Volume structure_field(const Roi& roi, const Grid& base, int supersample, const std::string& source,
+                       ContourInterpolation method = ContourInterpolation::cubic);
 
 // Several ROIs' fields at once, in parallel across ROIs (and within each).
 std::vector<Volume> structure_fields(const std::vector<const Roi*>& rois, const Grid& base,
-                                     int supersample, const std::string& source);
+                                     int supersample, const std::string& source,
+                                     ContourInterpolation method = ContourInterpolation::cubic);
 
 // The prescription in Gy of an RT Plan: its first Dose Reference's Target Prescription Dose,
 // else Delivery Maximum Dose; nullopt when it states none.

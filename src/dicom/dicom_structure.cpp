@@ -1,4 +1,6 @@
 // RT Structure Sets: ROIs and contours, a signed-distance field per ROI, and RT Plan prescriptions.
+#include "contours/contour_field.h"
+#include "contours/planar_contours.h"
 #include "core/error.h"
 #include "dicom/dicom_file.h"
 #include "dicom/dicom_rt.h"
@@ -16,62 +18,6 @@
 
 namespace isoink {
 namespace {
-
-// The closed planar contours of one plane, in 2-D coordinates of the field's grid (u along i,
-// v along j, both from the grid's origin).
-struct PlaneContours {
-    double w = 0.0;  // position along the grid's third axis, mm from its origin
-    std::vector<std::vector<vec2>> polygons;
-};
-
-// The signed distance (positive inside, even–odd) to a plane's polygons on the grid's nx × ny
-// lattice, exact within `band` of an edge and ± band beyond it. Each row takes its inside runs
-// from the edges it crosses and its distances from the edges within the band only.
-std::vector<float> plane_distance_image(const PlaneContours& plane, int nx, int ny, double sx,
-                                        double sy, double band) {
-    struct Edge {
-        vec2 a, b;
-    };
-    std::vector<Edge> edges;
-    for (const auto& poly : plane.polygons)
-        for (std::size_t i = 0, j = poly.size() - 1; i < poly.size(); j = i++)
-            edges.push_back(Edge{poly[j], poly[i]});
-    std::vector<float> image(std::size_t(nx) * ny);
-    tbb::parallel_for(0, ny, [&](int row) {
-        const double y = row * sy;
-        std::vector<double> crossings, dist(std::size_t(nx), band);
-        for (const Edge& e : edges) {
-            if ((e.b.y > y) != (e.a.y > y))
-                crossings.push_back((e.a.x - e.b.x) * (y - e.b.y) / (e.a.y - e.b.y) + e.b.x);
-            if (std::min(e.a.y, e.b.y) - band > y || std::max(e.a.y, e.b.y) + band < y) continue;
-            const int i0 = std::max(0, int(std::floor((std::min(e.a.x, e.b.x) - band) / sx)));
-            const int i1 = std::min(nx - 1, int(std::ceil((std::max(e.a.x, e.b.x) + band) / sx)));
-            const vec2 ab = e.b - e.a;
-            const double len2 = glm::dot(ab, ab);
-            for (int i = i0; i <= i1; ++i) {
-                const vec2 p(i * sx, y);
-                const double t =
-                    len2 > 0 ? std::clamp(glm::dot(p - e.a, ab) / len2, 0.0, 1.0) : 0.0;
-                dist[std::size_t(i)] =
-                    std::min(dist[std::size_t(i)], glm::length(p - (e.a + t * ab)));
-            }
-        }
-        std::sort(crossings.begin(), crossings.end());
-        float* out = image.data() + std::size_t(row) * nx;
-        std::size_t next = 0;
-        bool inside = false;
-        for (int i = 0; i < nx; ++i) {
-            const double x = i * sx;
-            // Even–odd: inside after an odd number of crossings left of the point.
-            while (next < crossings.size() && crossings[next] < x) {
-                inside = !inside;
-                ++next;
-            }
-            out[i] = float(inside ? dist[std::size_t(i)] : -dist[std::size_t(i)]);
-        }
-    });
-    return image;
-}
 
 // The band beyond which a field holds ± the band only: 4 voxels of the base grid.
 double field_band(const Grid& base) {
@@ -146,29 +92,14 @@ StructureSet read_structure_set(const std::string& path) {
 }
 
 double contours_area(const std::vector<const Contour*>& contours) {
-    // Even–odd: a contour's area counts with the sign of (−1)^(number of contours enclosing it).
-    double total = 0.0;
+    // The plane's x, y: contours are axial here (contours/planar_contours.h counts the nesting).
+    ContourPlane plane;
     for (const Contour* c : contours) {
-        double a = 0.0;
-        const auto& p = c->points;
-        for (std::size_t i = 0, j = p.size() - 1; i < p.size(); j = i++)
-            a += p[j].x * p[i].y - p[i].x * p[j].y;
-        int depth = 0;
-        for (const Contour* o : contours) {
-            if (o == c || o->points.empty()) continue;
-            const vec3 q = c->points[0];
-            bool in = false;
-            for (std::size_t i = 0, j = o->points.size() - 1; i < o->points.size(); j = i++) {
-                const vec3 u = o->points[j], v = o->points[i];
-                if ((v.y > q.y) != (u.y > q.y) &&
-                    q.x < (u.x - v.x) * (q.y - v.y) / (u.y - v.y) + v.x)
-                    in = !in;
-            }
-            depth += in;
-        }
-        total += (depth % 2 ? -1.0 : 1.0) * std::abs(0.5 * a);
+        std::vector<vec2> polygon;
+        for (const vec3& p : c->points) polygon.emplace_back(p.x, p.y);
+        plane.polygons.push_back(std::move(polygon));
     }
-    return total;
+    return enclosed_area(plane);
 }
 
 std::size_t Roi::closed_planar_count() const {
@@ -204,13 +135,13 @@ Grid roi_grid(const Roi& roi, const Grid& base, int supersample) {
     return g;
 }
 
-Volume structure_field(const Roi& roi, const Grid& base, int supersample,
-                       const std::string& source) {
+Volume structure_field(const Roi& roi, const Grid& base, int supersample, const std::string& source,
+                       ContourInterpolation method) {
     const Grid g = roi_grid(roi, base, supersample);
     // Closed planar contours grouped by plane, in the field grid's frame: u, v in the plane, w
     // along its normal (the grid's third axis).
     const vec3 u = g.direction[0], v = g.direction[1], w = g.direction[2];
-    std::map<long long, PlaneContours> by_plane;  // key: w rounded to 1e-3 mm
+    std::map<long long, ContourPlane> by_plane;  // key: w rounded to 1e-3 mm
     std::size_t skipped = 0;
     for (const Contour& c : roi.contours) {
         if (c.type != "CLOSED_PLANAR" || c.points.size() < 3) {
@@ -240,57 +171,21 @@ Volume structure_field(const Roi& roi, const Grid& base, int supersample,
         throw InputError(source + ": ROI '" + roi.name + "' has no closed planar contours" +
                          (skipped ? " (only " + std::to_string(skipped) + " point or open contours)"
                                   : std::string()));
-    std::vector<const PlaneContours*> planes;
-    for (const auto& [key, plane] : by_plane) planes.push_back(&plane);
-    const double band = field_band(base);
-    // Each plane's distance image once; the slices between two planes interpolate them.
-    std::vector<std::vector<float>> images(planes.size());
-    tbb::parallel_for(std::size_t(0), planes.size(), [&](std::size_t i) {
-        images[i] =
-            plane_distance_image(*planes[i], g.dims.x, g.dims.y, g.spacing.x, g.spacing.y, band);
-    });
-    const double half_gap =
-        planes.size() > 1 ? 0.5 * (planes.back()->w - planes.front()->w) / double(planes.size() - 1)
-                          : 0.5 * base.spacing.z;
+    std::vector<ContourPlane> planes;
+    for (auto& [key, plane] : by_plane) planes.push_back(std::move(plane));
     Volume out(g, SampleType::float32, source + " field of " + roi.name);
     out.source = source + " (" + roi.name + ")";
-    float* field = out.samples<float>();
-    const std::size_t per = std::size_t(g.dims.x) * g.dims.y;
-    tbb::parallel_for(0, g.dims.z, [&](int k) {
-        const double wk = k * g.spacing.z;
-        // The neighbouring contour planes, interpolated (shape-based interpolation).
-        const auto hi = std::lower_bound(planes.begin(), planes.end(), wk,
-                                         [](const PlaneContours* p, double x) { return p->w < x; });
-        std::size_t a = 0, b = 0;
-        double t = 0.0;
-        if (hi == planes.begin())
-            a = b = 0;
-        else if (hi == planes.end())
-            a = b = planes.size() - 1;
-        else {
-            b = std::size_t(hi - planes.begin());
-            a = b - 1;
-            t = (wk - planes[a]->w) / (planes[b]->w - planes[a]->w);
-        }
-        // Distance inside the slab from the first to the last plane, widened by half a gap.
-        const double cap =
-            std::min(wk - (planes.front()->w - half_gap), (planes.back()->w + half_gap) - wk);
-        float* slice = field + std::size_t(k) * per;
-        const float* ia = images[a].data();
-        const float* ib = images[b].data();
-        for (std::size_t q = 0; q < per; ++q) {
-            const double d = (1.0 - t) * ia[q] + t * ib[q];
-            slice[q] = float(std::clamp(std::min(d, cap), -band, band));
-        }
-    });
+    fill_contour_field(planes, ContourFieldGrid{g.dims, g.spacing}, field_band(base),
+                       base.spacing.z, method, out.samples<float>());
     return out;
 }
 
 std::vector<Volume> structure_fields(const std::vector<const Roi*>& rois, const Grid& base,
-                                     int supersample, const std::string& source) {
+                                     int supersample, const std::string& source,
+                                     ContourInterpolation method) {
     std::vector<Volume> out(rois.size());
     tbb::parallel_for(std::size_t(0), rois.size(), [&](std::size_t i) {
-        out[i] = structure_field(*rois[i], base, supersample, source);
+        out[i] = structure_field(*rois[i], base, supersample, source, method);
     });
     return out;
 }

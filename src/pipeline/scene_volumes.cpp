@@ -113,7 +113,7 @@ void load_structures(const std::vector<const VolumeEntry*>& entries,
     std::map<std::string, std::vector<const VolumeEntry*>> groups;
     for (const VolumeEntry* e : entries)
         groups[e->file + "\n" + e->grid + "\n" + std::to_string(e->grid_spacing_mm) + "\n" +
-               std::to_string(e->supersample)]
+               std::to_string(e->supersample) + "\n" + contour_interpolation_name(e->interpolation)]
             .push_back(e);
     for (const auto& [key, group] : groups) {
         const StructureSet set = read_structure_set(group.front()->file);
@@ -121,7 +121,7 @@ void load_structures(const std::vector<const VolumeEntry*>& entries,
         for (const VolumeEntry* e : group) rois.push_back(&set.find(e->roi));
         std::vector<Volume> fields =
             structure_fields(rois, structure_base(*group.front(), out), group.front()->supersample,
-                             group.front()->file);
+                             group.front()->file, group.front()->interpolation);
         for (std::size_t i = 0; i < group.size(); ++i)
             out.emplace(group[i]->name, std::move(fields[i]));
     }
@@ -237,7 +237,8 @@ std::string volume_identity(const Scene& scene, const VolumeEntry& e) {
                    volume_identity(scene, entry(scene, e.subtrahend));
         case VolumeSource::dicom_structure:
             return "structure " + file_identity(e.file) + " roi=" + e.roi +
-                   " supersample=" + std::to_string(e.supersample) + " on " +
+                   " supersample=" + std::to_string(e.supersample) +
+                   " interpolation=" + contour_interpolation_name(e.interpolation) + " on " +
                    (e.grid.empty() ? "spacing " + std::to_string(e.grid_spacing_mm)
                                    : volume_identity(scene, entry(scene, e.grid)));
         default:

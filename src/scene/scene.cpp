@@ -115,6 +115,11 @@ VolumeEntry parse_volume(JsonObject o, const std::string& name, const std::strin
         else
             v.grid_spacing_mm = o.number_required("spacing_mm", 0.05, 100.0);
         v.supersample = o.integer("supersample", 1, 1, 8);
+        if (o.has("interpolation") &&
+            !parse_contour_interpolation(o.string("interpolation", "cubic"), v.interpolation))
+            o.fail("interpolation",
+                   "\"cubic\" (smooth across the contour planes, rounded caps) or \"linear\" (the "
+                   "earlier reconstruction: a kink at each plane, flat lids)");
     } else {
         v.source = VolumeSource::phantom;
         v.phantom = o.string_required("phantom");

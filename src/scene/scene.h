@@ -2,6 +2,7 @@
 // into settings structs. Paths are resolved relative to the scene file.
 #pragma once
 
+#include "contours/contour_field.h"
 #include "core/camera.h"
 #include "io/annotations.h"
 #include "io/line_drawing.h"
@@ -47,6 +48,8 @@ struct VolumeEntry {
     std::string grid;              // dicom_structure: the volume whose grid it is sampled on, or
     double grid_spacing_mm = 0.0;  // > 0: an axis-aligned grid of this spacing instead
     int supersample = 1;           // dicom_structure: grid refinement per axis
+    // dicom_structure: the reconstruction between and beyond the contour planes.
+    ContourInterpolation interpolation = ContourInterpolation::cubic;
     std::optional<double> prescription_gy;   // for isovalue_percent: given, or read from `plan`
     std::string plan;                        // resolved path of an RT Plan
     std::string series;                      // dicom_ct: the Series Instance UID, when several
