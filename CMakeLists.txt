@@ -77,6 +77,7 @@ add_library(isoink_volume STATIC
     src/volume/metaimage_reader.cpp
     src/volume/nan_policy.cpp
     src/volume/nifti_reader.cpp
+    src/volume/nifti_writer.cpp
     src/volume/nrrd_io.cpp
     src/volume/phantoms.cpp
     src/volume/raw_reader.cpp
@@ -237,6 +238,7 @@ add_library(isoink_cli STATIC
     src/cli/command_figure.cpp
     src/cli/command_info.cpp
     src/cli/command_phantom.cpp
+    src/cli/command_structure.cpp
     src/cli/command_probe.cpp
     src/cli/command_render.cpp
     src/cli/command_study.cpp

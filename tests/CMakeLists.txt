@@ -6,6 +6,7 @@ add_executable(isoink_tests
     dicom_writer.cpp
     shapes/analytic_contours.cpp
     contours_field_test.cpp
+    structure_command_test.cpp
     figure_layers_test.cpp
     figure_command_test.cpp
     core_camera_test.cpp

@@ -506,5 +506,54 @@ TEST(MemoryLimit, VolumesOverTheLimitAreRefused) {
     set_memory_limit_bytes(saved);
 }
 
+// NIfTI written by isoink reads back as the same grid — a rotated, anisotropic one — and the same
+// samples, in every type, through the sform (and the qform alone, as tools that ignore the
+// sform read it).
+TEST(NiftiWriter, RoundTripsARotatedGridInEveryType) {
+    const std::string dir = test::scratch_dir("nifti_writer");
+    Grid g;
+    g.dims = ivec3(5, 4, 3);
+    g.spacing = vec3(0.8, 1.5, 2.5);
+    g.origin = vec3(-120.5, 33.25, -7.0);
+    const double a = glm::radians(20.0);
+    g.direction =
+        mat3(vec3(std::cos(a), std::sin(a), 0), vec3(-std::sin(a), std::cos(a), 0), vec3(0, 0, 1));
+    for (SampleType t :
+         {SampleType::uint8, SampleType::int16, SampleType::float32, SampleType::float64}) {
+        Volume v(g, t);
+        for (int k = 0; k < 3; ++k)
+            for (int j = 0; j < 4; ++j)
+                for (int i = 0; i < 5; ++i) {
+                    const std::size_t q = (std::size_t(k) * 4 + j) * 5 + i;
+                    dispatch_sample_type(t, [&](auto tag) {
+                        using T = std::remove_const_t<std::remove_pointer_t<decltype(tag)>>;
+                        v.samples<T>()[q] = T(q % 97);
+                        return 0;
+                    });
+                }
+        for (const char* ext : {".nii", ".nii.gz"}) {
+            const std::string path = dir + "/v" + std::to_string(int(t)) + ext;
+            write_nifti(v, path);
+            const Volume r = load_volume(path);
+            ASSERT_EQ(r.type(), t) << path;
+            ASSERT_EQ(r.dims(), g.dims);
+            EXPECT_LT(glm::length(r.grid().origin - g.origin), 1e-4) << path;
+            EXPECT_LT(glm::length(r.grid().spacing - g.spacing), 1e-5) << path;
+            for (int c = 0; c < 3; ++c)
+                EXPECT_LT(glm::length(r.grid().direction[c] - g.direction[c]), 1e-5) << path;
+            for (int q = 0; q < 60; ++q)
+                EXPECT_EQ(r.value(q % 5, (q / 5) % 4, q / 20), double(q % 97)) << path;
+        }
+    }
+    // The qform agrees with the sform.
+    nifti_image* nim = nifti_image_read((dir + "/v6.nii").c_str(), 0);
+    ASSERT_NE(nim, nullptr);
+    for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 4; ++c)
+            EXPECT_NEAR(nim->qto_xyz.m[r][c], nim->sto_xyz.m[r][c], 1e-4) << r << "," << c;
+    nifti_image_free(nim);
+    EXPECT_THROW(write_nifti(Volume(g, SampleType::uint8), dir + "/v.hdr"), InputError);
+}
+
 }  // namespace
 }  // namespace isoink

@@ -194,14 +194,10 @@ void run_dicom_info(const std::string& path) {
         for (const Roi& r : s.rois) {
             std::size_t closed = 0, other = 0;
             for (const Contour& c : r.contours) (c.type == "CLOSED_PLANAR" ? closed : other)++;
-            char colour[32] = "no colour";
-            if (r.display_color)
-                std::snprintf(colour, sizeof colour, "rgb %d,%d,%d",
-                              int(std::lround(255 * r.display_color->r)),
-                              int(std::lround(255 * r.display_color->g)),
-                              int(std::lround(255 * r.display_color->b)));
+            const std::string rgb = roi_colour_text(r);
+            const std::string colour = rgb.empty() ? "no colour" : "rgb " + rgb;
             std::printf("  %3d  %-24s %-10s %-15s %4zu closed planar contours%s\n", r.number,
-                        r.name.c_str(), r.interpreted_type.c_str(), colour, closed,
+                        r.name.c_str(), r.interpreted_type.c_str(), colour.c_str(), closed,
                         r.contours.empty() ? "  (declared without contours)"
                         : other ? ("  (+" + std::to_string(other) + " point/open, skipped)").c_str()
                                 : "");

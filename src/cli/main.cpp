@@ -23,6 +23,7 @@ int main(int argc, char** argv) {
     isoink::add_render_command(app);
     isoink::add_info_command(app);
     isoink::add_phantom_command(app);
+    isoink::add_structure_command(app);
     isoink::add_probe_command(app);
     isoink::add_compare_command(app);
     isoink::add_study_command(app);

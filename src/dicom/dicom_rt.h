@@ -96,6 +96,18 @@ struct PatientFacts {
 };
 PatientFacts read_patient_facts(const std::string& path);
 
+// A ROI's closed planar contours at a glance: how many planes (axial positions, to 1 µm) they
+// lie on, and the volume they enclose as stacked slabs — each plane's even–odd area times its
+// share of the gaps to its neighbours (the end planes' share of their one gap on both sides),
+// as planning systems count it; 0 for a ROI on fewer than two planes.
+struct RoiExtent {
+    std::size_t planes = 0;
+    double volume_mm3 = 0.0;
+};
+RoiExtent roi_extent(const Roi& roi);
+// The ROI Display Color as "R,G,B" (0–255), or "" when the file gives none.
+std::string roi_colour_text(const Roi& roi);
+
 // Even–odd area of the closed planar contours in the plane of `contours` (mm²), by the
 // shoelace formula (a contour inside another subtracts).
 double contours_area(const std::vector<const Contour*>& contours);

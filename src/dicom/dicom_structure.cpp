@@ -102,6 +102,37 @@ double contours_area(const std::vector<const Contour*>& contours) {
     return enclosed_area(plane);
 }
 
+RoiExtent roi_extent(const Roi& roi) {
+    std::map<long long, std::vector<const Contour*>> planes;
+    for (const Contour& c : roi.contours) {
+        if (c.type != "CLOSED_PLANAR" || c.points.size() < 3) continue;
+        double z = 0.0;
+        for (const vec3& p : c.points) z += p.z;
+        planes[std::llround(1000.0 * z / double(c.points.size()))].push_back(&c);
+    }
+    RoiExtent e;
+    e.planes = planes.size();
+    if (planes.size() < 2) return e;
+    std::vector<double> w, area;
+    for (const auto& [key, list] : planes) {
+        w.push_back(key / 1000.0);
+        area.push_back(contours_area(list));
+    }
+    for (std::size_t k = 0; k < w.size(); ++k) {
+        const double below = k > 0 ? w[k] - w[k - 1] : w[1] - w[0];
+        const double above = k + 1 < w.size() ? w[k + 1] - w[k] : w[k] - w[k - 1];
+        e.volume_mm3 += area[k] * 0.5 * (below + above);
+    }
+    return e;
+}
+
+std::string roi_colour_text(const Roi& roi) {
+    if (!roi.display_color) return "";
+    const vec3 c = *roi.display_color * 255.0;
+    return std::to_string(std::lround(c.r)) + "," + std::to_string(std::lround(c.g)) + "," +
+           std::to_string(std::lround(c.b));
+}
+
 std::size_t Roi::closed_planar_count() const {
     std::size_t n = 0;
     for (const Contour& c : contours) n += c.type == "CLOSED_PLANAR" && c.points.size() >= 3;

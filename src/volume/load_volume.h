@@ -49,6 +49,11 @@ struct NrrdWriteOptions {
 void write_nrrd(const Volume& volume, const std::string& path,
                 const NrrdWriteOptions& options = {});
 
+// Writes a single-file NIfTI-1 (.nii, or .nii.gz compressed) atomically, in the volume's sample
+// type, placed by its sform and qform (the patient frame's LPS as NIfTI's RAS). Throws
+// InputError on failure.
+void write_nifti(const Volume& volume, const std::string& path);
+
 // Applies the policy; throws InputError naming the count and the first bad voxel when refused.
 // Returns how many samples were replaced.
 std::uint64_t apply_nan_policy(Volume& volume, const NanPolicy& policy);
