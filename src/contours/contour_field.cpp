@@ -18,11 +18,12 @@ struct Knot {
     const float* d;
 };
 
-// The virtual planes that close one end. Beyond the end plane the sections shrink about its
-// centroid c, scaled by σ with the area falling linearly to 0 at the closing distance δc
-// (σ² = 1 − δ/δc: an ellipsoid's end, closely); the field there is σ·D(c + (p − c)/σ), D the end
-// plane's distances. Knots at σ = ¾, ½, ¼ and one beyond the tip (less R, the equivalent radius,
-// so every sample is outside there) carry the same cubic over the cap.
+// The virtual planes that close one end (contour_field.h). Beyond the end plane a section
+// around its centroid c shrinks about it, scaled by σ, and the field there is σ·D(c + (p − c)/σ),
+// D the end plane's distances; a ring or several contours thin instead, D − (1 − σ)ρ. σ falls
+// with the sections' size ρ, whose square is extrapolated to 0 at the closing distance δc. Knots
+// at σ = ¾, ½, ¼ and one at 1.25 δc beyond the tip (less max(ρ, half a gap), so every sample is
+// outside there) carry the same cubic over the cap.
 struct Cap {
     std::vector<double> delta;  // outward distances of the knots from the end plane
     std::vector<std::vector<float>> images;

@@ -10,10 +10,13 @@
 // images (Raya & Udupa 1990; Herman et al. 1992) needs no correspondence between contours, so a
 // contour that splits in two, a hole and a branch that ends are interpolated without special
 // cases. Beyond the first and last planes the shape closes by continuing its profile: the end
-// plane's area, extrapolated linearly from its neighbour's, vanishes at a closing distance δ
-// (at most one gap; half a gap when the area does not shrink, the usual lid); two virtual planes
-// at δ and 2δ hold the end plane's distances less R and 2R, R = √(area/π) the end contour's
-// equivalent radius, so the same cubic rounds the cap to its tip at about δ.
+// sections' size ρ (the inradius, or √(area/π) for a section larger than the distances computed)
+// has ρ² extrapolated — a parabola through the end's three planes, a line from two — to 0 at the
+// closing distance δc (at most one gap; half a gap when the sections do not shrink, the usual
+// lid). Virtual planes beyond the end hold the end section scaled about its centroid by
+// σ = ¾, ½, ¼ (σ·D(c + (p − c)/σ)), or, for a ring or several contours, thinned (D − (1 − σ)ρ),
+// where ρ² has fallen to σ²ρ², and one beyond the tip where every sample is outside; the same
+// cubic through them rounds the cap (docs/structures.md).
 //
 // `linear`: the earlier reconstruction, kept for comparison — linear between neighbouring
 // planes (a kink at each) and a flat lid half a gap beyond the end planes.
