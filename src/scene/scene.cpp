@@ -115,11 +115,7 @@ VolumeEntry parse_volume(JsonObject o, const std::string& name, const std::strin
         else
             v.grid_spacing_mm = o.number_required("spacing_mm", 0.05, 100.0);
         v.supersample = o.integer("supersample", 1, 1, 8);
-        if (o.has("interpolation") &&
-            !parse_contour_interpolation(o.string("interpolation", "cubic"), v.interpolation))
-            o.fail("interpolation",
-                   "\"cubic\" (smooth across the contour planes, rounded caps) or \"linear\" (the "
-                   "earlier reconstruction: a kink at each plane, flat lids)");
+        parse_interpolation(o, v.interpolation);
     } else {
         v.source = VolumeSource::phantom;
         v.phantom = o.string_required("phantom");
@@ -181,6 +177,14 @@ void read_texture_key(JsonObject& t, const TextureKey& key, TextureParams& p) {
 
 // Every texture key is accepted with every texture type, so `isoink compare` can switch the
 // type of one scene and keep the parameters of each; a type uses the keys that concern it.
+void parse_interpolation(JsonObject& o, ContourInterpolation& out) {
+    if (o.has("interpolation") &&
+        !parse_contour_interpolation(o.string("interpolation", "cubic"), out))
+        o.fail("interpolation",
+               "\"cubic\" (smooth across the contour planes, rounded caps) or \"linear\" (the "
+               "earlier reconstruction: a kink at each plane, flat lids)");
+}
+
 TextureEntry parse_texture(JsonObject t) {
     TextureEntry e;
     const TextureKind* kind = find_texture_kind(t.string_required("type"));
@@ -518,8 +522,8 @@ Scene parse_caller_scene(const std::string& text, const ProvidedVolumes& provide
 json read_scene_json(const std::string& path) {
     std::ifstream in(path, std::ios::binary);
     if (!in) throw InputError(path + ": cannot open the scene file");
-    // Read at most the limit and one byte more: a scene is a small JSON file, and a path such as
-    // /dev/zero (or a volume named by mistake) must not be read to its end.
+    // Read chunk by chunk, at most one chunk past the limit: a scene is a small JSON file, and a
+    // path such as /dev/zero (or a volume named by mistake) must not be read to its end.
     constexpr std::size_t limit = std::size_t(64) << 20;
     std::string text;
     char chunk[1 << 16];

@@ -232,11 +232,7 @@ void parse_structures(JsonObject o, Scene& s, const std::string& base_dir) {
         proto.grid_spacing_mm = o.number("spacing_mm", 1.0, 0.05, 100.0);
     }
     proto.supersample = o.integer("supersample", 1, 1, 8);
-    if (o.has("interpolation") &&
-        !parse_contour_interpolation(o.string("interpolation", "cubic"), proto.interpolation))
-        o.fail("interpolation",
-               "\"cubic\" (smooth across the contour planes, rounded caps) or \"linear\" (the "
-               "earlier reconstruction: a kink at each plane, flat lids)");
+    parse_interpolation(o, proto.interpolation);
     const bool outlines = o.boolean("outlines", true);
     const bool external = o.boolean("external", true);
     TextureEntry texture;

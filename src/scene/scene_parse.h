@@ -15,6 +15,8 @@ std::string resolve(const std::string& base_dir, const std::string& p);
 
 // A surface's `texture` object.
 TextureEntry parse_texture(JsonObject t);
+// A structure's "interpolation" key ("cubic" or "linear"), when given, into `out`.
+void parse_interpolation(JsonObject& o, ContourInterpolation& out);
 
 // `isodoses`: a dose volume's levels, appended to the scene's surfaces.
 void parse_isodoses(JsonObject o, Scene& s);

@@ -3,6 +3,7 @@
 #include "core/error.h"
 #include "core/memory.h"
 #include "volume/load_volume.h"
+#include "volume/nifti_types.h"
 
 #include <nifti1_io.h>
 
@@ -12,34 +13,12 @@ namespace isoink {
 namespace {
 
 bool nifti_to_sample_type(int datatype, SampleType& out) {
-    switch (datatype) {
-        case DT_UINT8:
-            out = SampleType::uint8;
+    for (const auto& [code, type] : nifti_sample_types)
+        if (code == datatype) {
+            out = type;
             return true;
-        case DT_INT8:
-            out = SampleType::int8;
-            return true;
-        case DT_UINT16:
-            out = SampleType::uint16;
-            return true;
-        case DT_INT16:
-            out = SampleType::int16;
-            return true;
-        case DT_UINT32:
-            out = SampleType::uint32;
-            return true;
-        case DT_INT32:
-            out = SampleType::int32;
-            return true;
-        case DT_FLOAT32:
-            out = SampleType::float32;
-            return true;
-        case DT_FLOAT64:
-            out = SampleType::float64;
-            return true;
-        default:
-            return false;
-    }
+        }
+    return false;
 }
 
 struct NiftiDeleter {

@@ -3,6 +3,7 @@
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "volume/load_volume.h"
+#include "volume/nifti_types.h"
 
 #include <nifti1_io.h>
 
@@ -13,24 +14,8 @@ namespace isoink {
 namespace {
 
 int nifti_datatype(SampleType t) {
-    switch (t) {
-        case SampleType::uint8:
-            return DT_UINT8;
-        case SampleType::int8:
-            return DT_INT8;
-        case SampleType::uint16:
-            return DT_UINT16;
-        case SampleType::int16:
-            return DT_INT16;
-        case SampleType::uint32:
-            return DT_UINT32;
-        case SampleType::int32:
-            return DT_INT32;
-        case SampleType::float32:
-            return DT_FLOAT32;
-        case SampleType::float64:
-            return DT_FLOAT64;
-    }
+    for (const auto& [code, type] : nifti_sample_types)
+        if (type == t) return code;
     return DT_FLOAT32;
 }
 
