@@ -90,6 +90,7 @@ target_compile_options(isoink_volume PRIVATE -Wall -Wextra)
 
 add_library(isoink_contours STATIC
     src/contours/contour_field.cpp
+    src/contours/pixel_staircase.cpp
     src/contours/plane_distance.cpp
     src/contours/planar_contours.cpp
 )

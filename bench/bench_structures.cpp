@@ -2,11 +2,13 @@
 // ROIs with contours of the two shared prostate sets, repeated to 20), one thread against all,
 // the cubic reconstruction against the linear one side by side (contours/contour_field.h), and
 // each ROI's field against the brute-force distance to every edge of its contour planes (the
-// exact answer within the band, where the isosurface and its derivatives live). Prints
+// exact answer within the band, where the isosurface and its derivatives live; contours traced
+// on pixels smoothed first, as the field reads them). Prints
 // Markdown tables of medians.
 //
 // usage: isoink_bench_structures DATA_DIR [REPS] [SPACING_MM]
 #include "bench_timing.h"
+#include "contours/pixel_staircase.h"
 #include "dicom/dicom_rt.h"
 
 #include <tbb/global_control.h>
@@ -33,10 +35,15 @@ using bench::seconds;
 // end planes); the largest difference to the field where either is inside the band.
 double worst_in_band(const Roi& roi, const Volume& f, double band, ContourInterpolation method) {
     const Grid& g = f.grid();
-    std::map<long long, std::vector<const Contour*>> planes;
+    // Contours traced on pixels as the field reads them: smoothed (contours/pixel_staircase.h).
+    std::map<long long, std::vector<std::vector<vec2>>> planes;
     for (const Contour& c : roi.contours)
-        if (c.type == "CLOSED_PLANAR" && c.points.size() >= 3)
-            planes[std::llround(1000.0 * c.points[0].z)].push_back(&c);
+        if (c.type == "CLOSED_PLANAR" && c.points.size() >= 3) {
+            std::vector<vec2> poly;
+            for (const vec3& p : c.points) poly.emplace_back(p.x, p.y);
+            if (is_pixel_staircase(poly)) poly = smoothed_staircase(poly);
+            planes[std::llround(1000.0 * c.points[0].z)].push_back(poly);
+        }
     // Half a plane spacing beyond the first and last planes the surface closes (the field's cap).
     const double first = planes.begin()->first / 1000.0, last = planes.rbegin()->first / 1000.0;
     const double half_gap =
@@ -55,10 +62,9 @@ double worst_in_band(const Roi& roi, const Volume& f, double band, ContourInterp
                 const vec3 p = g.index_to_world(vec3(i, j, k));
                 double best = 1e300;
                 bool inside = false;
-                for (const Contour* c : it->second) {
-                    const auto& q = c->points;
+                for (const std::vector<vec2>& q : it->second) {
                     for (std::size_t a = 0, b = q.size() - 1; a < q.size(); b = a++) {
-                        const vec2 u(q[b]), v(q[a]), x(p);
+                        const vec2 u = q[b], v = q[a], x(p);
                         if ((v.y > x.y) != (u.y > x.y) &&
                             x.x < (u.x - v.x) * (x.y - v.y) / (u.y - v.y) + v.x)
                             inside = !inside;

@@ -6,6 +6,7 @@ add_executable(isoink_tests
     dicom_writer.cpp
     shapes/analytic_contours.cpp
     contours_field_test.cpp
+    contours_staircase_test.cpp
     structure_command_test.cpp
     figure_layers_test.cpp
     figure_command_test.cpp
@@ -17,6 +18,7 @@ add_executable(isoink_tests
     surface_crossings_test.cpp
     surface_skip_test.cpp
     render_test.cpp
+    render_coincident_faces_test.cpp
     io_image_test.cpp
     surface_curvature_test.cpp
     surface_marching_cubes_test.cpp

@@ -209,5 +209,42 @@ TEST(ContourField, AContourOnOnePlaneBecomesARoundedSlab) {
     for (float v : out) ASSERT_TRUE(std::isfinite(v));
 }
 
+// A box's sections do not shrink toward its ends: it closes with flat lids half a gap beyond
+// the end planes (the stacked slabs planning systems count), its walls straight up to them —
+// not a dome that a rounded cap would put on every face of a water phantom's cube.
+TEST(ContourField, ABoxEndsInFlatLidsHalfAGapOut) {
+    std::vector<ContourPlane> planes;
+    for (int k = 0; k < 6; ++k) {
+        ContourPlane p;
+        p.w = 4.5 + 3.0 * k;  // 4.5 … 19.5 mm
+        p.polygons = {{vec2(5, 5), vec2(35, 5), vec2(35, 25), vec2(5, 25)}};
+        planes.push_back(p);
+    }
+    ContourFieldGrid g;
+    g.dims = ivec3(41, 31, 2401);
+    g.spacing = vec3(1.0, 1.0, 0.01);
+    std::vector<float> out(std::size_t(g.dims.x) * g.dims.y * g.dims.z);
+    fill_contour_field(planes, g, 6.0, 3.0, ContourInterpolation::cubic, out.data());
+    const auto at = [&](int i, int j, int k) {
+        return out[(std::size_t(k) * g.dims.y + j) * g.dims.x + i];
+    };
+    double worst_lid = 0.0, worst_wall = 0.0;
+    for (int j = 6; j <= 24; ++j)
+        for (int i = 6; i <= 34; ++i) {
+            // Where the column leaves the box above and below.
+            int top = 1950, bottom = 450;
+            while (top < g.dims.z - 1 && at(i, j, top + 1) > 0.0f) ++top;
+            while (bottom > 0 && at(i, j, bottom - 1) > 0.0f) --bottom;
+            worst_lid =
+                std::max({worst_lid, std::abs(top * 0.01 - 21.0), std::abs(bottom * 0.01 - 3.0)});
+            // Half a millimetre under the lid the field is the distance to the box's walls and
+            // lid, as near them as the walls are to the end plane's contour.
+            const double inside = std::min({i - 5.0, 35.0 - i, j - 5.0, 25.0 - j, 0.5});
+            worst_wall = std::max(worst_wall, std::abs(at(i, j, 2050) - inside));
+        }
+    EXPECT_LT(worst_lid, 0.015);
+    EXPECT_LT(worst_wall, 1e-4);
+}
+
 }  // namespace
 }  // namespace isoink

@@ -4,6 +4,7 @@
 // errors bad input gives.
 #include "dicom/dicom_rt.h"
 
+#include "contours/pixel_staircase.h"
 #include "core/error.h"
 #include "pipeline/render_pipeline.h"
 #include "scene/scene.h"
@@ -248,22 +249,39 @@ TEST(DicomRt, StructureSurfacePassesThroughItsContourPoints) {
     const StructureSet set = read_structure_set(mcsquare(data) + "RTstructs.dcm");
     const Roi& ptv = set.find("PTV");
     const Volume f = structure_field(ptv, dose.grid(), 2, "RTstructs.dcm");  // 1.5 mm grid
-    double worst = 0, mean = 0;
-    int n = 0;
-    for (const Contour& c : ptv.contours)
+    // Its contours are traced on the CT's 1.8 mm pixels, so the reconstruction passes through
+    // them smoothed (contours/pixel_staircase.h); the corners of the steps lie off that.
+    double worst = 0, mean = 0, traced_mean = 0;
+    int n = 0, traced_n = 0;
+    for (const Contour& c : ptv.contours) {
+        std::vector<vec2> poly;
         for (const vec3& p : c.points) {
-            const double d = std::abs(sample(f, p));
+            traced_mean += std::abs(sample(f, p));
+            ++traced_n;
+            poly.emplace_back(p.x, p.y);
+        }
+        ASSERT_TRUE(is_pixel_staircase(poly));
+        for (const vec2& q : smoothed_staircase(poly)) {
+            const double d = std::abs(sample(f, vec3(q, c.points[0].z)));
             worst = std::max(worst, d);
             mean += d;
             ++n;
         }
+    }
     mean /= n;
+    traced_mean /= traced_n;
     // The field is the signed distance in mm, so |f| at a contour point is how far the surface
     // passes from it (to first order). The grid's planes fall between the contours' (1.5 vs 2 mm
     // apart), so where the outline changes fast from plane to plane the interpolated surface
-    // moves off it: measured mean 0.33 mm, worst 2.2 mm (one and a half voxels).
-    EXPECT_LT(mean, 0.5);
-    EXPECT_LT(worst, 3.0);
+    // moves off it: measured mean 0.09 mm, worst 1.6 mm (a voxel), and 0.53 mm on average from
+    // the traced points (through which it passed at 0.33 mm, worst 2.2 mm, before smoothing).
+    EXPECT_LT(mean, 0.2);
+    EXPECT_LT(worst, 2.5);
+    EXPECT_LT(traced_mean, 0.75);
+    std::printf(
+        "PTV surface from its smoothed contours: mean %.3f, worst %.3f mm; from the "
+        "traced points %.3f mm\n",
+        mean, worst, traced_mean);
 }
 
 TEST(DicomRt, BadInputGivesClearErrors) {

@@ -41,9 +41,46 @@ TEST(StructureCommand, ListsTheRoisWithColoursPlanesAndVolumes) {
     EXPECT_NE(r.out.find("Sphere"), std::string::npos);
     EXPECT_NE(r.out.find("230,30,30"), std::string::npos) << r.out;
     // The box: 4 planes 2 mm apart, 20 × 20 mm: stacked slabs of 2 mm, 3.2 cm³.
-    EXPECT_NE(r.out.find("ORGAN      30,200,40          4        4         3.20"),
+    EXPECT_NE(r.out.find("ORGAN      30,200,40          4        4       0         3.20"),
               std::string::npos)
         << r.out;
+    EXPECT_EQ(r.out.find("traced on pixel edges"), std::string::npos) << r.out;
+}
+
+// A disc of radius 12 mm traced on 1.8 mm pixels on 3 planes: its contours are counted as
+// traced on pixels, and the list says what that means.
+TEST(StructureCommand, CountsContoursTracedOnPixels) {
+    const std::string dir = test::scratch_dir("structure_traced");
+    test::TestRoi disc{"Disc", "ORGAN", {20, 90, 200}, true, {}};
+    for (int k = 0; k < 3; ++k) {
+        // Up the right side of the pixels whose centres lie inside, down the left.
+        std::vector<vec3> c;
+        const double s = 1.8, z = 3.0 * k;
+        struct Row {
+            int j, lo, hi;  // pixels lo … hi of row j
+        };
+        std::vector<Row> rows;
+        for (int j = -8; j < 8; ++j) {
+            const double y = (j + 0.5) * s, half = std::sqrt(std::max(0.0, 144.0 - y * y));
+            const int lo = int(std::ceil(-half / s - 0.5)), hi = int(std::floor(half / s - 0.5));
+            if (lo <= hi) rows.push_back({j, lo, hi});
+        }
+        for (const Row& w : rows) {
+            c.emplace_back((w.hi + 1) * s, w.j * s, z);
+            c.emplace_back((w.hi + 1) * s, (w.j + 1) * s, z);
+        }
+        for (auto w = rows.rbegin(); w != rows.rend(); ++w) {
+            c.emplace_back(w->lo * s, (w->j + 1) * s, z);
+            c.emplace_back(w->lo * s, w->j * s, z);
+        }
+        disc.contours.push_back(c);
+    }
+    test::write_structure_set(dir + "/RS.dcm", {disc});
+    const auto r = test::run_isoink("structure " + dir + "/RS.dcm --list");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_NE(r.out.find("ORGAN      20,90,200          3        3       3"), std::string::npos)
+        << r.out;
+    EXPECT_NE(r.out.find("traced on pixel edges"), std::string::npos) << r.out;
 }
 
 TEST(StructureCommand, WritesTheFieldAsNrrdAndNiftiInThePatientFrame) {

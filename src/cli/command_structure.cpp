@@ -46,20 +46,27 @@ const Roi& find_roi(const StructureSet& s, const std::string& name) {
 
 void list_rois(const StructureSet& s) {
     std::printf("%s: %zu ROIs\n", s.path.c_str(), s.rois.size());
-    std::printf("  %3s  %-24s %-10s %-13s %6s %8s %12s\n", "no", "name", "type", "colour", "planes",
-                "contours", "volume cm³");
+    std::printf("  %3s  %-24s %-10s %-13s %6s %8s %7s %12s\n", "no", "name", "type", "colour",
+                "planes", "contours", "on px", "volume cm³");
+    std::size_t traced = 0;
     for (const Roi& r : s.rois) {
         const RoiExtent e = roi_extent(r);
+        traced += e.pixel_traced;
         const std::string rgb = roi_colour_text(r);
         char volume[32] = "-";
         if (e.planes > 1) std::snprintf(volume, sizeof volume, "%.2f", e.volume_mm3 / 1000.0);
-        std::printf("  %3d  %-24s %-10s %-13s %6zu %8zu %12s%s\n", r.number, r.name.c_str(),
+        std::printf("  %3d  %-24s %-10s %-13s %6zu %8zu %7zu %12s%s\n", r.number, r.name.c_str(),
                     r.interpreted_type.empty() ? "-" : r.interpreted_type.c_str(),
-                    rgb.empty() ? "-" : rgb.c_str(), e.planes, r.closed_planar_count(), volume,
+                    rgb.empty() ? "-" : rgb.c_str(), e.planes, r.closed_planar_count(),
+                    e.pixel_traced, volume,
                     r.contours.empty() ? "  (declared without contours)"
                     : e.planes == 1    ? "  (one plane)"
                                        : "");
     }
+    if (traced > 0)
+        std::printf(
+            "on px: contours traced on pixel edges; fields and figures run through the "
+            "middles of their steps (docs/structures.md)\n");
 }
 
 void run_structure(const StructureArgs& a) {

@@ -1,11 +1,13 @@
 #include "contours/contour_field.h"
 
+#include "contours/pixel_staircase.h"
 #include "contours/plane_distance.h"
 
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <optional>
 #include <string>
 
@@ -27,6 +29,9 @@ struct Knot {
 struct Cap {
     std::vector<double> delta;  // outward distances of the knots from the end plane
     std::vector<std::vector<float>> images;
+    // A blunt end (its profile would not close within a gap: a box, a cylinder) closes with a
+    // flat lid this far out instead; the field is min(interpolated, lid − δ) along the column.
+    double lid = std::numeric_limits<double>::infinity();
 };
 
 vec2 centroid(const ContourPlane& plane) {
@@ -112,21 +117,32 @@ Cap make_cap(const ContourPlane& end, const ContourPlane* next_in, const Contour
     const double rho = size.of(end, d);
     double gap = single_gap, close = 0.5 * single_gap;
     std::optional<Parabola> profile;  // ρ² beyond the end, when three planes give it
+    Cap cap;
+    double line_close = 0.0;  // where the line of ρ² reaches 0 (infinite if ρ does not fall)
     if (next_in) {
         gap = std::abs(end.w - next_in->w);
         const double inner = size.of(*next_in, *d_in);
-        close = inner > rho && rho > 0.0 ? gap * rho * rho / (inner * inner - rho * rho) : 0.0;
+        line_close = inner > rho && rho > 0.0 ? gap * rho * rho / (inner * inner - rho * rho)
+                     : rho > 0.0              ? std::numeric_limits<double>::infinity()
+                                              : 0.0;
+        close = line_close;
+        double estimate = line_close;  // the best guess of where the shape closes
         if (third && rho > 0.0) {
             const double r3 = size.of(*third, *d_third);
             const double x[3] = {-std::abs(end.w - third->w), -gap, 0.0},
                          y[3] = {r3 * r3, inner * inner, rho * rho};
             const Parabola p(x, y);
             const double root = p.first_beyond(0.0);
+            if (root > 0.0) estimate = root;
             if (root > 0.0 && root <= gap) {
                 close = root;
                 profile = p;
             }
         }
+        // A blunt end, whose profile would not close within two gaps, ends in a lid: half a
+        // gap out (the stacked-slab convention) for sections that do not shrink, out to a gap
+        // the faster they do, where it meets the rounded cap bounded by a gap.
+        if (estimate > 2.0 * gap) cap.lid = gap * (0.5 + gap / estimate);
         close = close > 0.0 ? std::min(close, gap) : 0.5 * gap;
     }
     close = std::max(close, 0.05 * gap);
@@ -143,9 +159,18 @@ Cap make_cap(const ContourPlane& end, const ContourPlane* next_in, const Contour
     // contours) thins, each part toward its own middle: D − (1 − σ)ρ (ρ its inradius, within the
     // reach; a larger one shrinks about the centroid all the same).
     const bool solid = sample(d, g, c.x, c.y, reach) > 0.0 || !size.inradius;
-    Cap cap;
-    for (double sigma : {0.75, 0.5, 0.25}) {
-        cap.delta.push_back(knot(sigma));
+    // Under a lid the sections shrink along the line of ρ² (not at all when they do not) up
+    // to the lid, with no knot beyond it, so the walls run straight into the lid's edge.
+    std::vector<double> sigmas{0.75, 0.5, 0.25};
+    if (std::isfinite(cap.lid)) {
+        sigmas.clear();
+        for (double f : {1.0 / 3.0, 2.0 / 3.0, 1.0}) {
+            cap.delta.push_back(f * cap.lid);
+            sigmas.push_back(std::sqrt(std::max(0.0, 1.0 - f * cap.lid / line_close)));
+        }
+    }
+    for (double sigma : sigmas) {
+        if (!std::isfinite(cap.lid)) cap.delta.push_back(knot(sigma));
         std::vector<float> image(d.size());
         tbb::parallel_for(0, g.dims.y, [&](int j) {
             for (int i = 0; i < g.dims.x; ++i) {
@@ -161,6 +186,7 @@ Cap make_cap(const ContourPlane& end, const ContourPlane* next_in, const Contour
         });
         cap.images.push_back(std::move(image));
     }
+    if (std::isfinite(cap.lid)) return cap;
     // Beyond the tip every sample is outside.
     cap.delta.push_back(1.25 * close);
     std::vector<float> beyond(cap.images.back());
@@ -213,7 +239,14 @@ void fill_cubic(const std::vector<ContourPlane>& planes, const std::vector<std::
     tbb::parallel_for(0, g.dims.z, [&](int slice) {
         const double w = slice * g.spacing.z;
         float* o = out + std::size_t(slice) * per;
-        const auto clamped = [&](double v) { return float(std::clamp(v, -band, band)); };
+        // Beyond an end plane its lid bounds the field (infinite without one); on the planes
+        // the field stays their distance.
+        const double lid =
+            std::min(w < planes.front().w ? w - (planes.front().w - below.lid) : HUGE_VAL,
+                     w > planes.back().w ? planes.back().w + above.lid - w : HUGE_VAL);
+        const auto clamped = [&](double v) {
+            return float(std::clamp(std::min(v, lid), -band, band));
+        };
         // Beyond the virtual planes the profile falls on as it falls between them.
         if (w <= k.front().w || w >= k.back().w) {
             const std::size_t a = w <= k.front().w ? 0 : k.size() - 2;
@@ -282,8 +315,12 @@ bool parse_contour_interpolation(const std::string& name, ContourInterpolation& 
     return true;
 }
 
-void fill_contour_field(const std::vector<ContourPlane>& planes, const ContourFieldGrid& grid,
+void fill_contour_field(const std::vector<ContourPlane>& drawn, const ContourFieldGrid& grid,
                         double band, double single_gap, ContourInterpolation method, float* out) {
+    // Contours traced on pixel edges are their pixels' boundary; the anatomy's runs through the
+    // middles of those edges (pixel_staircase.h).
+    std::vector<ContourPlane> planes = drawn;
+    for (ContourPlane& p : planes) smooth_pixel_staircases(p);
     const std::size_t n = planes.size();
     // Each plane's distance image once. The three planes at each end reach past the band by
     // their equivalent radius (at most 30 mm more): the caps read their distances inside (the

@@ -12,11 +12,13 @@
 // cases. Beyond the first and last planes the shape closes by continuing its profile: the end
 // sections' size ρ (the inradius, or √(area/π) for a section larger than the distances computed)
 // has ρ² extrapolated — a parabola through the end's three planes, a line from two — to 0 at the
-// closing distance δc (at most one gap; half a gap when the sections do not shrink, the usual
-// lid). Virtual planes beyond the end hold the end section scaled about its centroid by
-// σ = ¾, ½, ¼ (σ·D(c + (p − c)/σ)), or, for a ring or several contours, thinned (D − (1 − σ)ρ),
-// where ρ² has fallen to σ²ρ², and one beyond the tip where every sample is outside; the same
-// cubic through them rounds the cap (docs/structures.md).
+// closing distance δc (at most one gap). Virtual planes beyond the end hold the end section
+// scaled about its centroid by σ = ¾, ½, ¼ (σ·D(c + (p − c)/σ)), or, for a ring or several
+// contours, thinned (D − (1 − σ)ρ), where ρ² has fallen to σ²ρ², and one beyond the tip where
+// every sample is outside; the same cubic through them rounds the cap. A blunt end (its profile
+// would not close within two gaps: a box) ends in a flat lid instead, half a gap out when its
+// sections do not shrink (docs/structures.md). Contours traced on pixel edges are smoothed
+// first (pixel_staircase.h).
 //
 // `linear`: the earlier reconstruction, kept for comparison — linear between neighbouring
 // planes (a kink at each) and a flat lid half a gap beyond the end planes.

@@ -103,6 +103,7 @@ PatientFacts read_patient_facts(const std::string& path);
 struct RoiExtent {
     std::size_t planes = 0;
     double volume_mm3 = 0.0;
+    std::size_t pixel_traced = 0;  // contours traced on pixel edges (contours/pixel_staircase.h)
 };
 RoiExtent roi_extent(const Roi& roi);
 // The ROI Display Color as "R,G,B" (0–255), or "" when the file gives none.

@@ -1,5 +1,6 @@
 // RT Structure Sets: ROIs and contours, a signed-distance field per ROI, and RT Plan prescriptions.
 #include "contours/contour_field.h"
+#include "contours/pixel_staircase.h"
 #include "contours/planar_contours.h"
 #include "core/error.h"
 #include "dicom/dicom_file.h"
@@ -104,13 +105,18 @@ double contours_area(const std::vector<const Contour*>& contours) {
 
 RoiExtent roi_extent(const Roi& roi) {
     std::map<long long, std::vector<const Contour*>> planes;
+    RoiExtent e;
     for (const Contour& c : roi.contours) {
         if (c.type != "CLOSED_PLANAR" || c.points.size() < 3) continue;
         double z = 0.0;
-        for (const vec3& p : c.points) z += p.z;
+        std::vector<vec2> in_plane;
+        for (const vec3& p : c.points) {
+            z += p.z;
+            in_plane.emplace_back(p.x, p.y);
+        }
         planes[std::llround(1000.0 * z / double(c.points.size()))].push_back(&c);
+        e.pixel_traced += is_pixel_staircase(in_plane);
     }
-    RoiExtent e;
     e.planes = planes.size();
     if (planes.size() < 2) return e;
     std::vector<double> w, area;

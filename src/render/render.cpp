@@ -17,7 +17,7 @@ namespace {
 
 // Per-tile scratch: crossings of every surface for one ray, then merged.
 struct Scratch {
-    std::vector<SurfaceHit> hits, merged;
+    std::vector<SurfaceHit> hits, merged, order;
 };
 
 struct SampleResult {
@@ -72,14 +72,31 @@ namespace {
 // it the lower surface index is in front, as for equal depths.
 constexpr double coincident_mm = 1e-5;
 
+// Where an opaque surface ends a ray, what lies within the two surfaces' resolution of it is
+// in the same place: a quarter of the coarser grid's largest spacing. A dose level along a
+// target's face (the shared water phantom's) crosses the ray a little before or after the face
+// as the dose's noise and the two grids' reconstructions decide, pixel by pixel; so a
+// transparent crossing that close behind the face is drawn in front of it (the level shows
+// on the whole face, evenly), and of opaque crossings that close the lower surface index is
+// in front (two targets sharing a face).
+constexpr double resolution_fraction = 0.25;
+
+double resolution_mm(const Volume& v) {
+    const vec3 s = v.grid().spacing;
+    return resolution_fraction * std::max({s.x, s.y, s.z});
+}
+
 // What each surface needs per ray, built once per render.
 struct PreparedSurface {
     IsoTracer tracer;
     Box bounds;
+    double resolution_mm;  // resolution_mm(volume)
 };
 
+// `reach`: how far past the nearest opaque crossing the searches look for what is in its place
+// (the largest resolution_mm).
 SampleResult trace(const std::vector<SurfaceLayer>& surfaces,
-                   const std::vector<PreparedSurface>& prepared,
+                   const std::vector<PreparedSurface>& prepared, double reach,
                    const std::vector<PlaneLayer>& planes, const ShadingParams& shading,
                    const RenderSettings& settings, const Ray& ray, Scratch& scratch,
                    RenderCounters& counters) {
@@ -106,7 +123,7 @@ SampleResult trace(const std::vector<SurfaceLayer>& surfaces,
             const SurfaceLayer& s = surfaces[i];
             const bool opaque = s.opacity >= 1.0;
             if (opaque != (pass == 0)) continue;
-            double t0 = 0.0, t1 = t_limit < 1e300 ? t_limit + coincident_mm : t_limit;
+            double t0 = 0.0, t1 = t_limit < 1e300 ? t_limit + reach : t_limit;
             if (!clip_ray_to_box(ray, prepared[i].bounds, t0, t1)) continue;
             const IsoTracer& tracer = prepared[i].tracer;
             const int want = (opaque || s.first_crossing_only) ? 1 : cap;
@@ -142,12 +159,40 @@ SampleResult trace(const std::vector<SurfaceLayer>& surfaces,
                       });
         a = b;
     }
-    if (t_limit < 1e300) t_limit += coincident_mm;
+    // The opaque crossing that ends the ray: the nearest, or one within the pair's resolution
+    // of it with a lower index; and what is composited before it.
+    const auto opaque = [&](const SurfaceHit& h) {
+        return h.surface < n_surf ? surfaces[std::size_t(h.surface)].opacity >= 1.0
+                                  : planes[std::size_t(h.surface - n_surf)].opacity >= 1.0;
+    };
+    const auto resolution = [&](const SurfaceHit& h) {
+        return h.surface < n_surf ? prepared[std::size_t(h.surface)].resolution_mm : 0.0;
+    };
+    const auto close = [&](const SurfaceHit& a, const SurfaceHit& b) {
+        return std::abs(a.t_world - b.t_world) <=
+               std::max({coincident_mm, resolution(a), resolution(b)});
+    };
+    std::size_t end = m.size(), first = m.size();
+    for (std::size_t j = 0; j < m.size(); ++j) {
+        if (!opaque(m[j])) continue;
+        if (first == m.size()) {
+            end = first = j;
+            continue;
+        }
+        if (m[j].t_world - m[first].t_world > reach) break;
+        if (m[j].surface < m[end].surface && close(m[j], m[first])) end = j;
+    }
+    std::vector<SurfaceHit>& order = scratch.order;
+    order.clear();
+    for (std::size_t j = 0; j < m.size(); ++j)
+        if (end == m.size() ||
+            (j != end && !opaque(m[j]) && (m[j].t_world <= m[end].t_world || close(m[j], m[end]))))
+            order.push_back(m[j]);
+    if (end < m.size()) order.push_back(m[end]);
     SampleResult r;
     double alpha = 0.0;
     vec3 color(0.0);
-    for (const SurfaceHit& h : m) {
-        if (h.t_world > t_limit) break;
+    for (const SurfaceHit& h : order) {
         if (r.id < 0) {
             r.id = h.surface;
             r.depth = h.t_world;
@@ -241,8 +286,11 @@ RenderCounters render(const std::vector<SurfaceLayer>& surfaces,
         if (!s.blocks->surface_bounds(*s.volume, s.isovalue, active))
             active = Box{vec3(1e300), vec3(-1e300)};
         prepared.push_back(
-            PreparedSurface{IsoTracer(*s.volume, *s.blocks, s.isovalue, settings.walk), active});
+            PreparedSurface{IsoTracer(*s.volume, *s.blocks, s.isovalue, settings.walk), active,
+                            resolution_mm(*s.volume)});
     }
+    double reach = coincident_mm;
+    for (const PreparedSurface& p : prepared) reach = std::max(reach, p.resolution_mm);
     tbb::enumerable_thread_specific<RenderCounters> counters;
     const int tile = 16;
     const int tiles_total =
@@ -261,8 +309,9 @@ RenderCounters render(const std::vector<SurfaceLayer>& surfaces,
                 int id = -1;
                 for (int s = 0; s < samples; ++s) {
                     const vec2 o = sample_offset(x, y, s, samples, settings.seed);
-                    const SampleResult r = trace(surfaces, prepared, planes, shading, settings,
-                                                 camera.ray(x + o.x, y + o.y), scratch, c);
+                    const SampleResult r =
+                        trace(surfaces, prepared, reach, planes, shading, settings,
+                              camera.ray(x + o.x, y + o.y), scratch, c);
                     sum += r.rgba;
                     if (r.id >= 0 && (depth < 0.0 || r.depth < depth)) {
                         depth = r.depth;
