@@ -211,6 +211,7 @@ target_compile_options(isoink_scene PRIVATE -Wall -Wextra)
 add_library(isoink_pipeline STATIC
     src/pipeline/build_textures.cpp
     src/pipeline/figure_annotations.cpp
+    src/pipeline/figure_framing.cpp
     src/pipeline/frame_plan.cpp
     src/pipeline/line_stages.cpp
     src/pipeline/render_pipeline.cpp

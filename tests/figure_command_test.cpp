@@ -5,7 +5,9 @@
 #include "dicom/dicom_file.h"
 #include "dicom/dicom_rt.h"
 #include "dicom_writer.h"
+#include "figure/figure_scene.h"
 #include "io/annotations.h"
+#include "pipeline/figure_framing.h"
 #include "pipeline/render_pipeline.h"
 #include "render/film.h"
 #include "scene/scene.h"
@@ -474,6 +476,117 @@ TEST(FigureCommand, ComparePutsTwoPlansSideBySideThroughOneCamera) {
     EXPECT_EQ(report["renders"][0]["settings"]["camera"]["target"],
               report["renders"][1]["settings"]["camera"]["target"]);
     EXPECT_TRUE(fs::exists(d + "/m.png"));
+}
+
+// The paper's figure by default: one level (the prescription's) transparent with strokes, the
+// others by their outlines; and in every named view the camera fits what is drawn beside the
+// annotations — no surface or CT plane on the frame's edge, none under the legend, the
+// orientation marker or the scale bar, and the content as wide or as tall as the free area.
+TEST(FigureCommand, TheDefaultFigureStrokesThePrescriptionAndFitsEveryView) {
+    const std::string dir = export_folder(40.0);  // 100 %: a sphere of 9.4 mm
+    for (const char* view :
+         {"anterior", "posterior", "left", "right", "superior", "inferior", "oblique"}) {
+        SCOPED_TRACE(view);
+        FigureOptions o;
+        o.folder = dir;
+        o.view = view;
+        o.width = 320;
+        o.height = 240;
+        o.samples = 1;
+        const FigureScene fs = figure_scene(o);
+        const Scene scene = parse_scene(fs.doc, "figure", dir);
+        int stroked = 0, outlined = 0;
+        for (const SurfaceEntry& e : scene.surfaces) {
+            if (e.role != SurfaceRole::isodose) continue;
+            if (e.texture.type == TextureType::strokes) {
+                ++stroked;
+                EXPECT_EQ(e.isovalue_percent.value_or(0.0), 100.0);
+                EXPECT_GT(e.opacity, 0.0);
+                EXPECT_GT(e.texture.params.length_px, 0.0);  // sized for the image
+            } else if (e.outline && e.opacity == 0.0) {
+                ++outlined;
+            }
+        }
+        EXPECT_EQ(stroked, 1);
+        EXPECT_EQ(outlined, 5);
+        Report report;
+        const RenderProducts p = render_products(scene, report);
+        const Film& film = p.film;
+        const int W = film.width(), H = film.height();
+        const auto drawn = [&](int x, int y) { return film.surface_id(x, y) >= 0.0f; };
+        int edge = 0;
+        for (int x = 0; x < W; ++x) edge += drawn(x, 0) + drawn(x, H - 1);
+        for (int y = 0; y < H; ++y) edge += drawn(0, y) + drawn(W - 1, y);
+        EXPECT_EQ(edge, 0) << "pixels of content on the frame's edge";
+        const auto covered = [&](double x0, double y0, double x1, double y1) {
+            int n = 0;
+            for (int y = std::max(0, int(y0)); y <= std::min(H - 1, int(y1)); ++y)
+                for (int x = std::max(0, int(x0)); x <= std::min(W - 1, int(x1)); ++x)
+                    n += drawn(x, y);
+            return n;
+        };
+        const AnnotationLayout& a = p.annotation_layout;
+        ASSERT_FALSE(a.swatches.empty());
+        for (const auto& sw : a.swatches)
+            EXPECT_EQ(covered(sw.x, sw.y, sw.x + sw.w, sw.y + sw.h), 0) << "under the legend";
+        EXPECT_EQ(covered(a.marker_centre.x - 3, a.marker_centre.y - 3, a.marker_centre.x + 3,
+                          a.marker_centre.y + 3),
+                  0)
+            << "under the orientation marker";
+        EXPECT_EQ(covered(a.bar_from.x, a.bar_from.y - 1, a.bar_to.x, a.bar_to.y + 1), 0)
+            << "under the scale bar";
+        // The drawn pixels' box fills the largest free rectangle beside the annotations along
+        // one axis, less the 4 % margins (and the blocks the framing bounds surfaces by).
+        int x0 = W, x1 = -1, y0 = H, y1 = -1;
+        for (int y = 0; y < H; ++y)
+            for (int x = 0; x < W; ++x)
+                if (drawn(x, y)) {
+                    x0 = std::min(x0, x);
+                    x1 = std::max(x1, x);
+                    y0 = std::min(y0, y);
+                    y1 = std::max(y1, y);
+                }
+        ASSERT_GE(x1, x0);
+        ASSERT_TRUE(p.annotations);
+        const AnnotationLayout::Rect r =
+            largest_free_rect(annotation_boxes(*p.annotations, W, H), x1 - x0 + 1, y1 - y0 + 1);
+        const double fill = std::max(double(x1 - x0 + 1) / r.w, double(y1 - y0 + 1) / r.h);
+        EXPECT_GT(fill, 0.8) << "content " << (x1 - x0 + 1) << " × " << (y1 - y0 + 1) << " in "
+                             << r.w << " × " << r.h;
+        std::printf("%s: content %d × %d px in a free %.0f × %.0f\n", view, x1 - x0 + 1,
+                    y1 - y0 + 1, r.w, r.h);
+    }
+}
+
+// --stroke-level names the stroked level (added when --levels lacks it); 0 draws every level as
+// a plain transparent shell, as before.
+TEST(FigureCommand, StrokeLevelChoosesTheStrokedLevelOrNone) {
+    const std::string dir = export_folder(40.0);
+    const auto surfaces = [&](double stroke, std::vector<double> levels) {
+        FigureOptions o;
+        o.folder = dir;
+        o.stroke_level = stroke;
+        o.levels = levels;
+        return parse_scene(figure_scene(o).doc, "figure", dir).surfaces;
+    };
+    int stroked = 0, shells = 0;
+    for (const SurfaceEntry& e : surfaces(0.0, {}))
+        if (e.role == SurfaceRole::isodose) {
+            stroked += e.texture.type != TextureType::none;
+            shells += !e.outline && e.opacity == 0.3;
+        }
+    EXPECT_EQ(stroked, 0);
+    EXPECT_EQ(shells, 6);
+    std::vector<double> percents;
+    for (const SurfaceEntry& e : surfaces(95.0, {90.0, 50.0}))
+        if (e.role == SurfaceRole::isodose) {
+            percents.push_back(e.isovalue_percent.value_or(0.0));
+            EXPECT_EQ(e.texture.type == TextureType::strokes, percents.back() == 95.0);
+        }
+    EXPECT_EQ(percents, (std::vector<double>{95.0, 90.0, 50.0}));
+    const auto r = test::run_isoink("figure " + dir + " --stroke-level 1200 -o x.png");
+    EXPECT_NE(r.exit_code, 0);
+    EXPECT_NE(r.err.find("--stroke-level"), std::string::npos) << r.err;
 }
 
 TEST(FigureCommand, AFigureRendersFromEachSharedPlan) {

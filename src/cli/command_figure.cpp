@@ -88,6 +88,10 @@ void add_figure_command(CLI::App& root) {
     cmd->add_option("--levels", args->figure.levels,
                     "Isodose levels in % (default 107,100,95,90,80,50)")
         ->delimiter(',');
+    cmd->add_option("--stroke-level", args->figure.stroke_level,
+                    "The level (in %) drawn with principal-direction strokes, the others by "
+                    "their outlines (default 100; 0: every level a plain shell)")
+        ->check(CLI::Range(0.0, 1000.0));
     cmd->add_option("--prescription-gy", args->figure.prescription_gy,
                     "The prescription, when the folder's RT Plan states none (or there is none)")
         ->check(CLI::PositiveNumber);

@@ -8,7 +8,11 @@
 #include "dicom/dicom_catalog.h"
 #include "dicom/dicom_file.h"
 #include "dicom/dicom_rt.h"
+#include "scene/scene.h"
 
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
 #include <filesystem>
 
 namespace isoink {
@@ -96,23 +100,61 @@ FigureScene figure_scene(const FigureOptions& a) {
     FigureScene out;
     json& doc = out.doc;
     doc["volumes"]["dose"] = dose;
-    json levels = json::array();
-    for (double l : a.levels) levels.push_back(l);
     doc["isodoses"] = {{"volume", "dose"}};
-    if (!levels.empty()) doc["isodoses"]["levels"] = levels;
+    std::vector<double> percents = a.levels;
+    if (percents.empty()) percents = {107, 100, 95, 90, 80, 50};
+    if (a.stroke_level > 0.0) {
+        // The stroked level (added when the list lacks it), transparent over the opaque targets;
+        // the others by their outlines, so they frame it without burying it. Strokes sized for
+        // the image: the same pattern per pixel at 800 px and at 2400 px.
+        if (std::none_of(percents.begin(), percents.end(),
+                         [&](double p) { return std::abs(p - a.stroke_level) < 1e-9; }))
+            percents.push_back(a.stroke_level);
+        std::sort(percents.begin(), percents.end(), std::greater<>());
+        const double px = a.height / 900.0;
+        json levels = json::array();
+        for (double p : percents) {
+            if (std::abs(p - a.stroke_level) >= 1e-9) {
+                levels.push_back({{"percent", p}, {"draw", "outline"}});
+                continue;
+            }
+            const vec3 c = isodose_color(p);
+            levels.push_back({{"percent", p},
+                              {"opacity", 0.3},
+                              {"texture",
+                               {{"type", "strokes"},
+                                {"spacing_px", 14.0 * px},
+                                {"length_px", 40.0 * px},
+                                {"width_px", 2.5 * px},
+                                {"color", {0.15 * c.r, 0.15 * c.g, 0.15 * c.b}}}}});
+        }
+        doc["isodoses"]["levels"] = levels;
+    } else if (!a.levels.empty()) {
+        doc["isodoses"]["levels"] = a.levels;
+    }
     if (!files.structures.empty())
-        doc["structures"] = {{"file", path(files.structures)}, {"external", false}};
+        doc["structures"] = {{"file", path(files.structures)},
+                             {"external", false},
+                             {"organ_opacity", a.stroke_level > 0.0 ? 0.15 : 0.35}};
     const std::string plane = plane_for(a.view, a.plane);
     std::string caption = "isodoses in % of the prescription";
+    if (a.stroke_level > 0.0) {
+        char text[96];
+        std::snprintf(text, sizeof text,
+                      " · strokes on %g %% along its first principal curvature direction",
+                      a.stroke_level);
+        caption += text;
+    }
     if (files.ct && plane != "none") {
         doc["volumes"]["ct"] = {{"dicom_ct", path(files.ct->folder)}, {"series", files.ct->uid}};
         doc["slices"] = json::array({{{"volume", "ct"},
                                       {"orientation", plane},
                                       {"window", "soft_tissue"},
-                                      {"opacity", 0.85}}});
+                                      {"opacity", 0.85},
+                                      {"clip_margin_mm", 15.0}}});
         caption += " · " + plane + " CT through the isocentre, W400/L40";
     }
-    doc["camera"] = {{"view", a.view}, {"projection", "orthographic"}};
+    doc["camera"] = {{"view", a.view}, {"projection", "orthographic"}, {"fit", "content"}};
     doc["image"] = {{"width", a.width}, {"height", a.height}, {"samples", a.samples}};
     const std::string ext = fs::path(a.output).extension().string();
     if (ext == ".svg" || ext == ".pdf") doc["image"]["vector_raster"] = true;  // the figure whole

@@ -17,6 +17,10 @@ struct FigureOptions {
     std::string scene_dir;         // paths relative to this folder, "" = absolute
     double prescription_gy = 0.0;  // > 0: given (else the RT Plan's)
     std::vector<double> levels;    // isodose levels in %, empty = the default set
+    // The level drawn as the paper draws it: a transparent shell with principal-direction
+    // strokes (sized in pixels for the image), the other levels by their outlines. 0: every
+    // level a plain transparent shell.
+    double stroke_level = 100.0;
     int width = 1200, height = 900, samples = 4;
 };
 

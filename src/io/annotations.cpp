@@ -67,6 +67,27 @@ void panel(cairo_t* cr, double x, double y, double w, double h, double f) {
     cairo_stroke(cr);
 }
 
+// The caption in lines no wider than `width`, broken after its " · " separators (a part wider
+// than the page stays whole).
+std::vector<std::string> caption_lines(cairo_t* cr, const std::string& text, double width) {
+    const std::string sep = " · ";
+    std::vector<std::string> parts;
+    for (std::size_t from = 0;;) {
+        const std::size_t at = text.find(sep, from);
+        parts.push_back(text.substr(from, at == std::string::npos ? std::string::npos : at - from));
+        if (at == std::string::npos) break;
+        from = at + sep.size();
+    }
+    std::vector<std::string> lines;
+    for (const std::string& p : parts) {
+        if (!lines.empty() && text_width(cr, lines.back() + sep + p) <= width)
+            lines.back() += sep + p;
+        else
+            lines.push_back(p);
+    }
+    return lines;
+}
+
 // Where a w × h box goes in a corner of the free area [x0, x1] × [y0, y1].
 vec2 place(Corner c, double w, double h, double x0, double y0, double x1, double y1) {
     const bool right = c == Corner::top_right || c == Corner::bottom_right;
@@ -86,12 +107,39 @@ void draw_legend(cairo_t* cr, const Annotations& a, vec2 at, double pad, Annotat
         const double top = at.y + pad + i * row;
         const AnnotationLayout::Rect sw{at.x + pad, top + 0.5 * (row - f), f, f};
         const vec3 c = srgb(item.color);
+        const bool line = item.swatch == Swatch::outline || item.swatch == Swatch::dashed;
         cairo_rectangle(cr, sw.x, sw.y, sw.w, sw.h);
-        cairo_set_source_rgb(cr, c.r, c.g, c.b);
+        if (line)
+            cairo_set_source_rgb(cr, 1, 1, 1);
+        else
+            cairo_set_source_rgb(cr, c.r, c.g, c.b);
         cairo_fill_preserve(cr);
         cairo_set_source_rgb(cr, 0.15, 0.15, 0.15);
         cairo_set_line_width(cr, std::max(1.0, 0.06 * f));
         cairo_stroke(cr);
+        cairo_set_line_cap(cr, CAIRO_LINE_CAP_BUTT);
+        if (line) {
+            // The contour's line across the square, dashed as it is drawn.
+            const double dash[] = {0.3 * f, 0.2 * f};
+            cairo_set_dash(cr, dash, item.swatch == Swatch::dashed ? 2 : 0, 0.0);
+            cairo_set_source_rgb(cr, c.r, c.g, c.b);
+            cairo_set_line_width(cr, std::max(1.5, 0.18 * f));
+            cairo_move_to(cr, sw.x + 0.1 * f, sw.y + 0.5 * f);
+            cairo_line_to(cr, sw.x + 0.9 * f, sw.y + 0.5 * f);
+            cairo_stroke(cr);
+            cairo_set_dash(cr, nullptr, 0, 0.0);
+        } else if (item.swatch == Swatch::marks) {
+            // Three short strokes in the marks' colour.
+            const vec3 k = srgb(item.mark_color);
+            cairo_set_source_rgb(cr, k.r, k.g, k.b);
+            cairo_set_line_width(cr, std::max(1.2, 0.12 * f));
+            cairo_set_line_cap(cr, CAIRO_LINE_CAP_ROUND);
+            for (double u : {0.25, 0.5, 0.75}) {
+                cairo_move_to(cr, sw.x + (u - 0.12) * f, sw.y + 0.78 * f);
+                cairo_line_to(cr, sw.x + (u + 0.12) * f, sw.y + 0.22 * f);
+            }
+            cairo_stroke(cr);
+        }
         out.swatches.push_back(sw);
         const double baseline = top + 0.5 * (row + fe.ascent - fe.descent);
         halo_text(cr, item.text, sw.x + 1.6 * f, baseline, f, item.dimmed);
@@ -162,9 +210,9 @@ double round_scale_length(double width_mm) {
     return decade;
 }
 
-AnnotationLayout draw_annotations(cairo_t* cr, const Annotations& a, const Camera& camera) {
-    AnnotationLayout out;
-    const double W = camera.width(), H = camera.height(), f = a.font_px, m = 0.8 * f;
+namespace {
+
+void set_font_options(cairo_t* cr) {
     // Glyph outlines without hinting: the same layout at every size and on every machine.
     cairo_font_options_t* fo = cairo_font_options_create();
     cairo_font_options_set_antialias(fo, CAIRO_ANTIALIAS_GRAY);
@@ -172,46 +220,104 @@ AnnotationLayout draw_annotations(cairo_t* cr, const Annotations& a, const Camer
     cairo_font_options_set_hint_metrics(fo, CAIRO_HINT_METRICS_OFF);
     cairo_set_font_options(cr, fo);
     cairo_font_options_destroy(fo);
+}
+
+// The boxes, measured with `cr`'s fonts; `bar_len` the scale bar's length in pixels (< 0: the
+// longest it can be, a fifth of the width).
+AnnotationBoxes layout_boxes(cairo_t* cr, const Annotations& a, double W, double H, double bar_len,
+                             const std::string& bar_label) {
+    AnnotationBoxes b;
+    const double f = a.font_px, m = 0.8 * f, pad = 0.5 * f;
     double y0 = m, y1 = H - m;
-    if (!a.title.empty()) {
-        set_font(cr, 1.3 * f, true);
-        halo_text(cr, a.title, 0.5 * (W - text_width(cr, a.title)), m + 1.3 * f, 1.3 * f);
-        y0 += 1.9 * f;
-    }
+    if (!a.title.empty()) y0 += 1.9 * f;
     if (!a.caption.empty()) {
         set_font(cr, 0.85 * f);
-        halo_text(cr, a.caption, 0.5 * (W - text_width(cr, a.caption)), H - m - 0.25 * f, 0.85 * f);
-        y1 -= 1.5 * f;
+        b.caption_lines = caption_lines(cr, a.caption, W - 2 * m);
+        y1 -= 1.5 * f + double(b.caption_lines.size() - 1) * 1.15 * f;
     }
-    const double pad = 0.5 * f;
+    b.free = {m, y0, W - 2 * m, y1 - y0};
+    const auto at = [&](Corner c, double w, double h) {
+        const vec2 p = place(c, w, h, m, y0, W - m, y1);
+        return AnnotationLayout::Rect{p.x, p.y, w, h};
+    };
     if (!a.legend.empty()) {
         set_font(cr, f);
         double text_w = 0.0;
         for (const LegendItem& item : a.legend)
             text_w = std::max(text_w, text_width(cr, item.text));
-        const double w = 2 * pad + 1.6 * f + text_w, h = 2 * pad + a.legend.size() * 1.45 * f;
-        draw_legend(cr, a, place(a.legend_at, w, h, m, y0, W - m, y1), pad, out, w, h);
+        b.legend = at(a.legend_at, 2 * pad + 1.6 * f + text_w,
+                      2 * pad + double(a.legend.size()) * 1.45 * f);
     }
     if (a.orientation) {
-        const double radius = 2.2 * f;
-        const double side = 2 * (radius + 1.0 * f);
-        const double h = side + (a.orientation_note.empty() ? 0.0 : 1.4 * f);
-        const vec2 at = place(a.orientation_at, side, h, m, y0, W - m, y1);
-        draw_orientation(cr, a, camera, at + vec2(0.5 * side), radius, out);
+        const double side = 2 * (2.2 * f + 1.0 * f);
+        b.orientation =
+            at(a.orientation_at, side, side + (a.orientation_note.empty() ? 0.0 : 1.4 * f));
     }
+    if (a.scale_bar) {
+        set_font(cr, 0.9 * f);
+        // Without the camera: the longest bar and its longest label.
+        const double len = bar_len >= 0.0 ? bar_len : W / 5.0;
+        const double label_w = text_width(cr, bar_len >= 0.0 ? bar_label : "5000 mm");
+        b.scale_bar =
+            at(a.scale_bar_at, std::max(len, label_w) + 2 * pad, 2 * pad + 1.3 * f + 0.6 * f);
+    }
+    return b;
+}
+
+}  // namespace
+
+AnnotationBoxes annotation_boxes(const Annotations& a, int width, int height) {
+    cairo_surface_t* surface = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, 1, 1);
+    cairo_t* cr = cairo_create(surface);
+    set_font_options(cr);
+    const AnnotationBoxes b = layout_boxes(cr, a, width, height, -1.0, "");
+    cairo_destroy(cr);
+    cairo_surface_destroy(surface);
+    return b;
+}
+
+AnnotationLayout draw_annotations(cairo_t* cr, const Annotations& a, const Camera& camera) {
+    AnnotationLayout out;
+    const double W = camera.width(), H = camera.height(), f = a.font_px, m = 0.8 * f;
+    set_font_options(cr);
     if (a.scale_bar) {
         const double ppm = camera.pixels_per_mm();
         out.bar_mm = a.scale_bar_mm > 0.0 ? a.scale_bar_mm : round_scale_length(W / ppm);
-        const double len = out.bar_mm * ppm;
         char number[32];
         std::snprintf(number, sizeof number, "%g mm", out.bar_mm);
         out.bar_label = number;
         if (camera.spec().projection == Projection::perspective)
             out.bar_label += " at the target's depth";
+    }
+    const double bar_len = out.bar_mm * camera.pixels_per_mm();
+    const AnnotationBoxes b = layout_boxes(cr, a, W, H, bar_len, out.bar_label);
+    if (!a.title.empty()) {
+        set_font(cr, 1.3 * f, true);
+        halo_text(cr, a.title, 0.5 * (W - text_width(cr, a.title)), m + 1.3 * f, 1.3 * f);
+    }
+    if (!a.caption.empty()) {
+        set_font(cr, 0.85 * f);
+        const std::vector<std::string>& lines = b.caption_lines;
+        for (std::size_t i = 0; i < lines.size(); ++i)
+            halo_text(cr, lines[i], 0.5 * (W - text_width(cr, lines[i])),
+                      H - m - 0.25 * f - double(lines.size() - 1 - i) * 1.15 * f, 0.85 * f);
+    }
+    const double pad = 0.5 * f;
+    if (b.legend) {
+        const AnnotationLayout::Rect& r = *b.legend;
+        draw_legend(cr, a, vec2(r.x, r.y), pad, out, r.w, r.h);
+    }
+    if (b.orientation) {
+        const AnnotationLayout::Rect& r = *b.orientation;
+        const double side = r.w;
+        draw_orientation(cr, a, camera, vec2(r.x, r.y) + vec2(0.5 * side), 2.2 * f, out);
+    }
+    if (b.scale_bar) {
+        const AnnotationLayout::Rect& r = *b.scale_bar;
+        const double len = bar_len, w = r.w, h = r.h;
         set_font(cr, 0.9 * f);
         const double label_w = text_width(cr, out.bar_label);
-        const double w = std::max(len, label_w) + 2 * pad, h = 2 * pad + 1.3 * f + 0.6 * f;
-        const vec2 at = place(a.scale_bar_at, w, h, m, y0, W - m, y1);
+        const vec2 at(r.x, r.y);
         const double bar_y = at.y + h - pad - 0.3 * f, x = at.x + 0.5 * (w - len);
         halo_text(cr, out.bar_label, at.x + 0.5 * (w - label_w), at.y + pad + 0.95 * f, 0.9 * f);
         const double t = std::max(2.0, 0.3 * f);

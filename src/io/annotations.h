@@ -10,6 +10,7 @@
 
 #include <cairo.h>
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -17,10 +18,20 @@ namespace isoink {
 
 enum class Corner { top_left, top_right, bottom_left, bottom_right };
 
+// How a legend entry's swatch shows the way its surface is drawn.
+enum class Swatch {
+    fill,     // a shell: the square in its colour
+    marks,    // a shell with marks on it (strokes, spots, …): the square with three strokes
+    outline,  // its contours alone: a line across the square
+    dashed,   // its contours dashed
+};
+
 struct LegendItem {
-    vec3 color{0.0};  // linear RGB: the surface's colour
+    vec3 color{0.0};  // linear RGB: the surface's colour (an outline's: the line's)
     std::string text;
     bool dimmed = false;  // drawn in grey (e.g. an isodose level no dose reaches)
+    Swatch swatch = Swatch::fill;
+    vec3 mark_color{0.0};  // Swatch::marks: the marks' colour, linear RGB
 };
 
 struct Annotations {
@@ -52,6 +63,17 @@ struct AnnotationLayout {
     double bar_mm = 0.0;
     std::string bar_label;
 };
+
+// Where the annotations go on a width × height page, before any camera is known: the area the
+// title and caption leave (`free`), and the boxes of the legend, the orientation marker and the
+// scale bar (at its longest, a fifth of the width) in their corners — so a figure's camera can
+// fit its content beside them (pipeline/figure_framing.h).
+struct AnnotationBoxes {
+    AnnotationLayout::Rect free;
+    std::optional<AnnotationLayout::Rect> legend, orientation, scale_bar;
+    std::vector<std::string> caption_lines;  // the caption broken to fit the width
+};
+AnnotationBoxes annotation_boxes(const Annotations& a, int width, int height);
 
 // The scale bar's default: the largest 1, 2 or 5 × 10^k mm not over a fifth of `width_mm`.
 double round_scale_length(double width_mm);

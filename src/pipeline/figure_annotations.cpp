@@ -24,7 +24,16 @@ Annotations build_annotations(const Scene& scene, const FramePlan& plan, const F
                          [](const auto* x, const auto* y) { return x->isovalue > y->isovalue; });
         for (const PlannedSurface* s : order) {
             const bool ok = reached[std::size_t(s->index)];
-            a.legend.push_back(LegendItem{s->color, s->legend + (ok ? "" : " (not reached)"), !ok});
+            const SurfaceEntry& e = scene.surfaces[std::size_t(s->index)];
+            LegendItem item{s->color, s->legend + (ok ? "" : " (not reached)"), !ok};
+            if (e.outline && !(s->opacity > 0.0)) {
+                item.swatch = e.outline_dash_px.empty() ? Swatch::outline : Swatch::dashed;
+                item.color = e.outline_color.value_or(0.45 * e.color);
+            } else if (s->texture && s->texture->marks()) {
+                item.swatch = Swatch::marks;
+                item.mark_color = s->texture_color;
+            }
+            a.legend.push_back(item);
         }
     }
     a.legend_at = e.legend_at;

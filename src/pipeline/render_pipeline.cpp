@@ -6,6 +6,7 @@
 #include "metrics/line_drawing_metrics.h"
 #include "pipeline/build_textures.h"
 #include "pipeline/figure_annotations.h"
+#include "pipeline/figure_framing.h"
 #include "pipeline/line_stages.h"
 #include "pipeline/scene_volumes.h"
 #include "pipeline/shared_work.h"
@@ -68,7 +69,9 @@ json texture_settings(const TextureEntry& t, const PlannedSurface& p) {
 }
 
 // The scene's slices as plane layers through their resolved points.
-std::vector<PlaneLayer> plane_layers(const Scene& scene, const LoadedVolumes& loaded) {
+// `drawn`: the box of the surfaces (where their isovalues cross cells), for planes clipped to it.
+std::vector<PlaneLayer> plane_layers(const Scene& scene, const LoadedVolumes& loaded,
+                                     const Box& drawn) {
     std::vector<PlaneLayer> out;
     for (std::size_t i = 0; i < scene.slices.size(); ++i) {
         const SliceEntry& s = scene.slices[i];
@@ -83,6 +86,8 @@ std::vector<PlaneLayer> plane_layers(const Scene& scene, const LoadedVolumes& lo
         p.window_width = s.window_width;
         p.window_level = s.window_level;
         p.opacity = s.opacity;
+        if (s.clip_margin_mm && drawn.lo.x <= drawn.hi.x)
+            p.clip = Box{drawn.lo - vec3(*s.clip_margin_mm), drawn.hi + vec3(*s.clip_margin_mm)};
         out.push_back(p);
     }
     return out;
@@ -105,6 +110,27 @@ void hide_behind_planes(std::vector<Polyline>& lines, const std::vector<PlaneLay
                 }
             }
         }
+}
+
+void append_corners(const Box& b, std::vector<vec3>& out) {
+    if (!(b.lo.x <= b.hi.x && b.lo.y <= b.hi.y && b.lo.z <= b.hi.z)) return;
+    for (int c = 0; c < 8; ++c)
+        out.push_back(
+            vec3(c & 1 ? b.hi.x : b.lo.x, c & 2 ? b.hi.y : b.lo.y, c & 4 ? b.hi.z : b.lo.z));
+}
+
+// Where an axis-aligned slice plane can be drawn: its volume's extent within its clip box,
+// flattened onto the plane (empty when they do not meet).
+Box drawn_rectangle(const PlaneLayer& p) {
+    const Box v = p.volume->grid().world_bounds();
+    Box b{glm::max(v.lo, p.clip.lo), glm::min(v.hi, p.clip.hi)};
+    for (int a = 0; a < 3; ++a)
+        if (std::abs(p.normal[a]) == 1.0) {
+            const double at = p.offset * p.normal[a];
+            if (at < b.lo[a] || at > b.hi[a]) return Box{vec3(1.0), vec3(-1.0)};
+            b.lo[a] = b.hi[a] = at;
+        }
+    return b;
 }
 
 json slices_json(const Scene& scene, const LoadedVolumes& loaded) {
@@ -183,6 +209,7 @@ RenderProducts render_frame(const Scene& scene, const LoadedVolumes& loaded,
     FramePlan& plan = products.plan;
     std::vector<SurfaceLayer> layers;
     std::vector<bool> reached;  // whether the surface crosses any cell
+    std::vector<Box> boxes;     // where it does
     Box bounds{vec3(1e300), vec3(-1e300)};
     for (const PlannedSurface& s : plan.surfaces) {
         SurfaceLayer l;
@@ -196,6 +223,7 @@ RenderProducts render_frame(const Scene& scene, const LoadedVolumes& loaded,
         // The camera frames where the surfaces can be, not the whole grid.
         Box b;
         reached.push_back(l.blocks->surface_bounds(*l.volume, l.isovalue, b));
+        boxes.push_back(b);
         if (reached.back()) {
             bounds.lo = glm::min(bounds.lo, b.lo);
             bounds.hi = glm::max(bounds.hi, b.hi);
@@ -216,9 +244,41 @@ RenderProducts render_frame(const Scene& scene, const LoadedVolumes& loaded,
             "the background");
         bounds = layers.front().volume->grid().world_bounds();
     }
+    const std::vector<PlaneLayer> planes = plane_layers(scene, loaded, bounds);
     const double aspect = double(scene.image.width) / scene.image.height;
-    products.camera =
-        Camera(resolve_camera(plan.camera, bounds, aspect), scene.image.width, scene.image.height);
+    CameraSpec spec = resolve_camera(plan.camera, bounds, aspect);
+    const CameraEntry& ce = plan.camera;
+    if (ce.fit_content && ce.projection == Projection::orthographic && ce.orbit && !ce.height_mm &&
+        !ce.distance_mm) {
+        // Where each surface's crossed edges and each clipped plane show in this view.
+        const Camera oriented(spec, scene.image.width, scene.image.height);
+        const vec3 right = oriented.right(),
+                   up = glm::normalize(glm::cross(right, oriented.forward()));
+        vec2 lo(1e300), hi(-1e300);
+        for (std::size_t i = 0; i < layers.size(); ++i) {
+            vec2 a, b;
+            if (reached[i] &&
+                layers[i].blocks->surface_extent(*layers[i].volume, layers[i].isovalue, spec.target,
+                                                 right, up, a, b)) {
+                lo = glm::min(lo, a);
+                hi = glm::max(hi, b);
+            }
+        }
+        std::vector<vec3> corners;
+        for (const PlaneLayer& p : planes) append_corners(drawn_rectangle(p), corners);
+        for (const vec3& c : corners) {
+            const vec2 at(glm::dot(c - spec.target, right), glm::dot(c - spec.target, up));
+            lo = glm::min(lo, at);
+            hi = glm::max(hi, at);
+        }
+        const Annotations annotations = plan.runs("annotate")
+                                            ? build_annotations(scene, plan, loaded.figure, reached)
+                                            : Annotations{};
+        spec = fit_to_content(spec, lo, hi,
+                              annotation_boxes(annotations, scene.image.width, scene.image.height),
+                              scene.image.width, scene.image.height);
+    }
+    products.camera = Camera(spec, scene.image.width, scene.image.height);
     const Camera& camera = products.camera;
     resolve_pixel_sizes(plan, loaded.facts, 1.0 / camera.pixels_per_mm(), products.params);
     if (options.strokes) {
@@ -233,7 +293,6 @@ RenderProducts render_frame(const Scene& scene, const LoadedVolumes& loaded,
         {"target", {camera.spec().target.x, camera.spec().target.y, camera.spec().target.z}},
         {"fov_deg", camera.spec().fov_deg},
         {"mm_per_pixel", 1.0 / camera.pixels_per_mm()}};
-    const std::vector<PlaneLayer> planes = plane_layers(scene, loaded);
     if (!planes.empty()) report.settings()["slices"] = slices_json(scene, loaded);
     TextureCache local;
     const std::vector<std::shared_ptr<const SurfaceTexture>> textures = build_textures(

@@ -363,13 +363,14 @@ PYBIND11_MODULE(isoink, m) {
     m.def(
         "figure",
         [](const std::string& folder, const std::string& view, const std::string& plane,
-           const std::vector<double>& levels, double prescription_gy, const std::string& dose,
-           int width, int height, int samples, int threads) {
+           const std::vector<double>& levels, double stroke_level, double prescription_gy,
+           const std::string& dose, int width, int height, int samples, int threads) {
             isoink::FigureOptions o;
             o.folder = folder;
             o.view = view;
             o.plane = plane;
             o.levels = levels;
+            o.stroke_level = stroke_level;
             o.prescription_gy = prescription_gy;
             o.dose = dose;
             o.width = width;
@@ -378,11 +379,12 @@ PYBIND11_MODULE(isoink, m) {
             return figure(o, threads);
         },
         py::arg("folder"), py::kw_only(), py::arg("view") = "oblique", py::arg("plane") = "auto",
-        py::arg("levels") = std::vector<double>{}, py::arg("prescription_gy") = 0.0,
-        py::arg("dose") = "", py::arg("width") = 1200, py::arg("height") = 900,
-        py::arg("samples") = 4, py::arg("threads") = 0,
+        py::arg("levels") = std::vector<double>{}, py::arg("stroke_level") = 100.0,
+        py::arg("prescription_gy") = 0.0, py::arg("dose") = "", py::arg("width") = 1200,
+        py::arg("height") = 900, py::arg("samples") = 4, py::arg("threads") = 0,
         "The standard figure of a plan from its export folder (as `isoink figure`), as an "
-        "(H, W, 4) float32 array: isodoses, structures, the CT plane, legend and scale");
+        "(H, W, 4) float32 array: the stroked isodose over the targets, the other levels' "
+        "outlines, structures, the CT plane, legend and scale");
     m.def("read_image", &read_image, py::arg("path"),
           "An EXR isoink wrote, as (H, W, 6) float32: R, G, B, A (linear, premultiplied), depth "
           "and surface id");

@@ -48,8 +48,11 @@ bool plane_hit(const PlaneLayer& p, const Ray& ray, double t_max, double& t, dou
     if (dn == 0.0) return false;  // parallel: a grazing ray sees no area of the plane
     t = (p.offset - glm::dot(ray.origin, p.normal)) / dn;
     if (!(t > 0.0) || t > t_max) return false;
+    const vec3 at = ray.at(t);
+    for (int a = 0; a < 3; ++a)
+        if (!(at[a] >= p.clip.lo[a] && at[a] <= p.clip.hi[a])) return false;
     const Grid& g = p.volume->grid();
-    const vec3 q = g.world_to_index(ray.at(t));
+    const vec3 q = g.world_to_index(at);
     const vec3 last = vec3(g.dims - 1);
     const double eps = 1e-9;
     for (int a = 0; a < 3; ++a)

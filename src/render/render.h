@@ -32,7 +32,8 @@ struct PlaneLayer {
     vec3 normal{0.0, 0.0, 1.0};  // unit
     double offset = 0.0;         // the plane is x·normal = offset (mm)
     double window_width = 400.0, window_level = 40.0;
-    double opacity = 1.0;  // 1: opaque, ends the ray
+    double opacity = 1.0;                 // 1: opaque, ends the ray
+    Box clip{vec3(-1e300), vec3(1e300)};  // drawn only inside this box (world mm)
 };
 
 // The display grey of a windowed value (0 … 1).

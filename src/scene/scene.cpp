@@ -238,6 +238,9 @@ CameraEntry parse_camera(JsonObject o) {
         o.fail("projection", "\"perspective\" or \"orthographic\"");
     c.fov_deg = o.number("fov_deg", 30.0, 0.1, 170.0);
     if (o.has("height_mm")) c.height_mm = o.number_required("height_mm", 1e-6, 1e9);
+    const std::string fit = o.string("fit", "sphere");
+    if (fit != "sphere" && fit != "content") o.fail("fit", "\"sphere\" or \"content\"");
+    c.fit_content = fit == "content";
     const bool orbit = o.has("orbit"), explicit_eye = o.has("eye");
     if (o.has("view")) {
         if (explicit_eye) o.fail("view", "either \"view\" or \"eye\"/\"target\", not both");

@@ -93,6 +93,9 @@ struct CameraEntry {
     vec3 eye{0.0}, target{0.0}, up{0.0, 0.0, 1.0};
     double fov_deg = 30.0;
     std::optional<double> height_mm;  // orthographic; default fits the bounding sphere
+    // "fit": "content": an orthographic orbit camera frames what is drawn (the surfaces' boxes,
+    // the clipped slice planes) beside the annotations (pipeline/figure_framing.h).
+    bool fit_content = false;
 };
 
 // How lines are found: brute force over every candidate cell, or traced from seeds (previous
@@ -144,6 +147,9 @@ struct SliceEntry {
     std::string window = "soft_tissue";  // a preset's name, or "" for explicit values
     double window_width = 400.0, window_level = 40.0;
     double opacity = 1.0;
+    // The plane drawn only within the surfaces' box grown by this margin (mm); none: where it
+    // lies in its volume's lattice.
+    std::optional<double> clip_margin_mm;
 };
 
 // Annotations drawn over the image (raster) or as vector text (SVG/PDF).
@@ -200,5 +206,9 @@ Scene parse_caller_scene(const std::string& text, const ProvidedVolumes& provide
 
 // The camera of a scene, given the world bounds of what it shows.
 CameraSpec resolve_camera(const CameraEntry& camera, const Box& bounds, double aspect);
+
+// An isodose level's default colour (linear RGB): the planning-system table of docs/scene.md,
+// interpolated in display space between its rows, its end colours beyond.
+vec3 isodose_color(double percent);
 
 }  // namespace isoink

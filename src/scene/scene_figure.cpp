@@ -35,24 +35,6 @@ vec3 linear_of(const std::array<int, 3>& srgb) {
                 srgb_to_linear(srgb[2] / 255.0));
 }
 
-// A level's default colour: the table's, interpolated in display space between its entries
-// for levels between them, the end colours beyond.
-vec3 isodose_color(double percent) {
-    const auto& t = isodose_table;
-    const int n = int(std::size(t));
-    if (percent >= t[0].percent) return linear_of(t[0].srgb);
-    if (percent <= t[n - 1].percent) return linear_of(t[n - 1].srgb);
-    for (int i = 0; i + 1 < n; ++i)
-        if (percent <= t[i].percent && percent >= t[i + 1].percent) {
-            const double f = (t[i].percent - percent) / (t[i].percent - t[i + 1].percent);
-            std::array<int, 3> c{};
-            for (int k = 0; k < 3; ++k)
-                c[k] = int(std::lround((1 - f) * t[i].srgb[k] + f * t[i + 1].srgb[k]));
-            return linear_of(c);
-        }
-    return linear_of(t[0].srgb);
-}
-
 std::string lower(std::string s) {
     for (char& c : s) c = char(std::tolower(static_cast<unsigned char>(c)));
     return s;
@@ -142,6 +124,24 @@ bool parse_mark(JsonObject& o, const std::string& key, Corner& at, std::optional
 
 }  // namespace
 
+// A level's default colour: the table's, interpolated in display space between its entries
+// for levels between them, the end colours beyond.
+vec3 isodose_color(double percent) {
+    const auto& t = isodose_table;
+    const int n = int(std::size(t));
+    if (percent >= t[0].percent) return linear_of(t[0].srgb);
+    if (percent <= t[n - 1].percent) return linear_of(t[n - 1].srgb);
+    for (int i = 0; i + 1 < n; ++i)
+        if (percent <= t[i].percent && percent >= t[i + 1].percent) {
+            const double f = (t[i].percent - percent) / (t[i].percent - t[i + 1].percent);
+            std::array<int, 3> c{};
+            for (int k = 0; k < 3; ++k)
+                c[k] = int(std::lround((1 - f) * t[i].srgb[k] + f * t[i + 1].srgb[k]));
+            return linear_of(c);
+        }
+    return linear_of(t[0].srgb);
+}
+
 void parse_isodoses(JsonObject o, Scene& s) {
     const std::string volume = o.string_required("volume");
     // How the levels are drawn: as surfaces, or by their outlines alone (solid or dashed), e.g.
@@ -169,6 +169,7 @@ void parse_isodoses(JsonObject o, Scene& s) {
         e.opacity = opacity;
         e.first_crossing_only = first_only;
         e.texture = texture;
+        std::string level_draw = draw;
         if (levels[i].is_number()) {
             const double p = levels[i].get<double>();
             if (!(p > 0.0 && p <= 1000.0))
@@ -194,14 +195,17 @@ void parse_isodoses(JsonObject o, Scene& s) {
             e.first_crossing_only = l.boolean("first_crossing_only", first_only);
             if (l.has("texture")) e.texture = parse_texture(l.object("texture"));
             e.label = l.string("label", "");
+            level_draw = l.string("draw", draw);
+            if (level_draw != "surface" && level_draw != "outline" && level_draw != "dashed")
+                l.fail("draw", "\"surface\", \"outline\" or \"dashed\"");
             l.finish();
         }
-        if (draw != "surface") {
+        if (level_draw != "surface") {
             // The surface itself invisible; its contours in the level's colour.
             e.opacity = 0.0;
             e.outline = true;
             e.outline_color = e.color;
-            if (draw == "dashed") e.outline_dash_px = {6.0, 4.0};
+            if (level_draw == "dashed") e.outline_dash_px = {6.0, 4.0};
         }
         s.surfaces.push_back(e);
     }
@@ -234,6 +238,8 @@ void parse_structures(JsonObject o, Scene& s, const std::string& base_dir) {
     proto.supersample = o.integer("supersample", 1, 1, 8);
     parse_interpolation(o, proto.interpolation);
     const bool outlines = o.boolean("outlines", true);
+    const double organ_opacity =
+        o.number("organ_opacity", default_opacity(RoiClass::organ), 0.0, 1.0);
     const bool external = o.boolean("external", true);
     TextureEntry texture;
     if (o.has("texture")) texture = parse_texture(o.object("texture"));
@@ -316,7 +322,7 @@ void parse_structures(JsonObject o, Scene& s, const std::string& base_dir) {
                                            srgb_to_linear(roi.display_color->g),
                                            srgb_to_linear(roi.display_color->b))
                                     : fallback_color(i);
-        e.opacity = default_opacity(kind);
+        e.opacity = kind == RoiClass::organ ? organ_opacity : default_opacity(kind);
         e.outline = outlines && kind != RoiClass::external;
         e.target = kind == RoiClass::target;
         e.texture = texture;
@@ -388,6 +394,8 @@ void parse_slices(const json& list, const std::string& context, Scene& s) {
             }
         }
         e.opacity = o.number("opacity", 1.0, 0.0, 1.0);
+        if (o.has("clip_margin_mm"))
+            e.clip_margin_mm = o.number_required("clip_margin_mm", 0.0, 1e6);
         o.finish();
         s.slices.push_back(e);
     }

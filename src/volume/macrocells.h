@@ -24,6 +24,11 @@ public:
     // World bounds of the lattice edges the isovalue crosses (searched in the blocks that span
     // it), so a camera can frame the surface itself; false when no edge is crossed.
     bool surface_bounds(const Volume& volume, double iso, Box& world) const;
+    // The extent of the crossed lattice edges' ends projected on the directions u and v from
+    // `origin` (world mm): where the surface shows in a view, to a cell, for a figure's
+    // framing; false when no edge is crossed.
+    bool surface_extent(const Volume& volume, double iso, const vec3& origin, const vec3& u,
+                        const vec3& v, vec2& lo, vec2& hi) const;
     // Every block that spans `iso`, in x-fastest order.
     std::vector<ivec3> spanning(double iso) const;
     double lo(const ivec3& b) const { return lo_[index(b)]; }
