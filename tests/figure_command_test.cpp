@@ -589,6 +589,36 @@ TEST(FigureCommand, StrokeLevelChoosesTheStrokedLevelOrNone) {
     EXPECT_NE(r.err.find("--stroke-level"), std::string::npos) << r.err;
 }
 
+// A written figure scene's CT plane faces the view it is rendered with, and its caption names
+// the plane drawn: the oblique figure's axial plane becomes coronal from the front, sagittal
+// from the side.
+TEST(FigureCommand, TheCtPlaneAndItsCaptionFollowAnEditedView) {
+    const std::string dir = export_folder(40.0);
+    FigureOptions o;
+    o.folder = dir;
+    o.width = 160;
+    o.height = 120;
+    o.samples = 1;
+    json doc = figure_scene(o).doc;
+    EXPECT_EQ(doc["slices"][0]["orientation"], "facing");
+    for (const auto& [view, plane] :
+         std::vector<std::pair<std::string, std::string>>{{"oblique", "axial"},
+                                                          {"anterior", "coronal"},
+                                                          {"left", "sagittal"},
+                                                          {"superior", "axial"}}) {
+        SCOPED_TRACE(view);
+        doc["camera"]["view"] = view;
+        const Scene scene = parse_scene(doc, "figure", dir);
+        Report report;
+        const RenderProducts p = render_products(scene, report);
+        EXPECT_EQ(report.settings()["slices"][0]["orientation"], plane);
+        ASSERT_TRUE(p.annotations);
+        EXPECT_NE(p.annotations->caption.find(plane + " CT through the isocentre"),
+                  std::string::npos)
+            << p.annotations->caption;
+    }
+}
+
 TEST(FigureCommand, AFigureRendersFromEachSharedPlan) {
     const std::string data = test::shared_data_dir();
     ISOINK_REQUIRE_DATA(data);

@@ -20,14 +20,10 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// The plane that faces the view: axial from above (oblique, superior, inferior), coronal from
-// the front or back, sagittal from the sides.
-std::string plane_for(const std::string& view, const std::string& asked) {
-    if (asked != "auto") return asked;
-    if (view == "anterior" || view == "posterior") return "coronal";
-    if (view == "left" || view == "right") return "sagittal";
-    return "axial";
-}
+// "auto": the plane that faces the view as the scene is rendered — axial from above (oblique,
+// superior, inferior), coronal from the front or back, sagittal from the sides — so a written
+// scene's plane follows an edited view.
+std::string plane_for(const std::string& asked) { return asked == "auto" ? "facing" : asked; }
 
 std::string title_of(const PlanFiles& files, const DicomCatalog& catalog) {
     for (const DicomObject& o : catalog.objects)
@@ -136,7 +132,7 @@ FigureScene figure_scene(const FigureOptions& a) {
         doc["structures"] = {{"file", path(files.structures)},
                              {"external", false},
                              {"organ_opacity", a.stroke_level > 0.0 ? 0.15 : 0.35}};
-    const std::string plane = plane_for(a.view, a.plane);
+    const std::string plane = plane_for(a.plane);
     std::string caption = "isodoses in % of the prescription";
     if (a.stroke_level > 0.0) {
         char text[96];
@@ -152,7 +148,7 @@ FigureScene figure_scene(const FigureOptions& a) {
                                       {"window", "soft_tissue"},
                                       {"opacity", 0.85},
                                       {"clip_margin_mm", 15.0}}});
-        caption += " · " + plane + " CT through the isocentre, W400/L40";
+        caption += " · {slice} CT through the isocentre, W400/L40";
     }
     doc["camera"] = {{"view", a.view}, {"projection", "orthographic"}, {"fit", "content"}};
     doc["image"] = {{"width", a.width}, {"height", a.height}, {"samples", a.samples}};

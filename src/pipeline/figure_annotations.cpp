@@ -5,7 +5,7 @@
 namespace isoink {
 
 Annotations build_annotations(const Scene& scene, const FramePlan& plan, const FigureFacts& facts,
-                              const std::vector<bool>& reached) {
+                              const std::vector<bool>& reached, const std::string& slice_name) {
     const AnnotationsEntry& e = scene.annotations;
     Annotations a;
     a.font_px = e.font_px.value_or(std::max(11.0, scene.image.height / 40.0));
@@ -45,6 +45,9 @@ Annotations build_annotations(const Scene& scene, const FramePlan& plan, const F
     a.scale_bar_mm = e.scale_bar_mm.value_or(0.0);
     a.title = e.title;
     a.caption = e.caption;
+    // "{slice}": the first slice plane's orientation as drawn (a "facing" plane follows the view).
+    for (std::size_t at; (at = a.caption.find("{slice}")) != std::string::npos;)
+        a.caption.replace(at, 7, slice_name.empty() ? "no" : slice_name);
     if (e.patient && !facts.patient.empty())
         a.caption = "Patient: " + facts.patient + (a.caption.empty() ? "" : " · " + a.caption);
     return a;

@@ -69,9 +69,21 @@ json texture_settings(const TextureEntry& t, const PlannedSurface& p) {
 }
 
 // The scene's slices as plane layers through their resolved points.
-// `drawn`: the box of the surfaces (where their isovalues cross cells), for planes clipped to it.
+// The axis a "facing" plane is normal to: the one a named view implies (coronal from the front
+// or back, sagittal from the sides, axial from above, below and the oblique view, which looks
+// down on it), else the one the view direction runs along most.
+int facing_axis(const CameraEntry& camera, const vec3& forward) {
+    if (camera.view == "anterior" || camera.view == "posterior") return 1;
+    if (camera.view == "left" || camera.view == "right") return 0;
+    if (!camera.view.empty()) return 2;
+    const vec3 f = glm::abs(forward);
+    return f.z >= f.x && f.z >= f.y ? 2 : f.y >= f.x ? 1 : 0;
+}
+
+// `drawn`: the box of the surfaces (where their isovalues cross cells), for planes clipped to it;
+// `facing`: the axis of planes that face the camera.
 std::vector<PlaneLayer> plane_layers(const Scene& scene, const LoadedVolumes& loaded,
-                                     const Box& drawn) {
+                                     const Box& drawn, int facing) {
     std::vector<PlaneLayer> out;
     for (std::size_t i = 0; i < scene.slices.size(); ++i) {
         const SliceEntry& s = scene.slices[i];
@@ -79,9 +91,11 @@ std::vector<PlaneLayer> plane_layers(const Scene& scene, const LoadedVolumes& lo
         p.volume = &loaded.volumes.at(s.volume);
         p.normal = vec3(0.0);
         // Axial planes are normal to z (superior), coronal to y, sagittal to x (LPS).
-        p.normal[s.orientation == SliceOrientation::axial     ? 2
-                 : s.orientation == SliceOrientation::coronal ? 1
-                                                              : 0] = 1.0;
+        int axis = s.orientation == SliceOrientation::axial     ? 2
+                   : s.orientation == SliceOrientation::coronal ? 1
+                                                                : 0;
+        if (s.orientation == SliceOrientation::facing) axis = facing;
+        p.normal[axis] = 1.0;
         p.offset = glm::dot(p.normal, loaded.figure.slice_points[i]);
         p.window_width = s.window_width;
         p.window_level = s.window_level;
@@ -133,14 +147,19 @@ Box drawn_rectangle(const PlaneLayer& p) {
     return b;
 }
 
-json slices_json(const Scene& scene, const LoadedVolumes& loaded) {
+// A plane's orientation by its normal: axial (z), coronal (y) or sagittal (x).
+const char* orientation_name(const PlaneLayer& p) {
+    return p.normal.z != 0.0 ? "axial" : p.normal.y != 0.0 ? "coronal" : "sagittal";
+}
+
+json slices_json(const Scene& scene, const LoadedVolumes& loaded,
+                 const std::vector<PlaneLayer>& planes) {
     json out = json::array();
     for (std::size_t i = 0; i < scene.slices.size(); ++i) {
         const SliceEntry& s = scene.slices[i];
         const vec3 p = loaded.figure.slice_points[i];
-        static const char* names[] = {"axial", "coronal", "sagittal"};
         out.push_back({{"volume", s.volume},
-                       {"orientation", names[int(s.orientation)]},
+                       {"orientation", orientation_name(planes[i])},
                        {"through", {p.x, p.y, p.z}},
                        {"through_from", loaded.figure.slice_from[i]},
                        {"window", s.window.empty() ? "explicit" : s.window},
@@ -244,9 +263,11 @@ RenderProducts render_frame(const Scene& scene, const LoadedVolumes& loaded,
             "the background");
         bounds = layers.front().volume->grid().world_bounds();
     }
-    const std::vector<PlaneLayer> planes = plane_layers(scene, loaded, bounds);
     const double aspect = double(scene.image.width) / scene.image.height;
     CameraSpec spec = resolve_camera(plan.camera, bounds, aspect);
+    const std::vector<PlaneLayer> planes = plane_layers(
+        scene, loaded, bounds, facing_axis(plan.camera, glm::normalize(spec.target - spec.eye)));
+    const std::string slice_name = planes.empty() ? "" : orientation_name(planes[0]);
     const CameraEntry& ce = plan.camera;
     if (ce.fit_content && ce.projection == Projection::orthographic && ce.orbit && !ce.height_mm &&
         !ce.distance_mm) {
@@ -271,9 +292,10 @@ RenderProducts render_frame(const Scene& scene, const LoadedVolumes& loaded,
             lo = glm::min(lo, at);
             hi = glm::max(hi, at);
         }
-        const Annotations annotations = plan.runs("annotate")
-                                            ? build_annotations(scene, plan, loaded.figure, reached)
-                                            : Annotations{};
+        const Annotations annotations =
+            plan.runs("annotate")
+                ? build_annotations(scene, plan, loaded.figure, reached, slice_name)
+                : Annotations{};
         spec = fit_to_content(spec, lo, hi,
                               annotation_boxes(annotations, scene.image.width, scene.image.height),
                               scene.image.width, scene.image.height);
@@ -293,7 +315,7 @@ RenderProducts render_frame(const Scene& scene, const LoadedVolumes& loaded,
         {"target", {camera.spec().target.x, camera.spec().target.y, camera.spec().target.z}},
         {"fov_deg", camera.spec().fov_deg},
         {"mm_per_pixel", 1.0 / camera.pixels_per_mm()}};
-    if (!planes.empty()) report.settings()["slices"] = slices_json(scene, loaded);
+    if (!planes.empty()) report.settings()["slices"] = slices_json(scene, loaded, planes);
     TextureCache local;
     const std::vector<std::shared_ptr<const SurfaceTexture>> textures = build_textures(
         plan, layers, cache ? *cache : local, report, options.strokes, options.cancel);
@@ -317,7 +339,7 @@ RenderProducts render_frame(const Scene& scene, const LoadedVolumes& loaded,
     }
 
     if (plan.runs("annotate"))
-        products.annotations = build_annotations(scene, plan, loaded.figure, reached);
+        products.annotations = build_annotations(scene, plan, loaded.figure, reached, slice_name);
     for (const std::string& w : scene.warnings) report.warn(w);
     for (const auto& t : textures)
         products.curvature.push_back(t && t->curvature ? *t->curvature : std::vector<Curvature>{});

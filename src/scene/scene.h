@@ -139,7 +139,8 @@ struct ImageEntry {
 };
 
 // A CT slice plane through a point, windowed to greys (DESIGN.md "Figures").
-enum class SliceOrientation { axial, coronal, sagittal };
+// `facing`: whichever of the three faces the camera most (its view direction's largest part).
+enum class SliceOrientation { axial, coronal, sagittal, facing };
 struct SliceEntry {
     std::string volume;  // a CT (any volume)
     SliceOrientation orientation = SliceOrientation::axial;

@@ -367,8 +367,10 @@ void parse_slices(const json& list, const std::string& context, Scene& s) {
             e.orientation = SliceOrientation::coronal;
         else if (orientation == "sagittal")
             e.orientation = SliceOrientation::sagittal;
+        else if (orientation == "facing")
+            e.orientation = SliceOrientation::facing;
         else
-            o.fail("orientation", "\"axial\", \"coronal\" or \"sagittal\"");
+            o.fail("orientation", "\"axial\", \"coronal\", \"sagittal\" or \"facing\"");
         if (o.has("through")) e.through = vec3(o.numbers("through", 3, vec4(0.0)));
         if (o.has("window")) {
             const json& w = o.raw("window");
