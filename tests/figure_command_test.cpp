@@ -389,17 +389,19 @@ std::string two_plans() {
     test::write_rt_dose(
         d + "/b.dcm", shifted,
         [](const vec3& p) { return dose_gy(p - vec3(grid.spacing.x, 0.0, 0.0)); }, 0.001);
+    test::write_rt_plan(d + "/plan_a.dcm", 50.0, vec3(0.0));
     return d;
 }
 
 TEST(FigureCommand, ASecondPlansIsodosesAreDrawnAsDashedOutlines) {
     const std::string d = two_plans();
     const Scene scene = parse_scene(parse_scene_text(R"({
-        "volumes": {"a": {"dicom_dose": "a.dcm", "prescription_gy": 50},
+        "volumes": {"a": {"dicom_dose": "a.dcm", "plan": "plan_a.dcm"},
                     "b": {"dicom_dose": "b.dcm", "prescription_gy": 50}},
         "isodoses": [{"volume": "a", "levels": [50]},
-                     {"volume": "b", "levels": [50], "draw": "dashed"}],
+                     {"volume": "b", "levels": [50], "draw": "dashed", "label": "replan"}],
         "camera": {"view": "superior", "projection": "orthographic"},
+        "annotations": {"legend": true},
         "image": {"width": 160, "height": 160, "samples": 1}})",
                                                      "test"),
                                     "test", d);
@@ -421,6 +423,14 @@ TEST(FigureCommand, ASecondPlansIsodosesAreDrawnAsDashedOutlines) {
         for (const vec3& q : l.points) mean += q;
     mean /= double(points);
     EXPECT_NEAR(mean.x, 2.5, 0.3);
+    // One legend, each entry naming its plan (A's RT Plan Label, B's set label) with a swatch
+    // drawn as the level is: A's a shell, B's a dashed line.
+    ASSERT_TRUE(p.annotations);
+    ASSERT_EQ(p.annotations->legend.size(), 2u);
+    EXPECT_EQ(p.annotations->legend[0].text, "50 % · 25.0 Gy · TestPlan");
+    EXPECT_EQ(p.annotations->legend[0].swatch, Swatch::fill);
+    EXPECT_EQ(p.annotations->legend[1].text, "50 % · 25.0 Gy · replan");
+    EXPECT_EQ(p.annotations->legend[1].swatch, Swatch::dashed);
 }
 
 TEST(FigureCommand, PlanDifferenceIsAMinusBResampledOntoAsGrid) {

@@ -85,6 +85,9 @@ std::vector<Volume> structure_fields(const std::vector<const Roi*>& rois, const 
 // else Delivery Maximum Dose; nullopt when it states none.
 std::optional<double> read_prescription_gy(const std::string& path);
 
+// An RT Plan's name for a legend: its RT Plan Label, else its RT Plan Name, else "".
+std::string read_plan_label(const std::string& path);
+
 // The isocentre (mm, patient frame) of an RT Plan's first beam: the Isocenter Position of its
 // first control point (Beam Sequence or Ion Beam Sequence); nullopt when it states none.
 std::optional<vec3> read_isocentre(const std::string& path);

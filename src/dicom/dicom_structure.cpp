@@ -273,4 +273,13 @@ std::optional<double> read_prescription_gy(const std::string& path) {
     return std::nullopt;
 }
 
+std::string read_plan_label(const std::string& path) {
+    DicomFile f(path);
+    const std::string m = f.modality();
+    if (m != "RTPLAN") f.fail("is a " + m + " object; expected RTPLAN");
+    for (const DcmTagKey& tag : {DCM_RTPlanLabel, DCM_RTPlanName})
+        if (const auto t = f.text(f.dataset(), tag); t && !t->empty()) return *t;
+    return "";
+}
+
 }  // namespace isoink

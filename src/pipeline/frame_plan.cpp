@@ -95,6 +95,12 @@ void rekey_centres(PlannedSurface& s, const VolumeFacts& facts, std::uint64_t ce
     keys_of(s, facts, centres_key);
 }
 
+int isodose_sets(const Scene& scene) {
+    int n = 0;
+    for (const SurfaceEntry& e : scene.surfaces) n = std::max(n, e.isodose_set + 1);
+    return n;
+}
+
 bool uses_percent(const Scene& scene, const std::string& volume) {
     for (std::size_t i = 0; i < scene.surfaces.size(); ++i) {
         if (scene.surfaces[i].volume != volume) continue;
@@ -142,6 +148,7 @@ FramePlan plan_frame(const Scene& scene, const std::map<std::string, VolumeFacts
     }
 
     bool mesh = false, curvature = false, slabs = false;
+    const int sets = isodose_sets(scene);
     for (std::size_t i = 0; i < scene.surfaces.size(); ++i) {
         const SurfaceEntry& e = scene.surfaces[i];
         const auto f = facts.find(e.volume);
@@ -160,6 +167,12 @@ FramePlan plan_frame(const Scene& scene, const std::map<std::string, VolumeFacts
         s.legend = e.label.empty() && e.role == SurfaceRole::isodose
                        ? isodose_legend(s.isovalue, f->second)
                        : e.label;
+        // Several plans' levels in one legend: each names its plan (the set's label, else the
+        // RT Plan's, else the dose volume's name).
+        if (e.role == SurfaceRole::isodose && sets > 1)
+            s.legend += " · " + (!e.set_label.empty()            ? e.set_label
+                                 : !f->second.plan_label.empty() ? f->second.plan_label
+                                                                 : e.volume);
         keys_of(s, f->second);
         mesh |= s.texture->needs.mesh;
         curvature |= s.texture->needs.curvature;

@@ -22,6 +22,7 @@ namespace isoink {
 struct VolumeFacts {
     std::string identity;  // file path + size + mtime, or the phantom and its parameters, …
     std::optional<double> prescription_gy;  // given, or read once from the RT Plan
+    std::string plan_label;  // the RT Plan's, read when several isodose sets share a legend
 };
 
 struct PlannedSurface {
@@ -87,5 +88,9 @@ void rekey_centres(PlannedSurface& s, const VolumeFacts& facts, std::uint64_t ce
 
 // Whether any surface (or the animation) gives an isovalue of `volume` in percent.
 bool uses_percent(const Scene& scene, const std::string& volume);
+
+// How many `isodoses` entries the scene has: several share the legend, each level naming its
+// plan.
+int isodose_sets(const Scene& scene);
 
 }  // namespace isoink

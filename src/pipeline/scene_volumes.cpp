@@ -265,6 +265,8 @@ std::map<std::string, VolumeFacts> volume_facts(const Scene& scene) {
             });
         if (!f.prescription_gy && !v.plan.empty() && (isodose || uses_percent(scene, v.name)))
             f.prescription_gy = read_prescription_gy(v.plan);
+        if (isodose && !v.plan.empty() && isodose_sets(scene) > 1)
+            f.plan_label = read_plan_label(v.plan);
         out.emplace(s.volume, std::move(f));
     }
     return out;

@@ -70,6 +70,10 @@ enum class SurfaceRole { plain, isodose, structure };
 struct SurfaceEntry {
     std::string volume;
     SurfaceRole role = SurfaceRole::plain;
+    // An isodose level's set (the `isodoses` entry it came from, counted from 0) and that set's
+    // label, which names its plan in the legend when a scene has several.
+    int isodose_set = -1;
+    std::string set_label;
     std::string label;     // the legend's text (a structure: the ROI's name); "" = not listed
     bool outline = false;  // its contours are drawn (a structure's outline, an isodose drawn so)
     std::optional<vec3> outline_color;    // default 0.45 × color

@@ -154,6 +154,9 @@ void parse_isodoses(JsonObject o, Scene& s) {
     if (v == s.volumes.end()) o.fail("volume", "the name of a dose volume in \"volumes\"");
     const double opacity = o.number("opacity", 0.3, 0.0, 1.0);
     const bool first_only = o.boolean("first_crossing_only", true);
+    const std::string set_label = o.string("label", "");
+    int set = 0;
+    for (const SurfaceEntry& e : s.surfaces) set = std::max(set, e.isodose_set + 1);
     TextureEntry texture;
     if (o.has("texture")) texture = parse_texture(o.object("texture"));
     json levels = json::array();
@@ -166,6 +169,8 @@ void parse_isodoses(JsonObject o, Scene& s) {
         SurfaceEntry e;
         e.volume = volume;
         e.role = SurfaceRole::isodose;
+        e.isodose_set = set;
+        e.set_label = set_label;
         e.opacity = opacity;
         e.first_crossing_only = first_only;
         e.texture = texture;
