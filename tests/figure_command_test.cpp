@@ -545,6 +545,17 @@ TEST(FigureCommand, TheDefaultFigureStrokesThePrescriptionAndFitsEveryView) {
             << "under the orientation marker";
         EXPECT_EQ(covered(a.bar_from.x, a.bar_from.y - 1, a.bar_to.x, a.bar_to.y + 1), 0)
             << "under the scale bar";
+        // On this small page the legend reaches down its column: the bar stands beside it.
+        ASSERT_TRUE(p.annotations);
+        const AnnotationBoxes boxes = annotation_boxes(*p.annotations, W, H);
+        ASSERT_TRUE(boxes.legend);
+        const bool beside =
+            a.bar_to.x < boxes.legend->x || a.bar_from.x > boxes.legend->x + boxes.legend->w;
+        // The bar's box reaches 2.1 font sizes above its line (its label and padding).
+        const double bar_top = a.bar_from.y - 2.1 * p.annotations->font_px;
+        const bool apart =
+            bar_top > boxes.legend->y + boxes.legend->h || a.bar_from.y < boxes.legend->y;
+        EXPECT_TRUE(beside || apart) << "the scale bar crosses the legend";
         // The drawn pixels' box fills the largest free rectangle beside the annotations along
         // one axis, less the 4 % margins (and the blocks the framing bounds surfaces by).
         int x0 = W, x1 = -1, y0 = H, y1 = -1;
@@ -557,9 +568,7 @@ TEST(FigureCommand, TheDefaultFigureStrokesThePrescriptionAndFitsEveryView) {
                     y1 = std::max(y1, y);
                 }
         ASSERT_GE(x1, x0);
-        ASSERT_TRUE(p.annotations);
-        const AnnotationLayout::Rect r =
-            largest_free_rect(annotation_boxes(*p.annotations, W, H), x1 - x0 + 1, y1 - y0 + 1);
+        const AnnotationLayout::Rect r = largest_free_rect(boxes, x1 - x0 + 1, y1 - y0 + 1);
         const double fill = std::max(double(x1 - x0 + 1) / r.w, double(y1 - y0 + 1) / r.h);
         EXPECT_GT(fill, 0.8) << "content " << (x1 - x0 + 1) << " × " << (y1 - y0 + 1) << " in "
                              << r.w << " × " << r.h;

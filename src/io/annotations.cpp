@@ -222,6 +222,10 @@ void set_font_options(cairo_t* cr) {
     cairo_font_options_destroy(fo);
 }
 
+bool overlap(const AnnotationLayout::Rect& a, const AnnotationLayout::Rect& b) {
+    return a.x < b.x + b.w && b.x < a.x + a.w && a.y < b.y + b.h && b.y < a.y + a.h;
+}
+
 // The boxes, measured with `cr`'s fonts; `bar_len` the scale bar's length in pixels (< 0: the
 // longest it can be, a fifth of the width).
 AnnotationBoxes layout_boxes(cairo_t* cr, const Annotations& a, double W, double H, double bar_len,
@@ -260,6 +264,14 @@ AnnotationBoxes layout_boxes(cairo_t* cr, const Annotations& a, double W, double
         const double label_w = text_width(cr, bar_len >= 0.0 ? bar_label : "5000 mm");
         b.scale_bar =
             at(a.scale_bar_at, std::max(len, label_w) + 2 * pad, 2 * pad + 1.3 * f + 0.6 * f);
+        // On a small page a tall legend can reach down to the bar in its column: the bar moves
+        // beside the legend instead.
+        if (b.legend && overlap(*b.legend, *b.scale_bar)) {
+            const bool right =
+                a.scale_bar_at == Corner::top_right || a.scale_bar_at == Corner::bottom_right;
+            b.scale_bar->x = right ? b.legend->x - 0.5 * f - b.scale_bar->w
+                                   : b.legend->x + b.legend->w + 0.5 * f;
+        }
     }
     return b;
 }
