@@ -144,10 +144,11 @@ std::vector<vec2> smoothed_staircase(const std::vector<vec2>& polygon) {
     for (int d = -reach; d <= reach; ++d)
         total += weight[std::size_t(d + reach)] = std::exp(-0.5 * (d / 4.0) * (d / 4.0));
     std::vector<vec2> smooth(m, vec2(0.0));
-    for (std::size_t k = 0; k < m; ++k)
+    const long long count = (long long)m;
+    for (long long k = 0; k < count; ++k)
         for (int d = -reach; d <= reach; ++d)
-            smooth[k] += weight[std::size_t(d + reach)] / total *
-                         even[(k + m + std::size_t(d + 4 * reach) - std::size_t(4 * reach)) % m];
+            smooth[std::size_t(k)] += weight[std::size_t(d + reach)] / total *
+                                      even[std::size_t(((k + d) % count + count) % count)];
     // One point a step apart is enough (the chord of a 10 mm radius leaves 0.04 mm).
     std::vector<vec2> out;
     for (std::size_t k = 0; k < m; k += 4) out.push_back(smooth[k]);

@@ -68,7 +68,6 @@ json texture_settings(const TextureEntry& t, const PlannedSurface& p) {
     return j;
 }
 
-// The scene's slices as plane layers through their resolved points.
 // The axis a "facing" plane is normal to: the one a named view implies (coronal from the front
 // or back, sagittal from the sides, axial from above, below and the oblique view, which looks
 // down on it), else the one the view direction runs along most.
@@ -80,8 +79,9 @@ int facing_axis(const CameraEntry& camera, const vec3& forward) {
     return f.z >= f.x && f.z >= f.y ? 2 : f.y >= f.x ? 1 : 0;
 }
 
-// `drawn`: the box of the surfaces (where their isovalues cross cells), for planes clipped to it;
-// `facing`: the axis of planes that face the camera.
+// The scene's slices as plane layers through their resolved points. `drawn`: the box of the
+// surfaces (where their isovalues cross cells), for planes clipped to it; `facing`: the axis of
+// planes that face the camera.
 std::vector<PlaneLayer> plane_layers(const Scene& scene, const LoadedVolumes& loaded,
                                      const Box& drawn, int facing) {
     std::vector<PlaneLayer> out;
@@ -145,6 +145,32 @@ Box drawn_rectangle(const PlaneLayer& p) {
             b.lo[a] = b.hi[a] = at;
         }
     return b;
+}
+
+// Where what is drawn shows in the view of `spec`, in mm along its image right and up from its
+// target: each reached surface's crossed edges and each slice plane as clipped.
+void content_extent(const std::vector<SurfaceLayer>& layers, const std::vector<bool>& reached,
+                    const std::vector<PlaneLayer>& planes, const CameraSpec& spec, int width,
+                    int height, vec2& lo, vec2& hi) {
+    const Camera oriented(spec, width, height);
+    const vec3 right = oriented.right(), up = glm::normalize(glm::cross(right, oriented.forward()));
+    lo = vec2(1e300);
+    hi = vec2(-1e300);
+    for (std::size_t i = 0; i < layers.size(); ++i) {
+        vec2 a, b;
+        if (reached[i] && layers[i].blocks->surface_extent(*layers[i].volume, layers[i].isovalue,
+                                                           spec.target, right, up, a, b)) {
+            lo = glm::min(lo, a);
+            hi = glm::max(hi, b);
+        }
+    }
+    std::vector<vec3> corners;
+    for (const PlaneLayer& p : planes) append_corners(drawn_rectangle(p), corners);
+    for (const vec3& c : corners) {
+        const vec2 at(glm::dot(c - spec.target, right), glm::dot(c - spec.target, up));
+        lo = glm::min(lo, at);
+        hi = glm::max(hi, at);
+    }
 }
 
 // A plane's orientation by its normal: axial (z), coronal (y) or sagittal (x).
@@ -228,7 +254,6 @@ RenderProducts render_frame(const Scene& scene, const LoadedVolumes& loaded,
     FramePlan& plan = products.plan;
     std::vector<SurfaceLayer> layers;
     std::vector<bool> reached;  // whether the surface crosses any cell
-    std::vector<Box> boxes;     // where it does
     Box bounds{vec3(1e300), vec3(-1e300)};
     for (const PlannedSurface& s : plan.surfaces) {
         SurfaceLayer l;
@@ -242,7 +267,6 @@ RenderProducts render_frame(const Scene& scene, const LoadedVolumes& loaded,
         // The camera frames where the surfaces can be, not the whole grid.
         Box b;
         reached.push_back(l.blocks->surface_bounds(*l.volume, l.isovalue, b));
-        boxes.push_back(b);
         if (reached.back()) {
             bounds.lo = glm::min(bounds.lo, b.lo);
             bounds.hi = glm::max(bounds.hi, b.hi);
@@ -271,27 +295,9 @@ RenderProducts render_frame(const Scene& scene, const LoadedVolumes& loaded,
     const CameraEntry& ce = plan.camera;
     if (ce.fit_content && ce.projection == Projection::orthographic && ce.orbit && !ce.height_mm &&
         !ce.distance_mm) {
-        // Where each surface's crossed edges and each clipped plane show in this view.
-        const Camera oriented(spec, scene.image.width, scene.image.height);
-        const vec3 right = oriented.right(),
-                   up = glm::normalize(glm::cross(right, oriented.forward()));
-        vec2 lo(1e300), hi(-1e300);
-        for (std::size_t i = 0; i < layers.size(); ++i) {
-            vec2 a, b;
-            if (reached[i] &&
-                layers[i].blocks->surface_extent(*layers[i].volume, layers[i].isovalue, spec.target,
-                                                 right, up, a, b)) {
-                lo = glm::min(lo, a);
-                hi = glm::max(hi, b);
-            }
-        }
-        std::vector<vec3> corners;
-        for (const PlaneLayer& p : planes) append_corners(drawn_rectangle(p), corners);
-        for (const vec3& c : corners) {
-            const vec2 at(glm::dot(c - spec.target, right), glm::dot(c - spec.target, up));
-            lo = glm::min(lo, at);
-            hi = glm::max(hi, at);
-        }
+        vec2 lo, hi;
+        content_extent(layers, reached, planes, spec, scene.image.width, scene.image.height, lo,
+                       hi);
         const Annotations annotations =
             plan.runs("annotate")
                 ? build_annotations(scene, plan, loaded.figure, reached, slice_name)
