@@ -236,6 +236,13 @@ def test_the_figure_of_a_real_plan_is_the_command_lines(tmp_path):
     ours = isoink.figure(folder, width=200, height=150, samples=1)
     assert ours.shape == (150, 200, 4)
     np.testing.assert_array_equal(ours, isoink.read_image(str(exr))[..., :4])
+    # --stroke-level: the same figure either way; 0 (plain shells) differs from the default.
+    plain = tmp_path / "plain.exr"
+    subprocess.run([BINARY, "figure", folder, "-o", str(plain), "--width", "200", "--height",
+                    "150", "--samples", "1", "--stroke-level", "0", "-q"], check=True)
+    shells = isoink.figure(folder, width=200, height=150, samples=1, stroke_level=0)
+    np.testing.assert_array_equal(shells, isoink.read_image(str(plain))[..., :4])
+    assert not np.array_equal(shells, ours)
     ct = isoink.load(os.path.join(folder, "CT"))  # a CT folder, as `isoink render --volume`
     assert ct.dims[2] == len([f for f in os.listdir(os.path.join(folder, "CT"))
                               if f.endswith(".dcm")])
