@@ -98,7 +98,7 @@ FigureScene figure_scene(const FigureOptions& a) {
     doc["volumes"]["dose"] = dose;
     doc["isodoses"] = {{"volume", "dose"}};
     std::vector<double> percents = a.levels;
-    if (percents.empty()) percents = {107, 100, 95, 90, 80, 50};
+    if (percents.empty()) percents = default_isodose_levels();
     if (a.stroke_level > 0.0) {
         // The stroked level (added when the list lacks it), transparent over the opaque targets;
         // the others by their outlines, so they frame it without burying it. Strokes sized for

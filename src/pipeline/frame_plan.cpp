@@ -95,12 +95,6 @@ void rekey_centres(PlannedSurface& s, const VolumeFacts& facts, std::uint64_t ce
     keys_of(s, facts, centres_key);
 }
 
-int isodose_sets(const Scene& scene) {
-    int n = 0;
-    for (const SurfaceEntry& e : scene.surfaces) n = std::max(n, e.isodose_set + 1);
-    return n;
-}
-
 bool uses_percent(const Scene& scene, const std::string& volume) {
     for (std::size_t i = 0; i < scene.surfaces.size(); ++i) {
         if (scene.surfaces[i].volume != volume) continue;

@@ -89,8 +89,4 @@ void rekey_centres(PlannedSurface& s, const VolumeFacts& facts, std::uint64_t ce
 // Whether any surface (or the animation) gives an isovalue of `volume` in percent.
 bool uses_percent(const Scene& scene, const std::string& volume);
 
-// How many `isodoses` entries the scene has: several share the legend, each level naming its
-// plan.
-int isodose_sets(const Scene& scene);
-
 }  // namespace isoink

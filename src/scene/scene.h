@@ -215,5 +215,10 @@ CameraSpec resolve_camera(const CameraEntry& camera, const Box& bounds, double a
 // An isodose level's default colour (linear RGB): the planning-system table of docs/scene.md,
 // interpolated in display space between its rows, its end colours beyond.
 vec3 isodose_color(double percent);
+// The levels (percent) an `isodoses` entry draws without `levels`: the table's rows, highest first.
+std::vector<double> default_isodose_levels();
+// How many `isodoses` entries the scene has: several share the legend, each level naming its
+// plan.
+int isodose_sets(const Scene& scene);
 
 }  // namespace isoink

@@ -142,6 +142,18 @@ vec3 isodose_color(double percent) {
     return linear_of(t[0].srgb);
 }
 
+std::vector<double> default_isodose_levels() {
+    std::vector<double> out;
+    for (const IsodoseColor& c : isodose_table) out.push_back(c.percent);
+    return out;
+}
+
+int isodose_sets(const Scene& scene) {
+    int n = 0;
+    for (const SurfaceEntry& e : scene.surfaces) n = std::max(n, e.isodose_set + 1);
+    return n;
+}
+
 void parse_isodoses(JsonObject o, Scene& s) {
     const std::string volume = o.string_required("volume");
     // How the levels are drawn: as surfaces, or by their outlines alone (solid or dashed), e.g.
@@ -155,12 +167,10 @@ void parse_isodoses(JsonObject o, Scene& s) {
     const double opacity = o.number("opacity", 0.3, 0.0, 1.0);
     const bool first_only = o.boolean("first_crossing_only", true);
     const std::string set_label = o.string("label", "");
-    int set = 0;
-    for (const SurfaceEntry& e : s.surfaces) set = std::max(set, e.isodose_set + 1);
+    const int set = isodose_sets(s);
     TextureEntry texture;
     if (o.has("texture")) texture = parse_texture(o.object("texture"));
-    json levels = json::array();
-    for (const IsodoseColor& c : isodose_table) levels.push_back(c.percent);
+    json levels = default_isodose_levels();
     if (o.has("levels")) levels = o.array("levels");
     if (levels.empty()) o.fail("levels", "at least one level");
     int gy_rank = 0;
