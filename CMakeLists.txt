@@ -217,6 +217,7 @@ add_library(isoink_pipeline STATIC
     src/pipeline/render_pipeline.cpp
     src/pipeline/scene_volumes.cpp
     src/pipeline/shared_work.cpp
+    src/pipeline/view_sheet.cpp
 )
 target_link_libraries(isoink_pipeline PUBLIC isoink_scene)
 target_compile_options(isoink_pipeline PRIVATE -Wall -Wextra)

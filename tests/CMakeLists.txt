@@ -4,12 +4,14 @@ include(GoogleTest)
 add_executable(isoink_tests
     test_util.cpp
     dicom_writer.cpp
+    plan_folder.cpp
     shapes/analytic_contours.cpp
     contours_field_test.cpp
     contours_staircase_test.cpp
     structure_command_test.cpp
     figure_layers_test.cpp
     figure_command_test.cpp
+    figure_sheet_test.cpp
     core_camera_test.cpp
     volume_readers_test.cpp
     volume_phantoms_test.cpp

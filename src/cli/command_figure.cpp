@@ -78,10 +78,18 @@ void add_figure_command(CLI::App& root) {
         ->required();
     cmd->add_option("-o,--output", args->output,
                     "Output: .png, .exr, .tif, or .svg/.pdf (vector text over the image)");
-    cmd->add_option("--view", args->figure.view,
-                    "anterior, posterior, left, right, superior, inferior or oblique")
+    CLI::Option* view =
+        cmd->add_option("--view", args->figure.view,
+                        "anterior, posterior, left, right, superior, inferior or oblique")
+            ->check(CLI::IsMember(
+                {"anterior", "posterior", "left", "right", "superior", "inferior", "oblique"}));
+    cmd->add_option("--views", args->figure.views,
+                    "A sheet of views on one page, e.g. anterior,left,superior,oblique: one "
+                    "legend, a marker per panel, one scale (page 1800×1350 unless given)")
+        ->delimiter(',')
         ->check(CLI::IsMember(
-            {"anterior", "posterior", "left", "right", "superior", "inferior", "oblique"}));
+            {"anterior", "posterior", "left", "right", "superior", "inferior", "oblique"}))
+        ->excludes(view);
     cmd->add_option("--plane", args->figure.plane,
                     "CT plane: auto (the one facing the view), axial, coronal, sagittal, none")
         ->check(CLI::IsMember({"auto", "axial", "coronal", "sagittal", "none"}));
@@ -97,15 +105,24 @@ void add_figure_command(CLI::App& root) {
         ->check(CLI::PositiveNumber);
     cmd->add_option("--dose", args->figure.dose,
                     "The dose to draw, when the folder holds none or several");
-    cmd->add_option("--width", args->figure.width, "Pixels")->check(CLI::Range(16, 32768));
-    cmd->add_option("--height", args->figure.height, "Pixels")->check(CLI::Range(16, 32768));
+    CLI::Option* width =
+        cmd->add_option("--width", args->figure.width, "Pixels")->check(CLI::Range(16, 32768));
+    CLI::Option* height =
+        cmd->add_option("--height", args->figure.height, "Pixels")->check(CLI::Range(16, 32768));
     cmd->add_option("--samples", args->figure.samples, "Rays per pixel")
         ->check(CLI::Range(1, 4096));
     cmd->add_option("--write-scene", args->write_scene,
                     "Also write the scene used, to edit and render again with isoink render");
     cmd->add_option("--report", args->report, "Write a JSON report (with the files chosen)");
     add_common_flags(cmd, args->common);
-    cmd->callback([args] { run_figure(*args); });
+    cmd->callback([args, width, height] {
+        // A sheet's page is larger than one view's unless its size is given.
+        if (!args->figure.views.empty()) {
+            if (!width->count()) args->figure.width = 1800;
+            if (!height->count()) args->figure.height = 1350;
+        }
+        run_figure(*args);
+    });
 }
 
 }  // namespace isoink

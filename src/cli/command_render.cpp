@@ -6,6 +6,7 @@
 #include "io/line_drawing.h"
 #include "pipeline/render_pipeline.h"
 #include "pipeline/scene_volumes.h"
+#include "pipeline/view_sheet.h"
 #include "scene/scene_overrides.h"
 
 #include <tbb/info.h>
@@ -202,6 +203,8 @@ void render_parsed(Scene scene, const std::string& context, const RenderRequest&
     const bool vector = ext == ".svg" || ext == ".pdf";
     // A vector page holds lines and annotations; the raycast image only when asked.
     options.lines_only = vector && !scene.image.vector_raster;
+    // A vector page draws the lines and annotations over its image, not also into it.
+    options.overlays_on_film = !vector;
     if (options.lines_only && !scene.lines.enabled && !scene.annotations.any())
         throw InputError(context + ": an " + ext +
                          " output holds the lines and annotations, and the scene has neither "
@@ -217,6 +220,16 @@ void render_parsed(Scene scene, const std::string& context, const RenderRequest&
         return;
     }
     if (!a.frames.empty()) throw UsageError("render: --frames needs a scene with \"animation\"");
+    if (!scene.sheet.views.empty()) {
+        OutputGroup outputs;
+        const SheetProducts sheet = render_sheet(scene, report, options);
+        report.begin_stage("write");
+        write_sheet(sheet, scene.lines.style, output);
+        report.end_stage()["output"] = output;
+        if (!a.report.empty()) report.write(a.report);
+        outputs.commit();
+        return;
+    }
     // The image and the report are moved into place together, after both are written: a run
     // that fails leaves neither.
     OutputGroup outputs;

@@ -107,7 +107,10 @@ FigureScene figure_scene(const FigureOptions& a) {
                          [&](double p) { return std::abs(p - a.stroke_level) < 1e-9; }))
             percents.push_back(a.stroke_level);
         std::sort(percents.begin(), percents.end(), std::greater<>());
-        const double px = a.height / 900.0;
+        // A sheet's panels: about a row of the page each, in √n rows.
+        const double rows =
+            a.views.empty() ? 1.0 : std::max(1.0, std::round(std::sqrt(double(a.views.size()))));
+        const double px = a.height / rows / 900.0;
         json levels = json::array();
         for (double p : percents) {
             if (std::abs(p - a.stroke_level) >= 1e-9) {
@@ -151,6 +154,7 @@ FigureScene figure_scene(const FigureOptions& a) {
         caption += " · {slice} CT through the isocentre, W400/L40";
     }
     doc["camera"] = {{"view", a.view}, {"projection", "orthographic"}, {"fit", "content"}};
+    if (!a.views.empty()) doc["sheet"] = {{"views", a.views}};
     doc["image"] = {{"width", a.width}, {"height", a.height}, {"samples", a.samples}};
     const std::string ext = fs::path(a.output).extension().string();
     if (ext == ".svg" || ext == ".pdf") doc["image"]["vector_raster"] = true;  // the figure whole

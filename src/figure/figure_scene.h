@@ -21,6 +21,9 @@ struct FigureOptions {
     // strokes (sized in pixels for the image), the other levels by their outlines. 0: every
     // level a plain transparent shell.
     double stroke_level = 100.0;
+    // More than none: a sheet of these views on one page (the scene's "sheet"); width and
+    // height are the page's, the strokes sized for its panels.
+    std::vector<std::string> views;
     int width = 1200, height = 900, samples = 4;
 };
 

@@ -346,12 +346,26 @@ AnnotationLayout draw_annotations(cairo_t* cr, const Annotations& a, const Camer
 }
 
 AnnotationLayout draw_annotations_on_film(const Annotations& a, const Camera& camera, Film& film) {
+    AnnotationLayout layout;
+    draw_on_film(
+        film, [&](cairo_t* cr) { layout = draw_annotations(cr, a, camera); },
+        "the figure's legend, orientation marker and scale bar");
+    return layout;
+}
+
+void draw_on_film(Film& film, const std::function<void(cairo_t*)>& draw, const std::string& what) {
     cairo_surface_t* surface =
         cairo_image_surface_create(CAIRO_FORMAT_ARGB32, film.width(), film.height());
     cairo_t* cr = cairo_create(surface);
-    const AnnotationLayout layout = draw_annotations(cr, a, camera);
     try {
-        destroy_checked(cr, "the figure's legend, orientation marker and scale bar");
+        draw(cr);
+    } catch (...) {
+        cairo_destroy(cr);
+        cairo_surface_destroy(surface);
+        throw;
+    }
+    try {
+        destroy_checked(cr, what);
     } catch (...) {
         cairo_surface_destroy(surface);
         throw;
@@ -376,7 +390,17 @@ AnnotationLayout draw_annotations_on_film(const Annotations& a, const Camera& ca
             p = p * float(1.0 - al) + fvec4(lin, 1.0f) * float(al);
         }
     cairo_surface_destroy(surface);
-    return layout;
+}
+
+void draw_frames(cairo_t* cr, const std::vector<AnnotationLayout::Rect>& rects, double font_px) {
+    const double w = std::max(1.0, 0.06 * font_px);
+    cairo_set_source_rgb(cr, 0.62, 0.62, 0.62);
+    cairo_set_line_width(cr, w);
+    cairo_set_dash(cr, nullptr, 0, 0.0);
+    for (const AnnotationLayout::Rect& r : rects) {
+        cairo_rectangle(cr, r.x - 0.5 * w, r.y - 0.5 * w, r.w + w, r.h + w);
+        cairo_stroke(cr);
+    }
 }
 
 }  // namespace isoink

@@ -10,6 +10,7 @@
 
 #include <cairo.h>
 
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -84,5 +85,12 @@ AnnotationLayout draw_annotations(cairo_t* cr, const Annotations& a, const Camer
 
 // Draws over the film, composited in linear light.
 AnnotationLayout draw_annotations_on_film(const Annotations& a, const Camera& camera, Film& film);
+
+// Runs `draw` on a cairo page the film's size and composites what it drew over the film in
+// linear light (colours given to cairo as sRGB). `what` names the drawing in errors.
+void draw_on_film(Film& film, const std::function<void(cairo_t*)>& draw, const std::string& what);
+
+// Thin grey frames around rectangles (a sheet's panels), in pixels.
+void draw_frames(cairo_t* cr, const std::vector<AnnotationLayout::Rect>& rects, double font_px);
 
 }  // namespace isoink

@@ -139,14 +139,25 @@ cairo_surface_t* film_image(const Film& film) {
 void write_vector_lines(const std::vector<Polyline>& lines, const LineStyle& style,
                         const Camera& camera, const std::string& path, const Film* raster,
                         const Annotations* annotations) {
+    VectorPanel p;
+    p.camera = &camera;
+    p.raster = raster;
+    p.lines = &lines;
+    p.style = &style;
+    p.annotations = annotations;
+    write_vector_page(path, camera.width(), camera.height(), {p});
+}
+
+void write_vector_page(const std::string& path, int width, int height,
+                       const std::vector<VectorPanel>& panels,
+                       const std::function<void(cairo_t*)>& overlay) {
     const std::string ext = file_extension(path);
     if (ext != ".svg" && ext != ".pdf")
         throw InputError(path + ": vector lines are written as .svg or .pdf");
     AtomicOutput out(path);
     cairo_surface_t* surface =
-        ext == ".svg"
-            ? cairo_svg_surface_create(out.temp_path().c_str(), camera.width(), camera.height())
-            : cairo_pdf_surface_create(out.temp_path().c_str(), camera.width(), camera.height());
+        ext == ".svg" ? cairo_svg_surface_create(out.temp_path().c_str(), width, height)
+                      : cairo_pdf_surface_create(out.temp_path().c_str(), width, height);
     if (cairo_surface_status(surface) != CAIRO_STATUS_SUCCESS) {
         cairo_surface_destroy(surface);
         throw InputError(path + ": cairo could not create the file");
@@ -154,16 +165,26 @@ void write_vector_lines(const std::vector<Polyline>& lines, const LineStyle& sty
     // A W×H image is a W×H-pixel SVG (cairo's default unit is the point, 4/3 of a pixel).
     if (ext == ".svg") cairo_svg_surface_set_document_unit(surface, CAIRO_SVG_UNIT_PX);
     cairo_t* cr = cairo_create(surface);
-    if (raster) {
-        cairo_surface_t* img = film_image(*raster);
-        cairo_set_source_surface(cr, img, 0, 0);
-        cairo_paint(cr);
-        cairo_surface_destroy(img);
+    for (const VectorPanel& p : panels) {
+        cairo_save(cr);
+        cairo_translate(cr, p.offset.x, p.offset.y);
+        cairo_rectangle(cr, 0, 0, p.camera->width(), p.camera->height());
+        cairo_clip(cr);
+        if (p.raster) {
+            cairo_surface_t* img = film_image(*p.raster);
+            cairo_set_source_surface(cr, img, 0, 0);
+            cairo_paint(cr);
+            cairo_surface_destroy(img);
+        }
+        if (p.lines && p.style) {
+            const ResolvedLines r = resolve(*p.lines, *p.style, *p.camera);
+            for (std::size_t k = 0; k < r.strokes.size(); ++k)
+                stroke_pieces(cr, r.strokes[k], r.pieces[k], *p.camera, true);
+        }
+        if (p.annotations) draw_annotations(cr, *p.annotations, *p.camera);
+        cairo_restore(cr);
     }
-    const ResolvedLines r = resolve(lines, style, camera);
-    for (std::size_t k = 0; k < r.strokes.size(); ++k)
-        stroke_pieces(cr, r.strokes[k], r.pieces[k], camera, true);
-    if (annotations) draw_annotations(cr, *annotations, camera);
+    if (overlay) overlay(cr);
     try {
         destroy_checked(cr, path);
     } catch (...) {

@@ -35,7 +35,7 @@ void Report::reuse_stage(const std::string& name, const std::string& reason) {
 }
 
 void Report::warn(const std::string& message) {
-    std::fprintf(stderr, "isoink: warning: %s\n", message.c_str());
+    if (echo_) std::fprintf(stderr, "isoink: warning: %s\n", message.c_str());
     extra_["warnings"].push_back(message);
 }
 

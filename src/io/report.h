@@ -19,8 +19,11 @@ public:
     // A stage whose products were all taken from an earlier frame or view (key unchanged).
     void reuse_stage(const std::string& name, const std::string& reason);
 
-    // A warning: printed to stderr ("isoink: warning: …") and listed under "warnings".
+    // A warning: printed to stderr ("isoink: warning: …") unless echo is off, and listed under
+    // "warnings".
     void warn(const std::string& message);
+    // Off: warnings are listed, not printed (a sheet's later panels repeat the first one's).
+    void set_echo(bool echo) { echo_ = echo; }
 
     nlohmann::json& settings() { return settings_; }
     nlohmann::json& extra() { return extra_; }
@@ -33,6 +36,7 @@ public:
 private:
     std::vector<nlohmann::json> stages_;
     std::string open_;
+    bool echo_ = true;
     std::chrono::steady_clock::time_point start_;
     nlohmann::json settings_ = nlohmann::json::object();
     nlohmann::json extra_ = nlohmann::json::object();

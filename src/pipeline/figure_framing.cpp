@@ -79,17 +79,32 @@ vec2 content_centre(const AnnotationBoxes& boxes, double w, double h) {
     return best;
 }
 
-CameraSpec fit_to_content(const CameraSpec& oriented, vec2 lo, vec2 hi,
-                          const AnnotationBoxes& boxes, int width, int height, double margin) {
-    if (!(hi.x >= lo.x && hi.y >= lo.y)) return oriented;
-    const Camera cam(oriented, width, height);
-    const vec3 right = cam.right(), up = glm::normalize(glm::cross(right, cam.forward()));
+namespace {
+
+// The extent grown by `margin` of its size on every side.
+void grow(vec2& lo, vec2& hi, double margin) {
     const vec2 size = glm::max(hi - lo, vec2(1e-3));
     lo -= margin * size;
     hi += margin * size;
+}
+
+}  // namespace
+
+double content_scale(vec2 lo, vec2 hi, const AnnotationBoxes& boxes, double margin) {
+    if (!(hi.x >= lo.x && hi.y >= lo.y)) return 0.0;
+    grow(lo, hi, margin);
     const vec2 extent = hi - lo;
     const Rect r = largest_free_rect(boxes, extent.x, extent.y);
-    const double ppm = std::min(r.w / extent.x, r.h / extent.y);  // pixels per mm
+    return std::min(r.w / extent.x, r.h / extent.y);
+}
+
+CameraSpec frame_content(const CameraSpec& oriented, vec2 lo, vec2 hi, const AnnotationBoxes& boxes,
+                         int width, int height, double ppm, double margin) {
+    if (!(hi.x >= lo.x && hi.y >= lo.y) || !(ppm > 0.0)) return oriented;
+    const Camera cam(oriented, width, height);
+    const vec3 right = cam.right(), up = glm::normalize(glm::cross(right, cam.forward()));
+    grow(lo, hi, margin);
+    const vec2 extent = hi - lo;
     const vec2 centre = 0.5 * (lo + hi);
     const vec2 at = content_centre(boxes, extent.x * ppm, extent.y * ppm);
     // The content's centre there: pixel x = W/2 + u·ppm, y = H/2 − v·ppm.
@@ -101,6 +116,12 @@ CameraSpec fit_to_content(const CameraSpec& oriented, vec2 lo, vec2 hi,
     out.eye = oriented.eye + shift;
     out.height_mm = height / ppm;
     return out;
+}
+
+CameraSpec fit_to_content(const CameraSpec& oriented, vec2 lo, vec2 hi,
+                          const AnnotationBoxes& boxes, int width, int height, double margin) {
+    return frame_content(oriented, lo, hi, boxes, width, height,
+                         content_scale(lo, hi, boxes, margin), margin);
 }
 
 }  // namespace isoink

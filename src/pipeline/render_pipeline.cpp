@@ -246,14 +246,21 @@ RenderProducts render_products(const Scene& scene, Report& report, const Pipelin
     return products;
 }
 
-RenderProducts render_frame(const Scene& scene, const LoadedVolumes& loaded,
-                            const FramePlan& planned, Report& report,
-                            const PipelineOptions& options, TextureCache* cache) {
-    RenderProducts products{Film(1, 1), {}, Camera(CameraSpec{}, 1, 1), {}, {}, {}, planned, {}};
-    // The plan as this frame renders it: pixel sizes resolved once the camera is known.
-    FramePlan& plan = products.plan;
+namespace {
+
+// What a frame draws and how it is seen before its camera is fitted.
+struct FrameGeometry {
     std::vector<SurfaceLayer> layers;
     std::vector<bool> reached;  // whether the surface crosses any cell
+    CameraSpec spec;            // the scene's camera, resolved
+    std::vector<PlaneLayer> planes;
+    std::string slice_name;  // the first plane's orientation as drawn, "" without one
+    bool fits = false;       // an orthographic orbit camera that fits its content
+};
+
+FrameGeometry frame_geometry(const Scene& scene, const LoadedVolumes& loaded, const FramePlan& plan,
+                             Report* report) {
+    FrameGeometry g;
     Box bounds{vec3(1e300), vec3(-1e300)};
     for (const PlannedSurface& s : plan.surfaces) {
         SurfaceLayer l;
@@ -263,48 +270,83 @@ RenderProducts render_frame(const Scene& scene, const LoadedVolumes& loaded,
         l.color = s.color;
         l.opacity = s.opacity;
         l.first_crossing_only = s.first_crossing_only;
-        layers.push_back(l);
+        g.layers.push_back(l);
         // The camera frames where the surfaces can be, not the whole grid.
         Box b;
-        reached.push_back(l.blocks->surface_bounds(*l.volume, l.isovalue, b));
-        if (reached.back()) {
+        g.reached.push_back(l.blocks->surface_bounds(*l.volume, l.isovalue, b));
+        if (g.reached.back()) {
             bounds.lo = glm::min(bounds.lo, b.lo);
             bounds.hi = glm::max(bounds.hi, b.hi);
         }
     }
-    for (std::size_t i = 0; i < layers.size(); ++i) {
-        if (!reached[i] && bounds.lo.x <= bounds.hi.x) {
+    for (std::size_t i = 0; report && i < g.layers.size(); ++i) {
+        if (!g.reached[i] && bounds.lo.x <= bounds.hi.x) {
             const PlannedSurface& p = plan.surfaces[i];
-            report.warn("surfaces[" + std::to_string(p.index) + "]" +
-                        (p.legend.empty() ? "" : " (" + p.legend + ")") + ": no voxel of volume '" +
-                        p.volume + "' reaches " + std::to_string(p.isovalue) +
-                        "; the surface is empty");
+            report->warn("surfaces[" + std::to_string(p.index) + "]" +
+                         (p.legend.empty() ? "" : " (" + p.legend + ")") +
+                         ": no voxel of volume '" + p.volume + "' reaches " +
+                         std::to_string(p.isovalue) + "; the surface is empty");
         }
     }
     if (bounds.lo.x > bounds.hi.x) {
-        report.warn(
-            "no surface: no isovalue crosses a cell of its volume; the image shows only "
-            "the background");
-        bounds = layers.front().volume->grid().world_bounds();
+        if (report)
+            report->warn(
+                "no surface: no isovalue crosses a cell of its volume; the image shows only "
+                "the background");
+        bounds = g.layers.front().volume->grid().world_bounds();
     }
     const double aspect = double(scene.image.width) / scene.image.height;
-    CameraSpec spec = resolve_camera(plan.camera, bounds, aspect);
-    const std::vector<PlaneLayer> planes = plane_layers(
-        scene, loaded, bounds, facing_axis(plan.camera, glm::normalize(spec.target - spec.eye)));
-    const std::string slice_name = planes.empty() ? "" : orientation_name(planes[0]);
+    g.spec = resolve_camera(plan.camera, bounds, aspect);
+    g.planes = plane_layers(scene, loaded, bounds,
+                            facing_axis(plan.camera, glm::normalize(g.spec.target - g.spec.eye)));
+    g.slice_name = g.planes.empty() ? "" : orientation_name(g.planes[0]);
     const CameraEntry& ce = plan.camera;
-    if (ce.fit_content && ce.projection == Projection::orthographic && ce.orbit && !ce.height_mm &&
-        !ce.distance_mm) {
+    g.fits = ce.fit_content && ce.projection == Projection::orthographic && ce.orbit &&
+             !ce.height_mm && !ce.distance_mm;
+    return g;
+}
+
+Annotations frame_annotations(const Scene& scene, const LoadedVolumes& loaded,
+                              const FramePlan& plan, const FrameGeometry& g) {
+    return plan.runs("annotate")
+               ? build_annotations(scene, plan, loaded.figure, g.reached, g.slice_name)
+               : Annotations{};
+}
+
+}  // namespace
+
+ContentView content_view(const Scene& scene, const LoadedVolumes& loaded, const FramePlan& plan) {
+    const FrameGeometry g = frame_geometry(scene, loaded, plan, nullptr);
+    ContentView v;
+    v.oriented = g.spec;
+    content_extent(g.layers, g.reached, g.planes, g.spec, scene.image.width, scene.image.height,
+                   v.lo, v.hi);
+    v.annotations = frame_annotations(scene, loaded, plan, g);
+    v.slice_name = g.slice_name;
+    return v;
+}
+
+RenderProducts render_frame(const Scene& scene, const LoadedVolumes& loaded,
+                            const FramePlan& planned, Report& report,
+                            const PipelineOptions& options, TextureCache* cache) {
+    RenderProducts products{Film(1, 1), {}, Camera(CameraSpec{}, 1, 1), {}, {}, {}, planned, {}};
+    // The plan as this frame renders it: pixel sizes resolved once the camera is known.
+    FramePlan& plan = products.plan;
+    FrameGeometry g = frame_geometry(scene, loaded, plan, &report);
+    std::vector<SurfaceLayer>& layers = g.layers;
+    const std::vector<bool>& reached = g.reached;
+    const std::vector<PlaneLayer>& planes = g.planes;
+    const std::string& slice_name = g.slice_name;
+    CameraSpec spec = g.spec;
+    if (g.fits) {
         vec2 lo, hi;
         content_extent(layers, reached, planes, spec, scene.image.width, scene.image.height, lo,
                        hi);
-        const Annotations annotations =
-            plan.runs("annotate")
-                ? build_annotations(scene, plan, loaded.figure, reached, slice_name)
-                : Annotations{};
-        spec = fit_to_content(spec, lo, hi,
-                              annotation_boxes(annotations, scene.image.width, scene.image.height),
-                              scene.image.width, scene.image.height);
+        const AnnotationBoxes boxes = annotation_boxes(frame_annotations(scene, loaded, plan, g),
+                                                       scene.image.width, scene.image.height);
+        const double ppm =
+            options.pixels_per_mm > 0.0 ? options.pixels_per_mm : content_scale(lo, hi, boxes);
+        spec = frame_content(spec, lo, hi, boxes, scene.image.width, scene.image.height, ppm);
     }
     products.camera = Camera(spec, scene.image.width, scene.image.height);
     const Camera& camera = products.camera;
@@ -392,7 +434,10 @@ RenderProducts render_frame(const Scene& scene, const LoadedVolumes& loaded,
     st["rays_per_second"] =
         st["seconds"].get<double>() > 0 ? double(c.rays) / st["seconds"].get<double>() : 0.0;
     const PlannedStage& composite = plan.stage("composite");
-    if (composite.runs) {
+    const std::string page_draws = "the page draws them over the image (vector)";
+    if (composite.runs && !options.overlays_on_film) {
+        report.skip_stage("composite", page_draws);
+    } else if (composite.runs) {
         report.begin_stage("composite");
         draw_lines_on_film(lines, scene.lines.style, camera, film);
         report.end_stage();
@@ -400,7 +445,9 @@ RenderProducts render_frame(const Scene& scene, const LoadedVolumes& loaded,
         report.skip_stage("composite", composite.reason);
     }
     const PlannedStage& annotate = plan.stage("annotate");
-    if (annotate.runs) {
+    if (annotate.runs && !options.overlays_on_film) {
+        report.skip_stage("annotate", page_draws);
+    } else if (annotate.runs) {
         report.begin_stage("annotate");
         products.annotation_layout = draw_annotations_on_film(*products.annotations, camera, film);
         report.end_stage()["legend_entries"] = products.annotations->legend.size();

@@ -3,6 +3,7 @@
 // report; stages the plan leaves out are listed as skipped, with the reason.
 #pragma once
 
+#include "io/annotations.h"
 #include "io/report.h"
 #include "pipeline/build_textures.h"
 #include "pipeline/frame_plan.h"
@@ -38,6 +39,12 @@ struct PipelineOptions {
     // (marching cubes, centres, curvature, line searches, visibility); the render then throws
     // Cancelled.
     const CancelToken* cancel = nullptr;
+    // > 0: a camera that fits its content ("fit": "content") shows it at this scale, not the
+    // largest that fits (the panels of a sheet share one scale).
+    double pixels_per_mm = 0.0;
+    // false: the lines and annotations are made but not drawn on the film (a vector page draws
+    // them over it, as paths and text).
+    bool overlays_on_film = true;
 };
 
 struct RenderProducts {
@@ -64,6 +71,17 @@ RenderProducts render_products(const Scene& scene, Report& report,
 RenderProducts render_frame(const Scene& scene, const LoadedVolumes& loaded, const FramePlan& plan,
                             Report& report, const PipelineOptions& options = {},
                             TextureCache* cache = nullptr);
+// How a frame's content shows before its camera is fitted: the resolved camera, the extent of
+// what is drawn in its view plane (mm along its image right and up from its target; empty when
+// nothing is) and the annotations the frame would draw.
+struct ContentView {
+    CameraSpec oriented;
+    vec2 lo{0.0}, hi{0.0};
+    Annotations annotations;
+    std::string slice_name;  // the first slice plane's orientation as drawn, "" without one
+};
+ContentView content_view(const Scene& scene, const LoadedVolumes& loaded, const FramePlan& plan);
+
 // The image alone (lines, if any, drawn over it).
 Film render_scene(const Scene& scene, Report& report, const PipelineOptions& options = {});
 

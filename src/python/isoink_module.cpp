@@ -8,6 +8,7 @@
 #include "io/report.h"
 #include "pipeline/render_pipeline.h"
 #include "pipeline/scene_volumes.h"
+#include "pipeline/view_sheet.h"
 #include "scene/scene.h"
 #include "volume/volume.h"
 
@@ -207,6 +208,17 @@ isoink::RenderProducts products_of(const isoink::Scene& s, int threads, bool lin
     });
 }
 
+// The image of a still, or of a sheet of views (its page).
+isoink::Film film_of(const isoink::Scene& s, int threads) {
+    if (s.sheet.views.empty()) return std::move(products_of(s, threads, false).film);
+    return interruptible(threads, [&](const isoink::CancelToken& token) {
+        isoink::Report report;
+        isoink::PipelineOptions options;
+        options.cancel = &token;
+        return isoink::sheet_film(isoink::render_sheet(s, report, options));
+    });
+}
+
 isoink::Scene scene_of(const py::handle& scene, const py::dict& volumes) {
     return isoink::parse_caller_scene(scene_text(scene), provided_of(volumes));
 }
@@ -220,8 +232,7 @@ py::array_t<float> rgba_of(const isoink::Film& f) {
 
 py::object render(const py::handle& scene, const py::dict& volumes, bool depth, bool ids,
                   int threads) {
-    const isoink::RenderProducts p = products_of(scene_of(scene, volumes), threads, false);
-    const isoink::Film& f = p.film;
+    const isoink::Film f = film_of(scene_of(scene, volumes), threads);
     const py::ssize_t h = f.height(), w = f.width();
     py::array_t<float> rgba = rgba_of(f);
     if (!depth && !ids) return std::move(rgba);
@@ -238,7 +249,12 @@ py::object render(const py::handle& scene, const py::dict& volumes, bool depth, 
 }
 
 py::dict lines(const py::handle& scene, const py::dict& volumes, int threads) {
-    const isoink::RenderProducts p = products_of(scene_of(scene, volumes), threads, true);
+    const isoink::Scene s = scene_of(scene, volumes);
+    if (!s.sheet.views.empty())
+        throw isoink::InputError(
+            "scene: sheet: a sheet has a view per panel; isoink.lines takes the lines of one "
+            "(drop \"sheet\" and give camera.view)");
+    const isoink::RenderProducts p = products_of(s, threads, true);
     std::size_t n = 0;
     for (const isoink::Polyline& l : p.lines)
         n += l.points.size() < 2 ? 0 : l.points.size() - 1 + (l.closed ? 1 : 0);
@@ -280,8 +296,7 @@ py::dict lines(const py::handle& scene, const py::dict& volumes, int threads) {
 // The standard figure of a plan's export folder, as `isoink figure` renders it.
 py::array_t<float> figure(const isoink::FigureOptions& o, int threads) {
     const isoink::FigureScene f = isoink::figure_scene(o);
-    return rgba_of(
-        products_of(isoink::parse_scene(f.doc, "figure " + o.folder, ""), threads, false).film);
+    return rgba_of(film_of(isoink::parse_scene(f.doc, "figure " + o.folder, ""), threads));
 }
 
 // An isoink EXR (RGBA, Z, id) as an (H, W, 6) float32 array.
@@ -364,27 +379,32 @@ PYBIND11_MODULE(isoink, m) {
         "figure",
         [](const std::string& folder, const std::string& view, const std::string& plane,
            const std::vector<double>& levels, double stroke_level, double prescription_gy,
-           const std::string& dose, int width, int height, int samples, int threads) {
+           const std::string& dose, const std::vector<std::string>& views, std::optional<int> width,
+           std::optional<int> height, int samples, int threads) {
             isoink::FigureOptions o;
             o.folder = folder;
             o.view = view;
+            o.views = views;
             o.plane = plane;
             o.levels = levels;
             o.stroke_level = stroke_level;
             o.prescription_gy = prescription_gy;
             o.dose = dose;
-            o.width = width;
-            o.height = height;
+            // A sheet's page is larger than one view's unless its size is given.
+            o.width = width.value_or(views.empty() ? 1200 : 1800);
+            o.height = height.value_or(views.empty() ? 900 : 1350);
             o.samples = samples;
             return figure(o, threads);
         },
         py::arg("folder"), py::kw_only(), py::arg("view") = "oblique", py::arg("plane") = "auto",
         py::arg("levels") = std::vector<double>{}, py::arg("stroke_level") = 100.0,
-        py::arg("prescription_gy") = 0.0, py::arg("dose") = "", py::arg("width") = 1200,
-        py::arg("height") = 900, py::arg("samples") = 4, py::arg("threads") = 0,
+        py::arg("prescription_gy") = 0.0, py::arg("dose") = "",
+        py::arg("views") = std::vector<std::string>{}, py::arg("width") = py::none(),
+        py::arg("height") = py::none(), py::arg("samples") = 4, py::arg("threads") = 0,
         "The standard figure of a plan from its export folder (as `isoink figure`), as an "
         "(H, W, 4) float32 array: the stroked isodose over the targets, the other levels' "
-        "outlines, structures, the CT plane, legend and scale");
+        "outlines, structures, the CT plane, legend and scale; with views, a sheet of them on "
+        "one page (default 1200×900, a sheet's 1800×1350)");
     m.def("read_image", &read_image, py::arg("path"),
           "An EXR isoink wrote, as (H, W, 6) float32: R, G, B, A (linear, premultiplied), depth "
           "and surface id");

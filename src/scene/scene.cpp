@@ -631,6 +631,7 @@ Scene parse_scene(const json& doc, const std::string& context, const std::string
     if (top.has("slices")) parse_slices(top.raw("slices"), context, s);
     if (top.has("annotations")) s.annotations = parse_annotations(top.object("annotations"));
     if (top.has("animation")) s.animation = parse_animation(top.object("animation"), s);
+    if (top.has("sheet")) s.sheet = parse_sheet(top.object("sheet"), s);
     s.output = resolve(base_dir, top.string("output", ""));
     if (s.animation.frames > 0 && !s.output.empty() && frame_output(s.output, 0) == s.output)
         top.fail(

@@ -171,6 +171,14 @@ struct AnnotationsEntry {
     }
 };
 
+// A sheet of views (docs/scene.md "Sheets"): the scene once per named view, laid out on one
+// page of the image's size with one legend, an orientation marker per panel and one scale (every
+// panel's camera fitted to its content at the same mm per pixel, one scale bar).
+struct SheetEntry {
+    std::vector<std::string> views;  // named views (anterior, …); empty: no sheet
+    int columns = 0;                 // 0: the count that shows the content largest
+};
+
 struct Scene {
     std::string path;  // the scene file, for messages ("" for a flag-only scene)
     std::vector<VolumeEntry> volumes;
@@ -183,6 +191,7 @@ struct Scene {
     std::vector<SliceEntry> slices;
     AnnotationsEntry annotations;
     AnimationEntry animation;
+    SheetEntry sheet;
     std::vector<std::string> warnings;  // found while parsing (e.g. ROIs declared without contours)
     std::string output;  // resolved path; may be empty (an animation's holds a %d pattern)
 };

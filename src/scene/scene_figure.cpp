@@ -461,6 +461,31 @@ bool apply_named_view(CameraEntry& c, const std::string& view) {
     return false;
 }
 
+SheetEntry parse_sheet(JsonObject o, const Scene& s) {
+    SheetEntry sheet;
+    const json& views = o.array("views");
+    if (views.empty())
+        o.fail("views", "at least one named view (" + std::string(named_view_names()) + ")");
+    if (views.size() > 16) o.fail("views", "at most 16 views on one page");
+    for (std::size_t i = 0; i < views.size(); ++i) {
+        CameraEntry scratch;
+        if (!views[i].is_string() || !apply_named_view(scratch, views[i].get<std::string>()))
+            o.fail("views[" + std::to_string(i) + "]", named_view_names());
+        sheet.views.push_back(views[i].get<std::string>());
+    }
+    sheet.columns = o.integer("columns", 0, 0, int(views.size()));
+    const CameraEntry& c = s.camera;
+    if (c.projection != Projection::orthographic)
+        o.fail("views",
+               "a camera with \"projection\": \"orthographic\" (the panels share one scale, "
+               "which a perspective camera has only at one depth)");
+    if (!c.orbit)
+        o.fail("views", "a camera without \"eye\"/\"target\" (each panel is seen from its view)");
+    if (s.animation.frames > 0) o.fail("views", "a still: a sheet is not an animation's frame");
+    o.finish();
+    return sheet;
+}
+
 void add_structure_outlines(Scene& s) {
     std::vector<int> outlined;
     for (std::size_t i = 0; i < s.surfaces.size(); ++i)

@@ -31,6 +31,8 @@ AnnotationsEntry parse_annotations(JsonObject o);
 bool apply_named_view(CameraEntry& c, const std::string& view);
 // The names apply_named_view knows, for messages.
 const char* named_view_names();
+// `sheet`: views laid out on one page; the scene's camera must be orthographic (one scale).
+SheetEntry parse_sheet(JsonObject o, const Scene& s);
 // Structures' outlines: their surfaces join the lines' surfaces (contours), each outline in a
 // darker shade of its structure's colour unless a style rule says otherwise.
 void add_structure_outlines(Scene& s);

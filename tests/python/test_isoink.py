@@ -243,6 +243,18 @@ def test_the_figure_of_a_real_plan_is_the_command_lines(tmp_path):
     shells = isoink.figure(folder, width=200, height=150, samples=1, stroke_level=0)
     np.testing.assert_array_equal(shells, isoink.read_image(str(plain))[..., :4])
     assert not np.array_equal(shells, ours)
+    # views: a sheet of them on one page, the command line's --views.
+    sheet = tmp_path / "sheet.exr"
+    subprocess.run([BINARY, "figure", folder, "-o", str(sheet), "--width", "480", "--height",
+                    "300", "--samples", "1", "--views", "anterior,left", "-q"], check=True)
+    page = isoink.figure(folder, views=["anterior", "left"], width=480, height=300, samples=1)
+    assert page.shape == (300, 480, 4)
+    np.testing.assert_array_equal(page, isoink.read_image(str(sheet))[..., :4])
+    with pytest.raises(isoink.InputError, match="sheet"):
+        isoink.lines({"surfaces": [{"volume": "s", "isovalue": 0}],
+                      "camera": {"projection": "orthographic"},
+                      "lines": {"contours": True}, "sheet": {"views": ["anterior"]}},
+                     {"s": isoink.Volume(sphere(n=16, radius=5))})
     ct = isoink.load(os.path.join(folder, "CT"))  # a CT folder, as `isoink render --volume`
     assert ct.dims[2] == len([f for f in os.listdir(os.path.join(folder, "CT"))
                               if f.endswith(".dcm")])
