@@ -37,6 +37,8 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 pkg_check_modules(DEFLATE REQUIRED IMPORTED_TARGET libdeflate)
 find_package(PNG REQUIRED)
+find_package(JPEG REQUIRED)
+pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 
 # Debian's OpenImageIO config names /usr/include/opencv4 even when OpenCV is absent.
 get_target_property(_oiio_inc OpenImageIO::OpenImageIO INTERFACE_INCLUDE_DIRECTORIES)
@@ -169,6 +171,7 @@ add_library(isoink_io STATIC
     src/io/image_module.cpp
     src/io/image_reader.cpp
     src/io/image_writer.cpp
+    src/io/jpeg_writer.cpp
     src/io/line_drawing.cpp
     src/io/montage.cpp
     src/io/plot.cpp
@@ -176,7 +179,7 @@ add_library(isoink_io STATIC
     src/io/report.cpp
     src/io/srgb8.cpp
 )
-target_link_libraries(isoink_io PUBLIC isoink_lines isoink_render nlohmann_json::nlohmann_json PkgConfig::CAIRO PNG::PNG ZLIB::ZLIB ${CMAKE_DL_LIBS})
+target_link_libraries(isoink_io PUBLIC isoink_lines isoink_render nlohmann_json::nlohmann_json PkgConfig::CAIRO PNG::PNG JPEG::JPEG ZLIB::ZLIB ${CMAKE_DL_LIBS})
 target_compile_options(isoink_io PRIVATE -Wall -Wextra)
 
 # Image I/O through OpenImageIO, in a module loaded on first use (src/io/image_module.h): its
@@ -235,6 +238,26 @@ target_link_libraries(isoink_batch PUBLIC isoink_scene)
 target_compile_options(isoink_batch PRIVATE -Wall -Wextra)
 target_compile_definitions(isoink_batch PRIVATE ISOINK_VERSION="${PROJECT_VERSION}")
 
+# The viewer (`isoink view`): its session, its server, and its page built into the program.
+set(ISOINK_PAGE_FILES ${CMAKE_SOURCE_DIR}/src/view/page/index.html
+    ${CMAKE_SOURCE_DIR}/src/view/page/view.js ${CMAKE_SOURCE_DIR}/src/view/page/view.css)
+string(REPLACE ";" "|" _isoink_page_list "${ISOINK_PAGE_FILES}")
+add_custom_command(
+    OUTPUT ${CMAKE_BINARY_DIR}/generated/page_files.cpp
+    COMMAND ${CMAKE_COMMAND} -DOUTPUT=${CMAKE_BINARY_DIR}/generated/page_files.cpp
+            -DFILES=${_isoink_page_list} -P ${CMAKE_SOURCE_DIR}/cmake/embed_files.cmake
+    DEPENDS ${ISOINK_PAGE_FILES} ${CMAKE_SOURCE_DIR}/cmake/embed_files.cmake
+    COMMENT "Building the viewer's page into the program"
+    VERBATIM)
+add_library(isoink_view STATIC
+    src/view/view_session.cpp
+    src/view/view_server.cpp
+    ${CMAKE_BINARY_DIR}/generated/page_files.cpp
+)
+target_include_directories(isoink_view PUBLIC src)
+target_link_libraries(isoink_view PUBLIC isoink_pipeline PkgConfig::HTTPLIB)
+target_compile_options(isoink_view PRIVATE -Wall -Wextra)
+
 add_library(isoink_cli STATIC
     src/cli/command_batch.cpp
     src/cli/command_compare.cpp
@@ -245,9 +268,10 @@ add_library(isoink_cli STATIC
     src/cli/command_probe.cpp
     src/cli/command_render.cpp
     src/cli/command_study.cpp
+    src/cli/command_view.cpp
     src/cli/common_flags.cpp
 )
-target_link_libraries(isoink_cli PUBLIC isoink_pipeline isoink_figure isoink_batch CLI11::CLI11)
+target_link_libraries(isoink_cli PUBLIC isoink_pipeline isoink_figure isoink_batch isoink_view CLI11::CLI11)
 target_compile_options(isoink_cli PRIVATE -Wall -Wextra)
 target_compile_definitions(isoink_cli PRIVATE ISOINK_VERSION="${PROJECT_VERSION}")
 

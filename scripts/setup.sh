@@ -6,20 +6,22 @@ packages=(
     libembree-dev libopenimageio-dev openimageio-tools libopenexr-dev libimath-dev libglm-dev
     libteem-dev teem-apps libniftiio-dev libnifti2-dev libznz-dev zlib1g-dev libdeflate-dev libpng-dev libtbb-dev
     nlohmann-json3-dev libcli11-dev clang-format libgtest-dev libgmock-dev libbenchmark-dev fonts-dejavu-core libdcmtk-dev libcairo2-dev
+    libcpp-httplib-dev libjpeg62-turbo-dev
     parallel pybind11-dev python3-dev python3-numpy python3-pytest
 )
-# `setup.sh --bench` adds what the side-by-side benchmarks need (VTK under a virtual display).
-if [ "${1:-}" = "--bench" ]; then
-    packages+=(python3-vtk9 xvfb xauth)
-fi
-# `setup.sh --fuzz` adds clang and its runtime (libFuzzer, ASan, UBSan) for fuzz/run.sh.
-if [ "${1:-}" = "--fuzz" ]; then
-    packages+=(clang libclang-rt-14-dev)
-fi
-# `setup.sh --slurm` adds a single-node Slurm for scripts/batch_slurm_check.sh.
-if [ "${1:-}" = "--slurm" ]; then
-    packages+=(slurm-wlm munge)
-fi
+for flag in "$@"; do
+    case "$flag" in
+        # What the side-by-side benchmarks need (VTK under a virtual display).
+        --bench) packages+=(python3-vtk9 xvfb xauth) ;;
+        # A real browser for the viewer's tests and benchmark: headless Chromium through Selenium.
+        --browser) packages+=(chromium chromium-driver python3-selenium) ;;
+        # clang and its runtime (libFuzzer, ASan, UBSan) for fuzz/run.sh.
+        --fuzz) packages+=(clang libclang-rt-14-dev) ;;
+        # A single-node Slurm for scripts/batch_slurm_check.sh.
+        --slurm) packages+=(slurm-wlm munge) ;;
+        *) echo "setup.sh: unknown flag $flag (--bench, --browser, --fuzz, --slurm)" >&2; exit 2 ;;
+    esac
+done
 missing=()
 for p in "${packages[@]}"; do
     dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -4,7 +4,8 @@
 # in build-asan/ (what .ci/run does second).
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
-bash "$root/scripts/setup.sh"
+# The tests drive the viewer in a real browser: Chromium and Selenium come too.
+bash "$root/scripts/setup.sh" --browser
 if [ "${1:-}" = "--sanitize" ]; then
     build=$root/build-asan
     cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DISOINK_SANITIZE=ON -DISOINK_BUILD_BENCH=OFF >/dev/null

@@ -74,6 +74,16 @@ if(ISOINK_PYTHON)
     set_tests_properties(Python.Module PROPERTIES ENVIRONMENT
         "PYTHONPATH=${PROJECT_BINARY_DIR}/python;ISOINK_BINARY=$<TARGET_FILE:isoink>;ISOINK_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
 endif()
+# `isoink view` in headless Chromium through Selenium (scripts/setup.sh --browser); bounded.
+add_test(NAME Browser.Viewer
+         COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/browser)
+set_tests_properties(Browser.Viewer PROPERTIES TIMEOUT 400 ENVIRONMENT
+    "ISOINK_BINARY=$<TARGET_FILE:isoink>;ISOINK_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+# `isoink view`'s server against raw sockets (Python's standard library).
+add_test(NAME View.ServerSockets
+         COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/view)
+set_tests_properties(View.ServerSockets PROPERTIES TIMEOUT 300 ENVIRONMENT
+    "ISOINK_BINARY=$<TARGET_FILE:isoink>;ISOINK_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
 # Includes run down the rooms only; every header says what it holds; no room is over a fifth.
 add_test(NAME Architecture.IncludesRunDownward
          COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/check_rooms.py ${PROJECT_SOURCE_DIR}/src)

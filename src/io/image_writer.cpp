@@ -9,7 +9,6 @@
 #include <tbb/parallel_for.h>
 
 #include <cmath>
-#include <type_traits>
 #include <vector>
 
 namespace isoink {
@@ -29,6 +28,22 @@ void display_pixel8(const fvec4& p, unsigned char out[4]) {
     out[3] = (unsigned char)(std::lround(255.0 * double(float(a))));
 }
 
+std::vector<unsigned char> display_rgba8(const Film& film) {
+    const int w = film.width(), h = film.height();
+    std::vector<unsigned char> px(std::size_t(w) * h * 4);
+    // Rows in parallel: a table lookup per channel (io/srgb8.h).
+    tbb::parallel_for(0, h, [&](int y) {
+        for (int x = 0; x < w; ++x)
+            display_pixel8(film.rgba(x, y), &px[(std::size_t(y) * w + x) * 4]);
+    });
+    return px;
+}
+
+std::string encode_png(const Film& film) {
+    const std::vector<unsigned char> px = display_rgba8(film);
+    return encode_png_rgba8(film.width(), film.height(), px.data());
+}
+
 namespace {
 
 // Through the image module: a create or open failure names the file, OpenImageIO's own message
@@ -42,19 +57,13 @@ void write_pixels(const std::string& temp, IsoinkImage image, const IsoinkWriteO
 
 void write_display(const Film& film, const std::string& temp, int type, double scale) {
     const int w = film.width(), h = film.height();
-    // Rows in parallel: the sRGB curve is a pow per channel, 3 M of them at 1024², or for 8 bits
-    // a table lookup that gives the same bytes.
-    auto convert = [&](auto* px) {
-        using P = std::remove_pointer_t<decltype(px)>;
+    // 16-bit: the sRGB curve's pow per channel, rows in parallel.
+    auto convert = [&](std::uint16_t* px) {
         tbb::parallel_for(0, h, [&](int y) {
             for (int x = 0; x < w; ++x) {
-                P* out = &px[(std::size_t(y) * w + x) * 4];
-                if constexpr (std::is_same_v<P, unsigned char>) {
-                    display_pixel8(film.rgba(x, y), out);
-                } else {
-                    const fvec4 d = display_pixel(film.rgba(x, y));
-                    for (int c = 0; c < 4; ++c) out[c] = P(std::lround(d[c] * scale));
-                }
+                std::uint16_t* out = &px[(std::size_t(y) * w + x) * 4];
+                const fvec4 d = display_pixel(film.rgba(x, y));
+                for (int c = 0; c < 4; ++c) out[c] = std::uint16_t(std::lround(d[c] * scale));
             }
         });
     };
@@ -63,8 +72,7 @@ void write_display(const Film& film, const std::string& temp, int type, double s
     o.unassociated_alpha = 1;  // the pixels are already straight alpha
     if (type == 0) {
         // PNG through libpng: no image module to load.
-        std::vector<unsigned char> px(std::size_t(w) * h * 4);
-        convert(px.data());
+        const std::vector<unsigned char> px = display_rgba8(film);
         write_png_rgba8(temp, w, h, px.data());
     } else {
         std::vector<std::uint16_t> px(std::size_t(w) * h * 4);

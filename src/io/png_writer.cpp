@@ -15,7 +15,7 @@ namespace {
 
 // libpng reports errors by longjmp; this C-style part keeps no object with a destructor alive
 // across it, and returns libpng's message instead of throwing.
-bool encode(std::FILE* file, int width, int height, png_bytep const* rows, char* message,
+bool encode(std::string* out, int width, int height, png_bytep const* rows, char* message,
             std::size_t size) {
     png_structp png = png_create_write_struct(
         PNG_LIBPNG_VER_STRING, message,
@@ -31,7 +31,12 @@ bool encode(std::FILE* file, int width, int height, png_bytep const* rows, char*
         png_destroy_write_struct(&png, &info);
         return false;
     }
-    png_init_io(png, file);
+    png_set_write_fn(
+        png, out,
+        [](png_structp p, png_bytep data, png_size_t n) {
+            static_cast<std::string*>(png_get_io_ptr(p))->append(reinterpret_cast<char*>(data), n);
+        },
+        [](png_structp) {});
     // zlib's default level 6 with only the Sub and Up filters: on the demo still (1024²) the
     // same size as OpenImageIO's file (253 against 252 KB) in 0.09 s against 0.12 s with every
     // filter tried; level 2 is 0.06 s but 22 % larger.
@@ -53,18 +58,31 @@ bool encode(std::FILE* file, int width, int height, png_bytep const* rows, char*
 
 }  // namespace
 
-void write_png_rgba8(const std::string& path, int width, int height, const unsigned char* rgba) {
+std::string encode_png_rgba8(int width, int height, const unsigned char* rgba) {
     std::vector<png_bytep> rows(static_cast<std::size_t>(height));
     for (int y = 0; y < height; ++y)
         rows[std::size_t(y)] = const_cast<png_bytep>(rgba + std::size_t(y) * width * 4);
+    std::string out;
+    out.reserve(std::size_t(width) * height);
+    char message[256] = "";
+    if (!encode(&out, width, height, rows.data(), message, sizeof message))
+        throw InputError(std::string("could not encode the PNG: ") + message);
+    return out;
+}
+
+void write_png_rgba8(const std::string& path, int width, int height, const unsigned char* rgba) {
+    std::string bytes;
+    try {
+        bytes = encode_png_rgba8(width, height, rgba);
+    } catch (const InputError& e) {
+        throw InputError(path + ": " + e.what());
+    }
     std::FILE* file = std::fopen(path.c_str(), "wb");
     if (!file) throw InputError(path + ": cannot create: " + std::strerror(errno));
-    char message[256] = "";
-    const bool ok = encode(file, width, height, rows.data(), message, sizeof message);
-    const bool flushed = std::fflush(file) == 0 && !std::ferror(file);
+    const bool written = std::fwrite(bytes.data(), 1, bytes.size(), file) == bytes.size();
+    const bool flushed = written && std::fflush(file) == 0 && !std::ferror(file);
     const int err = errno;
     std::fclose(file);
-    if (!ok) throw InputError(path + ": could not write the PNG: " + message);
     if (!flushed) throw InputError(path + ": could not write: " + std::strerror(err));
 }
 

@@ -350,9 +350,10 @@ RenderProducts render_frame(const Scene& scene, const LoadedVolumes& loaded,
     }
     products.camera = Camera(spec, scene.image.width, scene.image.height);
     const Camera& camera = products.camera;
-    resolve_pixel_sizes(plan, loaded.facts, 1.0 / camera.pixels_per_mm(), products.params);
+    const double size_mm_per_pixel = 1.0 / (camera.pixels_per_mm() * options.pixel_size_scale);
+    resolve_pixel_sizes(plan, loaded.facts, size_mm_per_pixel, products.params);
     if (options.strokes) {
-        options.strokes->mm_per_pixel = 1.0 / camera.pixels_per_mm();
+        options.strokes->mm_per_pixel = size_mm_per_pixel;
         options.strokes->rekey(plan, loaded.facts);
     }
     report.settings() = scene_settings_json(scene, plan);

@@ -45,6 +45,9 @@ struct PipelineOptions {
     // false: the lines and annotations are made but not drawn on the film (a vector page draws
     // them over it, as paths and text).
     bool overlays_on_film = true;
+    // Sizes in pixels (textures') are pixels of an image this many times the frame's size: a
+    // viewer's reduced draft resolves them as its full frame does, so both share the strokes.
+    double pixel_size_scale = 1.0;
 };
 
 struct RenderProducts {
