@@ -14,8 +14,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <deque>
 #include <filesystem>
 #include <map>
+#include <memory>
+#include <mutex>
 
 namespace isoink {
 namespace {
@@ -35,7 +38,9 @@ const Roi& StructureSet::find(const std::string& name) const {
     throw InputError(path + ": no ROI named '" + name + "'; the structure set has: " + names);
 }
 
-StructureSet read_structure_set(const std::string& path) {
+namespace {
+
+StructureSet read_structure_set_file(const std::string& path) {
     DicomFile f(path);
     if (f.modality() != "RTSTRUCT") f.fail("is a " + f.modality() + " object; expected RTSTRUCT");
     DcmItem& ds = f.dataset();
@@ -90,6 +95,37 @@ StructureSet read_structure_set(const std::string& path) {
         }
     s.warnings = f.warnings();
     return s;
+}
+
+}  // namespace
+
+StructureSet read_structure_set(const std::string& path) {
+    // The last few files read, by path, size and modification time: a viewer parses its scene
+    // for every frame, and the file's DICOM parse (30 ms for a pelvis) would be most of a draft.
+    struct Entry {
+        std::string path;
+        std::uintmax_t size;
+        std::filesystem::file_time_type mtime;
+        std::shared_ptr<const StructureSet> set;
+    };
+    static std::mutex mutex;
+    static std::deque<Entry> recent;
+    std::error_code ec;
+    const std::uintmax_t size = std::filesystem::file_size(path, ec);
+    const auto mtime =
+        ec ? std::filesystem::file_time_type() : std::filesystem::last_write_time(path, ec);
+    if (!ec) {
+        std::lock_guard<std::mutex> lock(mutex);
+        for (const Entry& e : recent)
+            if (e.path == path && e.size == size && e.mtime == mtime) return *e.set;
+    }
+    auto set = std::make_shared<const StructureSet>(read_structure_set_file(path));
+    if (!ec) {
+        std::lock_guard<std::mutex> lock(mutex);
+        recent.push_front(Entry{path, size, mtime, set});
+        if (recent.size() > 4) recent.pop_back();
+    }
+    return *set;
 }
 
 double contours_area(const std::vector<const Contour*>& contours) {

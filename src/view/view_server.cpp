@@ -93,7 +93,9 @@ bool is_ipv4(const std::string& h) {
 
 // A Host header's name may be localhost or an IP literal, never a name a DNS server answers for.
 bool allowed_host(const std::string& host, int port) {
-    const std::string suffix = ":" + std::to_string(port);
+    // (Not ":" + to_string: GCC 12 warns falsely of an overlapping copy there.)
+    std::string suffix = std::to_string(port);
+    suffix.insert(suffix.begin(), ':');
     if (host.size() <= suffix.size() ||
         host.compare(host.size() - suffix.size(), suffix.size(), suffix) != 0)
         return false;
@@ -168,6 +170,9 @@ ViewServer::ViewServer(ViewSession& session, ViewServerOptions options)
     httplib::Server& s = impl_->server;
     s.new_task_queue = [] { return new BoundedPool; };
     s.set_payload_max_length(max_body);
+    // Headers and body go out at once: without it Nagle's algorithm and the peer's delayed ACK
+    // held every frame back about 40 ms (bench/view_latency.py).
+    s.set_tcp_nodelay(true);
     s.set_read_timeout(5, 0);
     s.set_write_timeout(5, 0);
     s.set_keep_alive_max_count(1000);

@@ -100,6 +100,7 @@ json ViewSession::layers(const json& doc) const {
 }
 
 Frame ViewSession::render(const FrameRequest& r) {
+    const auto received = std::chrono::steady_clock::now();
     if (!r.format.empty() && r.format != "png" && r.format != "jpeg")
         throw InputError("frame: format '" + r.format + "': expected png or jpeg");
     Scene scene = parse(r.doc);
@@ -133,6 +134,14 @@ Frame ViewSession::render(const FrameRequest& r) {
         scene.image.width = dw;
         scene.image.height = dh;
         scene.render.samples = 1;
+        // Under the render lock; bounded (other pages' seeds go: their next draft searches
+        // every cell).
+        if (seeds_.size() > 64) {
+            LineSeeds mine = std::move(seeds_[r.client]);
+            seeds_.clear();
+            seeds_[r.client] = std::move(mine);
+        }
+        options.seeds = &seeds_[r.client];
     }
     Report report;
     report.set_echo(false);
@@ -167,6 +176,8 @@ Frame ViewSession::render(const FrameRequest& r) {
         {"draft", r.draft},
         {"render_seconds", render_s},
         {"encode_seconds", encode_s},
+        {"server_seconds",
+         std::chrono::duration<double>(std::chrono::steady_clock::now() - received).count()},
         {"warnings", rj.value("warnings", json::array())},
         {"slices", rj["settings"].value("slices", json::array())}};
     json stages = json::array();

@@ -6,6 +6,7 @@
 #pragma once
 
 #include "core/cancel.h"
+#include "pipeline/line_stages.h"
 #include "pipeline/shared_work.h"
 #include "scene/json_reader.h"
 
@@ -58,6 +59,9 @@ private:
     std::mutex render_mutex_;  // one render at a time
     std::mutex clients_mutex_;
     std::map<std::string, std::shared_ptr<CancelToken>> in_flight_;  // by client
+    // Each client's line seeds: its drafts search for lines from the last draft's cells (as an
+    // animation's frames do); a full frame searches by brute force, as `isoink render` does.
+    std::map<std::string, LineSeeds> seeds_;
     SharedWork shared_;
 };
 

@@ -92,7 +92,7 @@ function show(blob, frameInfo, draft, sent, my, ms) {
       camera = frameInfo.camera;
       goodDoc = sent;
       if (!draft) fullDoc = sent;
-      window.isoinkLast = {draft, info: frameInfo, blob, ms, seq: my};
+      window.isoinkLast = {draft, info: frameInfo, blob, ms, seq: my, shownAt: performance.now()};
       view.dataset.seq = String(my);
       view.dataset.state = draft ? "draft" : "full";
       if (!planeBase && frameInfo.slices && frameInfo.slices.length) setPlaneBase(frameInfo.slices[0]);
@@ -201,6 +201,7 @@ view.addEventListener("pointermove", (e) => {
 const endDrag = (e) => {
   if (!drag) return;
   drag = null;
+  window.isoinkUpAt = performance.now();
   view.classList.remove("dragging");
   clearTimeout(restTimer);
   requestFrame(false);
