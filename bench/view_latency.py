@@ -9,7 +9,6 @@ HTTP, alternating: round trip, encode and bytes for drafts and full frames as PN
 Usage: bench/view_latency.py [ISOINK] [REPS]   (scripts/setup.sh --browser; $ISOINK_DATA)"""
 import json
 import os
-import shutil
 import statistics
 import subprocess
 import sys
@@ -17,26 +16,18 @@ import tempfile
 import time
 import urllib.request
 
-from selenium import webdriver
-from selenium.webdriver.chrome.options import Options
-from selenium.webdriver.chrome.service import Service
 from selenium.webdriver.support.ui import WebDriverWait
 
 ROOT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..")
+sys.path.insert(0, os.path.join(ROOT, "scripts"))
+from headless_chromium import headless_chromium  # noqa: E402
 BINARY = sys.argv[1] if len(sys.argv) > 1 else os.path.join(ROOT, "build", "isoink")
 REPS = int(sys.argv[2]) if len(sys.argv) > 2 else 7
 DATA = os.environ.get("ISOINK_DATA", os.path.join(ROOT, "..", "shared", "data"))
 
 
 def browser(profile):
-    o = Options()
-    o.binary_location = shutil.which("chromium")
-    for flag in ["--headless=new", "--no-sandbox", "--disable-gpu", "--disable-quic",
-                 "--no-first-run", "--disable-background-networking",
-                 "--disable-component-update", "--disable-sync", "--disable-dev-shm-usage",
-                 f"--user-data-dir={profile}", "--window-size=1600,1200"]:
-        o.add_argument(flag)
-    return webdriver.Chrome(service=Service(shutil.which("chromedriver")), options=o)
+    return headless_chromium(profile, 1600, 1200)
 
 
 def last(d):

@@ -16,9 +16,12 @@
 #include <cmath>
 #include <deque>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <map>
 #include <memory>
 #include <mutex>
+#include <string_view>
 
 namespace isoink {
 namespace {
@@ -100,29 +103,29 @@ StructureSet read_structure_set_file(const std::string& path) {
 }  // namespace
 
 StructureSet read_structure_set(const std::string& path) {
-    // The last few files read, by path, size and modification time: a viewer parses its scene
-    // for every frame, and the file's DICOM parse (30 ms for a pelvis) would be most of a draft.
+    // The last few files read, by path and content (the bytes' hash; a millisecond against the
+    // parse's 30 for a pelvis): a viewer parses its scene for every frame, and the file's DICOM
+    // parse would be most of a draft.
     struct Entry {
         std::string path;
-        std::uintmax_t size;
-        std::filesystem::file_time_type mtime;
+        std::size_t size, hash;
         std::shared_ptr<const StructureSet> set;
     };
     static std::mutex mutex;
     static std::deque<Entry> recent;
-    std::error_code ec;
-    const std::uintmax_t size = std::filesystem::file_size(path, ec);
-    const auto mtime =
-        ec ? std::filesystem::file_time_type() : std::filesystem::last_write_time(path, ec);
-    if (!ec) {
+    std::ifstream in(path, std::ios::binary);
+    const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const bool read = bool(in) || in.eof();
+    const std::size_t hash = std::hash<std::string_view>()(bytes);
+    if (read) {
         std::lock_guard<std::mutex> lock(mutex);
         for (const Entry& e : recent)
-            if (e.path == path && e.size == size && e.mtime == mtime) return *e.set;
+            if (e.path == path && e.size == bytes.size() && e.hash == hash) return *e.set;
     }
     auto set = std::make_shared<const StructureSet>(read_structure_set_file(path));
-    if (!ec) {
+    if (read) {
         std::lock_guard<std::mutex> lock(mutex);
-        recent.push_front(Entry{path, size, mtime, set});
+        recent.push_front(Entry{path, bytes.size(), hash, set});
         if (recent.size() > 4) recent.pop_back();
     }
     return *set;

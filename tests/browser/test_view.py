@@ -5,37 +5,30 @@ for bit. ISOINK_BINARY is the CLI, ISOINK_SOURCE_DIR the tree, ISOINK_DATA the s
 import base64
 import json
 import os
-import shutil
 import subprocess
+import sys
 import time
 
 import pytest
 
 selenium = pytest.importorskip("selenium")
-from selenium import webdriver  # noqa: E402
-from selenium.webdriver.chrome.options import Options  # noqa: E402
-from selenium.webdriver.chrome.service import Service  # noqa: E402
 from selenium.webdriver.common.action_chains import ActionChains  # noqa: E402
 from selenium.webdriver.common.by import By  # noqa: E402
 from selenium.webdriver.support.ui import WebDriverWait  # noqa: E402
 
 SOURCE = os.environ.get("ISOINK_SOURCE_DIR", os.path.join(os.path.dirname(__file__), "..", ".."))
 BINARY = os.environ.get("ISOINK_BINARY", os.path.join(SOURCE, "build", "isoink"))
+sys.path.insert(0, os.path.join(SOURCE, "scripts"))
+import headless_chromium as headless  # noqa: E402
+
 DATA = os.environ.get("ISOINK_DATA", os.path.join(SOURCE, "..", "shared", "data"))
 WAIT = 60  # seconds any one wait may take (a bound, not an expectation)
 
 
 def chromium(profile):
-    if not (shutil.which("chromium") and shutil.which("chromedriver")):
+    if not headless.available():
         pytest.skip("chromium and chromium-driver are not installed (scripts/setup.sh --browser)")
-    o = Options()
-    o.binary_location = shutil.which("chromium")
-    for flag in ["--headless=new", "--no-sandbox", "--disable-gpu", "--disable-quic",
-                 "--no-first-run", "--disable-background-networking",
-                 "--disable-component-update", "--disable-sync", "--disable-dev-shm-usage",
-                 f"--user-data-dir={profile}", "--window-size=1400,1000"]:
-        o.add_argument(flag)
-    return webdriver.Chrome(service=Service(shutil.which("chromedriver")), options=o)
+    return headless.headless_chromium(profile)
 
 
 class Viewer:

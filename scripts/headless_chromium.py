@@ -1,0 +1,23 @@
+"""Debian's Chromium, headless, through Selenium, started as this machine needs it: no sandbox
+(root), no GPU, no background networking (the closed network refuses its connections), a fresh
+profile. Shared by the browser tests (tests/browser/) and bench/view_latency.py."""
+import shutil
+
+from selenium import webdriver
+from selenium.webdriver.chrome.options import Options
+from selenium.webdriver.chrome.service import Service
+
+
+def available():
+    return bool(shutil.which("chromium") and shutil.which("chromedriver"))
+
+
+def headless_chromium(profile, width=1400, height=1000):
+    o = Options()
+    o.binary_location = shutil.which("chromium")
+    for flag in ["--headless=new", "--no-sandbox", "--disable-gpu", "--disable-quic",
+                 "--no-first-run", "--disable-background-networking",
+                 "--disable-component-update", "--disable-sync", "--disable-dev-shm-usage",
+                 f"--user-data-dir={profile}", f"--window-size={width},{height}"]:
+        o.add_argument(flag)
+    return webdriver.Chrome(service=Service(shutil.which("chromedriver")), options=o)
