@@ -171,3 +171,32 @@ def test_frames_as_png_and_jpeg(server):
     assert json.loads(headers["X-Isoink-Info"])["width"] == 64
     code, _, data = frame(server, scene, draft=True, fmt="gif")
     assert code == 400 and b"png or jpeg" in data
+
+
+def test_exports_at_a_chosen_size(server):
+    p, t = server["port"], server["token"]
+    scene = json.loads(request(p, f"/api/scene?t={t}").split(b"\r\n\r\n", 1)[1])["scene"]
+
+    def export(fmt, w, h):
+        body = json.dumps({"scene": scene, "format": fmt, "width": w, "height": h}).encode()
+        req = urllib.request.Request(f"{server['base']}/api/export?t={t}", data=body,
+                                     headers={"Content-Type": "application/json"})
+        try:
+            with urllib.request.urlopen(req, timeout=60) as r:
+                return r.status, r.headers, r.read()
+        except urllib.error.HTTPError as e:
+            return e.code, e.headers, e.read()
+
+    code, headers, png = export("png", 200, 120)
+    assert code == 200 and png[:8] == b"\x89PNG\r\n\x1a\n"
+    assert int.from_bytes(png[16:20], "big") == 200 and int.from_bytes(png[20:24], "big") == 120
+    assert "attachment" in headers["Content-Disposition"]
+    code, _, svg = export("svg", 200, 120)
+    assert code == 200 and b"<svg" in svg[:400] and b"<image" in svg
+    code, _, pdf = export("pdf", 200, 120)
+    assert code == 200 and pdf[:4] == b"%PDF"
+    code, _, data = export("gif", 200, 120)
+    assert code == 400 and b"png, svg or pdf" in data
+    code, _, data = export("png", 100000, 10)
+    assert code == 400 and b"16 to 8192" in data
+    healthy(server)
