@@ -159,6 +159,7 @@ target_compile_options(isoink_render PRIVATE -Wall -Wextra)
 
 add_library(isoink_metrics STATIC
     src/metrics/curvature_error.cpp
+    src/metrics/dose_volume.cpp
     src/metrics/image_error.cpp
     src/metrics/line_agreement.cpp
     src/metrics/line_drawing_metrics.cpp

@@ -30,6 +30,7 @@ add_executable(isoink_tests
     strokes_hatch_test.cpp
     docs_tables_test.cpp
     metrics_test.cpp
+    metrics_dose_volume_test.cpp
     reference_images_test.cpp
     dicom_rt_test.cpp
     lines_contours_test.cpp

@@ -59,6 +59,8 @@ Rect largest_free_rect(const AnnotationBoxes& boxes, double w, double h) {
     return best;
 }
 
+namespace {
+
 vec2 content_centre(const AnnotationBoxes& boxes, double w, double h) {
     // Of the places where the w × h content fits beside the annotations, the one nearest the
     // free area's centre, so a content that the width limits is not pushed against the top.
@@ -78,8 +80,6 @@ vec2 content_centre(const AnnotationBoxes& boxes, double w, double h) {
     }
     return best;
 }
-
-namespace {
 
 // The extent grown by `margin` of its size on every side.
 void grow(vec2& lo, vec2& hi, double margin) {
@@ -116,12 +116,6 @@ CameraSpec frame_content(const CameraSpec& oriented, vec2 lo, vec2 hi, const Ann
     out.eye = oriented.eye + shift;
     out.height_mm = height / ppm;
     return out;
-}
-
-CameraSpec fit_to_content(const CameraSpec& oriented, vec2 lo, vec2 hi,
-                          const AnnotationBoxes& boxes, int width, int height, double margin) {
-    return frame_content(oriented, lo, hi, boxes, width, height,
-                         content_scale(lo, hi, boxes, margin), margin);
 }
 
 }  // namespace isoink

@@ -28,9 +28,4 @@ double content_scale(vec2 lo, vec2 hi, const AnnotationBoxes& boxes, double marg
 CameraSpec frame_content(const CameraSpec& oriented, vec2 lo, vec2 hi, const AnnotationBoxes& boxes,
                          int width, int height, double pixels_per_mm, double margin = 0.04);
 
-// frame_content at content_scale: the extent as large as fits beside the annotations.
-CameraSpec fit_to_content(const CameraSpec& oriented, vec2 lo, vec2 hi,
-                          const AnnotationBoxes& boxes, int width, int height,
-                          double margin = 0.04);
-
 }  // namespace isoink

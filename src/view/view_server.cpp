@@ -307,9 +307,13 @@ std::string ViewServer::url() const {
     return "http://" + host + ":" + std::to_string(port_) + "/?t=" + token_;
 }
 
-void ViewServer::serve() { impl_->server.listen_after_bind(); }
+void ViewServer::serve() {
+    if (!impl_->server.listen_after_bind() && !stopping_)
+        throw InputError("view: cannot serve on " + options_.bind + ":" + std::to_string(port_));
+}
 
 void ViewServer::stop() {
+    stopping_ = true;
     if (impl_) impl_->server.stop();
 }
 

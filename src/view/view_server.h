@@ -16,6 +16,7 @@
 
 #include "view/view_session.h"
 
+#include <atomic>
 #include <functional>
 #include <memory>
 #include <string>
@@ -42,7 +43,8 @@ public:
     const std::string& token() const { return token_; }
     // http://HOST:PORT/?t=TOKEN
     std::string url() const;
-    // Serves until stop() (from another thread or a signal handler's thread).
+    // Serves until stop() (from another thread or a signal handler's thread). Throws InputError
+    // when the socket cannot be listened on.
     void serve();
     void stop();
 
@@ -53,6 +55,7 @@ private:
     ViewServerOptions options_;
     std::string token_;
     int port_ = 0;
+    std::atomic<bool> stopping_{false};
 };
 
 // A random token: 128 bits from the system's random device, as 32 hex digits.
