@@ -169,6 +169,7 @@ target_compile_options(isoink_metrics PRIVATE -Wall -Wextra)
 
 add_library(isoink_io STATIC
     src/io/annotations.cpp
+    src/io/dvh_plot.cpp
     src/io/image_module.cpp
     src/io/image_reader.cpp
     src/io/image_writer.cpp
@@ -218,6 +219,7 @@ add_library(isoink_pipeline STATIC
     src/pipeline/figure_framing.cpp
     src/pipeline/frame_plan.cpp
     src/pipeline/line_stages.cpp
+    src/pipeline/plan_dvh.cpp
     src/pipeline/render_pipeline.cpp
     src/pipeline/scene_volumes.cpp
     src/pipeline/shared_work.cpp
@@ -262,6 +264,7 @@ target_compile_options(isoink_view PRIVATE -Wall -Wextra)
 add_library(isoink_cli STATIC
     src/cli/command_batch.cpp
     src/cli/command_compare.cpp
+    src/cli/command_dvh.cpp
     src/cli/command_figure.cpp
     src/cli/command_info.cpp
     src/cli/command_phantom.cpp

@@ -12,6 +12,7 @@ add_executable(isoink_tests
     figure_layers_test.cpp
     figure_command_test.cpp
     figure_sheet_test.cpp
+    dvh_command_test.cpp
     core_camera_test.cpp
     volume_readers_test.cpp
     volume_phantoms_test.cpp

@@ -74,7 +74,9 @@ FigureScene figure_scene(const FigureOptions& a) {
         return rel.empty() || *rel.begin() == ".." ? abs.string() : rel.string();
     };
     // Levels are percent of the prescription: without one there is no figure to draw.
-    if (!(a.prescription_gy > 0.0)) {
+    const bool prescribed = a.prescription_gy > 0.0 ||
+                            (!files.plan.empty() && read_prescription_gy(files.plan).has_value());
+    if (!prescribed && a.require_prescription) {
         if (files.plan.empty())
             throw InputError(a.folder +
                              ": no RT Plan gives the prescription that the isodose "
@@ -91,12 +93,22 @@ FigureScene figure_scene(const FigureOptions& a) {
     dose[dicom_dose ? "dicom_dose" : "file"] = path(files.dose);
     if (a.prescription_gy > 0.0)
         dose["prescription_gy"] = a.prescription_gy;
-    else if (!files.plan.empty())
+    else if (!files.plan.empty() && prescribed)
         dose["plan"] = path(files.plan);
     FigureScene out;
     json& doc = out.doc;
     doc["volumes"]["dose"] = dose;
     doc["isodoses"] = {{"volume", "dose"}};
+    if (!prescribed) {
+        // No percentages: one level in Gy names the dose (`isoink dvh` reads it in Gy).
+        doc["isodoses"]["levels"] = json::array({{{"gy", 1.0}}});
+        out.choices = files.choices;
+        out.warnings = catalog.warnings;
+        out.warnings.push_back("no prescription: doses in Gy only");
+        if (!files.structures.empty())
+            doc["structures"] = {{"file", path(files.structures)}, {"external", false}};
+        return out;
+    }
     std::vector<double> percents = a.levels;
     if (percents.empty()) percents = default_isodose_levels();
     if (a.stroke_level > 0.0) {

@@ -25,6 +25,9 @@ struct FigureOptions {
     // height are the page's, the strokes sized for its panels.
     std::vector<std::string> views;
     int width = 1200, height = 900, samples = 4;
+    // false: a plan without a prescription is drawn in Gy (one level, the dose's name only; for
+    // `isoink dvh`, whose numbers stand without percentages).
+    bool require_prescription = true;
 };
 
 struct FigureScene {

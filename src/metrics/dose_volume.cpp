@@ -3,11 +3,13 @@
 #include "core/error.h"
 #include "volume/sample_type.h"
 
+#include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
 #include <cmath>
-#include <numeric>
+#include <cstdint>
+#include <mutex>
 
 namespace isoink {
 namespace {
@@ -62,9 +64,27 @@ struct Trilinear {
     }
 };
 
+// The lowest and highest of a cell's eight corners (clamped at a one-sample axis): the
+// trilinear interpolant's range over the cell.
+void corner_range(const std::vector<float>& s, const ivec3& d, int i, int j, int k, float& lo,
+                  float& hi) {
+    const std::size_t sy = std::size_t(d.x), sz = std::size_t(d.x) * std::size_t(d.y);
+    lo = 1e30f;
+    hi = -1e30f;
+    for (int q = 0; q < 8; ++q) {
+        const int x = std::min(i + (q & 1), d.x - 1), y = std::min(j + (q >> 1 & 1), d.y - 1),
+                  z = std::min(k + (q >> 2 & 1), d.z - 1);
+        const float v = s[std::size_t(x) + sy * std::size_t(y) + sz * std::size_t(z)];
+        lo = std::min(lo, v);
+        hi = std::max(hi, v);
+    }
+}
+
 double cell_volume(const Grid& g) { return std::abs(glm::determinant(g.index_to_world_linear())); }
 
 }  // namespace
+
+constexpr int dose_bins = 65536;
 
 RegionDose region_dose(const Volume& field, const Volume& dose, const DvhOptions& o) {
     const std::vector<float> phi = as_floats(field, "structure's field");
@@ -75,114 +95,134 @@ RegionDose region_dose(const Volume& field, const Volume& dose, const DvhOptions
     const Grid& dg = dose.grid();
     const double cell = cell_volume(fg);
     const int ni = std::max(1, o.inside_samples), nb = std::max(1, o.boundary_samples);
-    struct Slab {
-        std::vector<float> dose, volume;
-        double total = 0.0, outside = 0.0;
+    RegionDose r;
+    const auto [lo_it, hi_it] = std::minmax_element(gy.begin(), gy.end());
+    r.lo_gy = gy.empty() ? 0.0 : *lo_it;
+    r.bin_gy = std::max(1e-9, (gy.empty() ? 1.0 : double(*hi_it) - r.lo_gy) / dose_bins);
+    // Whole samples per bin, of each weight (inside cells' and boundary cells'): integer sums,
+    // exact in any order.
+    struct Counts {
+        std::vector<std::uint64_t> inside, boundary;
+        std::uint64_t total_inside = 0, total_boundary = 0, out_inside = 0, out_boundary = 0;
+        double min = 1e300, max = -1e300;
     };
     const int nz = std::max(1, fd.z - 1);
-    std::vector<Slab> slabs(static_cast<std::size_t>(nz));
-    const std::size_t sy = std::size_t(fd.x), sz = std::size_t(fd.x) * std::size_t(fd.y);
-    tbb::parallel_for(0, nz, [&](int k) {
-        Slab& out = slabs[std::size_t(k)];
-        for (int j = 0; j + 1 < std::max(2, fd.y); ++j)
-            for (int i = 0; i + 1 < std::max(2, fd.x); ++i) {
-                float lo = 1e30f, hi = -1e30f;
-                for (int c = 0; c < 8; ++c) {
-                    const int x = std::min(i + (c & 1), fd.x - 1),
-                              y = std::min(j + (c >> 1 & 1), fd.y - 1),
-                              z = std::min(k + (c >> 2 & 1), fd.z - 1);
-                    const float v = phi[std::size_t(x) + sy * std::size_t(y) + sz * std::size_t(z)];
-                    lo = std::min(lo, v);
-                    hi = std::max(hi, v);
-                }
-                if (!(hi > 0.0f)) continue;  // wholly outside (the trilinear max is a corner's)
-                // Wholly inside the region and the dose grid: the coarser sampling will do.
-                bool whole = lo > 0.0f;
-                for (int c = 0; whole && c < 8; ++c)
-                    whole = g.inside(dg.world_to_index(
-                        fg.index_to_world(vec3(i + (c & 1), j + (c >> 1 & 1), k + (c >> 2 & 1)))));
-                const int n = whole ? ni : nb;
-                const double w = cell / double(n * n * n);
-                for (int c = 0; c < n; ++c)
-                    for (int b = 0; b < n; ++b)
-                        for (int a = 0; a < n; ++a) {
-                            const vec3 p(i + (a + 0.5) / n, j + (b + 0.5) / n, k + (c + 0.5) / n);
-                            if (!whole && !(f.at(p) > 0.0)) continue;
-                            out.total += w;
-                            const vec3 q = dg.world_to_index(fg.index_to_world(p));
-                            if (!g.inside(q)) {
-                                out.outside += w;
-                                continue;
+    std::vector<Counts> per_thread;
+    std::mutex merge;
+    tbb::parallel_for(tbb::blocked_range<int>(0, nz), [&](const tbb::blocked_range<int>& range) {
+        Counts c;
+        c.inside.assign(dose_bins + 1, 0);
+        c.boundary.assign(dose_bins + 1, 0);
+        for (int k = range.begin(); k < range.end(); ++k)
+            for (int j = 0; j + 1 < std::max(2, fd.y); ++j)
+                for (int i = 0; i + 1 < std::max(2, fd.x); ++i) {
+                    float lo, hi;
+                    corner_range(phi, fd, i, j, k, lo, hi);
+                    if (!(hi > 0.0f)) continue;  // wholly outside (the trilinear max is a corner's)
+                    // Wholly inside the region and the dose grid: the coarser sampling will do.
+                    bool whole = lo > 0.0f;
+                    for (int q = 0; whole && q < 8; ++q)
+                        whole = g.inside(dg.world_to_index(fg.index_to_world(
+                            vec3(i + (q & 1), j + (q >> 1 & 1), k + (q >> 2 & 1)))));
+                    const int n = whole ? ni : nb;
+                    std::vector<std::uint64_t>& bins = whole ? c.inside : c.boundary;
+                    std::uint64_t& total = whole ? c.total_inside : c.total_boundary;
+                    std::uint64_t& outside = whole ? c.out_inside : c.out_boundary;
+                    for (int cz = 0; cz < n; ++cz)
+                        for (int b = 0; b < n; ++b)
+                            for (int a = 0; a < n; ++a) {
+                                const vec3 p(i + (a + 0.5) / n, j + (b + 0.5) / n,
+                                             k + (cz + 0.5) / n);
+                                if (!whole && !(f.at(p) > 0.0)) continue;
+                                ++total;
+                                const vec3 q = dg.world_to_index(fg.index_to_world(p));
+                                if (!g.inside(q)) {
+                                    ++outside;
+                                    continue;
+                                }
+                                const double d = g.at(q);
+                                c.min = std::min(c.min, d);
+                                c.max = std::max(c.max, d);
+                                const int bin =
+                                    std::clamp(int((d - r.lo_gy) / r.bin_gy), 0, dose_bins);
+                                ++bins[std::size_t(bin)];
                             }
-                            out.dose.push_back(float(g.at(q)));
-                            out.volume.push_back(float(w));
-                        }
-            }
+                }
+        std::lock_guard<std::mutex> lock(merge);
+        per_thread.push_back(std::move(c));
     });
-    RegionDose r;
-    std::vector<float> d, v;
-    for (const Slab& s : slabs) {
-        d.insert(d.end(), s.dose.begin(), s.dose.end());
-        v.insert(v.end(), s.volume.begin(), s.volume.end());
-        r.volume_mm3_total += s.total;
-        r.outside_mm3 += s.outside;
+    Counts all;
+    all.inside.assign(dose_bins + 1, 0);
+    all.boundary.assign(dose_bins + 1, 0);
+    for (const Counts& c : per_thread) {
+        for (std::size_t b = 0; b < all.inside.size(); ++b) {
+            all.inside[b] += c.inside[b];
+            all.boundary[b] += c.boundary[b];
+        }
+        all.total_inside += c.total_inside;
+        all.total_boundary += c.total_boundary;
+        all.out_inside += c.out_inside;
+        all.out_boundary += c.out_boundary;
+        all.min = std::min(all.min, c.min);
+        all.max = std::max(all.max, c.max);
     }
-    std::vector<std::uint32_t> order(d.size());
-    std::iota(order.begin(), order.end(), 0u);
-    std::stable_sort(order.begin(), order.end(),
-                     [&](std::uint32_t a, std::uint32_t b) { return d[a] > d[b]; });
-    r.dose_gy.resize(d.size());
-    r.volume_mm3.resize(d.size());
-    for (std::size_t i = 0; i < order.size(); ++i) {
-        r.dose_gy[i] = d[order[i]];
-        r.volume_mm3[i] = v[order[i]];
+    const double wi = cell / double(ni * ni * ni), wb = cell / double(nb * nb * nb);
+    r.volume_mm3.resize(all.inside.size());
+    for (std::size_t b = 0; b < all.inside.size(); ++b)
+        r.volume_mm3[b] = double(all.inside[b]) * wi + double(all.boundary[b]) * wb;
+    r.volume_mm3_total = double(all.total_inside) * wi + double(all.total_boundary) * wb;
+    r.outside_mm3 = double(all.out_inside) * wi + double(all.out_boundary) * wb;
+    if (all.max >= all.min) {
+        r.min_gy = all.min;
+        r.max_gy = all.max;
     }
     return r;
 }
 
-namespace {
-
-double covered(const RegionDose& r) {
-    double t = 0.0;
-    for (float w : r.volume_mm3) t += w;
-    return t;
-}
-
-}  // namespace
-
 double dose_at_volume(const RegionDose& r, double percent) {
-    if (r.dose_gy.empty()) return 0.0;
-    const double target = std::clamp(percent, 0.0, 100.0) / 100.0 * covered(r);
+    const double total = r.covered_mm3();
+    if (!(total > 0.0)) return 0.0;
+    const double target = std::clamp(percent, 0.0, 100.0) / 100.0 * total;
+    // From the hottest bin down, to the bin where the volume reaches the target; within it, the
+    // dose where its volume (spread evenly over the bin) makes up the rest.
     double acc = 0.0;
-    for (std::size_t i = 0; i < r.dose_gy.size(); ++i) {
-        acc += r.volume_mm3[i];
-        if (acc >= target) return r.dose_gy[i];
+    for (std::size_t b = r.volume_mm3.size(); b-- > 0;) {
+        const double v = r.volume_mm3[b];
+        if (v > 0.0 && acc + v >= target) {
+            const double top = std::min(r.lo_gy + (double(b) + 1.0) * r.bin_gy, r.max_gy);
+            const double bottom = std::max(r.lo_gy + double(b) * r.bin_gy, r.min_gy);
+            return top - (target - acc) / v * (top - bottom);
+        }
+        acc += v;
     }
-    return r.dose_gy.back();
+    return r.min_gy;
 }
 
 double volume_at_dose(const RegionDose& r, double gy) {
-    const double total = covered(r);
+    const double total = r.covered_mm3();
     if (!(total > 0.0)) return 0.0;
+    const double x = (gy - r.lo_gy) / r.bin_gy;
+    if (x <= 0.0) return 100.0;
     double acc = 0.0;
-    for (std::size_t i = 0; i < r.dose_gy.size() && r.dose_gy[i] >= gy; ++i) acc += r.volume_mm3[i];
-    return 100.0 * acc / total;
+    const std::size_t first = std::size_t(std::min(x, double(r.volume_mm3.size())));
+    for (std::size_t b = first + 1; b < r.volume_mm3.size(); ++b) acc += r.volume_mm3[b];
+    if (first < r.volume_mm3.size()) acc += r.volume_mm3[first] * (double(first) + 1.0 - x);
+    return std::min(100.0, 100.0 * acc / total);
 }
 
 DvhStats dvh_stats(const RegionDose& r, double rx) {
     DvhStats s;
     s.volume_cc = r.volume_mm3_total / 1000.0;
     s.coverage_pct =
-        r.volume_mm3_total > 0.0 ? 100.0 * (1.0 - r.outside_mm3 / r.volume_mm3_total) : 100.0;
-    if (r.dose_gy.empty()) return s;
-    s.max_gy = r.dose_gy.front();
-    s.min_gy = r.dose_gy.back();
-    double sum = 0.0, total = 0.0;
-    for (std::size_t i = 0; i < r.dose_gy.size(); ++i) {
-        sum += double(r.dose_gy[i]) * r.volume_mm3[i];
-        total += r.volume_mm3[i];
-    }
-    s.mean_gy = sum / total;
+        r.volume_mm3_total > 0.0 ? 100.0 * r.covered_mm3() / r.volume_mm3_total : 100.0;
+    const double total = r.covered_mm3();
+    if (!(total > 0.0)) return s;
+    s.max_gy = r.max_gy;
+    s.min_gy = r.min_gy;
+    double sum = 0.0;  // each bin's volume at its middle
+    for (std::size_t b = 0; b < r.volume_mm3.size(); ++b)
+        sum += r.volume_mm3[b] * (r.lo_gy + (double(b) + 0.5) * r.bin_gy);
+    s.mean_gy = std::clamp(sum / total, r.min_gy, r.max_gy);
     s.d98_gy = dose_at_volume(r, 98.0);
     s.d95_gy = dose_at_volume(r, 95.0);
     s.d50_gy = dose_at_volume(r, 50.0);
@@ -196,16 +236,9 @@ DvhStats dvh_stats(const RegionDose& r, double rx) {
 
 std::vector<double> cumulative_dvh(const RegionDose& r, double max_gy, int bins) {
     std::vector<double> out(std::size_t(std::max(bins, 1)) + 1, 0.0);
-    const double total = covered(r);
-    if (!(total > 0.0) || !(max_gy > 0.0)) return out;
-    // From the highest bin down, the samples in order (sorted from the highest dose).
-    double acc = 0.0;
-    std::size_t i = 0;
-    for (int b = int(out.size()) - 1; b >= 0; --b) {
-        const double at = max_gy * b / double(out.size() - 1);
-        while (i < r.dose_gy.size() && r.dose_gy[i] >= at) acc += r.volume_mm3[i++];
-        out[std::size_t(b)] = 100.0 * acc / total;
-    }
+    if (!(r.covered_mm3() > 0.0) || !(max_gy > 0.0)) return out;
+    for (std::size_t b = 0; b < out.size(); ++b)
+        out[b] = volume_at_dose(r, max_gy * double(b) / double(out.size() - 1));
     return out;
 }
 
@@ -217,20 +250,12 @@ double isodose_volume_mm3(const Volume& dose, double level, int n) {
     n = std::max(1, n);
     const int nz = std::max(1, d.z - 1);
     std::vector<double> slabs(std::size_t(nz), 0.0);
-    const std::size_t sy = std::size_t(d.x), sz = std::size_t(d.x) * std::size_t(d.y);
     tbb::parallel_for(0, nz, [&](int k) {
         double acc = 0.0;
         for (int j = 0; j + 1 < std::max(2, d.y); ++j)
             for (int i = 0; i + 1 < std::max(2, d.x); ++i) {
-                float lo = 1e30f, hi = -1e30f;
-                for (int c = 0; c < 8; ++c) {
-                    const int x = std::min(i + (c & 1), d.x - 1),
-                              y = std::min(j + (c >> 1 & 1), d.y - 1),
-                              z = std::min(k + (c >> 2 & 1), d.z - 1);
-                    const float v = gy[std::size_t(x) + sy * std::size_t(y) + sz * std::size_t(z)];
-                    lo = std::min(lo, v);
-                    hi = std::max(hi, v);
-                }
+                float lo, hi;
+                corner_range(gy, d, i, j, k, lo, hi);
                 if (!(hi >= level)) continue;
                 if (lo >= level) {
                     acc += cell;
@@ -252,11 +277,8 @@ double isodose_volume_mm3(const Volume& dose, double level, int n) {
 }
 
 double paddick_conformity(const RegionDose& target, double rx, double piv_mm3) {
-    double tv_piv = 0.0, tv = 0.0;
-    for (std::size_t i = 0; i < target.dose_gy.size(); ++i) {
-        tv += target.volume_mm3[i];
-        if (target.dose_gy[i] >= rx) tv_piv += target.volume_mm3[i];
-    }
+    const double tv = target.covered_mm3();
+    const double tv_piv = volume_at_dose(target, rx) / 100.0 * tv;
     return tv > 0.0 && piv_mm3 > 0.0 ? tv_piv * tv_piv / (tv * piv_mm3) : 0.0;
 }
 

@@ -2,11 +2,11 @@
 // field, contours/contour_field.h), over the dose as stored — its trilinear interpolant, the one
 // the figures draw. The region is the trilinear field's inside, {φ > 0}: each cell of the
 // field's grid whose corners are all outside is skipped, one whose corners are all inside is
-// sampled at n_inside³ stratified points (the dose varies across it), and one the surface crosses
-// at n_boundary³, each point kept where φ > 0. Every point carries its share of the cell's
-// volume and the dose there; the statistics read the points sorted by dose, so D_x and V_x are
-// exact for that quadrature, not binned. Points outside the dose grid count in the volume and
-// in `outside_mm3`, with no dose (coverage_pct says how much).
+// sampled at n_inside³ stratified points (the dose varies across it), and one the surface or the
+// dose grid's edge crosses at n_boundary³, each point kept where φ > 0. Every point carries its
+// share of the cell's volume and the dose there. Points outside the dose grid count in the
+// volume and in `outside_mm3`, with no dose; the statistics are over the rest (coverage_pct says
+// how much that is).
 #pragma once
 
 #include "volume/volume.h"
@@ -21,12 +21,16 @@ struct DvhOptions {
     int boundary_samples = 6;  // per axis, in a cell the surface crosses
 };
 
-// A region's dose samples, sorted by dose from the highest.
+// A region's dose distribution: the volume of its samples in each of 65536 bins spanning the
+// dose grid's range (bins of 1.3 mGy for an 84 Gy grid), counted in whole samples per bin so the
+// sums are exact and the same at any thread count; D_x and V_D interpolate within a bin.
 struct RegionDose {
-    std::vector<float> dose_gy;     // inside the dose grid only
-    std::vector<float> volume_mm3;  // each sample's volume
-    double volume_mm3_total = 0.0;  // the region's, inside and outside the dose grid
-    double outside_mm3 = 0.0;       // of it, outside the dose grid
+    double lo_gy = 0.0, bin_gy = 1.0;   // the first bin's lower edge, the bins' width
+    std::vector<double> volume_mm3;     // per bin, inside the dose grid
+    double volume_mm3_total = 0.0;      // the region's, inside and outside the dose grid
+    double outside_mm3 = 0.0;           // of it, outside the dose grid
+    double min_gy = 0.0, max_gy = 0.0;  // of its samples (exact)
+    double covered_mm3() const { return volume_mm3_total - outside_mm3; }
 };
 
 // Throws InputError when either volume holds a NaN where it is read.

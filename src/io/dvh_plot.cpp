@@ -1,0 +1,196 @@
+#include "io/dvh_plot.h"
+
+#include "core/atomic_file.h"
+#include "core/color.h"
+#include "core/error.h"
+#include "io/cairo_status.h"
+
+#include <cairo-pdf.h>
+#include <cairo-svg.h>
+#include <cairo.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+namespace isoink {
+namespace {
+
+void srgb_source(cairo_t* cr, const vec3& linear) {
+    const auto c = [](double x) { return linear_to_srgb(std::clamp(x, 0.0, 1.0)); };
+    cairo_set_source_rgb(cr, c(linear.r), c(linear.g), c(linear.b));
+}
+
+double text_width(cairo_t* cr, const std::string& t) {
+    cairo_text_extents_t e;
+    cairo_text_extents(cr, t.c_str(), &e);
+    return e.x_advance;
+}
+
+void text_at(cairo_t* cr, const std::string& t, double x, double y, double align_x = 0.0) {
+    cairo_move_to(cr, x - align_x * text_width(cr, t), y);
+    cairo_show_text(cr, t.c_str());
+}
+
+// A round tick step giving about `n` ticks over [0, max].
+double tick_step(double max, int n) {
+    const double raw = max / n, decade = std::pow(10.0, std::floor(std::log10(raw)));
+    for (double m : {1.0, 2.0, 5.0, 10.0})
+        if (m * decade >= raw) return m * decade;
+    return 10.0 * decade;
+}
+
+std::string number(double v) {
+    char t[32];
+    std::snprintf(t, sizeof t, "%g", std::abs(v) < 1e-9 ? 0.0 : v);
+    return t;
+}
+
+void draw(cairo_t* cr, const DvhPlot& p) {
+    const double W = p.width, H = p.height, f = std::max(11.0, H / 45.0);
+    cairo_select_font_face(cr, "DejaVu Sans", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
+    cairo_set_font_size(cr, f);
+    cairo_set_source_rgb(cr, 1, 1, 1);
+    cairo_paint(cr);
+    double legend_w = 0.0;
+    for (const DvhCurve& c : p.curves) legend_w = std::max(legend_w, text_width(cr, c.label));
+    legend_w += 3.5 * f;
+    const double x0 = 4.6 * f, x1 = W - legend_w - 1.5 * f;
+    const double y0 =
+        (p.title.empty() ? 1.5 * f : 3.0 * f) + (p.prescription_gy > 0.0 ? 2.2 * f : 0.0);
+    const double y1 = H - 3.6 * f;
+    double max_gy = 0.0;
+    for (const DvhCurve& c : p.curves)
+        for (std::size_t i = 0; i < c.gy.size(); ++i)
+            if (c.pct[i] > 0.05) max_gy = std::max(max_gy, c.gy[i]);
+    max_gy = std::max({max_gy * 1.05, p.prescription_gy * 1.15, 1.0});
+    const double gx = tick_step(max_gy, 10);
+    max_gy = std::ceil(max_gy / gx) * gx;
+    const auto X = [&](double gy) { return x0 + (x1 - x0) * gy / max_gy; };
+    const auto Y = [&](double pct) { return y1 - (y1 - y0) * pct / 100.0; };
+    // Grid, axes and their labels.
+    cairo_set_line_width(cr, 1.0);
+    for (double g = 0.0; g <= max_gy + 1e-9; g += gx) {
+        cairo_set_source_rgb(cr, 0.88, 0.88, 0.88);
+        cairo_move_to(cr, X(g), y0);
+        cairo_line_to(cr, X(g), y1);
+        cairo_stroke(cr);
+        cairo_set_source_rgb(cr, 0.1, 0.1, 0.1);
+        text_at(cr, number(g), X(g), y1 + 1.3 * f, 0.5);
+    }
+    for (double v = 0.0; v <= 100.0 + 1e-9; v += 10.0) {
+        cairo_set_source_rgb(cr, 0.88, 0.88, 0.88);
+        cairo_move_to(cr, x0, Y(v));
+        cairo_line_to(cr, x1, Y(v));
+        cairo_stroke(cr);
+        cairo_set_source_rgb(cr, 0.1, 0.1, 0.1);
+        text_at(cr, number(v), x0 - 0.4 * f, Y(v) + 0.35 * f, 1.0);
+    }
+    cairo_set_source_rgb(cr, 0.1, 0.1, 0.1);
+    cairo_rectangle(cr, x0, y0, x1 - x0, y1 - y0);
+    cairo_stroke(cr);
+    text_at(cr, "Dose (Gy)", 0.5 * (x0 + x1), H - 1.0 * f, 0.5);
+    cairo_save(cr);
+    cairo_translate(cr, 1.3 * f, 0.5 * (y0 + y1));
+    cairo_rotate(cr, -M_PI / 2);
+    text_at(cr, "Volume (% of the ROI)", 0, 0, 0.5);
+    cairo_restore(cr);
+    if (!p.title.empty()) {
+        cairo_select_font_face(cr, "DejaVu Sans", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_BOLD);
+        cairo_set_font_size(cr, 1.2 * f);
+        text_at(cr, p.title, 0.5 * W, 1.8 * f, 0.5);
+        cairo_select_font_face(cr, "DejaVu Sans", CAIRO_FONT_SLANT_NORMAL,
+                               CAIRO_FONT_WEIGHT_NORMAL);
+        cairo_set_font_size(cr, f);
+    }
+    // The prescription and the levels: ticks and % along the top, the prescription's line.
+    if (p.prescription_gy > 0.0) {
+        cairo_set_font_size(cr, 0.85 * f);
+        for (double level : p.levels_pct) {
+            const double x = X(level / 100.0 * p.prescription_gy);
+            if (x > x1 + 0.5) continue;
+            cairo_set_source_rgb(cr, 0.35, 0.35, 0.35);
+            cairo_move_to(cr, x, y0);
+            cairo_line_to(cr, x, y0 - 0.5 * f);
+            cairo_stroke(cr);
+            text_at(cr, number(level), x, y0 - 0.8 * f, 0.5);
+        }
+        text_at(cr, "% of the prescription", x1, y0 - 1.9 * f, 1.0);
+        cairo_set_font_size(cr, f);
+        const double dash[] = {5.0, 4.0};
+        cairo_set_dash(cr, dash, 2, 0.0);
+        cairo_set_source_rgb(cr, 0.2, 0.2, 0.2);
+        cairo_set_line_width(cr, 1.2);
+        cairo_move_to(cr, X(p.prescription_gy), y0);
+        cairo_line_to(cr, X(p.prescription_gy), y1);
+        cairo_stroke(cr);
+        cairo_set_dash(cr, nullptr, 0, 0.0);
+    }
+    // The curves, organs first so the targets lie on top.
+    cairo_save(cr);
+    cairo_rectangle(cr, x0, y0 - 2, x1 - x0 + 2, y1 - y0 + 4);
+    cairo_clip(cr);
+    cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
+    for (int pass = 0; pass < 2; ++pass)
+        for (const DvhCurve& c : p.curves) {
+            if (c.target != (pass == 1) || c.gy.empty()) continue;
+            srgb_source(cr, c.color);
+            cairo_set_line_width(cr, c.target ? std::max(2.5, 0.2 * f) : std::max(1.5, 0.11 * f));
+            const double dash[] = {0.6 * f, 0.4 * f};
+            cairo_set_dash(cr, dash, c.dashed ? 2 : 0, 0.0);
+            cairo_move_to(cr, X(c.gy[0]), Y(c.pct[0]));
+            for (std::size_t i = 1; i < c.gy.size(); ++i)
+                cairo_line_to(cr, X(c.gy[i]), Y(c.pct[i]));
+            cairo_stroke(cr);
+        }
+    cairo_restore(cr);
+    cairo_set_dash(cr, nullptr, 0, 0.0);
+    // The legend.
+    double ly = y0 + 0.8 * f;
+    for (const DvhCurve& c : p.curves) {
+        const double lx = x1 + 1.2 * f;
+        srgb_source(cr, c.color);
+        cairo_set_line_width(cr, c.target ? 3.0 : 1.8);
+        const double dash[] = {0.5 * f, 0.3 * f};
+        cairo_set_dash(cr, dash, c.dashed ? 2 : 0, 0.0);
+        cairo_move_to(cr, lx, ly - 0.35 * f);
+        cairo_line_to(cr, lx + 1.8 * f, ly - 0.35 * f);
+        cairo_stroke(cr);
+        cairo_set_dash(cr, nullptr, 0, 0.0);
+        cairo_set_source_rgb(cr, 0.1, 0.1, 0.1);
+        text_at(cr, c.label, lx + 2.3 * f, ly);
+        ly += 1.45 * f;
+    }
+}
+
+}  // namespace
+
+void write_dvh_plot(const DvhPlot& p, const std::string& path) {
+    const std::string ext = file_extension(path);
+    if (ext != ".png" && ext != ".svg" && ext != ".pdf")
+        throw InputError(path + ": a DVH plot is written as .png, .svg or .pdf");
+    AtomicOutput out(path);
+    cairo_surface_t* surface =
+        ext == ".png"   ? cairo_image_surface_create(CAIRO_FORMAT_RGB24, p.width, p.height)
+        : ext == ".svg" ? cairo_svg_surface_create(out.temp_path().c_str(), p.width, p.height)
+                        : cairo_pdf_surface_create(out.temp_path().c_str(), p.width, p.height);
+    if (ext == ".svg") cairo_svg_surface_set_document_unit(surface, CAIRO_SVG_UNIT_PX);
+    cairo_t* cr = cairo_create(surface);
+    draw(cr, p);
+    try {
+        destroy_checked(cr, path);
+    } catch (...) {
+        cairo_surface_destroy(surface);
+        throw;
+    }
+    cairo_status_t st = CAIRO_STATUS_SUCCESS;
+    if (ext == ".png") st = cairo_surface_write_to_png(surface, out.temp_path().c_str());
+    cairo_surface_finish(surface);
+    if (st == CAIRO_STATUS_SUCCESS) st = cairo_surface_status(surface);
+    cairo_surface_destroy(surface);
+    if (st != CAIRO_STATUS_SUCCESS)
+        throw InputError(path + ": cairo failed to write: " + cairo_status_to_string(st));
+    out.commit();
+}
+
+}  // namespace isoink
