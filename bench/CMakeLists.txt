@@ -27,3 +27,9 @@ target_link_libraries(isoink_bench_structures PRIVATE isoink_io isoink_metrics i
 # Loading stage by stage (read, macrocells, statistics) per file; bench/load_vs_numpy.py runs it.
 add_executable(isoink_bench_load bench_load.cpp)
 target_link_libraries(isoink_bench_load PRIVATE isoink_io isoink_metrics isoink_dicom)
+
+# A DICOM plan with known dose–volume histograms, for bench/dvh_vs_peers.py (written with the
+# tests' DICOM writer).
+add_executable(isoink_bench_dvh_phantom dvh_phantom.cpp ${PROJECT_SOURCE_DIR}/tests/dicom_writer.cpp)
+target_include_directories(isoink_bench_dvh_phantom PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+target_link_libraries(isoink_bench_dvh_phantom PRIVATE isoink_io isoink_metrics isoink_dicom)

@@ -95,3 +95,7 @@ if [ -f "$data/rt_mcsquare_prostate/RTstructs.dcm" ]; then
 else
     echo "Structure fields skipped: $data/rt_mcsquare_prostate not found (set ISOINK_DATA)."
 fi
+echo
+
+# Dose–volume histograms against dicompyler-core and plastimatch on plans with known answers.
+/usr/bin/python3 "$root/bench/dvh_vs_peers.py" "$bin"

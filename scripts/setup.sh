@@ -11,8 +11,8 @@ packages=(
 )
 for flag in "$@"; do
     case "$flag" in
-        # What the side-by-side benchmarks need (VTK under a virtual display).
-        --bench) packages+=(python3-vtk9 xvfb xauth) ;;
+        # What the side-by-side benchmarks need (VTK under a virtual display, the DVH peers).
+        --bench) packages+=(python3-vtk9 xvfb xauth python3-dicompylercore plastimatch) ;;
         # A real browser for the viewer's tests and benchmark: headless Chromium through Selenium.
         --browser) packages+=(chromium chromium-driver python3-selenium) ;;
         # clang and its runtime (libFuzzer, ASan, UBSan) for fuzz/run.sh.
