@@ -48,9 +48,10 @@ struct Stored {
         double out = 0.0;
         for (int k = 0; k < 8; ++k) {
             const int a = k & 1, b = k >> 1 & 1, e = k >> 2 & 1;
-            const std::size_t i = std::size_t(c.x + a) +
-                                  std::size_t(g.dims.x) * (std::size_t(c.y + b) +
-                                                           std::size_t(g.dims.y) * std::size_t(c.z + e));
+            const std::size_t i =
+                std::size_t(c.x + a) +
+                std::size_t(g.dims.x) *
+                    (std::size_t(c.y + b) + std::size_t(g.dims.y) * std::size_t(c.z + e));
             out += s[i] * (a ? u.x : 1 - u.x) * (b ? u.y : 1 - u.y) * (e ? u.z : 1 - u.z);
         }
         return out;
@@ -60,11 +61,13 @@ struct Stored {
 nlohmann::json stats(std::vector<double> d, double voxel_mm3) {
     std::sort(d.begin(), d.end(), std::greater<>());
     const auto at = [&](double pct) {
-        return d[std::min(d.size() - 1, std::size_t(std::ceil(pct / 100.0 * double(d.size()))) - 1)];
+        return d[std::min(d.size() - 1,
+                          std::size_t(std::ceil(pct / 100.0 * double(d.size()))) - 1)];
     };
     const double mean = std::accumulate(d.begin(), d.end(), 0.0) / double(d.size());
-    const double v95 = 100.0 * double(std::count_if(d.begin(), d.end(),
-                                                    [](double x) { return x >= 0.95 * prescription; })) /
+    const double v95 = 100.0 *
+                       double(std::count_if(d.begin(), d.end(),
+                                            [](double x) { return x >= 0.95 * prescription; })) /
                        double(d.size());
     return {{"volume_cc", double(d.size()) * voxel_mm3 / 1000.0},
             {"mean_gy", mean},
@@ -86,7 +89,8 @@ int main(int argc, char** argv) {
     const double ds = std::atof(argv[2]), ps = std::atof(argv[3]);
     std::filesystem::create_directories(out);
     const std::string frame = "1.2.826.0.1.3680043.2.1143.888.1";
-    const std::string plan = "1.2.826.0.1.3680043.2.1143.888.3", rs = "1.2.826.0.1.3680043.2.1143.888.4";
+    const std::string plan = "1.2.826.0.1.3680043.2.1143.888.3",
+                      rs = "1.2.826.0.1.3680043.2.1143.888.4";
     Stored stored;
     stored.g.spacing = vec3(ds);
     stored.g.origin = vec3(-50.0) + vec3(0.37, 0.21, 0.53) * ds;
@@ -97,8 +101,10 @@ int main(int argc, char** argv) {
     for (int k = 0; k < d.z; ++k)
         for (int j = 0; j < d.y; ++j)
             for (int i = 0; i < d.x; ++i)
-                stored.s[std::size_t(i) + std::size_t(d.x) * (std::size_t(j) + std::size_t(d.y) * k)] =
-                    std::round(dose_at(stored.g.origin + vec3(i, j, k) * stored.g.spacing) / scaling) *
+                stored.s[std::size_t(i) +
+                         std::size_t(d.x) * (std::size_t(j) + std::size_t(d.y) * k)] =
+                    std::round(dose_at(stored.g.origin + vec3(i, j, k) * stored.g.spacing) /
+                               scaling) *
                     scaling;
     std::vector<test::TestRoi> written;
     for (const Sphere& s : rois) {

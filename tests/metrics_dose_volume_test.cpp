@@ -146,7 +146,7 @@ TEST(DoseVolume, BoundarySupersamplingConvergesOnTheFieldsInside) {
         std::printf("boundary %d³: volume error %.4f %%\n", n, 100 * errors.back());
     }
     EXPECT_LT(errors[3], errors[0] / 4);
-    EXPECT_LT(errors[2], 0.001);  // the default (6³) is finer still
+    EXPECT_LT(errors[2], 0.001);  // the default, 4³
     EXPECT_LT(errors[3], 0.0005);
 }
 
@@ -196,9 +196,9 @@ TEST(DoseVolume, ARegionPartlyOutsideTheDoseGridReportsItsCoverage) {
         for (int j = 0; j < g.dims.y; ++j)
             for (int i = 0; i < g.dims.x; ++i) dose.set_value(i, j, k, 10.0);
     const DvhStats s = dvh_stats(region_dose(sphere_field(), dose), 10.0);
-    // To the quadrature: the cut's place is known to half a boundary sample (1/12 mm) across the
+    // To the quadrature: the cut's place is known to half a boundary sample (1/8 mm) across the
     // sphere's 707 mm² section, of its 14.1 cm³.
-    const double bound = 100.0 * (0.5 / 6.0) * M_PI * radius * radius / (s.volume_cc * 1000.0);
+    const double bound = 100.0 * (0.5 / 4.0) * M_PI * radius * radius / (s.volume_cc * 1000.0);
     EXPECT_NEAR(s.coverage_pct, 50.0, bound);
     EXPECT_NEAR(s.mean_gy, 10.0, 1e-5);
     EXPECT_NEAR(*s.v100_pct, 100.0, 1e-9);

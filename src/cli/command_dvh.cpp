@@ -121,6 +121,8 @@ void run_dvh(const DvhArgs& a) {
     const auto start = std::chrono::steady_clock::now();
     Report report;
     const LoadedVolumes loaded = load_volumes(scene, report);
+    const double load_seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     const std::vector<PlanDvh> plans = scene_dvhs(scene, loaded, a.rois, report);
     const double seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -128,6 +130,8 @@ void run_dvh(const DvhArgs& a) {
     if (!a.json_out.empty()) {
         json j = dvh_json(plans);
         j["seconds"] = seconds;
+        j["load_seconds"] = load_seconds;  // the dose and the ROIs' fields
+        j["stages"] = report.to_json()["stages"];
         j["warnings"] = report.to_json().value("warnings", json::array());
         write_text_file(a.json_out, j.dump(2) + "\n");
     }

@@ -94,7 +94,17 @@ RegionDose region_dose(const Volume& field, const Volume& dose, const DvhOptions
     const Grid& fg = field.grid();
     const Grid& dg = dose.grid();
     const double cell = cell_volume(fg);
-    const int ni = std::max(1, o.inside_samples), nb = std::max(1, o.boundary_samples);
+    const auto max_spacing = [](const Grid& gr) {
+        return std::max({gr.spacing.x, gr.spacing.y, gr.spacing.z});
+    };
+    const auto min_spacing = [](const Grid& gr) {
+        return std::min({gr.spacing.x, gr.spacing.y, gr.spacing.z});
+    };
+    const int ni =
+        o.inside_samples > 0
+            ? o.inside_samples
+            : std::clamp(int(std::ceil(2.0 * max_spacing(fg) / min_spacing(dg) - 1e-9)), 1, 4);
+    const int nb = std::max(1, o.boundary_samples);
     RegionDose r;
     const auto [lo_it, hi_it] = std::minmax_element(gy.begin(), gy.end());
     r.lo_gy = gy.empty() ? 0.0 : *lo_it;
@@ -107,9 +117,21 @@ RegionDose region_dose(const Volume& field, const Volume& dose, const DvhOptions
         double min = 1e300, max = -1e300;
     };
     const int nz = std::max(1, fd.z - 1);
+    // Field index → dose index is affine: q = b + A p (A's columns the images of the axes).
+    const vec3 b0 = dg.world_to_index(fg.index_to_world(vec3(0.0)));
+    const vec3 ax = dg.world_to_index(fg.index_to_world(vec3(1, 0, 0))) - b0;
+    const vec3 ay = dg.world_to_index(fg.index_to_world(vec3(0, 1, 0))) - b0;
+    const vec3 az = dg.world_to_index(fg.index_to_world(vec3(0, 0, 1))) - b0;
+    const auto to_dose = [&](const vec3& p) { return b0 + p.x * ax + p.y * ay + p.z * az; };
+    // A cell's image in the dose grid lies within its corner's image plus the positive (and
+    // negative) parts of the axes' images.
+    const vec3 reach_hi =
+        glm::max(ax, vec3(0.0)) + glm::max(ay, vec3(0.0)) + glm::max(az, vec3(0.0));
+    const vec3 reach_lo =
+        glm::min(ax, vec3(0.0)) + glm::min(ay, vec3(0.0)) + glm::min(az, vec3(0.0));
     std::vector<Counts> per_thread;
     std::mutex merge;
-    tbb::parallel_for(tbb::blocked_range<int>(0, nz), [&](const tbb::blocked_range<int>& range) {
+    tbb::parallel_for(tbb::blocked_range<int>(0, nz, 4), [&](const tbb::blocked_range<int>& range) {
         Counts c;
         c.inside.assign(dose_bins + 1, 0);
         c.boundary.assign(dose_bins + 1, 0);
@@ -120,10 +142,9 @@ RegionDose region_dose(const Volume& field, const Volume& dose, const DvhOptions
                     corner_range(phi, fd, i, j, k, lo, hi);
                     if (!(hi > 0.0f)) continue;  // wholly outside (the trilinear max is a corner's)
                     // Wholly inside the region and the dose grid: the coarser sampling will do.
-                    bool whole = lo > 0.0f;
-                    for (int q = 0; whole && q < 8; ++q)
-                        whole = g.inside(dg.world_to_index(fg.index_to_world(
-                            vec3(i + (q & 1), j + (q >> 1 & 1), k + (q >> 2 & 1)))));
+                    const vec3 corner = to_dose(vec3(i, j, k));
+                    const bool whole =
+                        lo > 0.0f && g.inside(corner + reach_lo) && g.inside(corner + reach_hi);
                     const int n = whole ? ni : nb;
                     std::vector<std::uint64_t>& bins = whole ? c.inside : c.boundary;
                     std::uint64_t& total = whole ? c.total_inside : c.total_boundary;
@@ -135,8 +156,8 @@ RegionDose region_dose(const Volume& field, const Volume& dose, const DvhOptions
                                              k + (cz + 0.5) / n);
                                 if (!whole && !(f.at(p) > 0.0)) continue;
                                 ++total;
-                                const vec3 q = dg.world_to_index(fg.index_to_world(p));
-                                if (!g.inside(q)) {
+                                const vec3 q = to_dose(p);
+                                if (!whole && !g.inside(q)) {
                                     ++outside;
                                     continue;
                                 }

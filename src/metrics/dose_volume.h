@@ -17,8 +17,11 @@
 namespace isoink {
 
 struct DvhOptions {
-    int inside_samples = 2;    // per axis, in a cell wholly inside
-    int boundary_samples = 6;  // per axis, in a cell the surface crosses
+    // Per axis, in a cell wholly inside; 0: two per dose voxel along the field's cell,
+    // ⌈2 h_field / h_dose⌉ clamped to [1, 4] (1 for a 1 mm field in a 2 or 3 mm dose: 1.6× faster
+    // on the shared plans, the worst D error on bench/dvh_vs_peers.py 0.23 % against 0.10 %).
+    int inside_samples = 2;
+    int boundary_samples = 4;  // per axis, in a cell the surface crosses
 };
 
 // A region's dose distribution: the volume of its samples in each of 65536 bins spanning the

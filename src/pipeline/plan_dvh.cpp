@@ -158,7 +158,7 @@ nlohmann::json dvh_json(const std::vector<PlanDvh>& plans) {
     for (const PlanDvh& p : plans) j["plans"].push_back(plan_json(p));
     j["method"] =
         "the trilinear interpolant of the stored dose over each ROI's trilinear field "
-        "{φ > 0}: cells crossed by the surface or the dose grid's edge sampled at 6³ "
+        "{φ > 0}: cells crossed by the surface or the dose grid's edge sampled at 4³ "
         "points, cells inside at 2³";
     return j;
 }
