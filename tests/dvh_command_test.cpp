@@ -2,7 +2,9 @@
 // reads, its numbers against the library's on the same volumes, the CSV and the plot, and the
 // odd inputs a clinic's export has — a name that matches no ROI, no structure set, no
 // prescription, a ROI partly outside the dose grid.
+#include "io/image_reader.h"
 #include "plan_folder.h"
+#include "render/film.h"
 #include "test_util.h"
 
 #include <gtest/gtest.h>
@@ -95,6 +97,46 @@ TEST(DvhCommand, OddInputsAreClearMessages) {
     const test::CommandResult d = test::run_isoink("dvh '" + dir + "' -o '" + out + "/d.gif'");
     EXPECT_NE(d.exit_code, 0);
     EXPECT_FALSE(fs::exists(out + "/d.gif"));
+}
+
+}  // namespace
+}  // namespace isoink
+
+namespace isoink {
+namespace {
+
+// `isoink figure --dvh`: the view exactly as `isoink figure` draws it, the plot beside it.
+TEST(DvhCommand, TheFiguresDvhStandsBesideTheUnchangedView) {
+    const std::string dir = test::export_folder(40.0);
+    const std::string out = test::scratch_dir("figure_dvh");
+    const std::string size = " --width 320 --height 240 --samples 1 -q";
+    ASSERT_EQ(test::run_isoink("figure '" + dir + "' -o '" + out + "/view.exr'" + size).exit_code,
+              0);
+    const test::CommandResult r =
+        test::run_isoink("figure '" + dir + "' --dvh -o '" + out + "/page.exr' --report '" + out +
+                         "/r.json'" + size);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const Film view = read_exr(out + "/view.exr"), page = read_exr(out + "/page.exr");
+    ASSERT_EQ(page.height(), 240);
+    ASSERT_EQ(page.width(), 320 + 264);  // the plot 1.1 × as wide as the page is tall
+    int differ = 0, dark = 0;
+    for (int y = 0; y < 240; ++y) {
+        for (int x = 0; x < 320; ++x) differ += !(page.rgba(x, y) == view.rgba(x, y));
+        for (int x = 320; x < page.width(); ++x) dark += page.rgba(x, y).r < 0.2f;
+    }
+    EXPECT_EQ(differ, 0) << "the view is the figure's, bit for bit";
+    EXPECT_GT(dark, 500) << "the plot's axes, curves and text";
+    const json j = json::parse(test::read_file(out + "/r.json"));
+    EXPECT_FALSE(j["dvh"]["rois"].empty());
+    // A vector page; and --dvh with --views is refused.
+    EXPECT_EQ(
+        test::run_isoink("figure '" + dir + "' --dvh -o '" + out + "/page.pdf'" + size).exit_code,
+        0);
+    EXPECT_EQ(test::read_file(out + "/page.pdf").rfind("%PDF", 0), 0u);
+    const test::CommandResult v =
+        test::run_isoink("figure '" + dir + "' --dvh --views anterior -o '" + out + "/x.png'");
+    EXPECT_NE(v.exit_code, 0);
+    EXPECT_FALSE(fs::exists(out + "/x.png"));
 }
 
 }  // namespace

@@ -136,24 +136,7 @@ void run_dvh(const DvhArgs& a) {
         write_text_file(a.json_out, j.dump(2) + "\n");
     }
     if (!a.csv.empty()) write_text_file(a.csv, dvh_csv(plans));
-    if (!a.plot.empty()) {
-        DvhPlot plot;
-        plot.prescription_gy = plans.front().prescription_gy;
-        plot.levels_pct = default_isodose_levels();
-        plot.title = "Dose–volume histogram · " + plans.front().label;
-        for (std::size_t k = 0; k < plans.size(); ++k)
-            for (const RoiDvh& r : plans[k].rois) {
-                DvhCurve c;
-                c.label = r.name + (plans.size() > 1 ? " · " + plans[k].label : "");
-                c.color = r.color;
-                c.target = r.target;
-                c.dashed = k > 0;
-                c.gy = plans[k].curve_gy;
-                c.pct = r.curve_pct;
-                plot.curves.push_back(std::move(c));
-            }
-        write_dvh_plot(plot, a.plot);
-    }
+    if (!a.plot.empty()) write_dvh_plot(dvh_plot(plans, 1000, 640), a.plot);
     outputs.commit();
     if (a.json_out.empty() && a.csv.empty() && a.plot.empty())
         print_table(plans);

@@ -7,6 +7,7 @@
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "figure/figure_scene.h"
+#include "pipeline/plan_dvh.h"
 #include "scene/scene.h"
 
 #include <cstdio>
@@ -22,6 +23,7 @@ namespace fs = std::filesystem;
 struct FigureArgs {
     FigureOptions figure;
     std::string output = "figure.png", write_scene, report;
+    bool dvh = false;
     CommonFlags common;
 };
 
@@ -54,6 +56,20 @@ void run_figure(const FigureArgs& a) {
         for (const std::string& c : choices) std::fprintf(stderr, "isoink: %s\n", c.c_str());
     for (const std::string& w : figure.warnings)
         std::fprintf(stderr, "isoink: warning: %s\n", w.c_str());
+    if (a.dvh) {
+        // The view and its DVH on one page (the written scene is the view's alone).
+        const Scene scene = parse_scene(doc, "figure " + o.folder, o.scene_dir);
+        const ThreadLimit threads(a.common.threads);
+        Report report;
+        for (const std::string& c : choices) report.extra()["figure"]["choices"].push_back(c);
+        PipelineOptions options;
+        const std::string ext = file_extension(a.output);
+        options.overlays_on_film = ext != ".svg" && ext != ".pdf";
+        write_figure_with_dvh(scene, fs::absolute(a.output).string(), report, options);
+        if (!a.report.empty()) report.write(a.report);
+        outputs.commit();
+        return;
+    }
     RenderRequest request;
     request.output = fs::absolute(a.output).string();
     request.report = a.report;
@@ -111,6 +127,10 @@ void add_figure_command(CLI::App& root) {
         cmd->add_option("--height", args->figure.height, "Pixels")->check(CLI::Range(16, 32768));
     cmd->add_option("--samples", args->figure.samples, "Rays per pixel")
         ->check(CLI::Range(1, 4096));
+    cmd->add_flag("--dvh", args->dvh,
+                  "The dose–volume histogram beside the view, on one page (as isoink dvh computes "
+                  "it)")
+        ->excludes("--views");
     cmd->add_option("--write-scene", args->write_scene,
                     "Also write the scene used, to edit and render again with isoink render");
     cmd->add_option("--report", args->report, "Write a JSON report (with the files chosen)");

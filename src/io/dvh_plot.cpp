@@ -12,6 +12,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <utility>
+#include <vector>
 
 namespace isoink {
 namespace {
@@ -106,14 +108,27 @@ void draw(cairo_t* cr, const DvhPlot& p) {
     // The prescription and the levels: ticks and % along the top, the prescription's line.
     if (p.prescription_gy > 0.0) {
         cairo_set_font_size(cr, 0.85 * f);
-        for (double level : p.levels_pct) {
+        // Every level's tick; its label where it does not crowd one already drawn (100 first).
+        std::vector<double> levels = p.levels_pct;
+        std::stable_sort(levels.begin(), levels.end(), [](double a, double b) {
+            return std::abs(a - 100.0) < std::abs(b - 100.0);
+        });
+        std::vector<std::pair<double, double>> drawn;  // labels' extents along x
+        for (double level : levels) {
             const double x = X(level / 100.0 * p.prescription_gy);
             if (x > x1 + 0.5) continue;
             cairo_set_source_rgb(cr, 0.35, 0.35, 0.35);
             cairo_move_to(cr, x, y0);
             cairo_line_to(cr, x, y0 - 0.5 * f);
             cairo_stroke(cr);
-            text_at(cr, number(level), x, y0 - 0.8 * f, 0.5);
+            const std::string t = number(level);
+            const double half = 0.5 * text_width(cr, t) + 0.25 * f;
+            if (std::any_of(drawn.begin(), drawn.end(), [&](const auto& d) {
+                    return x - half < d.second && x + half > d.first;
+                }))
+                continue;
+            drawn.push_back({x - half, x + half});
+            text_at(cr, t, x, y0 - 0.8 * f, 0.5);
         }
         text_at(cr, "% of the prescription", x1, y0 - 1.9 * f, 1.0);
         cairo_set_font_size(cr, f);
@@ -165,6 +180,14 @@ void draw(cairo_t* cr, const DvhPlot& p) {
 
 }  // namespace
 
+void draw_dvh_plot(cairo_t* cr, const DvhPlot& p) {
+    cairo_save(cr);
+    cairo_rectangle(cr, 0, 0, p.width, p.height);
+    cairo_clip(cr);
+    draw(cr, p);
+    cairo_restore(cr);
+}
+
 void write_dvh_plot(const DvhPlot& p, const std::string& path) {
     const std::string ext = file_extension(path);
     if (ext != ".png" && ext != ".svg" && ext != ".pdf")
@@ -176,7 +199,7 @@ void write_dvh_plot(const DvhPlot& p, const std::string& path) {
                         : cairo_pdf_surface_create(out.temp_path().c_str(), p.width, p.height);
     if (ext == ".svg") cairo_svg_surface_set_document_unit(surface, CAIRO_SVG_UNIT_PX);
     cairo_t* cr = cairo_create(surface);
-    draw(cr, p);
+    draw_dvh_plot(cr, p);
     try {
         destroy_checked(cr, path);
     } catch (...) {

@@ -6,6 +6,8 @@
 
 #include "core/math.h"
 
+#include <cairo.h>
+
 #include <string>
 #include <vector>
 
@@ -30,5 +32,9 @@ struct DvhPlot {
 
 // Throws InputError when the format is not .png, .svg or .pdf or the write fails.
 void write_dvh_plot(const DvhPlot& plot, const std::string& path);
+
+// Draws the plot into `cr`'s current user space, a plot.width × plot.height box at the origin
+// (a page's part: `isoink figure --dvh`).
+void draw_dvh_plot(cairo_t* cr, const DvhPlot& plot);
 
 }  // namespace isoink

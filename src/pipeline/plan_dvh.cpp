@@ -1,6 +1,12 @@
 #include "pipeline/plan_dvh.h"
 
+#include "core/atomic_file.h"
 #include "core/error.h"
+#include "dicom/dicom_rt.h"
+#include "io/annotations.h"
+#include "io/image_writer.h"
+#include "io/line_drawing.h"
+#include "pipeline/frame_plan.h"
 
 #include <fnmatch.h>
 
@@ -68,7 +74,13 @@ std::vector<PlanDvh> scene_dvhs(const Scene& scene, const LoadedVolumes& loaded,
         PlanDvh p;
         p.dose = name;
         const VolumeFacts& f = loaded.facts.at(name);
-        p.label = !label.empty() ? label : !f.plan_label.empty() ? f.plan_label : name;
+        // The set's label, else the RT Plan's (read here: the loader reads it only for a legend
+        // of several plans), else the volume's name.
+        std::string plan_label = f.plan_label;
+        for (const VolumeEntry& v : scene.volumes)
+            if (v.name == name && plan_label.empty() && !v.plan.empty())
+                plan_label = read_plan_label(v.plan);
+        p.label = !label.empty() ? label : !plan_label.empty() ? plan_label : name;
         p.prescription_gy = f.prescription_gy.value_or(0.0);
         const Volume& dose = loaded.volumes.at(name);
         std::vector<RegionDose> regions;
@@ -116,6 +128,75 @@ std::vector<PlanDvh> scene_dvhs(const Scene& scene, const LoadedVolumes& loaded,
         out.push_back(std::move(p));
     }
     return out;
+}
+
+DvhPlot dvh_plot(const std::vector<PlanDvh>& plans, int width, int height) {
+    DvhPlot plot;
+    plot.width = width;
+    plot.height = height;
+    if (plans.empty()) return plot;
+    plot.prescription_gy = plans.front().prescription_gy;
+    plot.levels_pct = default_isodose_levels();
+    plot.title = "Dose–volume histogram · " + plans.front().label;
+    for (std::size_t k = 0; k < plans.size(); ++k)
+        for (const RoiDvh& r : plans[k].rois) {
+            DvhCurve c;
+            c.label = r.name + (plans.size() > 1 ? " · " + plans[k].label : "");
+            c.color = r.color;
+            c.target = r.target;
+            c.dashed = k > 0;
+            c.gy = plans[k].curve_gy;
+            c.pct = r.curve_pct;
+            plot.curves.push_back(std::move(c));
+        }
+    return plot;
+}
+
+void write_figure_with_dvh(const Scene& scene, const std::string& output, Report& report,
+                           const PipelineOptions& options) {
+    const LoadedVolumes loaded = load_volumes(scene, report);
+    const FramePlan plan = plan_frame(scene, loaded.facts, 0, options.lines_only);
+    const RenderProducts p = render_frame(scene, loaded, plan, report, options);
+    report.begin_stage("dvh");
+    const std::vector<PlanDvh> plans = scene_dvhs(scene, loaded, {}, report);
+    report.end_stage();
+    report.extra()["dvh"] = dvh_json(plans);
+    const int W = scene.image.width, H = scene.image.height;
+    const DvhPlot plot = dvh_plot(plans, int(std::lround(1.1 * H)), H);
+    const std::string ext = file_extension(output);
+    report.begin_stage("write");
+    const auto draw_plot = [&](cairo_t* cr) {
+        cairo_save(cr);
+        cairo_translate(cr, W, 0);
+        draw_dvh_plot(cr, plot);
+        cairo_restore(cr);
+    };
+    if (ext == ".svg" || ext == ".pdf") {
+        VectorPanel v;
+        v.camera = &p.camera;
+        if (p.film.width() == W) v.raster = &p.film;
+        v.lines = &p.lines;
+        v.style = &scene.lines.style;
+        if (p.annotations) v.annotations = &*p.annotations;
+        write_vector_page(output, W + plot.width, H, {v}, draw_plot);
+    } else {
+        Film page(W + plot.width, H);
+        const fvec4 bg = scene.render.background;
+        for (int y = 0; y < H; ++y)
+            for (int x = 0; x < page.width(); ++x) {
+                page.rgba(x, y) = fvec4(fvec3(bg) * bg.a, bg.a);
+                page.surface_id(x, y) = -1.0f;
+            }
+        for (int y = 0; y < std::min(H, p.film.height()); ++y)
+            for (int x = 0; x < std::min(W, p.film.width()); ++x) {
+                page.rgba(x, y) = p.film.rgba(x, y);
+                page.depth(x, y) = p.film.depth(x, y);
+                page.surface_id(x, y) = p.film.surface_id(x, y);
+            }
+        draw_on_film(page, draw_plot, "the dose–volume histogram");
+        write_image(page, output);
+    }
+    report.end_stage()["output"] = output;
 }
 
 namespace {

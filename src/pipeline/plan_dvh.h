@@ -5,8 +5,10 @@
 // (`isoink dvh`).
 #pragma once
 
+#include "io/dvh_plot.h"
 #include "io/report.h"
 #include "metrics/dose_volume.h"
+#include "pipeline/render_pipeline.h"
 #include "pipeline/scene_volumes.h"
 #include "scene/scene.h"
 
@@ -41,6 +43,17 @@ std::vector<PlanDvh> scene_dvhs(const Scene& scene, const LoadedVolumes& loaded,
 // {"prescription_gy", "rois": [{"name", "volume_cc", "min_gy", …}], "plans": [...]} (the first
 // plan's numbers at the top level, every plan's under "plans").
 nlohmann::json dvh_json(const std::vector<PlanDvh>& plans);
+// The plot of the plans' curves (the first plan's prescription and the default levels marked, a
+// second plan's curves dashed), width × height pixels.
+DvhPlot dvh_plot(const std::vector<PlanDvh>& plans, int width, int height);
+
+// The figure with its DVH beside it on one page (`isoink figure --dvh`): the scene's view on the
+// left at the scene's size, the plot on the right (as tall, 1.1 × as wide), written atomically
+// as a raster image or an .svg/.pdf page (vector lines and text over the view's image).
+// `report` gets the render's stages and the DVH's JSON under "dvh".
+void write_figure_with_dvh(const Scene& scene, const std::string& output, Report& report,
+                           const PipelineOptions& options);
+
 // One row per plan, ROI and dose of the curve: plan,roi,dose_gy,dose_pct,volume_pct,volume_cc.
 std::string dvh_csv(const std::vector<PlanDvh>& plans);
 
