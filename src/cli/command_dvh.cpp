@@ -28,31 +28,21 @@ struct DvhArgs {
     CommonFlags common;
 };
 
-// The scene the histograms read: a plan folder's as `isoink figure` builds it (without its CT,
-// with the body outline), or the scene file's; only the ROIs asked for are sampled.
-json dvh_scene(const DvhArgs& a, std::string& context, std::string& base_dir,
-               std::vector<std::string>& notes) {
+// The scene the histograms read: a plan folder's (figure/figure_scene.h, dvh_scene) or the
+// scene file's, with what a DVH does not draw left out.
+json dvh_scene_doc(const DvhArgs& a, std::string& context, std::string& base_dir,
+                   std::vector<std::string>& notes) {
     json doc;
     if (fs::is_directory(a.target)) {
         FigureOptions o;
         o.folder = a.target;
         o.dose = a.dose;
         o.prescription_gy = a.prescription_gy;
-        o.require_prescription = false;
-        FigureScene f = figure_scene(o);
+        FigureScene f = dvh_scene(o, a.rois, a.spacing_mm);
         doc = std::move(f.doc);
         notes = f.choices;
         notes.insert(notes.end(), f.warnings.begin(), f.warnings.end());
         context = "dvh " + a.target;
-        if (!doc.contains("structures"))
-            throw InputError(a.target + ": no RT Structure Set in the folder: no ROI to histogram");
-        doc["structures"]["external"] = true;
-        doc["structures"].erase("organ_opacity");
-        // The plan's name, as the figure's title has it ("RT Plan X").
-        const std::string title = doc.contains("annotations")
-                                      ? doc["annotations"].value("title", std::string())
-                                      : std::string();
-        if (title.rfind("RT Plan ", 0) == 0) doc["isodoses"]["label"] = title.substr(8);
     } else {
         if (!a.dose.empty() || a.prescription_gy > 0.0)
             throw UsageError(
@@ -61,18 +51,9 @@ json dvh_scene(const DvhArgs& a, std::string& context, std::string& base_dir,
         doc = read_scene_json(a.target);
         context = a.target;
         base_dir = fs::path(a.target).parent_path().string();
+        strip_for_dvh(doc, a.rois, a.spacing_mm);
     }
     for (const std::string& s : a.sets) apply_override(doc, s);
-    // Nothing is drawn: no CT, no planes, no lines.
-    doc.erase("slices");
-    doc.erase("lines");
-    doc.erase("sheet");
-    doc.erase("animation");
-    if (doc.contains("volumes") && doc["volumes"].is_object()) doc["volumes"].erase("ct");
-    if (doc.contains("structures") && doc["structures"].is_object()) {
-        if (!a.rois.empty()) doc["structures"]["rois"] = a.rois;
-        if (a.spacing_mm > 0.0) doc["structures"]["spacing_mm"] = a.spacing_mm;
-    }
     return doc;
 }
 
@@ -114,7 +95,7 @@ void run_dvh(const DvhArgs& a) {
     const ThreadLimit threads(a.common.threads);
     std::string context, base_dir;
     std::vector<std::string> notes;
-    const json doc = dvh_scene(a, context, base_dir, notes);
+    const json doc = dvh_scene_doc(a, context, base_dir, notes);
     if (!a.common.quiet)
         for (const std::string& n : notes) std::fprintf(stderr, "isoink: %s\n", n.c_str());
     const Scene scene = parse_scene(doc, context, base_dir);

@@ -181,4 +181,30 @@ FigureScene figure_scene(const FigureOptions& a) {
     return out;
 }
 
+FigureScene dvh_scene(FigureOptions o, const std::vector<std::string>& rois, double spacing_mm) {
+    o.require_prescription = false;
+    FigureScene f = figure_scene(o);
+    json& doc = f.doc;
+    if (!doc.contains("structures"))
+        throw InputError(o.folder + ": no RT Structure Set in the folder: no ROI to histogram");
+    doc["structures"]["external"] = true;
+    doc["structures"].erase("organ_opacity");
+    // The plan's name, as the figure's title has it ("RT Plan X").
+    const std::string title = doc.contains("annotations")
+                                  ? doc["annotations"].value("title", std::string())
+                                  : std::string();
+    if (title.rfind("RT Plan ", 0) == 0) doc["isodoses"]["label"] = title.substr(8);
+    strip_for_dvh(doc, rois, spacing_mm);
+    return f;
+}
+
+void strip_for_dvh(json& doc, const std::vector<std::string>& rois, double spacing_mm) {
+    for (const char* key : {"slices", "lines", "sheet", "animation"}) doc.erase(key);
+    if (doc.contains("volumes") && doc["volumes"].is_object()) doc["volumes"].erase("ct");
+    if (doc.contains("structures") && doc["structures"].is_object()) {
+        if (!rois.empty()) doc["structures"]["rois"] = rois;
+        if (spacing_mm > 0.0) doc["structures"]["spacing_mm"] = spacing_mm;
+    }
+}
+
 }  // namespace isoink

@@ -40,4 +40,14 @@ struct FigureScene {
 // prescription).
 FigureScene figure_scene(const FigureOptions& options);
 
+// The scene `isoink dvh` reads from a plan folder: the figure's, without a prescription if the
+// plan states none, with the body outline and without the CT; `rois` (names or globs, empty:
+// all) and `spacing_mm` (> 0) choose the ROIs and their fields' spacing. Throws InputError when
+// the folder holds no structure set.
+FigureScene dvh_scene(FigureOptions options, const std::vector<std::string>& rois = {},
+                      double spacing_mm = 0.0);
+// What `isoink dvh` leaves out of any scene: slices, the CT, lines, sheets and animation (nothing
+// is drawn), and the ROIs and spacing as above.
+void strip_for_dvh(json& doc, const std::vector<std::string>& rois, double spacing_mm);
+
 }  // namespace isoink

@@ -6,6 +6,7 @@
 #include "figure/figure_scene.h"
 #include "io/image_reader.h"
 #include "io/report.h"
+#include "pipeline/plan_dvh.h"
 #include "pipeline/render_pipeline.h"
 #include "pipeline/scene_volumes.h"
 #include "pipeline/view_sheet.h"
@@ -21,6 +22,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstring>
+#include <filesystem>
 #include <future>
 #include <memory>
 #include <string>
@@ -293,6 +295,52 @@ py::dict lines(const py::handle& scene, const py::dict& volumes, int threads) {
     return out;
 }
 
+// `isoink dvh` from Python: a plan folder (a path) or a scene (a dict or its text, with the
+// caller's volumes); the JSON's dict, each ROI with its curve as numpy arrays.
+py::dict dvh(const py::handle& target, const py::dict& volumes,
+             const std::vector<std::string>& rois, const std::string& dose, double prescription_gy,
+             int threads) {
+    isoink::Scene scene;
+    if (py::isinstance<py::str>(target) &&
+        std::filesystem::is_directory(target.cast<std::string>())) {
+        isoink::FigureOptions o;
+        o.folder = target.cast<std::string>();
+        o.dose = dose;
+        o.prescription_gy = prescription_gy;
+        scene = isoink::parse_scene(isoink::dvh_scene(o, rois).doc, "dvh " + o.folder, "");
+    } else {
+        if (!dose.empty() || prescription_gy > 0.0)
+            throw isoink::InputError(
+                "dvh: dose and prescription_gy are for a plan folder; a scene names its dose");
+        isoink::json doc = isoink::parse_scene_text(scene_text(target), "scene");
+        isoink::strip_for_dvh(doc, rois, 0.0);
+        scene = isoink::parse_caller_scene(doc.dump(), provided_of(volumes));
+    }
+    const std::vector<isoink::PlanDvh> plans =
+        interruptible(threads, [&](const isoink::CancelToken&) {
+            isoink::Report report;
+            report.set_echo(false);
+            const isoink::LoadedVolumes loaded = isoink::load_volumes(scene, report);
+            return isoink::scene_dvhs(scene, loaded, rois, report);
+        });
+    py::object loads = py::module_::import("json").attr("loads");
+    py::dict out = loads(isoink::dvh_json(plans).dump());
+    // The curves: each plan's doses and each ROI's volumes, as arrays.
+    py::list plan_list = out["plans"];
+    for (std::size_t k = 0; k < plans.size(); ++k) {
+        py::list roi_list = py::dict(plan_list[k])["rois"];
+        for (std::size_t i = 0; i < plans[k].rois.size(); ++i) {
+            py::dict r = roi_list[i];
+            r["dose_gy"] = py::array_t<double>(py::ssize_t(plans[k].curve_gy.size()),
+                                               plans[k].curve_gy.data());
+            r["volume_pct"] = py::array_t<double>(py::ssize_t(plans[k].rois[i].curve_pct.size()),
+                                                  plans[k].rois[i].curve_pct.data());
+        }
+    }
+    out["rois"] = py::dict(plan_list[0])["rois"];
+    return out;
+}
+
 // The standard figure of a plan's export folder, as `isoink figure` renders it.
 py::array_t<float> figure(const isoink::FigureOptions& o, int threads) {
     const isoink::FigureScene f = isoink::figure_scene(o);
@@ -405,6 +453,12 @@ PYBIND11_MODULE(isoink, m) {
         "(H, W, 4) float32 array: the stroked isodose over the targets, the other levels' "
         "outlines, structures, the CT plane, legend and scale; with views, a sheet of them on "
         "one page (default 1200×900, a sheet's 1800×1350)");
+    m.def("dvh", &dvh, py::arg("target"), py::arg("volumes") = py::dict(), py::kw_only(),
+          py::arg("rois") = std::vector<std::string>{}, py::arg("dose") = "",
+          py::arg("prescription_gy") = 0.0, py::arg("threads") = 0,
+          "Dose–volume histograms and plan statistics (as `isoink dvh --json`) of a plan folder "
+          "or a scene: a dict with prescription_gy, rois (each with its statistics and its "
+          "cumulative curve as numpy arrays dose_gy and volume_pct) and plans");
     m.def("read_image", &read_image, py::arg("path"),
           "An EXR isoink wrote, as (H, W, 6) float32: R, G, B, A (linear, premultiplied), depth "
           "and surface id");

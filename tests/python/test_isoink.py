@@ -259,3 +259,28 @@ def test_the_figure_of_a_real_plan_is_the_command_lines(tmp_path):
     assert ct.dims[2] == len([f for f in os.listdir(os.path.join(folder, "CT"))
                               if f.endswith(".dcm")])
     assert ct.array.min() < -500 < 500 < ct.array.max()  # air and bone, in HU
+
+
+def test_dvh_of_a_plan_folder_is_the_command_lines(tmp_path):
+    data = os.environ.get("ISOINK_DATA", os.path.join(SOURCE, "..", "shared", "data"))
+    folder = os.path.join(data, "rt_mcsquare_prostate")
+    if not os.path.isdir(folder):
+        pytest.skip(f"{folder} not found (set ISOINK_DATA to the shared data folder)")
+    out = tmp_path / "d.json"
+    subprocess.run([BINARY, "dvh", folder, "--rois", "PTV,Rectum", "--json", str(out), "-q"],
+                   check=True)
+    cli = json.load(open(out))
+    ours = isoink.dvh(folder, rois=["PTV", "Rectum"])
+    assert [r["name"] for r in ours["rois"]] == ["PTV", "Rectum"]
+    assert ours["prescription_gy"] == cli["prescription_gy"] == 76.0
+    for a, b in zip(ours["rois"], cli["rois"]):
+        for key in ("volume_cc", "mean_gy", "D98_gy", "D95_gy", "D50_gy", "D2_gy", "V95_pct"):
+            assert a[key] == b[key], key
+        # The curve: 100 % at 0 Gy, falling, as arrays of one length.
+        assert a["dose_gy"].shape == a["volume_pct"].shape and a["dose_gy"][0] == 0.0
+        assert a["volume_pct"][0] == pytest.approx(100.0)
+        assert np.all(np.diff(a["volume_pct"]) <= 1e-9)
+    ptv = ours["rois"][0]
+    assert 0.0 < ptv["paddick_ci"] <= 1.0
+    with pytest.raises(isoink.InputError, match="NoSuchRoi"):
+        isoink.dvh(folder, rois=["NoSuchRoi"])
