@@ -225,11 +225,17 @@ def test_the_render_releases_the_interpreter():
     assert ticks > 10
 
 
-def test_the_figure_of_a_real_plan_is_the_command_lines(tmp_path):
+def shared_plan(name):
+    """A plan folder of the shared data (ISOINK_DATA), or the test skips saying so."""
     data = os.environ.get("ISOINK_DATA", os.path.join(SOURCE, "..", "shared", "data"))
-    folder = os.path.join(data, "rt_mcsquare_prostate")
+    folder = os.path.join(data, name)
     if not os.path.isdir(folder):
         pytest.skip(f"{folder} not found (set ISOINK_DATA to the shared data folder)")
+    return folder
+
+
+def test_the_figure_of_a_real_plan_is_the_command_lines(tmp_path):
+    folder = shared_plan("rt_mcsquare_prostate")
     exr = tmp_path / "fig.exr"
     subprocess.run([BINARY, "figure", folder, "-o", str(exr), "--width", "200", "--height", "150",
                     "--samples", "1", "-q"], check=True)
@@ -262,10 +268,7 @@ def test_the_figure_of_a_real_plan_is_the_command_lines(tmp_path):
 
 
 def test_dvh_of_a_plan_folder_is_the_command_lines(tmp_path):
-    data = os.environ.get("ISOINK_DATA", os.path.join(SOURCE, "..", "shared", "data"))
-    folder = os.path.join(data, "rt_mcsquare_prostate")
-    if not os.path.isdir(folder):
-        pytest.skip(f"{folder} not found (set ISOINK_DATA to the shared data folder)")
+    folder = shared_plan("rt_mcsquare_prostate")
     out = tmp_path / "d.json"
     subprocess.run([BINARY, "dvh", folder, "--rois", "PTV,Rectum", "--json", str(out), "-q"],
                    check=True)
