@@ -141,3 +141,52 @@ TEST(DvhCommand, TheFiguresDvhStandsBesideTheUnchangedView) {
 
 }  // namespace
 }  // namespace isoink
+
+namespace isoink {
+namespace {
+
+// A batch job may ask for the DVH beside its image: the numbers `isoink dvh` gives its scene.
+TEST(DvhCommand, ABatchJobWritesTheDvhBesideItsImage) {
+    const std::string dir = test::export_folder(40.0);
+    const std::string out = test::scratch_dir("batch_dvh");
+    ASSERT_EQ(test::run_isoink("figure '" + dir +
+                               "' --width 160 --height 120 --samples 1 -q "
+                               "--write-scene '" +
+                               out + "/s.json' -o '" + out + "/f.png'")
+                  .exit_code,
+              0);
+    test::write_text(out + "/m.jsonl",
+                     "{\"scene\": \"s.json\", \"output\": \"a.png\", \"dvh\": \"a_dvh.json\"}\n"
+                     "{\"scene\": \"s.json\", \"set\": {\"camera.view\": \"left\"}, \"output\": "
+                     "\"b.png\"}\n");
+    const test::CommandResult b = test::run_isoink("batch '" + out + "/m.jsonl' -q");
+    ASSERT_EQ(b.exit_code, 0) << b.err;
+    EXPECT_TRUE(fs::exists(out + "/a.png") && fs::exists(out + "/b.png"));
+    EXPECT_FALSE(fs::exists(out + "/b_dvh.json"));
+    ASSERT_EQ(test::run_isoink("dvh '" + out + "/s.json' --json '" + out + "/d.json' -q").exit_code,
+              0);
+    const json batch = json::parse(test::read_file(out + "/a_dvh.json"));
+    const json direct = json::parse(test::read_file(out + "/d.json"));
+    ASSERT_EQ(batch["rois"].size(), direct["rois"].size());
+    for (std::size_t i = 0; i < batch["rois"].size(); ++i)
+        for (const char* key : {"name", "volume_cc", "mean_gy", "D95_gy", "D2_gy"})
+            EXPECT_EQ(batch["rois"][i][key], direct["rois"][i][key]) << key;
+    // Resumed: nothing to do while the DVH is there; without it the job runs again.
+    const auto resumed = [&] {
+        const test::CommandResult r = test::run_isoink("batch '" + out +
+                                                       "/m.jsonl' --resume -q "
+                                                       "--summary '" +
+                                                       out + "/sum.json'");
+        EXPECT_EQ(r.exit_code, 0) << r.err;
+        return json::parse(test::read_file(out + "/sum.json"));
+    };
+    EXPECT_EQ(resumed()["skipped"], 2);
+    fs::remove(out + "/a_dvh.json");
+    const json again = resumed();
+    EXPECT_EQ(again["done"], 1);
+    EXPECT_EQ(again["skipped"], 1);
+    EXPECT_TRUE(fs::exists(out + "/a_dvh.json"));
+}
+
+}  // namespace
+}  // namespace isoink

@@ -124,15 +124,18 @@ std::vector<BatchJob> read_manifest(const std::string& path, const std::string& 
             throw InputError(job.where + ": expected a JSON object, found " + j.dump());
         for (auto it = j.begin(); it != j.end(); ++it)
             if (it.key() != "scene" && it.key() != "set" && it.key() != "output" &&
-                it.key() != "report")
+                it.key() != "report" && it.key() != "dvh")
                 throw InputError(job.where + ": unknown key \"" + it.key() +
-                                 "\"; expected scene, set, output, report");
+                                 "\"; expected scene, set, output, report, dvh");
         job.scene = resolve(text_field(j, "scene", job.where, true), base);
         job.output = resolve(text_field(j, "output", job.where, true), base);
         const std::string report = text_field(j, "report", job.where, false);
         if (!report.empty()) job.report = resolve(report, base);
         confine(job, "output", job.output);
         confine(job, "report", job.report);
+        const std::string dvh = text_field(j, "dvh", job.where, false);
+        if (!dvh.empty()) job.dvh = resolve(dvh, base);
+        confine(job, "dvh", job.dvh);
         if (j.contains("set")) {
             if (!j["set"].is_object())
                 throw InputError(job.where + ": \"set\": expected an object of key paths, found " +
@@ -233,6 +236,7 @@ void check_jobs(const std::vector<BatchJob>& jobs) {
     for (const BatchJob& job : jobs) {
         claim(job.output, job);
         if (!job.report.empty()) claim(job.report, job);
+        if (!job.dvh.empty()) claim(job.dvh, job);
         // Overrides must apply to their scene; a scene that cannot be read or rendered fails
         // its own job when it runs, and the batch goes on.
         json doc;
@@ -305,6 +309,7 @@ std::string job_hash(const BatchJob& job, const json& document, const Scene& sce
     std::ostringstream text;
     text << "isoink " << ISOINK_VERSION << '\n' << document.dump() << '\n';
     text << "output " << job.output << "\nreport " << job.report << '\n';
+    if (!job.dvh.empty()) text << "dvh " << job.dvh << '\n';
     for (const VolumeEntry& v : scene.volumes) {
         if (!v.file.empty()) describe_input(v.file, text);
         if (!v.plan.empty()) describe_input(v.plan, text);

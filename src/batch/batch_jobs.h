@@ -19,10 +19,12 @@ struct BatchJob {
     json set = json::object();  // key path → value, applied in order
     std::string output;         // resolved path
     std::string report;         // resolved path, or ""
+    std::string dvh;            // resolved path of the DVH JSON (`isoink dvh --json`), or ""
 };
 
 // One job a line: {"scene": "a.json", "set": {"camera.orbit.azimuth_deg": 90}, "output":
-// "out/a.png", "report": "out/a.json"}; `set` and `report` optional, blank lines and lines
+// "out/a.png", "report": "out/a.json", "dvh": "out/a_dvh.json"}; `set`, `report` and `dvh`
+// optional, blank lines and lines
 // starting with # skipped, relative paths resolved against the manifest's folder. Outputs and
 // reports must lie inside `output_root` ("" = the manifest's folder; symbolic links resolved),
 // so a manifest from elsewhere cannot overwrite files beyond it. Throws InputError naming the

@@ -6,6 +6,7 @@
 #include "core/cancel.h"
 #include "core/error.h"
 #include "core/memory.h"
+#include "pipeline/plan_dvh.h"
 #include "pipeline/shared_work.h"
 
 #include <unistd.h>
@@ -17,6 +18,7 @@
 #include <fstream>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <sstream>
 #include <thread>
 
@@ -97,7 +99,7 @@ void run_batch(const BatchArgs& a) {
         if (int(i % std::size_t(shard.count)) == shard.index) mine.push_back(i);
     // Outputs' folders are made (a grid's -o 'out/{index:04d}.png' names a folder of its own).
     for (std::size_t i : mine)
-        for (const std::string& path : {jobs[i].output, jobs[i].report}) {
+        for (const std::string& path : {jobs[i].output, jobs[i].report, jobs[i].dvh}) {
             const std::filesystem::path folder = std::filesystem::path(path).parent_path();
             std::error_code ec;
             if (!path.empty() && !folder.empty() &&
@@ -110,7 +112,7 @@ void run_batch(const BatchArgs& a) {
     if (a.resume)
         for (std::size_t i : mine)
             for (const std::string& path :
-                 {jobs[i].output, jobs[i].report, hash_path(jobs[i].output)})
+                 {jobs[i].output, jobs[i].report, jobs[i].dvh, hash_path(jobs[i].output)})
                 if (!path.empty()) stale += remove_stale_temps(path);
     const bool progress = !a.common.quiet && isatty(STDERR_FILENO);
     int done = 0, skipped = 0;
@@ -132,6 +134,7 @@ void run_batch(const BatchArgs& a) {
             const std::string hash = job_hash(job, doc, scene);
             if (a.resume && std::filesystem::exists(job.output) &&
                 (job.report.empty() || std::filesystem::exists(job.report)) &&
+                (job.dvh.empty() || std::filesystem::exists(job.dvh)) &&
                 read_small_file(hash_path(job.output)) == hash) {
                 ++skipped;
                 continue;
@@ -152,7 +155,17 @@ void run_batch(const BatchArgs& a) {
             CancelToken token;
             request.cancel = &token;
             const TimeLimit limit(token, a.job_time_limit);
+            // The DVH reads the volumes the render kept in the batch's cache.
+            std::optional<Scene> for_dvh;
+            if (!job.dvh.empty()) for_dvh = scene;
             render_parsed(std::move(scene), job.scene, request);
+            if (for_dvh) {
+                Report r;
+                r.set_echo(false);
+                json j = dvh_json(scene_dvhs(*for_dvh, shared.volumes(*for_dvh, r), {}, r));
+                j["warnings"] = r.to_json().value("warnings", json::array());
+                write_text_file(job.dvh, j.dump(2) + "\n");
+            }
             write_text_file(hash_path(job.output), hash + "\n");
             ++done;
         } catch (const std::exception& e) {
