@@ -67,15 +67,21 @@ def healthy(server):
     assert server["proc"].poll() is None
 
 
-def frame(server, scene, draft=True, fmt=""):
-    body = json.dumps({"scene": scene, "draft": draft, "client": "sockets", "format": fmt}).encode()
-    req = urllib.request.Request(f"{server['base']}/api/frame?t={server['token']}", data=body,
+def post(server, path, body):
+    """A JSON POST through urllib: (status, headers, bytes), errors included."""
+    req = urllib.request.Request(f"{server['base']}{path}?t={server['token']}",
+                                 data=json.dumps(body).encode(),
                                  headers={"Content-Type": "application/json"})
     try:
         with urllib.request.urlopen(req, timeout=60) as r:
             return r.status, r.headers, r.read()
     except urllib.error.HTTPError as e:
         return e.code, e.headers, e.read()
+
+
+def frame(server, scene, draft=True, fmt=""):
+    return post(server, "/api/frame",
+                {"scene": scene, "draft": draft, "client": "sockets", "format": fmt})
 
 
 def test_the_token_host_and_origin_are_checked(server):
@@ -178,14 +184,7 @@ def test_exports_at_a_chosen_size(server):
     scene = json.loads(request(p, f"/api/scene?t={t}").split(b"\r\n\r\n", 1)[1])["scene"]
 
     def export(fmt, w, h):
-        body = json.dumps({"scene": scene, "format": fmt, "width": w, "height": h}).encode()
-        req = urllib.request.Request(f"{server['base']}/api/export?t={t}", data=body,
-                                     headers={"Content-Type": "application/json"})
-        try:
-            with urllib.request.urlopen(req, timeout=60) as r:
-                return r.status, r.headers, r.read()
-        except urllib.error.HTTPError as e:
-            return e.code, e.headers, e.read()
+        return post(server, "/api/export", {"scene": scene, "format": fmt, "width": w, "height": h})
 
     code, headers, png = export("png", 200, 120)
     assert code == 200 and png[:8] == b"\x89PNG\r\n\x1a\n"
