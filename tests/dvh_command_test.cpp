@@ -99,12 +99,6 @@ TEST(DvhCommand, OddInputsAreClearMessages) {
     EXPECT_FALSE(fs::exists(out + "/d.gif"));
 }
 
-}  // namespace
-}  // namespace isoink
-
-namespace isoink {
-namespace {
-
 // `isoink figure --dvh`: the view exactly as `isoink figure` draws it, the plot beside it.
 TEST(DvhCommand, TheFiguresDvhStandsBesideTheUnchangedView) {
     const std::string dir = test::export_folder(40.0);
@@ -138,12 +132,6 @@ TEST(DvhCommand, TheFiguresDvhStandsBesideTheUnchangedView) {
     EXPECT_NE(v.exit_code, 0);
     EXPECT_FALSE(fs::exists(out + "/x.png"));
 }
-
-}  // namespace
-}  // namespace isoink
-
-namespace isoink {
-namespace {
 
 // A batch job may ask for the DVH beside its image: the numbers `isoink dvh` gives its scene.
 TEST(DvhCommand, ABatchJobWritesTheDvhBesideItsImage) {
