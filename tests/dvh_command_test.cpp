@@ -7,6 +7,7 @@
 #include "render/film.h"
 #include "test_util.h"
 
+#include <OpenImageIO/imageio.h>
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -174,6 +175,64 @@ TEST(DvhCommand, ABatchJobWritesTheDvhBesideItsImage) {
     EXPECT_EQ(again["done"], 1);
     EXPECT_EQ(again["skipped"], 1);
     EXPECT_TRUE(fs::exists(out + "/a_dvh.json"));
+}
+
+// `isoink compare A --with B --dvh`: both plans' DVHs on a last panel, each plan's numbers its
+// own. Plan B's dose is plan A's × 0.9 over the same ROIs, so its every dose statistic is 0.9 ×
+// A's (to the stored doses' 1 mGy steps) and its volumes are A's.
+TEST(DvhCommand, CompareOverlaysTwoPlansDvhs) {
+    const std::string a = test::export_folder(40.0), b = test::export_folder(40.0, 0.9);
+    const std::string out = test::scratch_dir("compare_dvh");
+    const std::string size = " --width 240 --height 180 --samples 1 -q";
+    for (const auto& [dir, name] : {std::pair{a, "a"}, std::pair{b, "b"}})
+        ASSERT_EQ(test::run_isoink("figure '" + dir + "' --write-scene '" + out + "/" + name +
+                                   ".json' -o '" + out + "/" + name + ".png'" + size)
+                      .exit_code,
+                  0);
+    const test::CommandResult r =
+        test::run_isoink("compare '" + out + "/a.json' --with '" + out + "/b.json' --dvh -o '" +
+                         out + "/m.png' --report '" + out + "/r.json' -q");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const json dvh = json::parse(test::read_file(out + "/r.json"))["dvh"];
+    ASSERT_EQ(dvh["plans"].size(), 2u) << dvh.dump(1);
+    const json &pa = dvh["plans"][0], &pb = dvh["plans"][1];
+    EXPECT_NE(pa["label"], pb["label"]) << "each plan known by its panel";
+    ASSERT_EQ(pa["rois"].size(), pb["rois"].size());
+    for (std::size_t i = 0; i < pa["rois"].size(); ++i) {
+        const json &ra = pa["rois"][i], &rb = pb["rois"][i];
+        EXPECT_EQ(ra["name"], rb["name"]);
+        EXPECT_DOUBLE_EQ(ra["volume_cc"].get<double>(), rb["volume_cc"].get<double>());
+        for (const char* key : {"mean_gy", "D98_gy", "D95_gy", "D50_gy", "D2_gy", "max_gy"})
+            EXPECT_NEAR(rb[key].get<double>(), 0.9 * ra[key].get<double>(), 0.003)
+                << ra["name"] << " " << key;
+    }
+    // Plan A's numbers are what `isoink dvh` gives its scene.
+    ASSERT_EQ(test::run_isoink("dvh '" + out + "/a.json' --json '" + out + "/d.json' -q").exit_code,
+              0);
+    const json direct = json::parse(test::read_file(out + "/d.json"));
+    for (std::size_t i = 0; i < direct["rois"].size(); ++i)
+        for (const char* key : {"name", "volume_cc", "mean_gy", "D95_gy", "D2_gy"})
+            EXPECT_EQ(pa["rois"][i][key], direct["rois"][i][key]) << key;
+    // Three panels in a row: the two views and the plot, whose axes and curves are dark.
+    auto in = OIIO::ImageInput::open(out + "/m.png");
+    ASSERT_TRUE(in);
+    const int W = in->spec().width, H = in->spec().height, C = in->spec().nchannels;
+    EXPECT_GT(W, 3 * 240);
+    std::vector<unsigned char> px(std::size_t(W) * H * C);
+    ASSERT_TRUE(in->read_image(OIIO::TypeDesc::UINT8, px.data()));
+    int dark = 0;
+    for (int y = 0; y < H; ++y)
+        for (int x = W - 240; x < W; ++x) dark += px[(std::size_t(y) * W + x) * C] < 50;
+    EXPECT_GT(dark, 300) << "the plot's axes, curves and text";
+    // --dvh without a second plan, and --rois without --dvh, are refused before any output.
+    for (const std::string& bad :
+         {std::string(" --dvh"), std::string(" --with '" + out + "/b.json' --rois PTV")}) {
+        const test::CommandResult e =
+            test::run_isoink("compare '" + out + "/a.json'" + bad + " -o '" + out + "/x.png' -q");
+        EXPECT_NE(e.exit_code, 0) << bad;
+        EXPECT_NE(e.err.find("--"), std::string::npos) << e.err;
+        EXPECT_FALSE(fs::exists(out + "/x.png")) << bad;
+    }
 }
 
 }  // namespace

@@ -15,8 +15,10 @@
 #include "test_util.h"
 #include "volume/voxel_view.h"
 
+#include <OpenImageIO/imageio.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -450,6 +452,43 @@ TEST(FigureCommand, ComparePutsTwoPlansSideBySideThroughOneCamera) {
     EXPECT_EQ(report["renders"][0]["settings"]["camera"]["target"],
               report["renders"][1]["settings"]["camera"]["target"]);
     EXPECT_TRUE(fs::exists(d + "/m.png"));
+}
+
+// A plan's name may hold any letter: each panel's label is its own glyphs (an earlier text
+// renderer drew "é" as ")").
+TEST(FigureCommand, CompareLabelsAreUtf8) {
+    const std::string d = two_plans();
+    const char* titles[] = {"Plan é", "Plan e", "Plan )"};
+    for (int k = 0; k < 3; ++k)
+        test::write_text(d + "/t" + std::to_string(k) + ".json",
+                         std::string(R"({"volumes": {"dose": {"dicom_dose": "a.dcm",
+            "prescription_gy": 50}}, "isodoses": {"volume": "dose", "levels": [95]},
+            "image": {"width": 80, "height": 60, "samples": 1},
+            "annotations": {"title": ")") +
+                             titles[k] + R"("}})");
+    const auto r = test::run_isoink("compare " + d + "/t0.json --with " + d + "/t1.json --with " +
+                                    d + "/t2.json -o " + d + "/u.png -q");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    auto in = OIIO::ImageInput::open(d + "/u.png");
+    ASSERT_TRUE(in);
+    const int W = in->spec().width, H = in->spec().height;
+    std::vector<unsigned char> px(std::size_t(W) * H * 3);
+    ASSERT_TRUE(in->read_image(0, 0, 0, 3, OIIO::TypeDesc::UINT8, px.data()));
+    // Panels of 80 × 60 under label strips of 28 px, 4 px apart: panel n's strip starts at
+    // x = 4 + 84 n, y = 4.
+    const auto strip = [&](int n) {
+        std::vector<unsigned char> s;
+        for (int y = 4; y < 32; ++y)
+            for (int x = 4 + 84 * n; x < 84 + 84 * n; ++x)
+                s.push_back(px[(std::size_t(y) * W + x) * 3]);
+        return s;
+    };
+    const auto ink = [](const std::vector<unsigned char>& s) {
+        return std::count_if(s.begin(), s.end(), [](unsigned char v) { return v < 128; });
+    };
+    for (int n = 0; n < 3; ++n) EXPECT_GT(ink(strip(n)), 20) << titles[n];
+    EXPECT_NE(strip(0), strip(1)) << "the accent drawn";
+    EXPECT_NE(strip(0), strip(2)) << "é is not )";
 }
 
 // The paper's figure by default: one level (the prescription's) transparent with strokes, the

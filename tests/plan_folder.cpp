@@ -28,7 +28,7 @@ std::string scrambled(int k) {
     return s.str();
 }
 
-std::string export_folder(double prescription) {
+std::string export_folder(double prescription, double dose_scale) {
     const std::string d = scratch_dir("export");
     DicomRefs ct_a{"", "1.2.826.0.1.3680043.2.1143.777.100", frame, "", ""};
     DicomRefs ct_b{"", "1.2.826.0.1.3680043.2.1143.777.200", frame, "", ""};
@@ -37,7 +37,9 @@ std::string export_folder(double prescription) {
                     [](int k) { return scrambled(1000 + k); });
     const std::string plan = "1.2.826.0.1.3680043.2.1143.777.300";
     const std::string rs1 = "1.2.826.0.1.3680043.2.1143.777.401";
-    write_rt_dose(d + "/" + scrambled(5000), grid, dose_gy, 0.001, {"", "", frame, plan, ""});
+    write_rt_dose(d + "/" + scrambled(5000), grid,
+                  [&](const vec3& p) { return dose_scale * dose_gy(p); }, 0.001,
+                  {"", "", frame, plan, ""});
     write_rt_plan(d + "/" + scrambled(5001), prescription, vec3(1.0, -2.0, 0.5),
                   {plan, "", frame, rs1, ""});
     write_structure_set(d + "/" + scrambled(5002), {ptv(), organ()},

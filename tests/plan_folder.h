@@ -22,7 +22,8 @@ std::string scrambled(int k);
 
 // Two CT series in one folder (the structure set references the first), a dose that references
 // the plan, a plan (prescribing `prescription` Gy) that references the first structure set, and
-// a stray second structure set (which references the other series). Every name scrambled.
-std::string export_folder(double prescription = 50.0);
+// a stray second structure set (which references the other series). Every name scrambled. The
+// dose is dose_gy × `dose_scale`.
+std::string export_folder(double prescription = 50.0, double dose_scale = 1.0);
 
 }  // namespace isoink::test

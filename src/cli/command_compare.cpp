@@ -3,12 +3,16 @@
 #include "cli/commands.h"
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "io/annotations.h"
 #include "io/montage.h"
+#include "pipeline/frame_plan.h"
+#include "pipeline/plan_dvh.h"
 #include "pipeline/render_pipeline.h"
 #include "scene/scene_overrides.h"
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <memory>
 #include <optional>
@@ -19,20 +23,36 @@ namespace {
 
 struct CompareArgs {
     std::string scene, output, report, textures = "none,opaque,strokes,random_strokes";
-    std::vector<std::string> sets, with;
+    std::vector<std::string> sets, with, rois;
     int surface = -1, columns = 0;
+    bool dvh = false;
     CommonFlags common;
 };
 
+// The last panel of `--dvh`: every plan's DVH on one plot, a panel's size.
+Film dvh_panel(const std::vector<PlanDvh>& plans, int width, int height) {
+    Film film(width, height);
+    for (int y = 0; y < height; ++y)
+        for (int x = 0; x < width; ++x) film.rgba(x, y) = fvec4(1.0f);
+    DvhPlot plot = dvh_plot(plans, width, height);
+    plot.title.clear();  // the montage labels the panel
+    draw_on_film(
+        film, [&](cairo_t* cr) { draw_dvh_plot(cr, plot); }, "the dose–volume histograms");
+    return film;
+}
+
 // Plans side by side: each scene as it is, all through the first one's camera (its resolved
-// eye, target and up), each panel with its own legend and labelled with its title or name.
+// eye, target and up), each panel with its own legend and labelled with its title or name; with
+// `--dvh` a last panel overlays every plan's DVH, each plan in its line style.
 void run_compare_scenes(const CompareArgs& a) {
     std::vector<std::string> paths{a.scene};
     paths.insert(paths.end(), a.with.begin(), a.with.end());
     std::vector<Film> films;
     std::vector<std::string> labels;
+    std::vector<PlanDvh> plans;
     json reports = json::array();
     std::optional<CameraSpec> shared;
+    std::string shared_view;  // the first scene's named view: what a "facing" CT plane faces
     for (const std::string& path : paths) {
         json doc = read_scene_json(path);
         for (const std::string& s : a.sets) apply_override(doc, s);
@@ -40,7 +60,7 @@ void run_compare_scenes(const CompareArgs& a) {
         if (shared) {
             CameraEntry& c = scene.camera;
             c.orbit = false;
-            c.view.clear();
+            c.view = shared_view;  // not an orbit any more: it only names what planes face
             c.projection = shared->projection;
             c.eye = shared->eye;
             c.target = shared->target;
@@ -51,15 +71,36 @@ void run_compare_scenes(const CompareArgs& a) {
         Report report;
         PipelineOptions options;
         options.progress = isatty(STDERR_FILENO);
-        RenderProducts p = render_products(scene, report, options);
-        if (!shared) shared = p.camera.spec();
+        const LoadedVolumes loaded = load_volumes(scene, report);
+        const FramePlan plan = plan_frame(scene, loaded.facts);
+        RenderProducts p = render_frame(scene, loaded, plan, report, options);
+        if (!shared) {
+            shared = p.camera.spec();
+            shared_view = scene.camera.view;
+        }
         films.push_back(std::move(p.film));
-        labels.push_back(scene.annotations.title.empty()
-                             ? std::filesystem::path(path).stem().string()
-                             : scene.annotations.title);
+        // Its title, else its file's name; a title another panel has, with the file's name.
+        const std::string stem = std::filesystem::path(path).stem().string();
+        std::string label = scene.annotations.title.empty() ? stem : scene.annotations.title;
+        if (std::find(labels.begin(), labels.end(), label) != labels.end())
+            label += " (" + stem + ")";
+        labels.push_back(label);
+        if (a.dvh) {
+            report.begin_stage("dvh");
+            std::vector<PlanDvh> own = scene_dvhs(scene, loaded, a.rois, report);
+            report.end_stage();
+            // A scene's one dose is known by its panel's label; several as "panel · dose".
+            for (PlanDvh& d : own)
+                d.label = own.size() == 1 ? labels.back() : labels.back() + " · " + d.label;
+            plans.insert(plans.end(), own.begin(), own.end());
+        }
         json r = report.to_json();
         r["scene"] = path;
         reports.push_back(r);
+    }
+    if (a.dvh) {
+        films.push_back(dvh_panel(plans, films.front().width(), films.front().height()));
+        labels.push_back(plans.size() > 1 ? "Dose–volume histograms" : "Dose–volume histogram");
     }
     std::vector<const Film*> ptrs;
     for (const Film& f : films) ptrs.push_back(&f);
@@ -67,6 +108,7 @@ void run_compare_scenes(const CompareArgs& a) {
     if (!a.report.empty()) {
         Report r;
         r.extra()["renders"] = reports;
+        if (a.dvh) r.extra()["dvh"] = dvh_json(plans);
         r.write(a.report);
     }
 }
@@ -157,6 +199,11 @@ void run_compare(const CompareArgs& a) {
     const ThreadLimit limit(a.common.threads);
     prepare_output(a.output, "montage", montage_formats);
     if (!a.report.empty()) prepare_output(a.report, "report");
+    if (a.dvh && a.with.empty())
+        throw UsageError(
+            "compare: --dvh overlays the DVHs of plans compared with --with; the texture panels "
+            "of one scene share one DVH (isoink dvh SCENE)");
+    if (!a.rois.empty() && !a.dvh) throw UsageError("compare: --rois chooses the ROIs of --dvh");
     OutputGroup outputs;
     if (a.with.empty())
         run_compare_textures(a);
@@ -183,7 +230,13 @@ void add_compare_command(CLI::App& root) {
     cmd->add_option("--with", args->with,
                     "Other scenes (e.g. a second plan) side by side with SCENE, through SCENE's "
                     "camera, each as it is (no texture panels)");
-    cmd->add_option("--report", args->report, "JSON with the report of each render");
+    cmd->add_option("--report", args->report,
+                    "JSON with the report of each render (and, with --dvh, the DVHs' statistics)");
+    cmd->add_flag("--dvh", args->dvh,
+                  "With --with: a last panel overlays every plan's dose-volume histogram (the "
+                  "first plan solid, the second dashed, the third dotted)");
+    cmd->add_option("--rois", args->rois, "With --dvh: the ROIs to plot (names or globs, any case)")
+        ->delimiter(',');
     add_common_flags(cmd, args->common);
     cmd->callback([args] { run_compare(*args); });
 }

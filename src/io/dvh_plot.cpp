@@ -42,6 +42,15 @@ double tick_step(double max, int n) {
     return 10.0 * decade;
 }
 
+// A plan's line style: solid, dashed, dotted, dash-dotted, in units of the font size.
+void plan_dash(cairo_t* cr, int plan, double f) {
+    static const std::vector<std::vector<double>> styles = {
+        {}, {0.6, 0.4}, {0.12, 0.3}, {0.6, 0.3, 0.12, 0.3}};
+    std::vector<double> d = styles[std::size_t(plan) % styles.size()];
+    for (double& x : d) x *= f;
+    cairo_set_dash(cr, d.data(), int(d.size()), 0.0);
+}
+
 std::string number(double v) {
     char t[32];
     std::snprintf(t, sizeof t, "%g", std::abs(v) < 1e-9 ? 0.0 : v);
@@ -54,8 +63,27 @@ void draw(cairo_t* cr, const DvhPlot& p) {
     cairo_set_font_size(cr, f);
     cairo_set_source_rgb(cr, 1, 1, 1);
     cairo_paint(cr);
+    // The legend's entries: every curve; with several plans each ROI once (solid) and then each
+    // plan's line style once (grey).
+    struct Entry {
+        std::string label;
+        vec3 color;
+        bool thick;
+        int plan;
+    };
+    std::vector<Entry> legend;
+    for (const DvhCurve& c : p.curves)
+        if (p.plans.size() < 2 || std::none_of(legend.begin(), legend.end(), [&](const Entry& e) {
+                return e.label == c.label && e.color == c.color;
+            }))
+            legend.push_back({c.label, c.color, c.target, p.plans.size() < 2 ? c.plan : 0});
+    if (p.plans.size() >= 2) {
+        legend.push_back({"", vec3(1.0), false, 0});  // a gap
+        for (std::size_t k = 0; k < p.plans.size(); ++k)
+            legend.push_back({p.plans[k], vec3(0.05), false, int(k)});
+    }
     double legend_w = 0.0;
-    for (const DvhCurve& c : p.curves) legend_w = std::max(legend_w, text_width(cr, c.label));
+    for (const Entry& e : legend) legend_w = std::max(legend_w, text_width(cr, e.label));
     legend_w += 3.5 * f;
     const double x0 = 4.6 * f, x1 = W - legend_w - 1.5 * f;
     const double y0 =
@@ -130,7 +158,7 @@ void draw(cairo_t* cr, const DvhPlot& p) {
             drawn.push_back({x - half, x + half});
             text_at(cr, t, x, y0 - 0.8 * f, 0.5);
         }
-        text_at(cr, "% of the prescription", x1, y0 - 1.9 * f, 1.0);
+        text_at(cr, p.prescription_axis, x1, y0 - 1.9 * f, 1.0);
         cairo_set_font_size(cr, f);
         const double dash[] = {5.0, 4.0};
         cairo_set_dash(cr, dash, 2, 0.0);
@@ -151,8 +179,7 @@ void draw(cairo_t* cr, const DvhPlot& p) {
             if (c.target != (pass == 1) || c.gy.empty()) continue;
             srgb_source(cr, c.color);
             cairo_set_line_width(cr, c.target ? std::max(2.5, 0.2 * f) : std::max(1.5, 0.11 * f));
-            const double dash[] = {0.6 * f, 0.4 * f};
-            cairo_set_dash(cr, dash, c.dashed ? 2 : 0, 0.0);
+            plan_dash(cr, c.plan, f);
             cairo_move_to(cr, X(c.gy[0]), Y(c.pct[0]));
             for (std::size_t i = 1; i < c.gy.size(); ++i)
                 cairo_line_to(cr, X(c.gy[i]), Y(c.pct[i]));
@@ -162,19 +189,20 @@ void draw(cairo_t* cr, const DvhPlot& p) {
     cairo_set_dash(cr, nullptr, 0, 0.0);
     // The legend.
     double ly = y0 + 0.8 * f;
-    for (const DvhCurve& c : p.curves) {
+    for (const Entry& e : legend) {
         const double lx = x1 + 1.2 * f;
-        srgb_source(cr, c.color);
-        cairo_set_line_width(cr, c.target ? 3.0 : 1.8);
-        const double dash[] = {0.5 * f, 0.3 * f};
-        cairo_set_dash(cr, dash, c.dashed ? 2 : 0, 0.0);
-        cairo_move_to(cr, lx, ly - 0.35 * f);
-        cairo_line_to(cr, lx + 1.8 * f, ly - 0.35 * f);
-        cairo_stroke(cr);
-        cairo_set_dash(cr, nullptr, 0, 0.0);
-        cairo_set_source_rgb(cr, 0.1, 0.1, 0.1);
-        text_at(cr, c.label, lx + 2.3 * f, ly);
-        ly += 1.45 * f;
+        if (!e.label.empty()) {
+            srgb_source(cr, e.color);
+            cairo_set_line_width(cr, e.thick ? 3.0 : 1.8);
+            plan_dash(cr, e.plan, 0.8 * f);
+            cairo_move_to(cr, lx, ly - 0.35 * f);
+            cairo_line_to(cr, lx + 1.8 * f, ly - 0.35 * f);
+            cairo_stroke(cr);
+            cairo_set_dash(cr, nullptr, 0, 0.0);
+            cairo_set_source_rgb(cr, 0.1, 0.1, 0.1);
+            text_at(cr, e.label, lx + 2.3 * f, ly);
+        }
+        ly += (e.label.empty() ? 0.6 : 1.45) * f;
     }
 }
 

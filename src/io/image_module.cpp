@@ -18,8 +18,6 @@ extern "C" {
 int isoink_image_write(const char*, const IsoinkImage*, const IsoinkWriteOptions*, char*, int);
 int isoink_image_read(const char*, IsoinkImage*, char*, int, char*, int);
 void isoink_image_free(void*);
-int isoink_image_text(IsoinkImage*, int, int, const char*, int, const char*, const float[3], char*,
-                      int);
 }
 #endif
 
@@ -56,7 +54,7 @@ F symbol(void* handle, const char* name, const std::string& path) {
 ImageModule load() {
 #ifdef ISOINK_IMAGE_MODULE_LINKED
     loaded = true;
-    return {isoink_image_write, isoink_image_read, isoink_image_free, isoink_image_text};
+    return {isoink_image_write, isoink_image_read, isoink_image_free};
 #endif
     std::string tried, last_error;
     for (const std::string& path : candidates()) {
@@ -72,7 +70,6 @@ ImageModule load() {
         m.write = symbol<IsoinkImageWrite>(handle, "isoink_image_write", path);
         m.read = symbol<IsoinkImageRead>(handle, "isoink_image_read", path);
         m.release = symbol<IsoinkImageFree>(handle, "isoink_image_free", path);
-        m.text = symbol<IsoinkImageText>(handle, "isoink_image_text", path);
         loaded = true;
         return m;  // never unloaded: OpenImageIO keeps state for the process
     }

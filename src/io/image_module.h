@@ -33,9 +33,6 @@ using IsoinkImageWrite = int (*)(const char* path, const IsoinkImage* image,
 using IsoinkImageRead = int (*)(const char* path, IsoinkImage* image, char* names, int names_size,
                                 char* message, int size);
 using IsoinkImageFree = void (*)(void* data);
-// Draws text centred at (x, baseline y) into a float32 RGB image, in the font file given.
-using IsoinkImageText = int (*)(IsoinkImage* rgb, int x, int y, const char* text, int pixels,
-                                const char* font, const float ink[3], char* message, int size);
 }
 
 namespace isoink {
@@ -46,7 +43,6 @@ struct ImageModule {
     IsoinkImageWrite write = nullptr;
     IsoinkImageRead read = nullptr;
     IsoinkImageFree release = nullptr;
-    IsoinkImageText text = nullptr;
 };
 const ImageModule& image_module();
 // Whether the module has been loaded in this process (for tests of start-up cost).

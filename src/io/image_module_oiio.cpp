@@ -3,7 +3,6 @@
 #include "io/image_module.h"
 
 #include <OpenImageIO/imagebuf.h>
-#include <OpenImageIO/imagebufalgo.h>
 #include <OpenImageIO/imageio.h>
 
 #include <cstdlib>
@@ -80,17 +79,4 @@ __attribute__((visibility("default"))) int isoink_image_read(const char* path, I
 }
 
 __attribute__((visibility("default"))) void isoink_image_free(void* data) { std::free(data); }
-
-__attribute__((visibility("default"))) int isoink_image_text(IsoinkImage* rgb, int x, int y,
-                                                             const char* text, int pixels,
-                                                             const char* font, const float ink[3],
-                                                             char* message, int size) {
-    OIIO::ImageBuf canvas(OIIO::ImageSpec(rgb->width, rgb->height, 3, OIIO::TypeDesc::FLOAT),
-                          rgb->data);
-    if (!OIIO::ImageBufAlgo::render_text(canvas, x, y, text, pixels, font,
-                                         OIIO::cspan<float>(ink, 3),
-                                         OIIO::ImageBufAlgo::TextAlignX::Center))
-        return fail(2, canvas.geterror(), message, size);
-    return 0;
-}
 }

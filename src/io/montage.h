@@ -1,5 +1,5 @@
 // Side-by-side comparison images: films laid out in a grid, each with a label above it, written
-// as one sRGB PNG (atomically). Labels use DejaVu Sans through OpenImageIO's text renderer.
+// as one sRGB PNG, JPEG or TIFF (atomically). Labels are DejaVu Sans through cairo (UTF-8).
 #pragma once
 
 #include "render/film.h"
@@ -9,7 +9,7 @@
 
 namespace isoink {
 
-// Throws InputError when the films differ in size, the font is missing or the write fails.
+// Throws InputError when the films differ in size or the write fails.
 void write_montage(const std::vector<const Film*>& films, const std::vector<std::string>& labels,
                    int columns, const std::string& path);
 

@@ -4,28 +4,39 @@
 #include "volume/sample_type.h"
 
 #include <tbb/blocked_range.h>
+#include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
-#include <mutex>
 
 namespace isoink {
 namespace {
 
-// A volume's samples as floats (structure fields and dose grids are a few million samples at
-// most), checked for NaN.
-std::vector<float> as_floats(const Volume& v, const char* what) {
+// A volume's samples as floats, checked for NaN: a float32 volume's own (a structure's field is
+// one: tens of millions of samples for a body at 1 mm, not copied), else converted.
+struct Floats {
+    std::vector<float> owned;
+    const float* data = nullptr;
+};
+Floats as_floats(const Volume& v, const char* what) {
     const ivec3 d = v.dims();
-    std::vector<float> out(std::size_t(d.x) * std::size_t(d.y) * std::size_t(d.z));
-    dispatch_sample_type(v.type(), [&](auto* tag) {
-        using T = std::remove_const_t<std::remove_pointer_t<decltype(tag)>>;
-        const T* s = v.samples<T>();
-        for (std::size_t i = 0; i < out.size(); ++i) out[i] = float(s[i]);
-    });
-    for (float x : out)
-        if (std::isnan(x))
+    const std::size_t n = std::size_t(d.x) * std::size_t(d.y) * std::size_t(d.z);
+    Floats out;
+    if (v.type() == SampleType::float32) {
+        out.data = v.samples<float>();
+    } else {
+        out.owned.resize(n);
+        dispatch_sample_type(v.type(), [&](auto* tag) {
+            using T = std::remove_const_t<std::remove_pointer_t<decltype(tag)>>;
+            const T* s = v.samples<T>();
+            for (std::size_t i = 0; i < n; ++i) out.owned[i] = float(s[i]);
+        });
+        out.data = out.owned.data();
+    }
+    for (std::size_t i = 0; i < n; ++i)
+        if (std::isnan(out.data[i]))
             throw InputError(std::string("dose–volume histogram: the ") + what +
                              " holds NaN samples; give the volume a NaN policy (docs/scene.md)");
     return out;
@@ -33,7 +44,7 @@ std::vector<float> as_floats(const Volume& v, const char* what) {
 
 // Trilinear interpolation of a float grid at an index-space point inside it.
 struct Trilinear {
-    const std::vector<float>& s;
+    const float* s;
     ivec3 d;
     double at(const vec3& p) const {
         int c[3];
@@ -66,8 +77,7 @@ struct Trilinear {
 
 // The lowest and highest of a cell's eight corners (clamped at a one-sample axis): the
 // trilinear interpolant's range over the cell.
-void corner_range(const std::vector<float>& s, const ivec3& d, int i, int j, int k, float& lo,
-                  float& hi) {
+void corner_range(const float* s, const ivec3& d, int i, int j, int k, float& lo, float& hi) {
     const std::size_t sy = std::size_t(d.x), sz = std::size_t(d.x) * std::size_t(d.y);
     lo = 1e30f;
     hi = -1e30f;
@@ -87,10 +97,12 @@ double cell_volume(const Grid& g) { return std::abs(glm::determinant(g.index_to_
 constexpr int dose_bins = 65536;
 
 RegionDose region_dose(const Volume& field, const Volume& dose, const DvhOptions& o) {
-    const std::vector<float> phi = as_floats(field, "structure's field");
-    const std::vector<float> gy = as_floats(dose, "dose");
+    const Floats phi_samples = as_floats(field, "structure's field");
+    const Floats gy_samples = as_floats(dose, "dose");
+    const float* phi = phi_samples.data;
+    const float* gy = gy_samples.data;
     const ivec3 fd = field.dims();
-    const Trilinear f{phi, fd}, g{gy, dose.dims()};
+    const Trilinear g{gy, dose.dims()};
     const Grid& fg = field.grid();
     const Grid& dg = dose.grid();
     const double cell = cell_volume(fg);
@@ -106,9 +118,11 @@ RegionDose region_dose(const Volume& field, const Volume& dose, const DvhOptions
             : std::clamp(int(std::ceil(2.0 * max_spacing(fg) / min_spacing(dg) - 1e-9)), 1, 4);
     const int nb = std::max(1, o.boundary_samples);
     RegionDose r;
-    const auto [lo_it, hi_it] = std::minmax_element(gy.begin(), gy.end());
-    r.lo_gy = gy.empty() ? 0.0 : *lo_it;
-    r.bin_gy = std::max(1e-9, (gy.empty() ? 1.0 : double(*hi_it) - r.lo_gy) / dose_bins);
+    const ivec3 gd = dose.dims();
+    const std::size_t n_gy = std::size_t(gd.x) * std::size_t(gd.y) * std::size_t(gd.z);
+    const auto [lo_it, hi_it] = std::minmax_element(gy, gy + n_gy);
+    r.lo_gy = n_gy == 0 ? 0.0 : *lo_it;
+    r.bin_gy = std::max(1e-9, (n_gy == 0 ? 1.0 : double(*hi_it) - r.lo_gy) / dose_bins);
     // Whole samples per bin, of each weight (inside cells' and boundary cells'): integer sums,
     // exact in any order.
     struct Counts {
@@ -129,48 +143,144 @@ RegionDose region_dose(const Volume& field, const Volume& dose, const DvhOptions
         glm::max(ax, vec3(0.0)) + glm::max(ay, vec3(0.0)) + glm::max(az, vec3(0.0));
     const vec3 reach_lo =
         glm::min(ax, vec3(0.0)) + glm::min(ay, vec3(0.0)) + glm::min(az, vec3(0.0));
-    std::vector<Counts> per_thread;
-    std::mutex merge;
-    tbb::parallel_for(tbb::blocked_range<int>(0, nz, 4), [&](const tbb::blocked_range<int>& range) {
+    // Field rows along x map to dose rows along x when the grids' axes align (the usual case):
+    // then along a row of samples the dose's y and z weights are fixed, its values bilinear in y
+    // and z at the dose's x nodes once per row, and each sample one lerp along x.
+    const double tol = 1e-12 * (1.0 + glm::length(ax) + glm::length(ay) + glm::length(az));
+    const bool aligned = std::abs(ax.y) + std::abs(ax.z) < tol &&
+                         std::abs(ay.x) + std::abs(ay.z) < tol &&
+                         std::abs(az.x) + std::abs(az.y) < tol;
+    const ivec3 dd = dose.dims();
+    tbb::enumerable_thread_specific<Counts> per_thread([] {
         Counts c;
         c.inside.assign(dose_bins + 1, 0);
         c.boundary.assign(dose_bins + 1, 0);
+        return c;
+    });
+    const double lo_gy = r.lo_gy, per_bin = 1.0 / r.bin_gy;
+    const auto bin_of = [lo_gy, per_bin](double d) {
+        return std::size_t(std::clamp(int((d - lo_gy) * per_bin), 0, dose_bins));
+    };
+    // Along a row of whole cells: the samples' step in the dose's x, its last x and last cell.
+    const double step = ax.x / ni, top = double(dd.x - 1);
+    const int last = std::max(0, dd.x - 2);
+    tbb::parallel_for(tbb::blocked_range<int>(0, nz, 4), [&](const tbb::blocked_range<int>& range) {
+        Counts& c = per_thread.local();
+        std::vector<int> whole_cells;
+        std::vector<double> row;  // the dose bilinear in y, z at each x node of a sample row
+        std::vector<float> node_lo(std::size_t(fd.x)), node_hi(std::size_t(fd.x));
+        const auto count = [&](double d, std::vector<std::uint64_t>& bins) {
+            c.min = std::min(c.min, d);
+            c.max = std::max(c.max, d);
+            ++bins[bin_of(d)];
+        };
         for (int k = range.begin(); k < range.end(); ++k)
-            for (int j = 0; j + 1 < std::max(2, fd.y); ++j)
+            for (int j = 0; j + 1 < std::max(2, fd.y); ++j) {
+                whole_cells.clear();
+                // Each x node's range over the row's four (y, z) corners; a cell's is two nodes'.
+                const std::size_t sy = std::size_t(fd.x), sz = sy * std::size_t(fd.y);
+                const std::size_t j1 = std::size_t(std::min(j + 1, fd.y - 1)),
+                                  k1 = std::size_t(std::min(k + 1, fd.z - 1));
+                const float* rows[4] = {phi + sy * std::size_t(j) + sz * std::size_t(k),
+                                        phi + sy * j1 + sz * std::size_t(k),
+                                        phi + sy * std::size_t(j) + sz * k1,
+                                        phi + sy * j1 + sz * k1};
+                for (int x = 0; x < fd.x; ++x) {
+                    const float a = rows[0][x], b = rows[1][x], cc = rows[2][x], e = rows[3][x];
+                    node_lo[std::size_t(x)] = std::min(std::min(a, b), std::min(cc, e));
+                    node_hi[std::size_t(x)] = std::max(std::max(a, b), std::max(cc, e));
+                }
                 for (int i = 0; i + 1 < std::max(2, fd.x); ++i) {
-                    float lo, hi;
-                    corner_range(phi, fd, i, j, k, lo, hi);
+                    const std::size_t i1 = std::size_t(std::min(i + 1, fd.x - 1));
+                    const float lo = std::min(node_lo[std::size_t(i)], node_lo[i1]);
+                    const float hi = std::max(node_hi[std::size_t(i)], node_hi[i1]);
                     if (!(hi > 0.0f)) continue;  // wholly outside (the trilinear max is a corner's)
                     // Wholly inside the region and the dose grid: the coarser sampling will do.
                     const vec3 corner = to_dose(vec3(i, j, k));
                     const bool whole =
                         lo > 0.0f && g.inside(corner + reach_lo) && g.inside(corner + reach_hi);
+                    if (whole && aligned) {
+                        whole_cells.push_back(i);
+                        continue;
+                    }
                     const int n = whole ? ni : nb;
                     std::vector<std::uint64_t>& bins = whole ? c.inside : c.boundary;
                     std::uint64_t& total = whole ? c.total_inside : c.total_boundary;
                     std::uint64_t& outside = whole ? c.out_inside : c.out_boundary;
+                    // The field at the cell's points from its eight corners, as Trilinear::at
+                    // reads and weighs them (the same values, without its index arithmetic).
+                    const std::size_t base =
+                        std::size_t(i) + sy * std::size_t(j) + sz * std::size_t(k);
+                    const std::size_t ox = fd.x > 1 ? 1 : 0, oy = fd.y > 1 ? sy : 0,
+                                      oz = fd.z > 1 ? sz : 0;
+                    double v[8];
+                    for (int q = 0; q < 8; ++q)
+                        v[q] = phi[base + (q & 1 ? ox : 0) + (q & 2 ? oy : 0) + (q & 4 ? oz : 0)];
+                    const auto weight = [&](int cell_index, int axis_dims, int s_index) {
+                        const double at = cell_index + (s_index + 0.5) / n;
+                        return axis_dims > 1 ? at - cell_index : 0.0;
+                    };
                     for (int cz = 0; cz < n; ++cz)
                         for (int b = 0; b < n; ++b)
                             for (int a = 0; a < n; ++a) {
                                 const vec3 p(i + (a + 0.5) / n, j + (b + 0.5) / n,
                                              k + (cz + 0.5) / n);
-                                if (!whole && !(f.at(p) > 0.0)) continue;
+                                if (!whole) {
+                                    const double ux = weight(i, fd.x, a), uy = weight(j, fd.y, b),
+                                                 uz = weight(k, fd.z, cz);
+                                    const double x00 = v[0] + ux * (v[1] - v[0]);
+                                    const double x10 = v[2] + ux * (v[3] - v[2]);
+                                    const double x01 = v[4] + ux * (v[5] - v[4]);
+                                    const double x11 = v[6] + ux * (v[7] - v[6]);
+                                    const double y0 = x00 + uy * (x10 - x00),
+                                                 y1 = x01 + uy * (x11 - x01);
+                                    if (!(y0 + uz * (y1 - y0) > 0.0)) continue;
+                                }
                                 ++total;
                                 const vec3 q = to_dose(p);
                                 if (!whole && !g.inside(q)) {
                                     ++outside;
                                     continue;
                                 }
-                                const double d = g.at(q);
-                                c.min = std::min(c.min, d);
-                                c.max = std::max(c.max, d);
-                                const int bin =
-                                    std::clamp(int((d - r.lo_gy) / r.bin_gy), 0, dose_bins);
-                                ++bins[std::size_t(bin)];
+                                count(g.at(q), bins);
                             }
                 }
-        std::lock_guard<std::mutex> lock(merge);
-        per_thread.push_back(std::move(c));
+                if (whole_cells.empty()) continue;
+                c.total_inside += std::uint64_t(whole_cells.size()) * std::uint64_t(ni * ni * ni);
+                // The dose x nodes the row's whole cells reach.
+                const auto node = [&](double x) {
+                    return std::min(int(std::clamp(x, 0.0, top)), last);
+                };
+                const double x_lo = b0.x + whole_cells.front() * ax.x,
+                             x_hi = b0.x + (whole_cells.back() + 1) * ax.x;
+                const int n0 = node(std::min(x_lo, x_hi)),
+                          n1 = std::min(node(std::max(x_lo, x_hi)) + 1, dd.x - 1);
+                row.resize(std::size_t(n1 - n0 + 2));  // and a copy of the last: x's upper node
+                for (int cz = 0; cz < ni; ++cz)
+                    for (int b = 0; b < ni; ++b) {
+                        const vec3 p0(0.0, j + (b + 0.5) / ni, k + (cz + 0.5) / ni);
+                        const vec3 q0 = to_dose(p0);
+                        for (int x = n0; x <= n1; ++x)
+                            row[std::size_t(x - n0)] = g.at(vec3(x, q0.y, q0.z));
+                        row[std::size_t(n1 - n0 + 1)] = row[std::size_t(n1 - n0)];
+                        const double* rv = row.data() - n0;
+                        std::uint64_t* hist = c.inside.data();
+                        double lo = c.min, hi = c.max;
+                        for (int i : whole_cells) {
+                            const double first = q0.x + (i + 0.5 / ni) * ax.x;
+                            for (int a = 0; a < ni; ++a) {
+                                const double x = std::clamp(first + a * step, 0.0, top);
+                                const int cx = std::min(int(x), last);
+                                const double d = rv[cx] + (x - cx) * (rv[cx + 1] - rv[cx]);
+                                lo = std::min(lo, d);
+                                hi = std::max(hi, d);
+                                ++hist[bin_of(d)];
+                            }
+                        }
+                        c.min = lo;
+                        c.max = hi;
+                    }
+            }
     });
     Counts all;
     all.inside.assign(dose_bins + 1, 0);
@@ -258,13 +368,28 @@ DvhStats dvh_stats(const RegionDose& r, double rx) {
 std::vector<double> cumulative_dvh(const RegionDose& r, double max_gy, int bins) {
     std::vector<double> out(std::size_t(std::max(bins, 1)) + 1, 0.0);
     if (!(r.covered_mm3() > 0.0) || !(max_gy > 0.0)) return out;
-    for (std::size_t b = 0; b < out.size(); ++b)
-        out[b] = volume_at_dose(r, max_gy * double(b) / double(out.size() - 1));
+    // volume_at_dose at every step, from the bins' suffix sums (one pass, not one per step).
+    const std::size_t nb = r.volume_mm3.size();
+    std::vector<double> above(nb + 1, 0.0);  // above[b]: the volume in bins b and higher
+    for (std::size_t b = nb; b-- > 0;) above[b] = above[b + 1] + r.volume_mm3[b];
+    const double total = r.covered_mm3();
+    for (std::size_t s = 0; s < out.size(); ++s) {
+        const double x = (max_gy * double(s) / double(out.size() - 1) - r.lo_gy) / r.bin_gy;
+        if (x <= 0.0) {
+            out[s] = 100.0;
+            continue;
+        }
+        const std::size_t first = std::size_t(std::min(x, double(nb)));
+        double acc = above[std::min(first + 1, nb)];
+        if (first < nb) acc += r.volume_mm3[first] * (double(first) + 1.0 - x);
+        out[s] = std::min(100.0, 100.0 * acc / total);
+    }
     return out;
 }
 
 double isodose_volume_mm3(const Volume& dose, double level, int n) {
-    const std::vector<float> gy = as_floats(dose, "dose");
+    const Floats samples = as_floats(dose, "dose");
+    const float* gy = samples.data;
     const ivec3 d = dose.dims();
     const Trilinear g{gy, d};
     const double cell = cell_volume(dose.grid());

@@ -138,13 +138,22 @@ DvhPlot dvh_plot(const std::vector<PlanDvh>& plans, int width, int height) {
     plot.prescription_gy = plans.front().prescription_gy;
     plot.levels_pct = default_isodose_levels();
     plot.title = "Dose–volume histogram · " + plans.front().label;
+    if (plans.size() > 1) {
+        plot.title = "Dose–volume histograms";
+        for (const PlanDvh& p : plans) {
+            plot.plans.push_back(p.label);
+            // Plans of different prescriptions: the top axis is the first one's.
+            if (std::abs(p.prescription_gy - plot.prescription_gy) > 1e-9)
+                plot.prescription_axis = "% of " + plans.front().label + "'s prescription";
+        }
+    }
     for (std::size_t k = 0; k < plans.size(); ++k)
         for (const RoiDvh& r : plans[k].rois) {
             DvhCurve c;
-            c.label = r.name + (plans.size() > 1 ? " · " + plans[k].label : "");
+            c.label = r.name;
             c.color = r.color;
             c.target = r.target;
-            c.dashed = k > 0;
+            c.plan = int(k);
             c.gy = plans[k].curve_gy;
             c.pct = r.curve_pct;
             plot.curves.push_back(std::move(c));
