@@ -94,6 +94,38 @@ TEST(DvhCommand, OddInputsAreClearMessages) {
     EXPECT_TRUE(j["prescription_gy"].is_null());
     EXPECT_TRUE(j["rois"][0]["V95_pct"].is_null());
     EXPECT_NE(c.err.find("no prescription"), std::string::npos) << c.err;
+    // A ROI declared without contours: named in a warning, the others histogrammed; asked for by
+    // name, a clear error.
+    const std::string empty = test::scratch_dir("dvh_empty_roi");
+    test::write_rt_dose(empty + "/d.dcm", test::grid, test::dose_gy, 0.001,
+                        {"", "", test::frame, "", ""});
+    test::write_structure_set(empty + "/s.dcm", {test::ptv(), {"Marker", "MARKER", {0, 0, 255}}},
+                              {"", "", test::frame, "", ""});
+    const test::CommandResult e =
+        test::run_isoink("dvh '" + empty + "' --prescription-gy 40 --json '" + out + "/e.json'");
+    ASSERT_EQ(e.exit_code, 0) << e.err;
+    EXPECT_NE(e.err.find("Marker"), std::string::npos) << e.err;
+    EXPECT_NE(e.err.find("without contours"), std::string::npos) << e.err;
+    EXPECT_EQ(json::parse(test::read_file(out + "/e.json"))["rois"].size(), 1u);
+    const test::CommandResult em = test::run_isoink("dvh '" + empty +
+                                                    "' --prescription-gy 40 --rois Marker "
+                                                    "--json '" +
+                                                    out + "/em.json'");
+    EXPECT_NE(em.exit_code, 0);
+    EXPECT_NE(em.err.find("Marker"), std::string::npos) << em.err;
+    EXPECT_FALSE(fs::exists(out + "/em.json"));
+    // A structure set in another Frame of Reference than the dose's: refused, both UIDs named.
+    const std::string frames = test::scratch_dir("dvh_frames");
+    test::write_rt_dose(frames + "/d.dcm", test::grid, test::dose_gy, 0.001,
+                        {"", "", test::frame, "", ""});
+    test::write_structure_set(frames + "/s.dcm", {test::ptv()},
+                              {"", "", test::other_frame, "", ""});
+    const test::CommandResult f =
+        test::run_isoink("dvh '" + frames + "' --prescription-gy 40 --json '" + out + "/f.json'");
+    EXPECT_NE(f.exit_code, 0);
+    EXPECT_NE(f.err.find(test::other_frame), std::string::npos) << f.err;
+    EXPECT_NE(f.err.find(test::frame), std::string::npos) << f.err;
+    EXPECT_FALSE(fs::exists(out + "/f.json"));
     // An unknown flag value, a bad output format.
     const test::CommandResult d = test::run_isoink("dvh '" + dir + "' -o '" + out + "/d.gif'");
     EXPECT_NE(d.exit_code, 0);

@@ -101,6 +101,7 @@ void run_dvh(const DvhArgs& a) {
     const Scene scene = parse_scene(doc, context, base_dir);
     const auto start = std::chrono::steady_clock::now();
     Report report;
+    for (const std::string& w : scene.warnings) report.warn(w);  // e.g. ROIs without contours
     const LoadedVolumes loaded = load_volumes(scene, report);
     const double load_seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

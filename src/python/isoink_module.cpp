@@ -316,15 +316,20 @@ py::dict dvh(const py::handle& target, const py::dict& volumes,
         isoink::strip_for_dvh(doc, rois, 0.0);
         scene = isoink::parse_caller_scene(doc.dump(), provided_of(volumes));
     }
+    isoink::json warnings = isoink::json::array();
     const std::vector<isoink::PlanDvh> plans =
         interruptible(threads, [&](const isoink::CancelToken&) {
             isoink::Report report;
             report.set_echo(false);
+            for (const std::string& w : scene.warnings) report.warn(w);
             const isoink::LoadedVolumes loaded = isoink::load_volumes(scene, report);
-            return isoink::scene_dvhs(scene, loaded, rois, report);
+            std::vector<isoink::PlanDvh> p = isoink::scene_dvhs(scene, loaded, rois, report);
+            warnings = report.to_json().value("warnings", isoink::json::array());
+            return p;
         });
     py::object loads = py::module_::import("json").attr("loads");
     py::dict out = loads(isoink::dvh_json(plans).dump());
+    out["warnings"] = loads(warnings.dump());  // ROIs without contours, partly outside the dose
     // The curves: each plan's doses and each ROI's volumes, as arrays.
     py::list plan_list = out["plans"];
     for (std::size_t k = 0; k < plans.size(); ++k) {

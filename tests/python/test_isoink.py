@@ -276,6 +276,7 @@ def test_dvh_of_a_plan_folder_is_the_command_lines(tmp_path):
     ours = isoink.dvh(folder, rois=["PTV", "Rectum"])
     assert [r["name"] for r in ours["rois"]] == ["PTV", "Rectum"]
     assert ours["prescription_gy"] == cli["prescription_gy"] == 76.0
+    assert ours["warnings"] == cli["warnings"]
     for a, b in zip(ours["rois"], cli["rois"]):
         for key in ("volume_cc", "mean_gy", "D98_gy", "D95_gy", "D50_gy", "D2_gy", "V95_pct"):
             assert a[key] == b[key], key
