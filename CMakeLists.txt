@@ -160,6 +160,7 @@ target_compile_options(isoink_render PRIVATE -Wall -Wextra)
 add_library(isoink_metrics STATIC
     src/metrics/curvature_error.cpp
     src/metrics/dose_volume.cpp
+    src/metrics/gauge_stats.cpp
     src/metrics/image_error.cpp
     src/metrics/line_agreement.cpp
     src/metrics/line_drawing_metrics.cpp
@@ -169,7 +170,9 @@ target_compile_options(isoink_metrics PRIVATE -Wall -Wextra)
 
 add_library(isoink_io STATIC
     src/io/annotations.cpp
+    src/io/cairo_file.cpp
     src/io/dvh_plot.cpp
+    src/io/gauge_plots.cpp
     src/io/image_module.cpp
     src/io/image_reader.cpp
     src/io/image_writer.cpp
@@ -241,17 +244,23 @@ target_link_libraries(isoink_batch PUBLIC isoink_scene)
 target_compile_options(isoink_batch PRIVATE -Wall -Wextra)
 target_compile_definitions(isoink_batch PRIVATE ISOINK_VERSION="${PROJECT_VERSION}")
 
+# Pages built into the program (cmake/embed_files.cmake): OUTPUT defines FUNCTION of HEADER.
+function(isoink_embed_files output header function comment)
+    string(REPLACE ";" "|" list "${ARGN}")
+    add_custom_command(
+        OUTPUT ${output}
+        COMMAND ${CMAKE_COMMAND} -DOUTPUT=${output} -DFILES=${list} -DHEADER=${header}
+                -DFUNCTION=${function} -P ${CMAKE_SOURCE_DIR}/cmake/embed_files.cmake
+        DEPENDS ${ARGN} ${CMAKE_SOURCE_DIR}/cmake/embed_files.cmake
+        COMMENT "${comment}"
+        VERBATIM)
+endfunction()
+
 # The viewer (`isoink view`): its session, its server, and its page built into the program.
-set(ISOINK_PAGE_FILES ${CMAKE_SOURCE_DIR}/src/view/page/index.html
-    ${CMAKE_SOURCE_DIR}/src/view/page/view.js ${CMAKE_SOURCE_DIR}/src/view/page/view.css)
-string(REPLACE ";" "|" _isoink_page_list "${ISOINK_PAGE_FILES}")
-add_custom_command(
-    OUTPUT ${CMAKE_BINARY_DIR}/generated/page_files.cpp
-    COMMAND ${CMAKE_COMMAND} -DOUTPUT=${CMAKE_BINARY_DIR}/generated/page_files.cpp
-            -DFILES=${_isoink_page_list} -P ${CMAKE_SOURCE_DIR}/cmake/embed_files.cmake
-    DEPENDS ${ISOINK_PAGE_FILES} ${CMAKE_SOURCE_DIR}/cmake/embed_files.cmake
-    COMMENT "Building the viewer's page into the program"
-    VERBATIM)
+set(_page ${CMAKE_SOURCE_DIR}/src/view/page)
+isoink_embed_files(${CMAKE_BINARY_DIR}/generated/page_files.cpp view/page_files.h embedded_files
+    "Building the viewer's page into the program"
+    ${_page}/index.html ${_page}/view.js ${_page}/view.css)
 add_library(isoink_view STATIC
     src/view/view_session.cpp
     src/view/view_server.cpp
@@ -261,11 +270,27 @@ target_include_directories(isoink_view PUBLIC src)
 target_link_libraries(isoink_view PUBLIC isoink_pipeline PkgConfig::HTTPLIB)
 target_compile_options(isoink_view PRIVATE -Wall -Wextra)
 
+# The gauge study (`isoink gauge`): probes, the kit, its scoring, and the task page built in.
+set(_page ${CMAKE_SOURCE_DIR}/src/gauge/page)
+isoink_embed_files(${CMAKE_BINARY_DIR}/generated/gauge_page_files.cpp gauge/gauge_page_files.h
+    gauge_page_files "Building the gauge study's page into the program"
+    ${_page}/gauge.html ${_page}/gauge.js ${_page}/gauge.css)
+add_library(isoink_gauge STATIC
+    src/gauge/gauge_probes.cpp
+    src/gauge/gauge_kit.cpp
+    src/gauge/gauge_score.cpp
+    ${CMAKE_BINARY_DIR}/generated/gauge_page_files.cpp
+)
+target_include_directories(isoink_gauge PUBLIC src)
+target_link_libraries(isoink_gauge PUBLIC isoink_pipeline)
+target_compile_options(isoink_gauge PRIVATE -Wall -Wextra)
+
 add_library(isoink_cli STATIC
     src/cli/command_batch.cpp
     src/cli/command_compare.cpp
     src/cli/command_dvh.cpp
     src/cli/command_figure.cpp
+    src/cli/command_gauge.cpp
     src/cli/command_info.cpp
     src/cli/command_phantom.cpp
     src/cli/command_structure.cpp
@@ -275,7 +300,8 @@ add_library(isoink_cli STATIC
     src/cli/command_view.cpp
     src/cli/common_flags.cpp
 )
-target_link_libraries(isoink_cli PUBLIC isoink_pipeline isoink_figure isoink_batch isoink_view CLI11::CLI11)
+target_link_libraries(isoink_cli PUBLIC isoink_pipeline isoink_figure isoink_batch isoink_view isoink_gauge
+    CLI11::CLI11)
 target_compile_options(isoink_cli PRIVATE -Wall -Wextra)
 target_compile_definitions(isoink_cli PRIVATE ISOINK_VERSION="${PROJECT_VERSION}")
 
@@ -300,7 +326,7 @@ if(ISOINK_PYTHON)
     find_package(pybind11 2.10 CONFIG REQUIRED)
     set_target_properties(isoink_core isoink_volume isoink_contours isoink_dicom isoink_surface isoink_strokes
         isoink_lines isoink_render isoink_metrics isoink_io isoink_scene isoink_pipeline
-        isoink_figure isoink_batch isoink_cli PROPERTIES POSITION_INDEPENDENT_CODE ON)
+        isoink_figure isoink_batch isoink_gauge isoink_cli PROPERTIES POSITION_INDEPENDENT_CODE ON)
     pybind11_add_module(isoink_python src/python/isoink_module.cpp)
     set_target_properties(isoink_python PROPERTIES OUTPUT_NAME isoink
         LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python)

@@ -19,7 +19,7 @@ LEVELS = [
     ["metrics", "io"],
     ["scene"],
     ["pipeline"],
-    ["figure", "batch", "view"],
+    ["figure", "batch", "view", "gauge"],
     ["cli", "python"],
 ]
 LEVEL = {room: n for n, rooms in enumerate(LEVELS) for room in rooms}

@@ -13,6 +13,7 @@ add_executable(isoink_tests
     figure_command_test.cpp
     figure_sheet_test.cpp
     dvh_command_test.cpp
+    gauge_command_test.cpp
     core_camera_test.cpp
     volume_readers_test.cpp
     volume_phantoms_test.cpp
@@ -32,6 +33,7 @@ add_executable(isoink_tests
     docs_tables_test.cpp
     metrics_test.cpp
     metrics_dose_volume_test.cpp
+    metrics_gauge_test.cpp
     reference_images_test.cpp
     dicom_rt_test.cpp
     lines_contours_test.cpp

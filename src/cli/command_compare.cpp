@@ -159,13 +159,7 @@ void run_compare_textures(const CompareArgs& a) {
     json reports = json::array();
     for (const std::string& t : names) {
         Scene scene = base;
-        SurfaceEntry& s = scene.surfaces[std::size_t(surface)];
-        if (t == "opaque") {
-            s.opacity = 1.0;
-            s.texture.type = TextureType::none;
-        } else {
-            s.texture.type = find_texture_kind(t)->type;
-        }
+        set_panel_texture(scene, std::size_t(surface), t, "compare");
         Report report;
         PipelineOptions options;
         options.progress = isatty(STDERR_FILENO);

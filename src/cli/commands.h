@@ -24,6 +24,7 @@ void add_batch_command(CLI::App& root);
 void add_structure_command(CLI::App& root);
 void add_view_command(CLI::App& root);
 void add_dvh_command(CLI::App& root);
+void add_gauge_command(CLI::App& root);
 
 // What `render` does with a scene document once it is read: parse, render (a still or an
 // animation), write the output and the report.

@@ -31,6 +31,7 @@ int main(int argc, char** argv) {
     isoink::add_batch_command(app);
     isoink::add_view_command(app);
     isoink::add_dvh_command(app);
+    isoink::add_gauge_command(app);
     try {
         app.parse(argc, argv);
     } catch (const CLI::CallForHelp& e) {

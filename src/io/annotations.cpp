@@ -357,19 +357,7 @@ void draw_on_film(Film& film, const std::function<void(cairo_t*)>& draw, const s
     cairo_surface_t* surface =
         cairo_image_surface_create(CAIRO_FORMAT_ARGB32, film.width(), film.height());
     cairo_t* cr = cairo_create(surface);
-    try {
-        draw(cr);
-    } catch (...) {
-        cairo_destroy(cr);
-        cairo_surface_destroy(surface);
-        throw;
-    }
-    try {
-        destroy_checked(cr, what);
-    } catch (...) {
-        cairo_surface_destroy(surface);
-        throw;
-    }
+    draw_and_destroy(cr, surface, draw, what);
     cairo_surface_flush(surface);
     // Premultiplied sRGB in native-endian ARGB words; composited over the film in linear light.
     const unsigned char* data = cairo_image_surface_get_data(surface);

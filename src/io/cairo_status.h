@@ -19,4 +19,24 @@ inline void destroy_checked(cairo_t* cr, const std::string& what) {
         throw InputError(what + ": cairo could not draw it: " + cairo_status_to_string(st));
 }
 
+// Runs `draw` on `cr`, then destroys it checked; on any failure destroys `surface` too and
+// rethrows (on success the caller still owns the surface).
+template <class Draw>
+void draw_and_destroy(cairo_t* cr, cairo_surface_t* surface, const Draw& draw,
+                      const std::string& what) {
+    try {
+        draw(cr);
+    } catch (...) {
+        cairo_destroy(cr);
+        cairo_surface_destroy(surface);
+        throw;
+    }
+    try {
+        destroy_checked(cr, what);
+    } catch (...) {
+        cairo_surface_destroy(surface);
+        throw;
+    }
+}
+
 }  // namespace isoink

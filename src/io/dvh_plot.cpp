@@ -1,12 +1,9 @@
 #include "io/dvh_plot.h"
 
-#include "core/atomic_file.h"
 #include "core/color.h"
 #include "core/error.h"
-#include "io/cairo_status.h"
+#include "io/cairo_file.h"
 
-#include <cairo-pdf.h>
-#include <cairo-svg.h>
 #include <cairo.h>
 
 #include <algorithm>
@@ -217,31 +214,8 @@ void draw_dvh_plot(cairo_t* cr, const DvhPlot& p) {
 }
 
 void write_dvh_plot(const DvhPlot& p, const std::string& path) {
-    const std::string ext = file_extension(path);
-    if (ext != ".png" && ext != ".svg" && ext != ".pdf")
-        throw InputError(path + ": a DVH plot is written as .png, .svg or .pdf");
-    AtomicOutput out(path);
-    cairo_surface_t* surface =
-        ext == ".png"   ? cairo_image_surface_create(CAIRO_FORMAT_RGB24, p.width, p.height)
-        : ext == ".svg" ? cairo_svg_surface_create(out.temp_path().c_str(), p.width, p.height)
-                        : cairo_pdf_surface_create(out.temp_path().c_str(), p.width, p.height);
-    if (ext == ".svg") cairo_svg_surface_set_document_unit(surface, CAIRO_SVG_UNIT_PX);
-    cairo_t* cr = cairo_create(surface);
-    draw_dvh_plot(cr, p);
-    try {
-        destroy_checked(cr, path);
-    } catch (...) {
-        cairo_surface_destroy(surface);
-        throw;
-    }
-    cairo_status_t st = CAIRO_STATUS_SUCCESS;
-    if (ext == ".png") st = cairo_surface_write_to_png(surface, out.temp_path().c_str());
-    cairo_surface_finish(surface);
-    if (st == CAIRO_STATUS_SUCCESS) st = cairo_surface_status(surface);
-    cairo_surface_destroy(surface);
-    if (st != CAIRO_STATUS_SUCCESS)
-        throw InputError(path + ": cairo failed to write: " + cairo_status_to_string(st));
-    out.commit();
+    write_cairo_file(
+        path, p.width, p.height, [&](cairo_t* cr) { draw_dvh_plot(cr, p); }, "a DVH plot");
 }
 
 }  // namespace isoink

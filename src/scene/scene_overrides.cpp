@@ -1,6 +1,7 @@
 #include "scene/scene_overrides.h"
 
 #include "core/error.h"
+#include "strokes/texture_table.h"
 
 #include <vector>
 
@@ -98,6 +99,21 @@ void apply_override(json& doc, const std::string& assignment) {
         value = text;
     }
     set_override(doc, path, value, assignment);
+}
+
+void set_panel_texture(Scene& scene, std::size_t surface, const std::string& texture,
+                       const std::string& who) {
+    SurfaceEntry& s = scene.surfaces.at(surface);
+    if (texture == "opaque") {
+        s.opacity = 1.0;
+        s.texture.type = TextureType::none;
+        return;
+    }
+    const TextureKind* kind = find_texture_kind(texture);
+    if (!kind)
+        throw UsageError(who + ": --textures: unknown '" + texture + "'; expected opaque or " +
+                         texture_type_names());
+    s.texture.type = kind->type;
 }
 
 }  // namespace isoink

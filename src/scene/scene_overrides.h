@@ -5,6 +5,7 @@
 #pragma once
 
 #include "scene/json_reader.h"
+#include "scene/scene.h"
 
 #include <string>
 
@@ -15,5 +16,11 @@ void apply_override(json& doc, const std::string& assignment);
 // The same with the value given as JSON (`assignment` names it in messages).
 void set_override(json& doc, const std::string& path, const json& value,
                   const std::string& assignment);
+
+// One surface as a panel of a texture comparison shows it: "opaque" (made opaque, untextured) or
+// a texture of the table (strokes/texture_table.h). Throws UsageError naming `who` for another
+// name.
+void set_panel_texture(Scene& scene, std::size_t surface, const std::string& texture,
+                       const std::string& who);
 
 }  // namespace isoink

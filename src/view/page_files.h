@@ -2,15 +2,11 @@
 // `isoink view` works from any folder and offline: no CDN, no build tool.
 #pragma once
 
-#include <string_view>
+#include "core/embedded_file.h"
+
 #include <vector>
 
 namespace isoink {
-
-struct EmbeddedFile {
-    std::string_view name;  // the base name, e.g. "view.js"
-    std::string_view bytes;
-};
 
 const std::vector<EmbeddedFile>& embedded_files();
 
