@@ -60,26 +60,30 @@ def run(driver, kit, observer, answer, timeout=60):
     driver.find_element(By.ID, "observer").send_keys(observer)
     driver.find_element(By.ID, "start").click()
     canvas = driver.find_element(By.ID, "stage")
+    nxt = driver.find_element(By.ID, "next")
     wait = WebDriverWait(driver, timeout, poll_frequency=0.02)
-    while driver.find_element(By.ID, "done").get_attribute("hidden") is not None:
-        trial = canvas.get_attribute("data-trial")
-        practice = driver.find_element(By.ID, "phase").text == "Practice"
-        n = [0.0, 0.0, 1.0] if practice else answer(trial, truth[trial])
-        cx = float(canvas.get_attribute("data-cx"))
-        cy = float(canvas.get_attribute("data-cy"))
-        radius = float(canvas.get_attribute("data-drag-radius"))
-        w, h = canvas.size["width"], canvas.size["height"]
+    # What a person would see of each trial, read in one round trip: which trial, whether it is
+    # practice, where the gauge is, how far a drag lays it edge-on.
+    state = """const c = document.getElementById('stage'), r = c.getBoundingClientRect();
+        return {done: !document.getElementById('done').hidden, trial: c.dataset.trial,
+                practice: document.getElementById('phase').textContent === 'Practice',
+                cx: +c.dataset.cx, cy: +c.dataset.cy, radius: +c.dataset.dragRadius,
+                w: r.width, h: r.height};"""
+    while True:
+        s = driver.execute_script(state)
+        if s["done"]:
+            break
+        n = [0.0, 0.0, 1.0] if s["practice"] else answer(s["trial"], truth[s["trial"]])
         # Selenium 4 offsets are from the element's centre, in CSS pixels (the canvas is shown
         # at its own size).
-        ox, oy = cx - w / 2, cy - h / 2
-        tx, ty = ox + radius * n[0], oy - radius * n[1]
+        ox, oy = s["cx"] - s["w"] / 2, s["cy"] - s["h"] / 2
+        tx, ty = ox + s["radius"] * n[0], oy - s["radius"] * n[1]
         ActionChains(driver, duration=10).move_to_element_with_offset(canvas, round(ox), round(oy)) \
             .click_and_hold().move_to_element_with_offset(canvas, round(tx), round(ty)) \
             .release().perform()
-        nxt = driver.find_element(By.ID, "next")
         wait.until(lambda d: nxt.is_enabled())
         nxt.click()
-        if practice:  # the feedback, then on
+        if s["practice"]:  # the feedback, then on
             nxt.click()
     driver.find_element(By.ID, "save").click()
     deadline = time.time() + timeout

@@ -12,8 +12,12 @@ def available():
     return bool(shutil.which("chromium") and shutil.which("chromedriver"))
 
 
-def headless_chromium(profile, width=1400, height=1000):
+def headless_chromium(profile, width=1400, height=1000, network_log=False):
+    """network_log: keep Chromium's performance log, whose Network events name every request
+    (requested_urls reads them)."""
     o = Options()
+    if network_log:
+        o.set_capability("goog:loggingPrefs", {"performance": "ALL"})
     o.binary_location = shutil.which("chromium")
     for flag in ["--headless=new", "--no-sandbox", "--disable-gpu", "--disable-quic",
                  "--no-first-run", "--disable-background-networking",
@@ -21,3 +25,14 @@ def headless_chromium(profile, width=1400, height=1000):
                  f"--user-data-dir={profile}", f"--window-size={width},{height}"]:
         o.add_argument(flag)
     return webdriver.Chrome(service=Service(shutil.which("chromedriver")), options=o)
+
+
+def requested_urls(driver):
+    """The URLs the browser requested since the last call (needs network_log=True)."""
+    import json
+    urls = []
+    for entry in driver.get_log("performance"):
+        message = json.loads(entry["message"])["message"]
+        if message.get("method") == "Network.requestWillBeSent":
+            urls.append(message["params"]["request"]["url"])
+    return urls

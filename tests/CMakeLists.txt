@@ -80,8 +80,15 @@ if(ISOINK_PYTHON)
 endif()
 # `isoink view` in headless Chromium through Selenium (scripts/setup.sh --browser); bounded.
 add_test(NAME Browser.Viewer
-         COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/browser)
+         COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider
+                 ${CMAKE_CURRENT_SOURCE_DIR}/browser/test_view.py)
 set_tests_properties(Browser.Viewer PROPERTIES TIMEOUT 400 ENVIRONMENT
+    "ISOINK_BINARY=$<TARGET_FILE:isoink>;ISOINK_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+# The gauge study's page driven by scripted observers (scripts/gauge_observer.py).
+add_test(NAME Browser.Gauge
+         COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider
+                 ${CMAKE_CURRENT_SOURCE_DIR}/browser/test_gauge.py)
+set_tests_properties(Browser.Gauge PROPERTIES TIMEOUT 400 ENVIRONMENT
     "ISOINK_BINARY=$<TARGET_FILE:isoink>;ISOINK_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
 # `isoink view`'s server against raw sockets (Python's standard library).
 add_test(NAME View.ServerSockets
