@@ -68,15 +68,17 @@ def run(driver, kit, observer, answer, timeout=60):
         return {done: !document.getElementById('done').hidden, trial: c.dataset.trial,
                 practice: document.getElementById('phase').textContent === 'Practice',
                 cx: +c.dataset.cx, cy: +c.dataset.cy, radius: +c.dataset.dragRadius,
-                w: r.width, h: r.height};"""
+                w: r.width, h: r.height, scale: r.width / c.width};"""
     while True:
         s = driver.execute_script(state)
         if s["done"]:
             break
         n = [0.0, 0.0, 1.0] if s["practice"] else answer(s["trial"], truth[s["trial"]])
-        # Selenium 4 offsets are from the element's centre, in CSS pixels (the canvas is shown
-        # at its own size).
-        ox, oy = s["cx"] - s["w"] / 2, s["cy"] - s["h"] / 2
+        # Selenium 4 offsets are from the element's centre, in CSS pixels; the page gives the
+        # gauge's centre in canvas pixels (the canvas may be shown scaled to fit the window) and
+        # the drag radius in CSS pixels.
+        k = s["scale"]
+        ox, oy = k * s["cx"] - s["w"] / 2, k * s["cy"] - s["h"] / 2
         tx, ty = ox + s["radius"] * n[0], oy - s["radius"] * n[1]
         ActionChains(driver, duration=10).move_to_element_with_offset(canvas, round(ox), round(oy)) \
             .click_and_hold().move_to_element_with_offset(canvas, round(tx), round(ty)) \

@@ -41,6 +41,8 @@ void run_make(MakeArgs& a) {
     a.kit.textures = split_list(a.textures);
     a.kit.views = split_list(a.views);
     const json r = make_gauge_kit(a.kit);
+    for (const json& w : r["warnings"])
+        std::fprintf(stderr, "isoink: warning: %s\n", w.get<std::string>().c_str());
     if (!a.common.quiet)
         std::fprintf(
             stderr,
@@ -50,9 +52,10 @@ void run_make(MakeArgs& a) {
 }
 
 void print_score(const json& s) {
-    std::printf("kit %s: %d settings by %zu observers; chance %.1f°\n",
+    std::printf("kit %s: %d settings by %zu observer%s; chance %.1f°\n",
                 s["kit"].get<std::string>().c_str(), s["settings"].get<int>(),
-                s["observers_list"].size(), s["chance_mean_deg"].get<double>());
+                s["observers_list"].size(), s["observers_list"].size() == 1 ? "" : "s",
+                s["chance_mean_deg"].get<double>());
     std::printf("%-16s %5s %8s %8s %17s %8s %8s %9s %8s\n", "texture", "n", "mean°", "median°",
                 "95 % CI°", "slant°", "tilt°", "affine°", "repeat°");
     for (const auto& [name, t] : s["textures"].items()) {

@@ -142,6 +142,7 @@ json make_gauge_kit(const GaugeKitOptions& o) {
     json renders = json::array(), probes_json = json::array(), trials = json::array();
     json page_trials = json::array(), practice = json::array();
     std::vector<GaugeProbe> practice_probes;
+    json warnings = json::array();
     std::vector<std::string> images;
     int width = 0, height = 0, probe_count = 0;
     for (std::size_t v = 0; v < views.size(); ++v) {
@@ -194,6 +195,18 @@ json make_gauge_kit(const GaugeKitOptions& o) {
             throw InputError(o.scene + ": view '" + views[v] +
                              "': no point of the transparent surface is clear of the image's "
                              "edges and silhouettes to set a gauge on");
+        const int on_target = int(std::count_if(chosen.begin(), chosen.end(),
+                                                [](const GaugeProbe& g) { return g.on_target; }));
+        if (int(chosen.size()) < o.probes || on_target < o.target_probes) {
+            char text[400];
+            std::snprintf(text, sizeof text,
+                          "view '%s': %d probes fit (%d on the target) of the %d asked for (%d on "
+                          "the target): each keeps 9 %% of the image's side from the others and "
+                          "clear of edges and silhouettes; give fewer or a larger image",
+                          views[v].c_str(), int(chosen.size()), on_target, o.probes,
+                          o.target_probes);
+            warnings.push_back(text);
+        }
         if (v == 0 && o.practice > 0) {
             ProbeOptions pp = po;
             pp.count = o.practice;
@@ -262,6 +275,7 @@ json make_gauge_kit(const GaugeKitOptions& o) {
             {"probes", probes_json.size()},
             {"practice", practice.size()},
             {"images", images},
+            {"warnings", warnings},
             {"load", load_report.to_json()["stages"]},
             {"renders", renders}};
 }

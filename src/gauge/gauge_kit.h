@@ -34,7 +34,8 @@ struct GaugeKitOptions {
     std::uint64_t seed = 1;  // probes and the page's orders
 };
 
-// Returns {"kit", "trials", "probes", "images", "render": [...reports]}. Throws UsageError for
+// Returns {"kit", "folder", "trials", "probes", "practice", "images", "warnings" (a view where
+// fewer probes fit than were asked for), "load", "renders": [...reports]}. Throws UsageError for
 // bad options, InputError for a scene that cannot be probed (no transparent surface, no room for
 // a probe) or an output that is not a kit's folder.
 nlohmann::json make_gauge_kit(const GaugeKitOptions& options);

@@ -26,12 +26,13 @@ struct GaugeScoreOptions {
 };
 
 // The score as written to REPORT/score.json:
-// {"kit", "observers": [...], "settings": n, "chance_mean_deg",
+// {"kit", "settings": n, "mean_deg", "chance_mean_deg", "observers_list": [codes],
 //  "textures": {NAME: {"n", "mean_deg", "median_deg", "ci95_deg": [lo, hi], "slant_mean_deg",
 //                      "tilt_mean_deg", "affine_mean_deg", "chance_mean_deg",
 //                      "consistency_deg"}},
 //  "views": {VIEW: {same}}, "surfaces": {"transparent"|"target": {same}},
-//  "by_view": {VIEW: {TEXTURE: {same}}} (several views), "observers": {ID: {...}},
+//  "by_view": {VIEW: {TEXTURE: {same}}} (several views), "observers": {CODE: {same, "file",
+//  "affine": {IMAGE: {"lambda", "mu", "nu", "pairs", "mean_deg", "affine_mean_deg"}}}},
 //  "trials": [{"observer", "id", "texture", "view", "error_deg", "k1", "k2", "ms"}]}
 nlohmann::json score_gauge_kit(const GaugeScoreOptions& options);
 

@@ -37,7 +37,10 @@ def kit(tmp_path_factory):
 def browser(tmp_path_factory):
     if not headless.available():
         pytest.skip("chromium and chromium-driver are not installed (scripts/setup.sh --browser)")
-    d = headless.headless_chromium(tmp_path_factory.mktemp("profile"), network_log=True)
+    # A window lower than the stage (384 px images on a 624 px canvas): the page scales it to
+    # fit, and the observer drags on what it sees.
+    d = headless.headless_chromium(tmp_path_factory.mktemp("profile"), width=1000, height=700,
+                                   network_log=True)
     yield d
     d.quit()
 

@@ -1,15 +1,16 @@
 // The gauge-figure task (isoink gauge make writes it into KIT/index.html with the kit's trials).
 // Trials come in an order seeded by the kit and the observer's code; each shows a stimulus with
 // a gauge (a disc drawn as the ellipse it projects to, and its stick) that follows the pointer
-// while it is dragged: the pointer's offset from the gauge's centre, over DRAG_RADIUS pixels, is
-// the normal's image-plane part (x right, y up), its z toward the eye the rest of a unit vector.
+// while it is dragged: the pointer's offset from the gauge's centre, over DRAG_RADIUS screen (CSS)
+// pixels whatever the stage's scale, is the normal's image-plane part (x right, y up), its z
+// toward the eye the rest of a unit vector.
 // The answers (each setting and its time) are saved as JSON. The page reads nothing but the
 // kit's images: it never sees the answer key.
 (function () {
   "use strict";
   const kit = JSON.parse(document.getElementById("kit-data").textContent);
   const PAD = 120;          // canvas pixels around the image: room to drag beyond its edge
-  const DRAG_RADIUS = 100;  // pointer offset (canvas pixels) that lays the disc edge-on
+  const DRAG_RADIUS = 100;  // pointer offset (CSS pixels) that lays the disc edge-on
   const DISC = 16, STICK = 26;
 
   // Seeded order: mulberry32 from a 32-bit FNV-1a hash of the kit's seed and the observer.
@@ -92,7 +93,7 @@
     canvas.dataset.trial = trial.id || "";
     canvas.dataset.cx = String(centre(trial)[0]);
     canvas.dataset.cy = String(centre(trial)[1]);
-    canvas.dataset.dragRadius = String(DRAG_RADIUS);
+    canvas.dataset.dragRadius = String(DRAG_RADIUS);  // CSS pixels
   }
 
   function show() {
@@ -116,11 +117,12 @@
   }
 
   function setFromPointer(event) {
+    // The gauge's centre on screen (the canvas may be scaled to fit the window).
     const rect = canvas.getBoundingClientRect();
-    const x = (event.clientX - rect.left) * canvas.width / rect.width;
-    const y = (event.clientY - rect.top) * canvas.height / rect.height;
     const [cx, cy] = centre(queue[index]);
-    let dx = (x - cx) / DRAG_RADIUS, dy = -(y - cy) / DRAG_RADIUS;
+    const sx = rect.left + cx * rect.width / canvas.width;
+    const sy = rect.top + cy * rect.height / canvas.height;
+    let dx = (event.clientX - sx) / DRAG_RADIUS, dy = -(event.clientY - sy) / DRAG_RADIUS;
     const len = Math.hypot(dx, dy), most = 0.999;
     if (len > most) {
       dx *= most / len;
