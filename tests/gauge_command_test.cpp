@@ -4,7 +4,10 @@
 // made from the key by a known error score exactly that error, random ones the chance level the
 // key implies; and every kind of bad answers file is refused by name, with no report written.
 #include "core/random.h"
+#include "gauge/gauge_probes.h"
 #include "metrics/gauge_stats.h"
+#include "pipeline/render_pipeline.h"
+#include "scene/scene.h"
 #include "test_util.h"
 
 #include <gtest/gtest.h>
@@ -105,6 +108,48 @@ TEST(GaugeCommand, SphereProbesCarryTheSpheresNormalsAndKeepClear) {
                                                    dir + "/k3' --textures strokes,stripes -q");
     EXPECT_NE(t.exit_code, 0);
     EXPECT_NE(t.err.find("'stripes'"), std::string::npos) << t.err;
+}
+
+// A figure's legend, title and scale bar are drawn over the image after the render: a probe under
+// them would set a gauge on a box, not on the surface. A sphere that fills the frame, under all
+// of them: probes without the boxes land there, probes with them do not.
+TEST(GaugeCommand, ProbesKeepOutOfTheFiguresAnnotations) {
+    const json doc = json::parse(R"({
+        "volumes": {"s": {"phantom": "sphere", "size": 64}},
+        "surfaces": [{"volume": "s", "isovalue": 0, "opacity": 0.35, "label": "the sphere"}],
+        "camera": {"projection": "orthographic", "eye": [0, -200, 0], "target": [0, 0, 0],
+                   "up": [0, 0, 1], "height_mm": 30},
+        "annotations": {"legend": true, "title": "A title", "scale_bar": true},
+        "image": {"width": 256, "height": 256, "samples": 1}})");
+    const Scene scene = parse_scene(doc, "annotated", "");
+    Report report;
+    const LoadedVolumes loaded = load_volumes(scene, report);
+    const FramePlan plan = plan_frame(scene, loaded.facts);
+    const RenderProducts p = render_frame(scene, loaded, plan, report);
+    ASSERT_TRUE(p.annotations);
+    const AnnotationBoxes boxes = annotation_boxes(*p.annotations, 256, 256);
+    ASSERT_TRUE(boxes.legend && boxes.scale_bar);
+    ProbeOptions o;
+    o.count = 60;
+    o.spacing_px = 12;
+    const auto under = [&](const std::vector<GaugeProbe>& probes) {
+        int n = 0;
+        for (const GaugeProbe& g : probes) {
+            const double x = g.pixel_x + 0.5, y = g.pixel_y + 0.5;
+            for (const auto& r : {*boxes.legend, *boxes.scale_bar})
+                n += x >= r.x && x <= r.x + r.w && y >= r.y && y <= r.y + r.h;
+            n += !(y >= boxes.free.y && y <= boxes.free.y + boxes.free.h);
+        }
+        return n;
+    };
+    EXPECT_GT(under(choose_probes(loaded, plan, p.camera, p.film, o)), 0)
+        << "the test's sphere reaches under the boxes";
+    o.free = boxes.free;
+    o.keep_out = {*boxes.legend, *boxes.scale_bar};
+    if (boxes.orientation) o.keep_out.push_back(*boxes.orientation);
+    const std::vector<GaugeProbe> kept = choose_probes(loaded, plan, p.camera, p.film, o);
+    EXPECT_GT(kept.size(), 10u);
+    EXPECT_EQ(under(kept), 0);
 }
 
 // Answers made from the key: each normal turned by `degrees` about an axis perpendicular to it

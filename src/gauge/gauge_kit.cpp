@@ -152,6 +152,7 @@ json make_gauge_kit(const GaugeKitOptions& o) {
         std::optional<Camera> camera;
         FramePlan probe_plan;
         Film probe_film(1, 1);
+        std::optional<Annotations> probe_annotations;
         for (const std::string& t : o.textures) {
             Scene scene = view_scene;
             set_panel_texture(scene, std::size_t(surface), t, "gauge make");
@@ -173,6 +174,7 @@ json make_gauge_kit(const GaugeKitOptions& o) {
                 camera = p.camera;
                 probe_plan = plan;
                 probe_film = std::move(p.film);
+                probe_annotations = p.annotations;
                 width = probe_film.width();
                 height = probe_film.height();
             }
@@ -189,12 +191,44 @@ json make_gauge_kit(const GaugeKitOptions& o) {
         po.target = target >= 0 ? plan_index(target) : -1;
         po.target_count = o.target_probes;
         po.seed = o.seed + 1000003ull * v;
+        if (probe_annotations) {
+            const AnnotationBoxes boxes = annotation_boxes(*probe_annotations, width, height);
+            po.free = boxes.free;
+            for (const auto& box : {boxes.legend, boxes.orientation, boxes.scale_bar})
+                if (box) po.keep_out.push_back(*box);
+        }
         const std::vector<GaugeProbe> chosen =
             choose_probes(loaded, probe_plan, *camera, probe_film, po);
-        if (chosen.empty())
-            throw InputError(o.scene + ": view '" + views[v] +
-                             "': no point of the transparent surface is clear of the image's "
-                             "edges and silhouettes to set a gauge on");
+        if (chosen.empty()) {
+            // Say which transparent surfaces are in front somewhere: the ones a study can probe.
+            std::vector<std::uint64_t> front(probe_plan.surfaces.size(), 0);
+            for (int y = 0; y < probe_film.height(); ++y)
+                for (int x = 0; x < probe_film.width(); ++x) {
+                    const int id = int(probe_film.surface_id(x, y));
+                    if (id >= 0 && id < int(front.size())) ++front[std::size_t(id)];
+                }
+            std::string others;
+            for (std::size_t i = 0; i < front.size(); ++i) {
+                const PlannedSurface& ps = probe_plan.surfaces[i];
+                if (ps.index == surface || !(ps.opacity < 1.0) ||
+                    front[i] * 100 < std::uint64_t(probe_film.width()) * probe_film.height())
+                    continue;
+                others += std::string(others.empty() ? "" : ", ") + std::to_string(ps.index) +
+                          (ps.legend.empty() ? "" : " (" + ps.legend + ")");
+            }
+            const PlannedSurface* probed = nullptr;
+            for (const PlannedSurface& ps : probe_plan.surfaces)
+                if (ps.index == surface) probed = &ps;
+            throw InputError(
+                o.scene + ": view '" + views[v] + "': no point of surfaces[" +
+                std::to_string(surface) + "]" +
+                (probed && !probed->legend.empty() ? " (" + probed->legend + ")" : "") +
+                " is the nearest layer clear of the image's edges and silhouettes to set a gauge "
+                "on" +
+                (others.empty() ? std::string(" (no transparent surface is in front anywhere)")
+                                : "; transparent surfaces in front: " + others +
+                                      " — choose one with --surface N"));
+        }
         const int on_target = int(std::count_if(chosen.begin(), chosen.end(),
                                                 [](const GaugeProbe& g) { return g.on_target; }));
         if (int(chosen.size()) < o.probes || on_target < o.target_probes) {

@@ -119,6 +119,16 @@ std::vector<GaugeProbe> choose_probes(const LoadedVolumes& loaded, const FramePl
         return true;
     };
 
+    const auto clear_of_annotations = [&](int x, int y) {
+        const double px = x + 0.5, py = y + 0.5;
+        const auto inside = [&](const AnnotationLayout::Rect& r, double grow) {
+            return px >= r.x - grow && px <= r.x + r.w + grow && py >= r.y - grow &&
+                   py <= r.y + r.h + grow;
+        };
+        if (o.free && !inside(*o.free, -ring)) return false;
+        return std::none_of(o.keep_out.begin(), o.keep_out.end(),
+                            [&](const AnnotationLayout::Rect& r) { return inside(r, ring); });
+    };
     // Candidates on a jittered grid of half the spacing, inside the margins.
     std::vector<Candidate> on_front, on_target;
     std::uint64_t state = o.seed * 0x9E3779B97F4A7C15ull + 17;
@@ -127,7 +137,8 @@ std::vector<GaugeProbe> choose_probes(const LoadedVolumes& loaded, const FramePl
         for (double gx = edge; gx < W - edge; gx += cell) {
             const int x = int(gx + unit_double(splitmix64(state)) * cell);
             const int y = int(gy + unit_double(splitmix64(state)) * cell);
-            if (x >= W - edge || y >= H - edge || !front_is(x, y)) continue;
+            if (x >= W - edge || y >= H - edge || !front_is(x, y) || !clear_of_annotations(x, y))
+                continue;
             Candidate c;
             if (!measure(front, x, y, 0.0, c)) continue;
             // The film's depth is the nearest of its samples: a pixel it calls the front's but

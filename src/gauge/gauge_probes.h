@@ -7,11 +7,13 @@
 #pragma once
 
 #include "core/camera.h"
+#include "io/annotations.h"
 #include "pipeline/frame_plan.h"
 #include "pipeline/scene_volumes.h"
 #include "render/film.h"
 
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 namespace isoink {
@@ -35,6 +37,10 @@ struct ProbeOptions {
     double spacing_px = 0.0;  // 0: 9 % of it (between probes)
     double max_slant_deg = 72.0;
     std::vector<GaugeProbe> avoid;  // probes already chosen (kept clear of, not returned)
+    // A figure's annotations: probes stay inside `free` (what the title and caption leave) and
+    // out of the boxes (legend, orientation marker, scale bar), each by the ring's radius.
+    std::optional<AnnotationLayout::Rect> free;
+    std::vector<AnnotationLayout::Rect> keep_out;
 };
 
 // `film` is a render of `plan` through `camera` (its surface ids say which layer is in front).
