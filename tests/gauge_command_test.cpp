@@ -7,6 +7,7 @@
 #include "gauge/gauge_probes.h"
 #include "metrics/gauge_stats.h"
 #include "pipeline/render_pipeline.h"
+#include "plan_folder.h"
 #include "scene/scene.h"
 #include "test_util.h"
 
@@ -150,6 +151,27 @@ TEST(GaugeCommand, ProbesKeepOutOfTheFiguresAnnotations) {
     const std::vector<GaugeProbe> kept = choose_probes(loaded, plan, p.camera, p.film, o);
     EXPECT_GT(kept.size(), 10u);
     EXPECT_EQ(under(kept), 0);
+}
+
+// A plan's export folder makes a kit of its standard figure: the stroked prescription level
+// probed (a shell of 9.4 mm about the 9 mm PTV, which shows through it), the PTV behind it with
+// --target-probes.
+TEST(GaugeCommand, APlanFolderMakesAKitOfItsFigure) {
+    const std::string dir = test::export_folder(40.0);
+    const std::string out = test::scratch_dir("gauge_plan");
+    const test::CommandResult r =
+        test::run_isoink("gauge make '" + dir + "' -o '" + out +
+                         "/kit' --textures strokes,none --probes 4 "
+                         "--practice 0 --repeats 1 --set image.samples=1 -q");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const json key = json::parse(test::read_file(out + "/kit/key.json"));
+    EXPECT_EQ(key["scene"], dir);
+    EXPECT_GE(key["probes"].size(), 2u) << r.err;
+    for (const json& p : key["probes"]) {
+        // On the 40 Gy isodose: the Gaussian dose 50 exp(−ρ²/2σ²) falls to 40 Gy at ρ = 9.35 mm.
+        const double rho = glm::length(v3(p["world_mm"]));
+        EXPECT_NEAR(rho, 14.0 * std::sqrt(2.0 * std::log(50.0 / 40.0)), 0.3) << p.dump();
+    }
 }
 
 // Answers made from the key: each normal turned by `degrees` about an axis perpendicular to it

@@ -3,11 +3,13 @@
 // figures set in a browser (src/gauge/, docs/gauge.md).
 #include "cli/commands.h"
 #include "core/error.h"
+#include "figure/figure_scene.h"
 #include "gauge/gauge_kit.h"
 #include "gauge/gauge_score.h"
 #include "strokes/texture_table.h"
 
 #include <cstdio>
+#include <filesystem>
 #include <memory>
 #include <sstream>
 
@@ -40,6 +42,19 @@ void run_make(MakeArgs& a) {
     const ThreadLimit limit(a.common.threads);
     a.kit.textures = split_list(a.textures);
     a.kit.views = split_list(a.views);
+    // A plan's export folder: its standard figure (the prescription's level a transparent shell,
+    // structures, the CT plane), as `isoink figure DIR` draws it.
+    if (std::filesystem::is_directory(a.kit.scene)) {
+        FigureOptions f;
+        f.folder = a.kit.scene;
+        FigureScene figure = figure_scene(f);
+        if (!a.common.quiet)
+            for (const std::string& c : figure.choices)
+                std::fprintf(stderr, "isoink: %s\n", c.c_str());
+        for (const std::string& w : figure.warnings)
+            std::fprintf(stderr, "isoink: warning: %s\n", w.c_str());
+        a.kit.scene_doc = figure.doc;
+    }
     const json r = make_gauge_kit(a.kit);
     for (const json& w : r["warnings"])
         std::fprintf(stderr, "isoink: warning: %s\n", w.get<std::string>().c_str());
@@ -83,7 +98,8 @@ void add_gauge_command(CLI::App& root) {
     auto m = std::make_shared<MakeArgs>();
     CLI::App* make = gauge->add_subcommand(
         "make", "Render the scene once per texture, choose probes, write KIT/ (index.html, key)");
-    make->add_option("scene", m->kit.scene, "Scene file")->required();
+    make->add_option("scene", m->kit.scene, "Scene file, or a plan's export folder (its figure)")
+        ->required();
     make->add_option("-o,--output", m->kit.output, "The kit's folder")->required();
     make->add_option(
         "--textures", m->textures,

@@ -101,13 +101,18 @@ json make_gauge_kit(const GaugeKitOptions& o) {
         throw InputError(o.output + ": exists and is not a gauge kit's folder; give a new one");
     fs::create_directories(out.parent_path());
 
-    json doc = read_scene_json(o.scene);
+    json doc = o.scene_doc ? *o.scene_doc : read_scene_json(o.scene);
     for (const std::string& s : o.sets) apply_override(doc, s);
-    const Scene base = parse_scene(doc, o.scene, fs::path(o.scene).parent_path().string());
+    const Scene base = parse_scene(
+        doc, o.scene, o.scene_doc ? o.scene_dir : fs::path(o.scene).parent_path().string());
+    // By default the transparent surface the scene textures (a plan figure's stroked level),
+    // else the first transparent one.
     int surface = o.surface;
-    if (surface < 0)
+    for (int pass = 0; pass < 2 && o.surface < 0 && surface < 0; ++pass)
         for (std::size_t i = 0; i < base.surfaces.size() && surface < 0; ++i)
-            if (base.surfaces[i].opacity < 1.0) surface = int(i);
+            if (base.surfaces[i].opacity < 1.0 &&
+                (pass == 1 || base.surfaces[i].texture.type != TextureType::none))
+                surface = int(i);
     if (surface < 0 || surface >= int(base.surfaces.size()) ||
         !(base.surfaces[std::size_t(surface)].opacity < 1.0))
         throw InputError(o.scene + ": " +
@@ -223,8 +228,8 @@ json make_gauge_kit(const GaugeKitOptions& o) {
                 o.scene + ": view '" + views[v] + "': no point of surfaces[" +
                 std::to_string(surface) + "]" +
                 (probed && !probed->legend.empty() ? " (" + probed->legend + ")" : "") +
-                " is the nearest layer clear of the image's edges and silhouettes to set a gauge "
-                "on" +
+                " is seen (not behind an opaque surface or a CT plane) clear of the image's edges, "
+                "silhouettes and annotations to set a gauge on" +
                 (others.empty() ? std::string(" (no transparent surface is in front anywhere)")
                                 : "; transparent surfaces in front: " + others +
                                       " — choose one with --surface N"));
@@ -235,8 +240,8 @@ json make_gauge_kit(const GaugeKitOptions& o) {
             char text[400];
             std::snprintf(text, sizeof text,
                           "view '%s': %d probes fit (%d on the target) of the %d asked for (%d on "
-                          "the target): each keeps 9 %% of the image's side from the others and "
-                          "clear of edges and silhouettes; give fewer or a larger image",
+                          "the target): each keeps apart from the others and clear of edges, "
+                          "silhouettes and annotations; give fewer or a larger image",
                           views[v].c_str(), int(chosen.size()), on_target, o.probes,
                           o.target_probes);
             warnings.push_back(text);

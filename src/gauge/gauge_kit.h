@@ -15,13 +15,18 @@
 #include <nlohmann/json.hpp>
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
 namespace isoink {
 
 struct GaugeKitOptions {
-    std::string scene;              // the scene file
+    std::string scene;  // the scene file (or, with `scene_doc`, what the scene came from)
+    // The scene itself when it is not a file (a plan folder's figure, built by the caller);
+    // paths in it relative to `scene_dir`.
+    std::optional<nlohmann::json> scene_doc;
+    std::string scene_dir;
     std::string output;             // the kit's folder (replaced when it holds an earlier kit)
     std::vector<std::string> sets;  // --set overrides
     std::vector<std::string> textures = {"strokes", "spots", "contours", "none"};

@@ -66,7 +66,6 @@ std::vector<GaugeProbe> choose_probes(const LoadedVolumes& loaded, const FramePl
     const int W = film.width(), H = film.height(), side = std::min(W, H);
     const double edge = o.edge_px > 0.0 ? o.edge_px : 0.06 * side;
     const double ring = o.ring_px > 0.0 ? o.ring_px : std::max(12.0, 0.03 * side);
-    const double spacing = o.spacing_px > 0.0 ? o.spacing_px : 0.09 * side;
     const double max_slant = glm::radians(o.max_slant_deg);
     const Traced front = traced(loaded, plan.surfaces[std::size_t(o.surface)]);
     std::unique_ptr<Traced> behind;
@@ -98,8 +97,29 @@ std::vector<GaugeProbe> choose_probes(const LoadedVolumes& loaded, const FramePl
         c.curvedness = std::sqrt(0.5 * (k.k1 * k.k1 + k.k2 * k.k2));
         return true;
     };
-    const auto front_is = [&](int x, int y) {
-        return x >= 0 && y >= 0 && x < W && y < H && int(film.surface_id(x, y)) == o.surface;
+    // Opaque surfaces end a ray: a crossing behind one is not seen.
+    std::vector<Traced> opaque;
+    std::vector<int> opaque_index;
+    for (int i = 0; i < n; ++i)
+        if (plan.surfaces[std::size_t(i)].opacity >= 1.0) {
+            opaque.push_back(traced(loaded, plan.surfaces[std::size_t(i)]));
+            opaque_index.push_back(i);
+        }
+    // Whether a crossing at t along the pixel's ray is seen: the film's first layer there is the
+    // probed surface or a transparent one (not a CT plane or an opaque surface in front), and no
+    // opaque surface but `self` crosses nearer.
+    const auto seen = [&](int x, int y, const Ray& ray, double t, int self) {
+        if (x < 0 || y < 0 || x >= W || y >= H) return false;
+        const int id = int(film.surface_id(x, y));
+        if (id < 0) return false;
+        const bool transparent_layer = id < n && plan.surfaces[std::size_t(id)].opacity < 1.0;
+        if (id != o.surface && !transparent_layer && film.depth(x, y) < t) return false;
+        for (std::size_t q = 0; q < opaque.size(); ++q) {
+            if (opaque_index[q] == self) continue;
+            const double tq = first_crossing(opaque[q], ray);
+            if (tq >= 0.0 && tq < t) return false;
+        }
+        return true;
     };
     // The ring around a probe sees its surface, at depths the surface's slant allows.
     const auto clear_ring = [&](const Traced& t, const Candidate& c, double t_min_ahead) {
@@ -109,12 +129,12 @@ std::vector<GaugeProbe> choose_probes(const LoadedVolumes& loaded, const FramePl
             const double a = 2.0 * M_PI * k / 16.0;
             const int x = int(std::lround(c.probe.pixel_x + ring * std::cos(a)));
             const int y = int(std::lround(c.probe.pixel_y + ring * std::sin(a)));
-            if (!front_is(x, y)) return false;
             const Ray ray = camera.ray(x + 0.5, y + 0.5);
             const double tf = first_crossing(front, ray);
-            if (tf < 0.0) return false;
+            if (tf < 0.0 || !seen(x, y, ray, tf, -1)) return false;
             const double tq = &t == &front ? tf : first_crossing(t, ray, tf + t_min_ahead);
             if (tq < 0.0 || std::abs(tq - c.t) > allowed) return false;
+            if (&t != &front && !seen(x, y, ray, tq, o.target)) return false;
         }
         return true;
     };
@@ -129,32 +149,46 @@ std::vector<GaugeProbe> choose_probes(const LoadedVolumes& loaded, const FramePl
         return std::none_of(o.keep_out.begin(), o.keep_out.end(),
                             [&](const AnnotationLayout::Rect& r) { return inside(r, ring); });
     };
-    // Candidates on a jittered grid of half the spacing, inside the margins.
+    // Candidates on a jittered grid of 2 % of the side, inside the margins.
     std::vector<Candidate> on_front, on_target;
     std::uint64_t state = o.seed * 0x9E3779B97F4A7C15ull + 17;
-    const double cell = std::max(2.0, 0.5 * spacing);
+    const double cell =
+        o.spacing_px > 0.0 ? std::max(2.0, 0.5 * o.spacing_px) : std::max(4.0, 0.02 * side);
+    int seen_cells = 0;  // candidates where the surface is seen: its visible area
     for (double gy = edge; gy < H - edge; gy += cell)
         for (double gx = edge; gx < W - edge; gx += cell) {
             const int x = int(gx + unit_double(splitmix64(state)) * cell);
             const int y = int(gy + unit_double(splitmix64(state)) * cell);
-            if (x >= W - edge || y >= H - edge || !front_is(x, y) || !clear_of_annotations(x, y))
-                continue;
+            if (x >= W - edge || y >= H - edge || !clear_of_annotations(x, y)) continue;
             Candidate c;
             if (!measure(front, x, y, 0.0, c)) continue;
-            // The film's depth is the nearest of its samples: a pixel it calls the front's but
-            // whose centre crosses far behind lies on an edge.
-            if (std::abs(film.depth(x, y) - c.t) > 2.0 * mm_per_px + 1e-3 * c.t) continue;
+            const Ray ray = camera.ray(x + 0.5, y + 0.5);
+            if (!seen(x, y, ray, c.t, -1)) continue;
+            ++seen_cells;
+            // The film's depth is the nearest of its samples: a pixel it calls the probed
+            // surface's but whose centre crosses far behind lies on an edge.
+            if (int(film.surface_id(x, y)) == o.surface &&
+                std::abs(film.depth(x, y) - c.t) > 2.0 * mm_per_px + 1e-3 * c.t)
+                continue;
             if (clear_ring(front, c, 0.0)) on_front.push_back(c);
             if (behind) {
                 Candidate b;
                 b.probe.on_target = true;
-                if (measure(*behind, x, y, c.t + 1e-6, b) && clear_ring(*behind, b, 1e-6)) {
+                if (measure(*behind, x, y, c.t + 1e-6, b) && seen(x, y, ray, b.t, o.target) &&
+                    clear_ring(*behind, b, 1e-6)) {
                     b.probe.on_target = true;
                     on_target.push_back(b);
                 }
             }
         }
 
+    // Apart by 9 % of the side, or closer on a surface that shows too little for the probes
+    // asked for (0.8 √(visible area / count)), never closer than the ring's diameter.
+    const double spacing =
+        o.spacing_px > 0.0
+            ? o.spacing_px
+            : std::clamp(0.8 * std::sqrt(seen_cells * cell * cell / std::max(1, o.count)),
+                         2.0 * ring, std::max(2.0 * ring, 0.09 * side));
     // Spread over the curvature: quantile bins of the curvedness, visited in turn, each bin's
     // candidates in a seeded order; a candidate too near a chosen probe (or one to avoid) is
     // passed over.

@@ -1,9 +1,11 @@
 // Where a gauge-figure study asks its questions: probe pixels on the first visible crossing of a
-// transparent surface (or on an opaque target seen through it), each with the exact normal in
-// view space and the principal curvatures there. A probe keeps clear of the image's edges, of
-// silhouettes and occlusion edges (every point of a ring around it sees the same surface, its
-// depth continuous with the probe's), of steep slants and of other probes; the probes are spread
-// over the surface's curvature range (round robin over quantile bins of the curvedness).
+// transparent surface — seen directly or through other transparent layers, never behind an
+// opaque surface or a CT plane — (or on an opaque target seen through it), each with the exact
+// normal in view space and the principal curvatures there. A probe keeps clear of the image's
+// edges, of silhouettes and occlusion edges (every point of a ring around it sees the same
+// surface, its depth continuous with the probe's), of a figure's annotations, of steep slants and
+// of other probes; the probes are spread over the surface's curvature range (round robin over
+// quantile bins of the curvedness).
 #pragma once
 
 #include "core/camera.h"
@@ -34,7 +36,7 @@ struct ProbeOptions {
     std::uint64_t seed = 1;
     double edge_px = 0.0;     // 0: 6 % of the image's smaller side
     double ring_px = 0.0;     // 0: 3 % of it, at least 12 px (silhouettes, occlusion edges)
-    double spacing_px = 0.0;  // 0: 9 % of it (between probes)
+    double spacing_px = 0.0;  // 0: 9 % of it between probes, less (≥ 2 rings) on a small surface
     double max_slant_deg = 72.0;
     std::vector<GaugeProbe> avoid;  // probes already chosen (kept clear of, not returned)
     // A figure's annotations: probes stay inside `free` (what the title and caption leave) and
