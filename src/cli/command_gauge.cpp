@@ -112,7 +112,8 @@ void add_gauge_command(CLI::App& root) {
     make->add_option("--target-probes", m->kit.target_probes,
                      "Of the probes, how many on the opaque target (default 0)");
     make->add_option("--surface", m->kit.surface,
-                     "Index of the surface to probe (default: the first transparent one)");
+                     "Index of the surface to probe (default: the first textured transparent "
+                     "one, else the first transparent one)");
     make->add_option("--seed", m->kit.seed, "Seed of the probes and the page's orders (default 1)");
     make->add_option("--set", m->kit.sets, "Override a scene key: key.path=value (repeatable)");
     add_common_flags(make, m->common);
