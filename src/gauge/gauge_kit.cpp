@@ -99,8 +99,6 @@ json make_gauge_kit(const GaugeKitOptions& o) {
     if (fs::exists(out) &&
         (!fs::is_directory(out) || (!fs::is_empty(out) && !fs::exists(out / "key.json"))))
         throw InputError(o.output + ": exists and is not a gauge kit's folder; give a new one");
-    fs::create_directories(out.parent_path());
-
     json doc = o.scene_doc ? *o.scene_doc : read_scene_json(o.scene);
     for (const std::string& s : o.sets) apply_override(doc, s);
     const Scene base = parse_scene(
@@ -122,20 +120,24 @@ json make_gauge_kit(const GaugeKitOptions& o) {
                          " (a gauge study asks for the shape of a transparent surface)");
     int target = -1;
     if (o.target_probes > 0) {
-        for (std::size_t i = 0; i < base.surfaces.size() && target < 0; ++i)
-            if (base.surfaces[i].opacity >= 1.0) target = int(i);
+        // A structure marked as a target (a PTV) if one is opaque, else the first opaque one.
+        for (int pass = 0; pass < 2 && target < 0; ++pass)
+            for (std::size_t i = 0; i < base.surfaces.size() && target < 0; ++i)
+                if (base.surfaces[i].opacity >= 1.0 && (pass == 1 || base.surfaces[i].target))
+                    target = int(i);
         if (target < 0)
             throw InputError(o.scene + ": --target-probes: the scene has no opaque surface");
     }
 
+    fs::create_directories(out.parent_path());
     StagingFolder staging;
     {
         std::uint64_t r =
             std::uint64_t(::getpid()) * 0x9E3779B97F4A7C15ull ^ std::uint64_t(time(nullptr));
-        char name[64];
-        std::snprintf(name, sizeof name, ".%s.tmp-%d-%016llx", out.filename().c_str(),
-                      int(::getpid()), (unsigned long long)splitmix64(r));
-        staging.path = out.parent_path() / name;
+        char suffix[48];
+        std::snprintf(suffix, sizeof suffix, ".tmp-%d-%016llx", int(::getpid()),
+                      (unsigned long long)splitmix64(r));
+        staging.path = out.parent_path() / ("." + out.filename().string() + suffix);
     }
     fs::create_directories(staging.path / "stimuli");
 
