@@ -157,6 +157,9 @@ json make_gauge_kit(const GaugeKitOptions& o) {
         if (!o.views.empty()) apply_named_view(view_scene.camera, views[v]);
         std::vector<std::string> view_images;
         std::optional<Camera> camera;
+        // The first texture's scene and its plan, for the probes (the plan points into its
+        // scene's surfaces: both kept for the view).
+        Scene probe_scene;
         FramePlan probe_plan;
         Film probe_film(1, 1);
         std::optional<Annotations> probe_annotations;
@@ -179,7 +182,8 @@ json make_gauge_kit(const GaugeKitOptions& o) {
             renders.push_back(r);
             if (!camera) {
                 camera = p.camera;
-                probe_plan = plan;
+                probe_scene = scene;
+                probe_plan = plan_frame(probe_scene, loaded.facts);
                 probe_film = std::move(p.film);
                 probe_annotations = p.annotations;
                 width = probe_film.width();
