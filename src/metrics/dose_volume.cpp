@@ -263,7 +263,7 @@ RegionDose region_dose(const Volume& field, const Volume& dose, const DvhOptions
                         for (int x = n0; x <= n1; ++x)
                             row[std::size_t(x - n0)] = g.at(vec3(x, q0.y, q0.z));
                         row[std::size_t(n1 - n0 + 1)] = row[std::size_t(n1 - n0)];
-                        const double* rv = row.data() - n0;
+                        const double* rv = row.data();  // rv[k]: the dose at node n0 + k
                         std::uint64_t* hist = c.inside.data();
                         double lo = c.min, hi = c.max;
                         for (int i : whole_cells) {
@@ -271,7 +271,8 @@ RegionDose region_dose(const Volume& field, const Volume& dose, const DvhOptions
                             for (int a = 0; a < ni; ++a) {
                                 const double x = std::clamp(first + a * step, 0.0, top);
                                 const int cx = std::min(int(x), last);
-                                const double d = rv[cx] + (x - cx) * (rv[cx + 1] - rv[cx]);
+                                const std::size_t k = std::size_t(cx - n0);
+                                const double d = rv[k] + (x - cx) * (rv[k + 1] - rv[k]);
                                 lo = std::min(lo, d);
                                 hi = std::max(hi, d);
                                 ++hist[bin_of(d)];
