@@ -17,6 +17,7 @@ import time
 
 from selenium.webdriver.common.action_chains import ActionChains
 from selenium.webdriver.common.by import By
+from selenium.webdriver.common.keys import Keys
 from selenium.webdriver.support.ui import WebDriverWait
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
@@ -69,6 +70,7 @@ def run(driver, kit, observer, answer, timeout=60):
                 practice: document.getElementById('phase').textContent === 'Practice',
                 cx: +c.dataset.cx, cy: +c.dataset.cy, radius: +c.dataset.dragRadius,
                 w: r.width, h: r.height, scale: r.width / c.width};"""
+    count = 0
     while True:
         s = driver.execute_script(state)
         if s["done"]:
@@ -84,9 +86,14 @@ def run(driver, kit, observer, answer, timeout=60):
             .click_and_hold().move_to_element_with_offset(canvas, round(tx), round(ty)) \
             .release().perform()
         wait.until(lambda d: nxt.is_enabled())
-        nxt.click()
+        # Next by the button, or (every other trial) by Enter while the button has the focus: a
+        # key that also clicked it would skip a trial.
+        step = nxt.click if count % 2 == 0 else (
+            lambda: ActionChains(driver).send_keys(Keys.ENTER).perform())
+        step()
         if s["practice"]:  # the feedback, then on
-            nxt.click()
+            step()
+        count += 1
     driver.find_element(By.ID, "save").click()
     deadline = time.time() + timeout
     while time.time() < deadline:

@@ -167,7 +167,9 @@
   }
   $("next").addEventListener("click", next);
   document.addEventListener("keydown", (e) => {
-    if (e.key === "Enter" && !$("task").hidden) next();
+    if (e.key !== "Enter" || $("task").hidden) return;
+    e.preventDefault();  // not also a click of the focused Next button: one step per key
+    next();
   });
 
   function result() {
