@@ -29,13 +29,16 @@ struct Traced {
     double floor;  // gradients shorter count as zero (a millionth of the range per voxel)
 };
 
-Traced traced(const LoadedVolumes& loaded, const PlannedSurface& s) {
+// `measured`: with the probe for normals and curvatures (an opaque surface that only occludes
+// needs none, nor a prefiltered copy of its volume).
+Traced traced(const LoadedVolumes& loaded, const PlannedSurface& s, bool measured = true) {
     Traced t;
     t.volume = &loaded.volumes.at(s.volume);
     t.tracer = std::make_unique<IsoTracer>(*t.volume, loaded.blocks.at(s.volume), s.isovalue);
     // The normal and the curvatures by the kernel the surface's strokes measure with.
     const Kernel kernel = s.params ? s.params->kernel : Kernel::bspline3;
-    t.probe = std::make_unique<FieldProbe>(*t.volume, kernel, s.params && s.params->prefilter);
+    if (measured)
+        t.probe = std::make_unique<FieldProbe>(*t.volume, kernel, s.params && s.params->prefilter);
     const vec3 h = t.volume->grid().spacing;
     t.floor = 1e-9 / std::max({h.x, h.y, h.z}) + 1e-300;
     return t;
@@ -102,7 +105,7 @@ std::vector<GaugeProbe> choose_probes(const LoadedVolumes& loaded, const FramePl
     std::vector<int> opaque_index;
     for (int i = 0; i < n; ++i)
         if (plan.surfaces[std::size_t(i)].opacity >= 1.0) {
-            opaque.push_back(traced(loaded, plan.surfaces[std::size_t(i)]));
+            opaque.push_back(traced(loaded, plan.surfaces[std::size_t(i)], false));
             opaque_index.push_back(i);
         }
     // Whether a crossing at t along the pixel's ray is seen: the film's first layer there is the
