@@ -26,6 +26,7 @@ endif()
 
 find_package(glm REQUIRED)
 find_package(TBB REQUIRED)
+find_package(hwy REQUIRED)
 find_package(OpenImageIO REQUIRED)
 find_package(Imath REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
@@ -65,13 +66,15 @@ add_library(isoink_core STATIC
     src/core/camera.cpp
     src/core/error.cpp
     src/core/memory.cpp
+    src/core/simd.cpp
     src/core/utf8.cpp
 )
 target_include_directories(isoink_core PUBLIC src ${TEEM_INCLUDE_DIR} ${NIFTI_INCLUDE_DIR})
-target_link_libraries(isoink_core PUBLIC glm::glm TBB::tbb)
+target_link_libraries(isoink_core PUBLIC glm::glm TBB::tbb hwy::hwy)
 target_compile_options(isoink_core PRIVATE -Wall -Wextra)
 
 add_library(isoink_volume STATIC
+    src/volume/finite_scan.cpp
     src/volume/gaussian_crop.cpp
     src/volume/kernels.cpp
     src/volume/load_volume.cpp

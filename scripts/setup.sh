@@ -6,7 +6,7 @@ packages=(
     libembree-dev libopenimageio-dev openimageio-tools libopenexr-dev libimath-dev libglm-dev
     libteem-dev teem-apps libniftiio-dev libnifti2-dev libznz-dev zlib1g-dev libdeflate-dev libpng-dev libtbb-dev
     nlohmann-json3-dev libcli11-dev clang-format libgtest-dev libgmock-dev libbenchmark-dev fonts-dejavu-core libdcmtk-dev libcairo2-dev
-    libcpp-httplib-dev libjpeg62-turbo-dev
+    libcpp-httplib-dev libjpeg62-turbo-dev libhwy-dev
     parallel pybind11-dev python3-dev python3-numpy python3-pytest
 )
 for flag in "$@"; do

@@ -2,7 +2,9 @@
 // the errors malformed, truncated and oversized files give.
 #include "core/error.h"
 #include "core/memory.h"
+#include "core/simd.h"
 #include "test_util.h"
+#include "volume/finite_scan.h"
 #include "volume/load_volume.h"
 
 #include <gtest/gtest.h>
@@ -74,7 +76,7 @@ TEST(NrrdReader, RoundTripsEveryTypeEncodingAndByteOrder) {
             }
 }
 
-// Raw samples larger than one read chunk (8 MiB) arrive whole and in place, whatever the byte
+// Raw samples larger than many read chunks (2 MiB) arrive whole and in place, whatever the byte
 // order: 21 MB of uint32 whose every sample is its own index, with a header of odd length before.
 TEST(NrrdReader, LargeRawBlocksReadInChunksArriveInPlace) {
     const std::string dir = test::scratch_dir("nrrd_large");
@@ -553,6 +555,89 @@ TEST(NiftiWriter, RoundTripsARotatedGridInEveryType) {
             EXPECT_NEAR(nim->qto_xyz.m[r][c], nim->sto_xyz.m[r][c], 1e-4) << r << "," << c;
     nifti_image_free(nim);
     EXPECT_THROW(write_nifti(Volume(g, SampleType::uint8), dir + "/v.hdr"), InputError);
+}
+
+// The SIMD test for NaN and infinity, on every instruction set this CPU has: each kind of
+// non-finite value is found at every offset of runs of every length up to a few vectors (the
+// unrolled body, the single-vector loop and the scalar tail), and no finite value is taken for
+// one (the largest, the subnormals, negative zero).
+TEST(FiniteScan, EveryInstructionSetFindsEveryNonFiniteAtEveryOffset) {
+    const std::vector<std::string> isas = simd_targets_available();
+    ASSERT_FALSE(isas.empty());
+    EXPECT_EQ(simd_target(), isas.front());
+    auto check = [](auto zero) {
+        using T = decltype(zero);
+        using L = std::numeric_limits<T>;
+        const T finite[] = {L::max(), L::lowest(), L::denorm_min(), -L::denorm_min(), T(-0.0),
+                            L::min(), T(1)};
+        const T bad[] = {L::quiet_NaN(), -L::quiet_NaN(), L::infinity(), -L::infinity(),
+                         L::signaling_NaN()};
+        std::vector<T> run(80);
+        for (std::size_t n = 0; n <= run.size(); ++n) {
+            for (std::size_t i = 0; i < n; ++i) run[i] = finite[i % 7];
+            ASSERT_FALSE(any_non_finite(run.data(), n)) << n;
+            for (std::size_t at = 0; at < n; ++at) {
+                const T keep = run[at];
+                run[at] = bad[(at + n) % 5];
+                ASSERT_TRUE(any_non_finite(run.data(), n)) << n << " " << at;
+                run[at] = keep;
+            }
+        }
+    };
+    for (const std::string& isa : isas) {
+        SCOPED_TRACE(isa);
+        limit_simd(isa);
+        EXPECT_EQ(simd_target(), isa);
+        check(0.0f);
+        check(0.0);
+    }
+    limit_simd("best");
+    EXPECT_EQ(simd_target(), isas.front());
+    EXPECT_THROW(limit_simd("avx9"), UsageError);
+}
+
+// A raw file is tested chunk by chunk as it is read (either byte order): a clean file is marked
+// finite, so the policy has nothing to scan; a NaN anywhere — the last sample of a chunk, the
+// very last sample — is still refused with its voxel named, or replaced on request.
+TEST(NanPolicy, RawFilesAreTestedAsTheyAreRead) {
+    const std::string dir = test::scratch_dir("nan_read");
+    Grid g;
+    g.dims = ivec3(256, 256, 20);  // 5 MiB of float32: three chunks of 2 MiB, the last partial
+    for (const bool big : {false, true}) {
+        SCOPED_TRACE(big ? "big endian" : "little endian");
+        Volume v(g, SampleType::float32);
+        for (int k = 0; k < 20; ++k)
+            for (int j = 0; j < 256; ++j)
+                for (int i = 0; i < 256; ++i) v.set_value(i, j, k, std::sin(0.01 * (i + j * k)));
+        const std::string path = dir + (big ? "/big.nrrd" : "/little.nrrd");
+        write_nrrd(v, path, {false, big});
+        const Volume clean = load_volume(path);
+        EXPECT_TRUE(clean.known_finite);
+        EXPECT_EQ(clean.value(5, 6, 7), v.value(5, 6, 7));
+        for (const std::uint64_t at : {std::uint64_t(524287), std::uint64_t(1310719)}) {
+            Volume bad = v.share();  // the same samples: put back after
+            const int i = int(at % 256), j = int(at / 256 % 256), k = int(at / 65536);
+            const double keep = bad.value(i, j, k);
+            bad.set_value(i, j, k, std::numeric_limits<double>::quiet_NaN());
+            write_nrrd(bad, path, {false, big});
+            bad.set_value(i, j, k, keep);
+            try {
+                (void)load_volume(path);
+                ADD_FAILURE() << "expected an error";
+            } catch (const InputError& e) {
+                const std::string m = e.what();
+                EXPECT_NE(m.find("1 samples are NaN"), std::string::npos) << m;
+                const std::string voxel =
+                    std::to_string(i) + "," + std::to_string(j) + "," + std::to_string(k);
+                EXPECT_NE(m.find("voxel " + voxel), std::string::npos) << m;
+            }
+            LoadOptions replace;
+            replace.nan = {true, -2.0};
+            const Volume fixed = load_volume(path, replace);
+            EXPECT_EQ(fixed.value(i, j, k), -2.0);
+            EXPECT_FALSE(fixed.known_finite);
+        }
+    }
 }
 
 }  // namespace

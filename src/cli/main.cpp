@@ -3,6 +3,7 @@
 #include "cli/commands.h"
 #include "core/error.h"
 #include "core/memory.h"
+#include "core/simd.h"
 
 #include <csignal>
 #include <cstdio>
@@ -33,6 +34,7 @@ int main(int argc, char** argv) {
     isoink::add_dvh_command(app);
     isoink::add_gauge_command(app);
     try {
+        isoink::limit_simd_from_environment();
         app.parse(argc, argv);
     } catch (const CLI::CallForHelp& e) {
         return app.exit(e);

@@ -2,12 +2,14 @@
 
 #include "core/error.h"
 
+#include <sys/mman.h>
 #include <sys/resource.h>
 #include <unistd.h>
 
 #include <atomic>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 
 namespace isoink {
 namespace {
@@ -29,6 +31,27 @@ std::uint64_t memory_limit_bytes() {
 }
 
 void set_memory_limit_bytes(std::uint64_t bytes) { g_limit.store(bytes); }
+
+std::shared_ptr<void> allocate_zeroed(std::uint64_t bytes, const std::string& what) {
+    constexpr std::uint64_t huge = std::uint64_t(2) << 20;
+    if (bytes >= 2 * huge) {
+        // Over-allocate by one huge page and start at a 2 MiB boundary, so every 2 MiB of the
+        // samples can be one page; the mapping is anonymous, so it reads as zeros.
+        const std::uint64_t length = bytes + huge;
+        void* base =
+            mmap(nullptr, length, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+        if (base != MAP_FAILED) {
+            const std::uintptr_t start =
+                (reinterpret_cast<std::uintptr_t>(base) + huge - 1) & ~(huge - 1);
+            void* p = reinterpret_cast<void*>(start);
+            madvise(p, bytes, MADV_HUGEPAGE);  // advice: without it the pages are small ones
+            return std::shared_ptr<void>(p, [base, length](void*) { munmap(base, length); });
+        }
+    }
+    void* p = std::calloc(bytes ? bytes : 1, 1);
+    if (!p) throw InputError(what + ": could not allocate " + format_bytes(bytes));
+    return std::shared_ptr<void>(p, std::free);
+}
 
 void check_allocation(std::uint64_t bytes, const std::string& what) {
     if (bytes > memory_limit_bytes())

@@ -3,6 +3,7 @@
 // are the command line's; a volume passed by name stands for the scene's entry of that name.
 #include "core/cancel.h"
 #include "core/error.h"
+#include "core/simd.h"
 #include "figure/figure_scene.h"
 #include "io/image_reader.h"
 #include "io/report.h"
@@ -387,6 +388,7 @@ PYBIND11_MODULE(isoink, m) {
         "isoink: illustrations of volume data (strokes, spots, contours, silhouettes and "
         "suggestive contours) rendered on the CPU";
     m.attr("__version__") = ISOINK_VERSION;
+    isoink::limit_simd_from_environment();  // ISOINK_SIMD, as for the command line
     py::register_exception<isoink::InputError>(m, "InputError", PyExc_ValueError);
     py::register_exception<isoink::UsageError>(m, "UsageError", PyExc_ValueError);
 

@@ -1,5 +1,6 @@
 // Non-finite samples: refused by default, or replaced by a value the user names.
 #include "core/error.h"
+#include "volume/finite_scan.h"
 #include "volume/load_volume.h"
 
 #include <tbb/parallel_for.h>
@@ -13,17 +14,6 @@
 
 namespace isoink {
 namespace {
-
-// Whether any of n samples is NaN or infinite (exponent bits all set): a count over the bit
-// patterns, without branches, which the compiler vectorises; the samples are read once.
-template <class T>
-bool any_non_finite(const T* s, std::uint64_t n) {
-    using U = std::conditional_t<sizeof(T) == 4, std::uint32_t, std::uint64_t>;
-    constexpr U exponent = sizeof(T) == 4 ? U(0x7f800000u) : U(0x7ff0000000000000ull);
-    U bad = 0;
-    for (std::uint64_t i = 0; i < n; ++i) bad += U((std::bit_cast<U>(s[i]) & exponent) == exponent);
-    return bad != 0;
-}
 
 // In fixed chunks, in parallel: the count and the first bad sample do not depend on the
 // thread count. A chunk is read sample by sample only when it holds a bad one.
@@ -66,6 +56,7 @@ std::uint64_t scan(Volume& volume, const NanPolicy& policy) {
 std::uint64_t apply_nan_policy(Volume& volume, const NanPolicy& policy) {
     if (!std::isfinite(policy.replacement))
         throw InputError(volume.source + ": the NaN replacement value must be finite");
+    if (volume.known_finite) return 0;  // the reader tested each chunk as it read it
     if (volume.type() == SampleType::float32) return scan<float>(volume, policy);
     if (volume.type() == SampleType::float64) return scan<double>(volume, policy);
     return 0;

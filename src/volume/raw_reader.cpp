@@ -1,6 +1,7 @@
 // Headerless raw volumes (layout from the scene) and the sample-block reading MetaImage shares.
 #include "core/error.h"
 #include "core/memory.h"
+#include "volume/finite_scan.h"
 #include "volume/load_volume.h"
 #include "volume/raw_samples.h"
 
@@ -15,15 +16,42 @@
 #include <bit>
 #include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <memory>
 #include <vector>
 
 namespace isoink {
 namespace {
 
+// The bytes each read asks for: one 2 MiB page of the volume, still in the core's cache when it
+// is swapped and scanned, large enough that the system calls cost nothing (bench/README.md).
+constexpr std::uint64_t read_chunk = std::uint64_t(2) << 20;
+
 struct FileCloser {
     void operator()(std::FILE* f) const { std::fclose(f); }
 };
+
+// Reverses the bytes of each of the samples in p[0, bytes) (bytes a multiple of `size`): a
+// byte-swap per sample, which the compiler turns into vector shuffles.
+std::uint16_t byte_swapped(std::uint16_t u) { return __builtin_bswap16(u); }
+std::uint32_t byte_swapped(std::uint32_t u) { return __builtin_bswap32(u); }
+std::uint64_t byte_swapped(std::uint64_t u) { return __builtin_bswap64(u); }
+
+template <class U>
+void swap_run(unsigned char* p, std::uint64_t bytes) {
+    for (std::uint64_t at = 0; at + sizeof(U) <= bytes; at += sizeof(U)) {
+        U u;
+        std::memcpy(&u, p + at, sizeof(U));
+        u = byte_swapped(u);
+        std::memcpy(p + at, &u, sizeof(U));
+    }
+}
+
+void swap_run(unsigned char* p, std::uint64_t bytes, std::size_t size) {
+    if (size == 2) swap_run<std::uint16_t>(p, bytes);
+    if (size == 4) swap_run<std::uint32_t>(p, bytes);
+    if (size == 8) swap_run<std::uint64_t>(p, bytes);
+}
 
 // In parallel: a 256³ float volume is 16 M swaps.
 void swap_bytes(Volume& volume) {
@@ -32,9 +60,17 @@ void swap_bytes(Volume& volume) {
     unsigned char* p = static_cast<unsigned char*>(volume.data());
     const std::uint64_t n = volume.grid().voxel_count();
     tbb::parallel_for(tbb::blocked_range<std::uint64_t>(0, n, 1 << 16), [&](const auto& r) {
-        for (std::uint64_t i = r.begin(); i != r.end(); ++i)
-            std::reverse(p + i * size, p + (i + 1) * size);
+        swap_run(p + r.begin() * size, (r.end() - r.begin()) * size, size);
     });
+}
+
+// Whether the samples in p[0, bytes) hold a NaN or an infinity (false for integer types).
+bool run_non_finite(const unsigned char* p, std::uint64_t bytes, SampleType type) {
+    if (type == SampleType::float32)
+        return any_non_finite(reinterpret_cast<const float*>(p), bytes / sizeof(float));
+    if (type == SampleType::float64)
+        return any_non_finite(reinterpret_cast<const double*>(p), bytes / sizeof(double));
+    return false;
 }
 
 bool host_is_big_endian() { return std::endian::native == std::endian::big; }
@@ -90,26 +126,33 @@ void read_raw_samples(std::FILE* f, std::uint64_t offset, const std::string& pat
                          " (truncated?)");
     // Straight into the volume, in chunks read in parallel (pread, so the threads share the file
     // without sharing a position): each thread's copy out of the page cache and its page faults
-    // on the fresh buffer run beside the other's.
-    constexpr std::uint64_t chunk = std::uint64_t(8) << 20;
+    // on the fresh buffer run beside the other's. Each chunk is byte-swapped and tested for NaN
+    // and infinity right after its read, while it is still in cache, so the samples cross the
+    // memory bus once; the NaN policy then has nothing left to scan.
     const int fd = fileno(f);
     unsigned char* out = static_cast<unsigned char*>(volume.data());
-    std::atomic<bool> failed{false};
-    tbb::parallel_for(std::uint64_t(0), (needed + chunk - 1) / chunk, [&](std::uint64_t c) {
-        std::uint64_t at = c * chunk;
-        const std::uint64_t end = std::min(needed, at + chunk);
-        while (at < end && !failed) {
-            const ssize_t n = pread(fd, out + at, end - at, off_t(offset + at));
-            if (n <= 0) {
-                if (n < 0 && errno == EINTR) continue;
-                failed = true;
-                break;
+    const std::size_t size = sample_size(volume.type());
+    const bool swap = big_endian != host_is_big_endian();
+    std::atomic<bool> failed{false}, non_finite{false};
+    tbb::parallel_for(
+        std::uint64_t(0), (needed + read_chunk - 1) / read_chunk, [&](std::uint64_t c) {
+            const std::uint64_t begin = c * read_chunk, end = std::min(needed, begin + read_chunk);
+            std::uint64_t at = begin;
+            while (at < end && !failed) {
+                const ssize_t n = pread(fd, out + at, end - at, off_t(offset + at));
+                if (n <= 0) {
+                    if (n < 0 && errno == EINTR) continue;
+                    failed = true;
+                    break;
+                }
+                at += std::uint64_t(n);
             }
-            at += std::uint64_t(n);
-        }
-    });
+            if (at < end) return;
+            if (swap) swap_run(out + begin, end - begin, size);
+            if (run_non_finite(out + begin, end - begin, volume.type())) non_finite = true;
+        });
     if (failed) throw InputError(path + ": read failed after byte " + std::to_string(offset));
-    if (big_endian != host_is_big_endian()) swap_bytes(volume);
+    volume.known_finite = !non_finite;
 }
 
 void read_raw_samples(const std::string& path, std::uint64_t offset, bool big_endian,

@@ -59,9 +59,7 @@ Volume::Volume(const Grid& grid, SampleType type, const std::string& what)
     : grid_(grid), type_(type) {
     const std::uint64_t bytes = grid.byte_count(type, what);
     check_allocation(bytes, what);
-    void* p = std::calloc(bytes ? bytes : 1, 1);
-    if (!p) throw InputError(what + ": could not allocate " + format_bytes(bytes));
-    storage_.reset(p, std::free);
+    storage_ = allocate_zeroed(bytes, what);
 }
 
 // The storage is taken before the check, so a refused grid still frees the reader's buffer.
@@ -98,6 +96,7 @@ void Volume::set_value(int i, int j, int k, double v) {
         using T = std::remove_const_t<std::remove_pointer_t<decltype(tag)>>;
         samples<T>()[n] = static_cast<T>(v);
     });
+    known_finite = false;
 }
 
 }  // namespace isoink

@@ -92,11 +92,14 @@ public:
 
     // Where the samples came from, for messages ("headsq.nhdr").
     std::string source;
+    // Set by a reader that tested every sample for NaN and infinity as it read them and found
+    // none, so the NaN policy has nothing to scan; cleared by set_value. False otherwise.
+    bool known_finite = false;
 
 private:
     Grid grid_;
     SampleType type_ = SampleType::float32;
-    std::shared_ptr<void> storage_;  // malloc'd (aligned for every type), or shared
+    std::shared_ptr<void> storage_;  // allocate_zeroed's, a reader's malloc'd buffer, or shared
 };
 
 }  // namespace isoink
