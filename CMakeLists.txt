@@ -117,10 +117,16 @@ add_library(isoink_surface STATIC
     src/surface/cube_cases.cpp
     src/surface/curvature.cpp
     src/surface/marching_cubes.cpp
+    src/surface/packet_roots.cpp
+    src/surface/packet_walk.cpp
     src/surface/skip_map.cpp
     src/surface/trilinear_roots.cpp
 )
 target_link_libraries(isoink_surface PUBLIC isoink_volume)
+# Each SIMD lane repeats the one-ray walk's and roots' operations to the bit: no fused multiply-adds.
+set_source_files_properties(src/surface/packet_roots.cpp src/surface/packet_walk.cpp
+                            src/surface/trilinear_roots.cpp src/surface/crossings.cpp
+                            PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 target_compile_options(isoink_surface PRIVATE -Wall -Wextra)
 
 add_library(isoink_strokes STATIC

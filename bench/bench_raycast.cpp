@@ -2,6 +2,7 @@
 // 1024² with two surfaces at 1 and 2 threads (alternating, medians), and the fixed-step marcher
 // against the exact intersection — time and image error at each step. Prints a Markdown table.
 #include "bench_timing.h"
+#include "core/simd.h"
 #include "render/render.h"
 #include "volume/phantoms.h"
 
@@ -45,7 +46,8 @@ int main(int argc, char** argv) {
     const int n = argc > 1 ? std::atoi(argv[1]) : 256;
     const int size = argc > 2 ? std::atoi(argv[2]) : 1024;
     const int reps = argc > 3 ? std::atoi(argv[3]) : 3;
-    const bool exact_only = argc > 4 && std::string(argv[4]) == "exact";  // skip the marcher
+    const std::string mode = argc > 4 ? argv[4] : "";
+    const bool exact_only = mode == "exact" || mode == "packets";  // skip the marcher
     const Volume dose = make_phantom("dose", {{"size", double(n)}});
     const Volume target = make_phantom("dose_target", {{"size", double(n)}});
     const Macrocells bd(dose), bt(target);
@@ -72,6 +74,55 @@ int main(int argc, char** argv) {
     std::printf("## Raycast: dose phantom %d³ (float32), %d² pixels, 1 sample, 2 surfaces\n\n", n,
                 size);
     RenderSettings exact;
+    if (mode == "one" || mode == "lanes") {
+        // One path alone, REPS frames on one thread: what to run under perf.
+        RenderSettings s;
+        s.packets = mode == "lanes";
+        std::vector<double> t;
+        for (int r = 0; r < reps; ++r) {
+            Film f(size, size);
+            t.push_back(timed(s, 1, f));
+        }
+        std::printf("%s: %.1f ms per frame (median of %d)\n", mode.c_str(), 1e3 * median(t), reps);
+        return 0;
+    }
+    if (mode == "packets") {
+        // Rays one at a time against packets of 4 × 2 on each instruction set, one thread,
+        // alternating in this process: the rays per second per core, and whether the bits agree.
+        RenderSettings one, lanes;
+        one.packets = false;
+        lanes.packets = true;
+        Film ref_one(size, size);
+        timed(one, 1, ref_one);
+        const std::vector<std::string> isas = simd_targets_available();
+        std::vector<double> t_one;
+        std::vector<std::vector<double>> t_isa(isas.size());
+        std::vector<bool> same(isas.size(), true);
+        for (int r = 0; r < reps; ++r) {
+            Film f(size, size);
+            t_one.push_back(timed(one, 1, f));
+            for (std::size_t k = 0; k < isas.size(); ++k) {
+                limit_simd(isas[k]);
+                Film g(size, size);
+                t_isa[k].push_back(timed(lanes, 1, g));
+                same[k] = same[k] && g.rgba_data() == ref_one.rgba_data() &&
+                          g.depth_data() == ref_one.depth_data();
+            }
+            limit_simd("best");
+        }
+        const double rays = double(size) * size;
+        std::printf(
+            "| path | ms per frame, 1 thread (median of %d) | rays per second per core | "
+            "speed-up | same bits |\n|---|---|---|---|---|\n",
+            reps);
+        std::printf("| one ray at a time | %.1f | %.3g | 1.00 | — |\n", 1e3 * median(t_one),
+                    rays / median(t_one));
+        for (std::size_t k = 0; k < isas.size(); ++k)
+            std::printf("| packets, %s | %.1f | %.3g | %.2f | %s |\n", isas[k].c_str(),
+                        1e3 * median(t_isa[k]), rays / median(t_isa[k]),
+                        median(t_one) / median(t_isa[k]), same[k] ? "yes" : "NO");
+        return 0;
+    }
     Film ref(size, size);
     RenderCounters counters;
     timed(exact, 2, ref, &counters);  // warm-up, and the reference image

@@ -20,6 +20,7 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -131,6 +132,19 @@ void check_reference(const std::string& name, const json& doc) {
         if (has_lines) write_text_file(ref_lines, snapshot_of(p.lines));
         write_image(p.film, out_dir + "/" + name + ".png");
         return;
+    }
+    {
+        // The scene traced in SIMD lanes (render.packets): the same image to the bit.
+        Scene lanes = scene;
+        lanes.render.packets = true;
+        Report lanes_report;
+        const Film& one = p.film;
+        const Film got = render_products(lanes, lanes_report).film;
+        ASSERT_EQ(got.rgba_data().size(), one.rgba_data().size());
+        EXPECT_EQ(std::memcmp(got.rgba_data().data(), one.rgba_data().data(),
+                              one.rgba_data().size() * sizeof(fvec4)),
+                  0)
+            << name << ": the packets' image differs from one ray at a time";
     }
     ASSERT_TRUE(fs::exists(ref_exr))
         << ref_exr << " is missing: run with ISOINK_UPDATE_REFERENCES=1 and look at it";

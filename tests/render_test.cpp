@@ -3,6 +3,7 @@
 #include "render/render.h"
 
 #include "core/random.h"
+#include "core/simd.h"
 #include "test_util.h"
 #include "volume/phantoms.h"
 
@@ -194,6 +195,53 @@ TEST(Render, OneAndTwoThreadsGiveIdenticalBits) {
               0);
     EXPECT_EQ(serial.id_data(), threaded.id_data());
     EXPECT_GT(covered_area(serial), 0.0);
+}
+
+// Rays traced in SIMD lanes (render.packets) give the one-ray path's image to the bit on every
+// instruction set the CPU has, at one and two threads: a transparent dose level over an opaque
+// target and a slice plane, 5 jittered samples per pixel, an odd image size (partial blocks).
+TEST(Render, RayPacketsGiveTheOneRayImageBitsOnEveryInstructionSet) {
+    const Volume dose = make_phantom("dose", {{"size", 48}});
+    const Volume target = make_phantom("dose_target", {{"size", 48}});
+    const Macrocells bd(dose), bt(target);
+    std::vector<SurfaceLayer> layers(2);
+    layers[0] = SurfaceLayer{&dose, &bd, 30.0, vec3(0.5, 0.6, 1.0), 0.35, false};
+    layers[1] = SurfaceLayer{&target, &bt, 0.0, vec3(0.9, 0.2, 0.2), 1.0, false};
+    PlaneLayer plane;
+    plane.volume = &dose;
+    plane.normal = vec3(0, 0, 1);
+    plane.offset = -10.0;
+    plane.opacity = 0.6;
+    CameraSpec spec;
+    spec.eye = orbit_eye(vec3(0), 30, 20, 400);
+    spec.target = vec3(0);
+    const Camera cam(spec, 97, 83);
+    RenderSettings one;
+    one.samples = 5;
+    one.seed = 7;
+    one.packets = false;
+    Film want(97, 83);
+    render(layers, {plane}, cam, ShadingParams{}, one, want);
+    EXPECT_GT(covered_area(want), 0.0);
+    RenderSettings lanes = one;
+    lanes.packets = true;
+    for (const std::string& isa : simd_targets_available())
+        for (const int threads : {1, 2}) {
+            SCOPED_TRACE(isa + ", " + std::to_string(threads) + " threads");
+            limit_simd(isa);
+            tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
+            Film got(97, 83);
+            const RenderCounters c = render(layers, {plane}, cam, ShadingParams{}, lanes, got);
+            EXPECT_EQ(c.rays, std::uint64_t(97 * 83 * 5));
+            EXPECT_EQ(std::memcmp(want.rgba_data().data(), got.rgba_data().data(),
+                                  want.rgba_data().size() * sizeof(fvec4)),
+                      0);
+            EXPECT_EQ(std::memcmp(want.depth_data().data(), got.depth_data().data(),
+                                  want.depth_data().size() * sizeof(float)),
+                      0);
+            EXPECT_EQ(want.id_data(), got.id_data());
+        }
+    limit_simd("best");
 }
 
 TEST(Render, MarcherImageErrorShrinksWithTheStep) {

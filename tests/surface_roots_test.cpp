@@ -1,13 +1,16 @@
 // Exact trilinear roots against a dense brute-force search, on random cells and on the cases
 // that break naive code: grazing rays, axis-parallel rays, rays along faces and edges, roots on
 // corners and faces, isovalues equal to sample values.
+#include "core/simd.h"
 #include "surface/crossings.h"
+#include "surface/packet_roots.h"
 #include "surface/trilinear_roots.h"
 #include "volume/voxel_view.h"
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <random>
 #include <vector>
@@ -182,6 +185,111 @@ TEST(TrilinearRoots, RootsAtCornersAndIsovaluesEqualToSamples) {
     double roots[3];
     EXPECT_EQ(cell_roots(s, positive, roots), 0);
     EXPECT_TRUE(positive);
+}
+
+// A packet of cells in SIMD lanes gives cell_roots' answers to the bit in every lane, on every
+// instruction set the CPU has, for packets of every fill: random cells and rays, three roots
+// ((x − a)(y − b)(z − c) near the diagonal), grazing rays (two roots 1e-4 apart), axis-parallel
+// rays along faces, cells with corners exactly at the isovalue, plateaus of zeros, one-sided cells
+// with either carried sign (the entry crossing), and segments from a full diagonal down to 1e-12.
+TEST(PacketRoots, EveryLaneIsTheScalarRootsToTheBitOnEveryInstructionSet) {
+    std::mt19937_64 rng(2026);
+    std::uniform_real_distribution<double> u(-1.0, 1.0), w(0.0, 1.0);
+    std::vector<CellSegment> cells;
+    std::vector<bool> carried;
+    while (cells.size() < 20000) {
+        CellSegment s;
+        const int kind = int(cells.size() % 8);
+        for (double& v : s.v) v = u(rng);
+        vec3 p(w(rng), w(rng), w(rng));
+        vec3 d = glm::normalize(vec3(u(rng), u(rng), u(rng)));
+        if (kind == 0) {  // (x − a)(y − b)(z − c) near the diagonal: three roots
+            const double a = 0.1 + 0.8 * w(rng), b = 0.1 + 0.8 * w(rng), c = 0.1 + 0.8 * w(rng);
+            for (int n = 0; n < 8; ++n)
+                s.v[n] = ((n & 1) - a) * (((n >> 1) & 1) - b) * ((n >> 2) - c);
+            p = vec3(0.5) + 0.02 * vec3(u(rng), u(rng), u(rng));
+            d = glm::normalize(vec3(1.0) + 0.05 * vec3(u(rng), u(rng), u(rng)));
+        } else if (kind == 1) {  // grazing the saddle 4 (x − ½)(y − ½) + ε
+            const double eps = std::pow(10.0, -2.0 - 6.0 * w(rng));
+            for (int n = 0; n < 8; ++n)
+                s.v[n] = 4.0 * ((n & 1) - 0.5) * (((n >> 1) & 1) - 0.5) + eps;
+            p = vec3(0.0, 1.0, w(rng));
+            d = glm::normalize(vec3(1.0, -1.0, 0.1 * u(rng)));
+        } else if (kind == 2) {  // along an axis, on a face
+            const int a = int(rng() % 3);
+            d = vec3(0.0);
+            d[a] = (rng() & 1) ? 1.0 : -1.0;
+            p[(a + 1) % 3] = double(rng() & 1);
+        } else if (kind == 3) {  // corners exactly at the isovalue
+            for (int n = 0; n < 8; n += 1 + int(rng() % 3)) s.v[n] = 0.0;
+        } else if (kind == 4) {  // a plateau: every corner at the isovalue, or all but one
+            for (double& v : s.v) v = 0.0;
+            if (rng() & 1) s.v[rng() % 8] = u(rng);
+        } else if (kind == 5) {  // one-sided
+            const double sign = (rng() & 1) ? 1.0 : -1.0;
+            for (double& v : s.v) v = sign * std::abs(v);
+        } else if (kind == 6) {  // tiny values (a field scaled by 1e-30) and huge ones
+            const double scale = (rng() & 1) ? 1e-30 : 1e30;
+            for (double& v : s.v) v *= scale;
+        }
+        if (!clip_to_cell(p - 2.0 * d, d, s)) continue;
+        if (kind == 7) s.s_max *= std::pow(10.0, -12.0 * w(rng));  // a short piece of the segment
+        cells.push_back(s);
+        // Mostly the sign at the entry, sometimes the other (a face the last cell rounded).
+        carried.push_back((rng() % 5 == 0) != (eval(s, 0.0) >= 0.0));
+    }
+    // The scalar answers.
+    std::vector<int> count(cells.size());
+    std::vector<std::array<double, 3>> roots(cells.size());
+    std::vector<std::array<bool, 3>> rising(cells.size());
+    std::vector<bool> side_out(cells.size());
+    int with[4] = {0, 0, 0, 0};
+    for (std::size_t i = 0; i < cells.size(); ++i) {
+        bool positive = carried[i];
+        count[i] = cell_roots(cells[i], positive, roots[i].data(), rising[i].data());
+        side_out[i] = positive;
+        ++with[count[i]];
+    }
+    EXPECT_GT(with[1], 2000);
+    EXPECT_GT(with[2], 500);
+    EXPECT_GT(with[3], 1000);
+    const std::vector<std::string> isas = simd_targets_available();
+    for (const std::string& isa : isas) {
+        SCOPED_TRACE(isa);
+        limit_simd(isa);
+        std::size_t next = 0, mismatches = 0;
+        for (int fill = 1; next < cells.size(); fill = fill % packet_cells + 1) {
+            CellPacket packet;
+            std::uint8_t positive[packet_cells] = {};
+            packet.count = int(std::min<std::size_t>(std::size_t(fill), cells.size() - next));
+            for (int l = 0; l < packet.count; ++l) {
+                const CellSegment& s = cells[next + std::size_t(l)];
+                for (int n = 0; n < 8; ++n) packet.v[n][l] = s.v[n];
+                for (int a = 0; a < 3; ++a) {
+                    packet.entry[a][l] = s.entry[a];
+                    packet.dir[a][l] = s.dir[a];
+                }
+                packet.s_max[l] = s.s_max;
+                positive[l] = carried[next + std::size_t(l)];
+            }
+            PacketRoots out;
+            packet_cell_roots(packet, positive, out);
+            for (int l = 0; l < packet.count; ++l) {
+                const std::size_t i = next + std::size_t(l);
+                bool same = out.count[l] == count[i] && bool(positive[l]) == side_out[i];
+                for (int r = 0; same && r < count[i]; ++r)
+                    same = out.roots[r][l] == roots[i][r] && bool(out.rising[r][l]) == rising[i][r];
+                if (!same && mismatches++ < 5)
+                    ADD_FAILURE() << "cell " << i << ": " << int(out.count[l]) << " roots, scalar "
+                                  << count[i] << "; first " << out.roots[0][l] << " vs "
+                                  << roots[i][0];
+            }
+            for (int l = packet.count; l < packet_cells; ++l) EXPECT_EQ(out.count[l], 0);
+            next += std::size_t(packet.count);
+        }
+        EXPECT_EQ(mismatches, 0u);
+    }
+    limit_simd("best");
 }
 
 }  // namespace

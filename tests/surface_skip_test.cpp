@@ -2,6 +2,7 @@
 // masks against each cell's corners, and the exact walk with every combination of leaps and
 // masks against the walk over every cell of the lattice — the same crossings to the bit — on
 // volumes with wide empty regions, on an anisotropic rotated grid and along grid lines.
+#include "core/simd.h"
 #include "surface/crossings.h"
 #include "surface/skip_map.h"
 #include "test_util.h"
@@ -164,6 +165,114 @@ TEST(SkipMap, RaysAlongGridLinesAndMacrocellFaces) {
                 total += n;
             }
     EXPECT_GT(total, 10);
+}
+
+// The walk of a packet of rays in SIMD lanes gives every lane the one-ray walk's crossings to the
+// bit (t, point, direction) and the same counts of cells, masks, macrocells and leaps, on every
+// instruction set: coherent packets (neighbouring pixels of a camera) and incoherent ones
+// (random rays), packets of every size from 1 to 8, hit capacities of 1 (an opaque surface), 2
+// and 64, spans cut short, rays along cell and macrocell faces and through cell edges (two axes'
+// exits at the same time), a rotated anisotropic grid, and
+// a uint8 volume whose plateaus sit exactly at the isovalue.
+TEST(PacketWalk, EveryLaneHasTheOneRayWalksCrossingsToTheBit) {
+    const Grid odd = test::odd_grid();
+    std::mt19937_64 rng(31);
+    std::uniform_real_distribution<double> u(-1.0, 1.0), w(0.0, 1.0);
+    std::vector<Volume> volumes;
+    volumes.push_back(blob_volume(ivec3(83, 61, 97), Grid{}, 4, 16.0));
+    volumes.push_back(blob_volume(ivec3(50, 70, 45), odd, 5, 12.0));
+    {
+        const Volume& f = volumes[0];
+        Volume q(f.grid(), SampleType::uint8);  // quantised: plateaus of equal samples
+        for (int k = 0; k < f.dims().z; ++k)
+            for (int j = 0; j < f.dims().y; ++j)
+                for (int i = 0; i < f.dims().x; ++i)
+                    q.set_value(i, j, k, std::round(std::clamp(4.0 * f.value(i, j, k), 0.0, 9.0)));
+        volumes.push_back(std::move(q));
+    }
+    const double isos[3][2] = {{0.05, 0.6}, {0.3, 0.9}, {2.0, 3.5}};  // 2.0: exactly on plateaus
+    std::uint64_t rays = 0, met = 0, crossings = 0, leaps = 0, masked = 0;
+    for (const std::string& isa : simd_targets_available()) {
+        SCOPED_TRACE(isa);
+        limit_simd(isa);
+        for (std::size_t vi = 0; vi < volumes.size(); ++vi) {
+            const Volume& v = volumes[vi];
+            const Macrocells blocks(v);
+            const Box box = v.grid().world_bounds();
+            for (const double iso : isos[vi]) {
+                const IsoTracer tracer(v, blocks, iso);
+                for (int trial = 0; trial < 400; ++trial) {
+                    const int n = 1 + trial % packet_rays;
+                    const int capacity = trial % 3 == 0 ? 1 : trial % 3 == 1 ? 2 : 64;
+                    std::vector<SurfaceHit> want(std::size_t(n) * 64), got(want.size());
+                    std::vector<RayQuery> packet(static_cast<std::size_t>(n));
+                    CrossingCounters one, many;
+                    const vec3 eye =
+                        box.center() +
+                        2.0 * box.extent() * glm::normalize(vec3(u(rng), u(rng), u(rng)));
+                    const vec3 aim =
+                        box.center() + 0.3 * box.extent() * vec3(u(rng), u(rng), u(rng));
+                    for (int r = 0; r < n; ++r) {
+                        RayQuery& q = packet[std::size_t(r)];
+                        if (trial % 4 == 3) {  // incoherent: any ray through the box
+                            const vec3 dir = glm::normalize(vec3(u(rng), u(rng), u(rng)));
+                            q.ray = Ray{box.center() +
+                                            0.3 * box.extent() * vec3(u(rng), u(rng), u(rng)) -
+                                            300.0 * dir,
+                                        dir};
+                        } else if (trial % 11 == 7) {  // through cell edges: exit-time ties
+                            const vec3 dir =
+                                v.grid().index_to_world(vec3(0.37, 1, 1)) - v.grid().origin;
+                            const vec3 at = v.grid().index_to_world(
+                                vec3(-2, int(w(rng) * 30) - 20 + r, int(w(rng) * 30) - 20));
+                            q.ray = Ray{at, glm::normalize(dir)};
+                        } else if (trial % 11 == 5) {  // along the faces of cells and macrocells
+                            const vec3 dir = trial % 2 ? vec3(1, 0, 0) : vec3(0, 0, -1);
+                            vec3 at = vec3(int(w(rng) * 40), 8 * int(w(rng) * 6), 8 * (r % 5));
+                            at = v.grid().index_to_world(trial % 2 ? vec3(-3, at.y, at.z)
+                                                                   : vec3(at.x, at.y, 110));
+                            q.ray = Ray{at, v.grid().index_to_world(dir) - v.grid().origin};
+                            q.ray.dir = glm::normalize(q.ray.dir);
+                        } else {  // a 4 × 2 block of neighbouring pixels
+                            const vec3 dir = glm::normalize(aim - eye);
+                            const vec3 side = glm::normalize(glm::cross(dir, vec3(0.3, 1, 0.1)));
+                            const vec3 up = glm::cross(side, dir);
+                            const double pitch = 0.002;
+                            q.ray = Ray{eye, glm::normalize(dir + pitch * (double(r % 4) * side +
+                                                                           double(r / 4) * up))};
+                        }
+                        q.t_min = trial % 5 == 0 ? 150.0 * w(rng) : 0.0;
+                        q.t_max = trial % 5 == 1 ? 100.0 + 300.0 * w(rng) : 1e9;
+                        q.hits = std::span<SurfaceHit>(got.data() + 64 * r, std::size_t(capacity));
+                    }
+                    tracer.find_crossings_packet(packet, many);
+                    for (int r = 0; r < n; ++r) {
+                        const RayQuery& q = packet[std::size_t(r)];
+                        std::span<SurfaceHit> mine(want.data() + 64 * r, std::size_t(capacity));
+                        const int k = tracer.find_crossings(q.ray, q.t_min, q.t_max, mine, one);
+                        ASSERT_TRUE(same_hits(mine.data(), k, q.hits.data(), q.found))
+                            << "volume " << vi << " iso " << iso << " trial " << trial << " ray "
+                            << r << ": " << k << " crossings against " << q.found;
+                        crossings += std::uint64_t(k);
+                        met += k > 0;
+                        ++rays;
+                    }
+                    ASSERT_EQ(one.cells, many.cells);
+                    ASSERT_EQ(one.cells_skipped, many.cells_skipped);
+                    ASSERT_EQ(one.blocks, many.blocks);
+                    ASSERT_EQ(one.blocks_skipped, many.blocks_skipped);
+                    ASSERT_EQ(one.leaps, many.leaps);
+                    leaps += many.leaps;
+                    masked += many.cells_skipped;
+                }
+            }
+        }
+    }
+    limit_simd("best");
+    EXPECT_GT(met, 5000u);              // thousands of rays met the surface
+    EXPECT_GT(2 * crossings, 3 * met);  // often more than once
+    EXPECT_GT(leaps, rays);
+    EXPECT_GT(masked, rays);
 }
 
 }  // namespace

@@ -2,7 +2,6 @@
 #include "cli/commands.h"
 #include "core/atomic_file.h"
 #include "core/error.h"
-#include "core/simd.h"
 #include "io/image_writer.h"
 #include "io/line_drawing.h"
 #include "pipeline/render_pipeline.h"
@@ -211,7 +210,6 @@ void render_parsed(Scene scene, const std::string& context, const RenderRequest&
                          " output holds the lines and annotations, and the scene has neither "
                          "(\"image.vector_raster\": true embeds the rendered image)");
     report.extra()["threads"] = a.threads > 0 ? a.threads : tbb::info::default_concurrency();
-    report.extra()["simd"] = simd_target();
     for (auto it = a.extra.begin(); it != a.extra.end(); ++it) report.extra()[it.key()] = *it;
     if (scene.animation.frames > 0) {
         if (!a.output.empty() && frame_output(a.output, 0) == a.output)

@@ -2,6 +2,7 @@
 
 #include "core/error.h"
 #include "core/memory.h"
+#include "core/simd.h"
 #include "io/line_drawing.h"
 #include "metrics/line_drawing_metrics.h"
 #include "pipeline/build_textures.h"
@@ -208,6 +209,8 @@ json scene_settings_json(const Scene& s, const FramePlan& plan) {
     j["normal_kernel"] = "central differences, trilinear";
     j["termination_alpha"] = s.render.termination_alpha;
     j["max_crossings"] = s.render.max_crossings;
+    j["ray_packets"] = s.render.packets;
+    j["simd"] = simd_target();
     j["macrocell_cells"] = Macrocells::block_cells;
     j["memory_limit_bytes"] = memory_limit_bytes();
     json surfaces = json::array();

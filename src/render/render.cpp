@@ -96,6 +96,46 @@ struct PreparedSurface {
     double resolution_mm;  // resolution_mm(volume)
 };
 
+// A ray's crossings of the slice planes, into scratch.merged (a plane's hit carries its grey in
+// p_index.x); opaque planes bound every later search (t_limit).
+void add_planes(const std::vector<PlaneLayer>& planes, int n_surf, const Ray& ray, Scratch& scratch,
+                double& t_limit) {
+    for (std::size_t j = 0; j < planes.size(); ++j) {
+        double t = 0.0, grey = 0.0;
+        if (!plane_hit(planes[j], ray, t_limit, t, grey)) continue;
+        SurfaceHit h;
+        h.t_world = t;
+        h.p_index = vec3(grey, 0.0, 0.0);
+        h.surface = n_surf + int(j);
+        scratch.merged.push_back(h);
+        if (planes[j].opacity >= 1.0) t_limit = std::min(t_limit, t);
+    }
+}
+
+// Where the search of surface i along a ray runs: [t0, t1] inside its active box and before the
+// nearest opaque crossing found so far (t_limit) plus `reach`; false when the ray misses the box.
+bool search_span(const PreparedSurface& p, const Ray& ray, double t_limit, double reach, double& t0,
+                 double& t1) {
+    t0 = 0.0;
+    t1 = t_limit < 1e300 ? t_limit + reach : t_limit;
+    return clip_ray_to_box(ray, p.bounds, t0, t1);
+}
+
+void add_counters(const CrossingCounters& cc, RenderCounters& counters) {
+    counters.cells += cc.cells;
+    counters.blocks += cc.blocks;
+    counters.blocks_skipped += cc.blocks_skipped;
+    counters.cells_skipped += cc.cells_skipped;
+    counters.leaps += cc.leaps;
+    counters.samples += cc.samples;
+}
+
+SampleResult composite(const std::vector<SurfaceLayer>& surfaces,
+                       const std::vector<PreparedSurface>& prepared, double reach,
+                       const std::vector<PlaneLayer>& planes, const ShadingParams& shading,
+                       const RenderSettings& settings, const Ray& ray, Scratch& scratch,
+                       RenderCounters& counters);
+
 // `reach`: how far past the nearest opaque crossing the searches look for what is in its place
 // (the largest resolution_mm).
 SampleResult trace(const std::vector<SurfaceLayer>& surfaces,
@@ -108,17 +148,7 @@ SampleResult trace(const std::vector<SurfaceLayer>& surfaces,
     const int cap = settings.max_crossings;
     scratch.merged.clear();
     double t_limit = 1e300;
-    // Opaque planes bound every search too; a plane's hit carries its grey in p_index.x.
-    for (std::size_t j = 0; j < planes.size(); ++j) {
-        double t = 0.0, grey = 0.0;
-        if (!plane_hit(planes[j], ray, t_limit, t, grey)) continue;
-        SurfaceHit h;
-        h.t_world = t;
-        h.p_index = vec3(grey, 0.0, 0.0);
-        h.surface = n_surf + int(j);
-        scratch.merged.push_back(h);
-        if (planes[j].opacity >= 1.0) t_limit = std::min(t_limit, t);
-    }
+    add_planes(planes, n_surf, ray, scratch, t_limit);
     CrossingCounters cc;
     // Opaque surfaces first: their nearest crossing bounds every other search.
     for (int pass = 0; pass < 2; ++pass)
@@ -126,8 +156,8 @@ SampleResult trace(const std::vector<SurfaceLayer>& surfaces,
             const SurfaceLayer& s = surfaces[i];
             const bool opaque = s.opacity >= 1.0;
             if (opaque != (pass == 0)) continue;
-            double t0 = 0.0, t1 = t_limit < 1e300 ? t_limit + reach : t_limit;
-            if (!clip_ray_to_box(ray, prepared[i].bounds, t0, t1)) continue;
+            double t0 = 0.0, t1 = 0.0;
+            if (!search_span(prepared[i], ray, t_limit, reach, t0, t1)) continue;
             const IsoTracer& tracer = prepared[i].tracer;
             const int want = (opaque || s.first_crossing_only) ? 1 : cap;
             std::span<SurfaceHit> out(scratch.hits.data(), std::size_t(want));
@@ -140,12 +170,81 @@ SampleResult trace(const std::vector<SurfaceLayer>& surfaces,
             }
             if (opaque && n > 0) t_limit = std::min(t_limit, out[0].t_world);
         }
-    counters.cells += cc.cells;
-    counters.blocks += cc.blocks;
-    counters.blocks_skipped += cc.blocks_skipped;
-    counters.cells_skipped += cc.cells_skipped;
-    counters.leaps += cc.leaps;
-    counters.samples += cc.samples;
+    add_counters(cc, counters);
+    return composite(surfaces, prepared, reach, planes, shading, settings, ray, scratch, counters);
+}
+
+// trace() for many rays at once: each surface's search runs for all of them together
+// (IsoTracer::find_crossings_packet, SIMD lanes), in the same order and over the same spans as
+// one ray's, so every result is trace()'s to the bit. scratch[k] and results[k] are ray k's.
+void trace_packet(const std::vector<SurfaceLayer>& surfaces,
+                  const std::vector<PreparedSurface>& prepared, double reach,
+                  const std::vector<PlaneLayer>& planes, const ShadingParams& shading,
+                  const RenderSettings& settings, std::span<const Ray> rays, Scratch* scratch,
+                  std::vector<RayQuery>& query, std::vector<double>& t_limit,
+                  std::vector<int>& lane, SampleResult* results, RenderCounters& counters) {
+    const int n_surf = int(surfaces.size());
+    const int n = int(rays.size());
+    query.resize(rays.size());
+    t_limit.resize(rays.size());
+    lane.resize(rays.size());
+    for (int k = 0; k < n; ++k) {
+        ++counters.rays;
+        scratch[k].merged.clear();
+        t_limit[std::size_t(k)] = 1e300;
+        add_planes(planes, n_surf, rays[std::size_t(k)], scratch[k], t_limit[std::size_t(k)]);
+    }
+    CrossingCounters cc;
+    for (int pass = 0; pass < 2; ++pass)
+        for (int i = 0; i < n_surf; ++i) {
+            const SurfaceLayer& s = surfaces[i];
+            const bool opaque = s.opacity >= 1.0;
+            if (opaque != (pass == 0)) continue;
+            const int want = (opaque || s.first_crossing_only) ? 1 : settings.max_crossings;
+            std::size_t m = 0;
+            for (int k = 0; k < n; ++k) {
+                RayQuery& q = query[m];
+                q.ray = rays[std::size_t(k)];
+                if (!search_span(prepared[i], q.ray, t_limit[std::size_t(k)], reach, q.t_min,
+                                 q.t_max))
+                    continue;
+                q.hits = std::span<SurfaceHit>(scratch[k].hits.data(), std::size_t(want));
+                lane[m++] = k;
+            }
+            if (m == 0) continue;
+            const IsoTracer& tracer = prepared[i].tracer;
+            if (settings.method == IntersectMethod::exact)
+                tracer.find_crossings_packet(std::span<RayQuery>(query.data(), m), cc);
+            else
+                for (std::size_t j = 0; j < m; ++j)
+                    query[j].found =
+                        tracer.march_crossings(query[j].ray, query[j].t_min, query[j].t_max,
+                                               settings.step_mm, query[j].hits, cc);
+            for (std::size_t j = 0; j < m; ++j) {
+                const int k = lane[j];
+                for (int h = 0; h < query[j].found; ++h) {
+                    query[j].hits[std::size_t(h)].surface = i;
+                    scratch[k].merged.push_back(query[j].hits[std::size_t(h)]);
+                }
+                if (opaque && query[j].found > 0)
+                    t_limit[std::size_t(k)] =
+                        std::min(t_limit[std::size_t(k)], query[j].hits[0].t_world);
+            }
+        }
+    add_counters(cc, counters);
+    for (int k = 0; k < n; ++k)
+        results[k] = composite(surfaces, prepared, reach, planes, shading, settings,
+                               rays[std::size_t(k)], scratch[k], counters);
+}
+
+// What a ray's crossings (scratch.merged) make: in ray order, coincident ones in surface order,
+// up to the opaque one that ends the ray, shaded and composited front to back.
+SampleResult composite(const std::vector<SurfaceLayer>& surfaces,
+                       const std::vector<PreparedSurface>& prepared, double reach,
+                       const std::vector<PlaneLayer>& planes, const ShadingParams& shading,
+                       const RenderSettings& settings, const Ray& ray, Scratch& scratch,
+                       RenderCounters& counters) {
+    const int n_surf = int(surfaces.size());
     auto& m = scratch.merged;
     std::sort(m.begin(), m.end(), [](const SurfaceHit& a, const SurfaceHit& b) {
         return a.t_world != b.t_world ? a.t_world < b.t_world : a.surface < b.surface;
@@ -300,30 +399,80 @@ RenderCounters render(const std::vector<SurfaceLayer>& surfaces,
         ((film.width() + tile - 1) / tile) * ((film.height() + tile - 1) / tile);
     std::atomic<int> tiles_done{0};
     const int samples = std::max(1, settings.samples);
+    // Per thread: each ray's scratch for a batch of a tile's rays traced together.
+    constexpr int batch_w = 4, batch_h = 2, batch = batch_w * batch_h;
+    struct Batch {
+        std::vector<Scratch> scratch;
+        std::vector<RayQuery> query;
+        std::vector<double> t_limit;
+        std::vector<int> lane;
+    };
+    tbb::enumerable_thread_specific<Batch> batches([&] {
+        Batch b;
+        b.scratch.resize(batch);
+        for (Scratch& sc : b.scratch) {
+            sc.hits.resize(std::size_t(std::max(1, settings.max_crossings)));
+            sc.merged.reserve(surfaces.size() * 8);
+        }
+        return b;
+    });
     auto render_tile = [&](const tbb::blocked_range2d<int>& range) {
         RenderCounters& c = counters.local();
-        Scratch scratch;
-        scratch.hits.resize(std::size_t(std::max(1, settings.max_crossings)));
-        scratch.merged.reserve(surfaces.size() * 8);
-        for (int y = range.rows().begin(); y < range.rows().end(); ++y)
-            for (int x = range.cols().begin(); x < range.cols().end(); ++x) {
-                vec4 sum(0.0);
-                double depth = -1.0;
-                int id = -1;
-                for (int s = 0; s < samples; ++s) {
-                    const vec2 o = sample_offset(x, y, s, samples, settings.seed);
-                    const SampleResult r =
-                        trace(surfaces, prepared, reach, planes, shading, settings,
-                              camera.ray(x + o.x, y + o.y), scratch, c);
-                    sum += r.rgba;
-                    if (r.id >= 0 && (depth < 0.0 || r.depth < depth)) {
-                        depth = r.depth;
-                        id = r.id;
+        Batch& b = batches.local();
+        Scratch* scratch = b.scratch.data();
+        const int x0 = range.cols().begin(), x1 = range.cols().end();
+        const int y0 = range.rows().begin(), y1 = range.rows().end();
+        // Each pixel's samples are summed in their order, whether traced one by one or in
+        // batches (one sample index at a time), so the bits agree.
+        const int w = x1 - x0;
+        std::vector<vec4> sum(std::size_t(w * (y1 - y0)), vec4(0.0));
+        std::vector<double> depth(sum.size(), -1.0);
+        std::vector<int> id(sum.size(), -1);
+        auto take = [&](int x, int y, const SampleResult& r) {
+            const std::size_t p = std::size_t((y - y0) * w + (x - x0));
+            sum[p] += r.rgba;
+            if (r.id >= 0 && (depth[p] < 0.0 || r.depth < depth[p])) {
+                depth[p] = r.depth;
+                id[p] = r.id;
+            }
+        };
+        if (settings.packets) {
+            // Blocks of batch_w × batch_h neighbouring pixels, one sample index at a time.
+            Ray rays[batch];
+            SampleResult r[batch];
+            int px[batch], py[batch];
+            for (int s = 0; s < samples; ++s)
+                for (int by = y0; by < y1; by += batch_h)
+                    for (int bx = x0; bx < x1; bx += batch_w) {
+                        int n = 0;
+                        for (int y = by; y < std::min(by + batch_h, y1); ++y)
+                            for (int x = bx; x < std::min(bx + batch_w, x1); ++x) {
+                                const vec2 o = sample_offset(x, y, s, samples, settings.seed);
+                                rays[n] = camera.ray(x + o.x, y + o.y);
+                                px[n] = x;
+                                py[n++] = y;
+                            }
+                        trace_packet(surfaces, prepared, reach, planes, shading, settings,
+                                     std::span<const Ray>(rays, std::size_t(n)), scratch, b.query,
+                                     b.t_limit, b.lane, r, c);
+                        for (int k = 0; k < n; ++k) take(px[k], py[k], r[k]);
                     }
-                }
-                film.rgba(x, y) = fvec4(sum / double(samples));
-                film.depth(x, y) = depth < 0.0 ? 0.0f : float(depth);
-                film.surface_id(x, y) = float(id);
+        } else {
+            for (int y = y0; y < y1; ++y)
+                for (int x = x0; x < x1; ++x)
+                    for (int s = 0; s < samples; ++s) {
+                        const vec2 o = sample_offset(x, y, s, samples, settings.seed);
+                        take(x, y,
+                             trace(surfaces, prepared, reach, planes, shading, settings,
+                                   camera.ray(x + o.x, y + o.y), scratch[0], c));
+                    }
+        }
+        for (int y = y0; y < y1; ++y)
+            for (int x = x0; x < x1; ++x) {
+                const std::size_t p = std::size_t((y - y0) * w + (x - x0));
+                film.rgba(x, y) = fvec4(sum[p] / double(samples));
+                film.depth(x, y) = depth[p] < 0.0 ? 0.0f : float(depth[p]);
+                film.surface_id(x, y) = float(id[p]);
             }
         const int done = ++tiles_done;
         if (progress) progress(double(done) / tiles_total);

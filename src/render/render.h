@@ -53,6 +53,9 @@ struct RenderSettings {
     double termination_alpha = 0.995;
     int max_crossings = 64;  // per surface per ray
     bool serial = false;     // one thread, same bits
+    // Trace 4 × 2 neighbouring pixels at once, their walks in SIMD lanes (the same bits as one
+    // ray at a time; not yet faster, so off by default: bench/README.md).
+    bool packets = false;
 };
 
 struct RenderCounters {

@@ -43,6 +43,17 @@ struct WalkOptions {
 
 enum class IntersectMethod { exact, march };
 
+// One ray of a packet: its crossings with t in [t_min, t_max] go to `hits` (nearest first, at
+// most hits.size()), their number to `found`.
+struct RayQuery {
+    Ray ray;
+    double t_min = 0.0, t_max = 0.0;
+    std::span<SurfaceHit> hits;
+    int found = 0;
+};
+
+constexpr int packet_rays = 8;  // the most SIMD lanes of double (AVX-512's)
+
 class SkipMap;
 
 class IsoTracer {
@@ -56,6 +67,11 @@ public:
     // hits.size(): the walk stops when the span is full).
     int find_crossings(const Ray& ray_world, double t_min, double t_max, std::span<SurfaceHit> hits,
                        CrossingCounters& counters) const;
+
+    // The same crossings for many rays at once (each query's `found` and hits as find_crossings
+    // gives them): walked in SIMD lanes, each lane taking the next ray when its own is done, when
+    // the options are the defaults (the lanes need the leaps and the cell masks); else ray by ray.
+    void find_crossings_packet(std::span<RayQuery> rays, CrossingCounters& counters) const;
 
     // The baseline: samples every step_mm along the ray (on a grid fixed in t, so neighbouring
     // pixels agree), bisects each sign change. Misses pairs of crossings closer than a step.
