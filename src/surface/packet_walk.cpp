@@ -52,7 +52,7 @@ public:
             in_cell_[i] = 0.0;
             for (int a = 0; a < 3; ++a) o_[a][i] = d_[a][i] = inv_[a][i] = step_[a][i] = 0.0;
             for (int a = 0; a < 3; ++a) cc_[a][i] = ct_[a][i] = lo_[a][i] = hi_[a][i] = 0.0;
-            tcell_[i] = tb_[i] = pending_[i] = 0.0;
+            tcell_[i] = tb_[i] = word_[i] = pos_[i] = 0.0;
         }
         for (;;) {
             bool any = false;
@@ -78,11 +78,12 @@ private:
         count_[i] = 0;
         in_cell_[i] = 0.0;
         const walk::IndexRay& r = ray_[i];
-        positive_[i] = view_.value(r.o + r.t0 * r.d) - in_.isovalue >= 0.0;
-        block_[i] = walk::Dda(r.o, r.d, B);
+        pos_[i] = view_.value(r.o + r.t0 * r.d) - in_.isovalue >= 0.0 ? 1.0 : 0.0;
+        const walk::Dda unit(r.o, r.d, 1);
+        block_[i] = unit;  // the same reciprocals, for cells of B
+        block_[i].size = B;
         block_[i].start(r.t0, ivec3(0), in_.blocks->blocks() - 1);
         tblk_[i] = r.t0;
-        const walk::Dda unit(r.o, r.d, 1);
         for (int a = 0; a < 3; ++a) {
             o_[a][i] = unit.o[a];
             d_[a][i] = unit.d[a];
@@ -104,13 +105,13 @@ private:
     }
     // A region all on one side: the crossing at its entry when the carried side is the other.
     bool enter_one_sided(int i, bool side, double t_entry) {
-        if (side == positive_[i]) return true;
-        positive_[i] = side;
+        if (side == (pos_[i] != 0.0)) return true;
+        pos_[i] = side ? 1.0 : 0.0;
         return add_hit(i, t_entry, side);
     }
     void stop(int i) {
         rays_[query_[i]].found = count_[i];
-        live_[i] = in_cell_[i] = pending_[i] = 0.0;
+        live_[i] = in_cell_[i] = 0.0;
     }
 
     // Lane i at the macrocell level: a leap, or a visit (one-sided, or into its cells).
@@ -132,7 +133,8 @@ private:
         if (r < 0) {
             // Spanning: walk its cells from tblk to t_exit.
             const ivec3 lo = b * B, hi = glm::min(lo + B, in_.volume->dims() - 1) - 1;
-            walk::Dda cells(ray_[i].o, ray_[i].d, 1);
+            walk::Dda cells = g;  // the ray's reciprocals, not divided again
+            cells.size = 1;
             cells.start(tblk_[i], lo, hi);
             for (int a = 0; a < 3; ++a) {
                 cc_[a][i] = cells.c[a];
@@ -140,7 +142,7 @@ private:
                 lo_[a][i] = lo[a];
                 hi_[a][i] = hi[a];
             }
-            mask_[i] = in_.skip->cell_mask(b);
+            word_[i] = double(2 * B) * in_.skip->mask_index(b);
             tcell_[i] = tblk_[i];
             tb_[i] = t_exit;
             in_cell_[i] = 1.0;
@@ -163,8 +165,17 @@ private:
         g.t_next[axis] = g.exit_time(axis, g.c[axis]);
     }
 
-    // One cell step for every lane walking cells.
+    // One cell step for every lane walking cells, in the lanes: the nearest exit, the cell's two
+    // mask bits (gathered), the one-sided test and its side; then, lane by lane, only what is
+    // rare — a crossing at a one-sided cell's entry, and the corners of a mixed cell, whose
+    // roots are found with the other lanes' together (packed into the first slots of a packet).
     void cell_events(D d, int lanes) {
+        const hn::RebindToUnsigned<D> du;
+        const hn::RebindToSigned<D> di;
+        const V zero = hn::Zero(d), one = hn::Set(d, 1.0);
+        const M walking =
+            hn::And(hn::Gt(hn::Load(d, live_), zero), hn::Gt(hn::Load(d, in_cell_), zero));
+        if (hn::AllFalse(d, walking)) return;
         const V t0 = hn::Load(d, ct_[0]), t1 = hn::Load(d, ct_[1]), t2 = hn::Load(d, ct_[2]);
         const M le01 = hn::Le(t0, t1), le02 = hn::Le(t0, t2), le12 = hn::Le(t1, t2);
         const M is_x = hn::And(le01, le02);
@@ -173,63 +184,65 @@ private:
         const V t_axis = hn::IfThenElse(is_x, t0, hn::IfThenElse(is_y, t1, t2));
         const V tcell = hn::Load(d, tcell_), tb = hn::Load(d, tb_);
         const V t_exit = max_of(tcell, min_of(t_axis, tb));
-        alignas(64) double te[L];
-        hn::Store(t_exit, d, te);
-        // Each walking lane's cell: its mask bit, then a one-sided step, or a mixed cell, whose
-        // roots are found with the other lanes' in mixed cells, packed into the first slots of
-        // one packet. (A lane may wait in its mixed cell — `pending` — for more lanes to fill the
-        // packet; measured, waiting cost more steps than it saved: bench/README.md.)
-        int waiting = 0;
-        for (int i = 0; i < lanes; ++i) {
-            if (live_[i] == 0.0 || in_cell_[i] == 0.0) continue;
-            if (pending_[i] != 0.0) {
-                ++waiting;
-                continue;
-            }
-            const ivec3 c(int(cc_[0][i]), int(cc_[1][i]), int(cc_[2][i]));
-            const ivec3 l(c.x - int(lo_[0][i]), c.y - int(lo_[1][i]), c.z - int(lo_[2][i]));
-            if (!mask_[i]->mixed(l)) {
-                ++counters_.cells_skipped;
-                if (!enter_one_sided(i, mask_[i]->positive(l), tcell_[i])) stop(i);
-                continue;
-            }
-            ++counters_.cells;
-            ++waiting;
-            pending_[i] = 1.0;
-            double v[8];
-            view_.cell(c, v);
-            for (int n = 0; n < 8; ++n) wait_.v[n][i] = v[n] - in_.isovalue;
-            const walk::IndexRay& r = ray_[i];
-            const vec3 entry = r.o + tcell_[i] * r.d - vec3(c);
-            for (int a = 0; a < 3; ++a) {
-                wait_.entry[a][i] = entry[a];
-                wait_.dir[a][i] = r.d[a];
-            }
-            wait_.s_max[i] = te[i] - tcell_[i];
+        // The cell's bits: word z of its macrocell's mask, bit x + 8 y.
+        V c[3], l[3];
+        for (int a = 0; a < 3; ++a) {
+            c[a] = hn::Load(d, cc_[a]);
+            l[a] = hn::Sub(c[a], hn::Load(d, lo_[a]));
         }
-        if (waiting > 0) {
+        const V word = hn::IfThenElseZero(walking, hn::Add(hn::Load(d, word_), l[2]));
+        const auto index = hn::ConvertTo(di, word);
+        const auto bit =
+            hn::BitCast(du, hn::ConvertTo(di, hn::Add(l[0], hn::Mul(hn::Set(d, double(B)), l[1]))));
+        const std::uint64_t* words = in_.skip->mask_words();
+        const auto one_u = hn::Set(du, 1);
+        const auto mixed_bit = hn::And(hn::Shr(hn::GatherIndex(du, words, index), bit), one_u);
+        const auto side_bit = hn::And(hn::Shr(hn::GatherIndex(du, words + B, index), bit), one_u);
+        const M mixed = hn::And(walking, hn::RebindMask(d, hn::Eq(mixed_bit, one_u)));
+        const M side = hn::RebindMask(d, hn::Eq(side_bit, one_u));
+        const M one_sided = hn::AndNot(mixed, walking);
+        const M positive = hn::Gt(hn::Load(d, pos_), zero);
+        const M flip = hn::And(one_sided, hn::Xor(side, positive));
+        const M now_positive = hn::Or(hn::And(one_sided, side), hn::AndNot(one_sided, positive));
+        hn::Store(hn::IfThenElseZero(now_positive, one), d, pos_);
+        counters_.cells_skipped += hn::CountTrue(d, one_sided);
+        if (!hn::AllFalse(d, flip)) {
+            alignas(64) double flips[L];
+            hn::Store(hn::IfThenElseZero(flip, one), d, flips);
+            for (int i = 0; i < lanes; ++i)
+                if (flips[i] != 0.0 && !add_hit(i, tcell_[i], pos_[i] != 0.0)) stop(i);
+        }
+        if (!hn::AllFalse(d, mixed)) {
+            alignas(64) double te[L], is_mixed[L];
+            hn::Store(t_exit, d, te);
+            hn::Store(hn::IfThenElseZero(mixed, one), d, is_mixed);
             CellPacket packet;
             packet.count = 0;
-            std::uint8_t side[L] = {};
+            std::uint8_t side_in[L] = {};
             int lane_of[L] = {};
             for (int i = 0; i < lanes; ++i) {
-                if (pending_[i] == 0.0) continue;
-                pending_[i] = 0.0;
+                if (is_mixed[i] == 0.0) continue;
+                ++counters_.cells;
                 const int k = packet.count++;
                 lane_of[k] = i;
-                for (int n = 0; n < 8; ++n) packet.v[n][k] = wait_.v[n][i];
+                const ivec3 cell(int(cc_[0][i]), int(cc_[1][i]), int(cc_[2][i]));
+                double v[8];
+                view_.cell(cell, v);
+                for (int n = 0; n < 8; ++n) packet.v[n][k] = v[n] - in_.isovalue;
+                const walk::IndexRay& r = ray_[i];
+                const vec3 entry = r.o + tcell_[i] * r.d - vec3(cell);
                 for (int a = 0; a < 3; ++a) {
-                    packet.entry[a][k] = wait_.entry[a][i];
-                    packet.dir[a][k] = wait_.dir[a][i];
+                    packet.entry[a][k] = entry[a];
+                    packet.dir[a][k] = r.d[a];
                 }
-                packet.s_max[k] = wait_.s_max[i];
-                side[k] = positive_[i];
+                packet.s_max[k] = te[i] - tcell_[i];
+                side_in[k] = pos_[i] != 0.0;
             }
             PacketRoots roots;
-            packet_cell_roots(packet, side, roots);
+            packet_cell_roots(packet, side_in, roots);
             for (int k = 0; k < packet.count; ++k) {
                 const int i = lane_of[k];
-                positive_[i] = side[k];
+                pos_[i] = side_in[k] ? 1.0 : 0.0;
                 for (int j = 0; j < roots.count[k]; ++j)
                     if (!add_hit(i, tcell_[i] + roots.roots[j][k], roots.rising[j][k])) {
                         stop(i);
@@ -238,19 +251,16 @@ private:
             }
         }
         // The step, in the lanes still walking cells.
-        const M walking = hn::AndNot(hn::Gt(hn::Load(d, pending_), hn::Zero(d)),
-                                     hn::And(hn::Gt(hn::Load(d, live_), hn::Zero(d)),
-                                             hn::Gt(hn::Load(d, in_cell_), hn::Zero(d))));
-        const M ended = hn::And(walking, hn::Ge(t_axis, tb));
-        const M moving = hn::AndNot(ended, walking);
+        const M still = hn::And(walking, hn::Gt(hn::Load(d, live_), zero));
+        const M ended = hn::And(still, hn::Ge(t_axis, tb));
+        const M moving = hn::AndNot(ended, still);
         hn::Store(hn::IfThenElse(moving, t_exit, tcell), d, tcell_);
         const M is[3] = {is_x, is_y, is_z};
         M out = hn::FirstN(d, 0);  // none yet
         V c_new[3];
         for (int a = 0; a < 3; ++a) {
             const M here = hn::And(moving, is[a]);
-            const V c = hn::Load(d, cc_[a]);
-            c_new[a] = hn::IfThenElse(here, hn::Add(c, hn::Load(d, step_[a])), c);
+            c_new[a] = hn::IfThenElse(here, hn::Add(c[a], hn::Load(d, step_[a])), c[a]);
             hn::Store(c_new[a], d, cc_[a]);
             const M outside = hn::Or(hn::Lt(c_new[a], hn::Load(d, lo_[a])),
                                      hn::Gt(c_new[a], hn::Load(d, hi_[a])));
@@ -263,13 +273,16 @@ private:
             hn::Store(hn::IfThenElse(here, next, hn::Load(d, ct_[a])), d, ct_[a]);
         }
         // Lanes whose walk over this macrocell's cells is over go on to the next macrocell.
-        alignas(64) double leave[L];
-        hn::Store(hn::IfThenElseZero(hn::Or(ended, out), hn::Set(d, 1.0)), d, leave);
-        for (int i = 0; i < lanes; ++i)
-            if (leave[i] != 0.0) {
-                in_cell_[i] = 0.0;
-                block_advance(i);
-            }
+        const M leave = hn::Or(ended, out);
+        if (!hn::AllFalse(d, leave)) {
+            alignas(64) double leaving[L];
+            hn::Store(hn::IfThenElseZero(leave, one), d, leaving);
+            for (int i = 0; i < lanes; ++i)
+                if (leaving[i] != 0.0) {
+                    in_cell_[i] = 0.0;
+                    block_advance(i);
+                }
+        }
     }
 
     // Dda::exit_time for cells of edge 1.
@@ -291,14 +304,12 @@ private:
     walk::IndexRay ray_[L];
     walk::Dda block_[L];
     double tblk_[L];
-    bool positive_[L];
     int count_[L];
-    const SkipMap::CellMask* mask_[L];
     alignas(64) double o_[3][L], d_[3][L], inv_[3][L], step_[3][L];
     alignas(64) double cc_[3][L], ct_[3][L], lo_[3][L], hi_[3][L];
     alignas(64) double tcell_[L], tb_[L], live_[L], in_cell_[L];
-    alignas(64) double pending_[L];  // 1: in a mixed cell, waiting for its roots
-    CellPacket wait_;                // the waiting lanes' cells, lane by lane
+    alignas(64) double pos_[L];   // 1: the field at the lane's point is ≥ the isovalue
+    alignas(64) double word_[L];  // where the lane's macrocell's mask starts in mask_words
 };
 
 void WalkPacket(const PacketWalkInput& in, std::span<RayQuery> rays, CrossingCounters& counters) {

@@ -40,6 +40,14 @@ public:
         return m < 0 ? nullptr : &masks_[std::size_t(m)];
     }
     std::size_t spanning_blocks() const { return masks_.size(); }
+    // Every mask as words: mask m's mixed_bits at 2 B m, its positive_bits at 2 B m + B (for
+    // lookups gathered in SIMD lanes); null when no macrocell spans the isovalue.
+    const std::uint64_t* mask_words() const {
+        static_assert(sizeof(CellMask) == 2 * B * sizeof(std::uint64_t));
+        return masks_.empty() ? nullptr : masks_.front().mixed_bits;
+    }
+    // The index m of macrocell b's mask (as mask_words counts them), or −1.
+    int mask_index(const ivec3& b) const { return mask_of_[index(b)]; }
     std::size_t bytes() const {
         return distance_.size() + mask_of_.size() * sizeof(std::int32_t) +
                masks_.size() * sizeof(CellMask);
