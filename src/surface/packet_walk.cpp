@@ -30,16 +30,50 @@ constexpr int L = packet_rays;
 V min_of(V a, V b) { return hn::IfThenElse(hn::Lt(b, a), b, a); }
 V max_of(V a, V b) { return hn::IfThenElse(hn::Lt(a, b), b, a); }
 
-// The walk of a list of queries through the lanes. The macrocell level runs lane by lane with the
-// one-ray walk's own DDA (walk::Dda, walk::leap_cube); the cell level — most of the steps — runs in
-// the lanes: the nearest exit, the step, the next exit time, then each lane's mask bit, and the
-// roots of every lane in a mixed cell at once.
+// The nearest exit of a DDA (Dda::axis: ties to x, then y) in each lane: which axis, and when.
+struct Exit {
+    M axis[3];
+    V t;
+};
+Exit nearest_exit(const double (*t_next)[L]) {
+    const D d;
+    const V t0 = hn::Load(d, t_next[0]), t1 = hn::Load(d, t_next[1]), t2 = hn::Load(d, t_next[2]);
+    const M le01 = hn::Le(t0, t1), le02 = hn::Le(t0, t2), le12 = hn::Le(t1, t2);
+    Exit e;
+    e.axis[0] = hn::And(le01, le02);
+    e.axis[1] = hn::AndNot(le01, le12);
+    e.axis[2] = hn::Not(hn::Or(e.axis[0], e.axis[1]));
+    e.t = hn::IfThenElse(e.axis[0], t0, hn::IfThenElse(e.axis[1], t1, t2));
+    return e;
+}
+
+// Dda::exit_time for cells of edge `size`: the time the ray leaves cell k along an axis.
+V exit_time(V k, V o, V inv, V step, double size) {
+    const D d;
+    const V zero = hn::Zero(d);
+    const V plane = hn::IfThenElse(hn::Gt(step, zero), hn::Add(k, hn::Set(d, 1.0)), k);
+    const V t = hn::Mul(hn::Sub(hn::Mul(plane, hn::Set(d, size)), o), inv);
+    return hn::IfThenElse(hn::Eq(step, zero), hn::Set(d, walk::inf), t);
+}
+
+// The walk of a list of queries through the lanes, every level in the lanes: at the macrocell
+// level the macrocell's word (distance, side, mask) gathered, a visit's one-sided test or its
+// entry into the cells (Dda::start in the lanes), the step; at the cell level the nearest exit,
+// the mask's bits gathered, the one-sided test, the step. Lane by lane only what is rare: a
+// leap over a cube of empty macrocells (walk::leap_cube), a crossing, the corners of a mixed
+// cell — whose roots are found with the other lanes' at once — and a new query.
 template <class T>
 class LaneWalk {
 public:
     LaneWalk(const PacketWalkInput& in, std::span<RayQuery> rays, CrossingCounters& counters)
         : in_(in), view_(*in.volume), rays_(rays), counters_(counters) {
-        for (int a = 0; a < 3; ++a) blocks_hi_[a] = in.blocks->blocks()[a] - 1;
+        const ivec3 nb = in.blocks->blocks(), cells = in.volume->dims() - 1;
+        for (int a = 0; a < 3; ++a) {
+            blocks_hi_[a] = nb[a] - 1;
+            cells_[a] = double(cells[a]);
+        }
+        blocks_x_ = double(nb.x);
+        blocks_y_ = double(nb.y);
     }
 
     // Every query through the lanes: a lane whose walk is over takes the next query at the top
@@ -48,26 +82,44 @@ public:
         const D d;
         const int lanes = int(hn::Lanes(d));
         for (int i = 0; i < L; ++i) {
-            live_[i] = 0.0;
-            in_cell_[i] = 0.0;
-            for (int a = 0; a < 3; ++a) o_[a][i] = d_[a][i] = inv_[a][i] = step_[a][i] = 0.0;
-            for (int a = 0; a < 3; ++a) cc_[a][i] = ct_[a][i] = lo_[a][i] = hi_[a][i] = 0.0;
-            tcell_[i] = tb_[i] = word_[i] = pos_[i] = 0.0;
+            live_[i] = in_cell_[i] = pos_[i] = word_[i] = 0.0;
+            tcell_[i] = tb_[i] = tblk_[i] = t1_[i] = 0.0;
+            for (int a = 0; a < 3; ++a) {
+                o_[a][i] = d_[a][i] = inv_[a][i] = step_[a][i] = 0.0;
+                cc_[a][i] = ct_[a][i] = lo_[a][i] = hi_[a][i] = bc_[a][i] = bt_[a][i] = 0.0;
+            }
         }
         for (;;) {
             bool any = false;
             for (int i = 0; i < lanes; ++i) {
                 while (live_[i] == 0.0 && next_ < rays_.size()) start_lane(i, next_++);
-                if (live_[i] == 0.0) continue;
-                any = true;
-                if (in_cell_[i] == 0.0) block_event(i);
+                any = any || live_[i] != 0.0;
             }
             if (!any) break;
-            cell_events(d, lanes);
+            block_events(lanes);
+            cell_events(lanes);
         }
     }
 
 private:
+    M live() const {
+        const D d;
+        return hn::Gt(hn::Load(d, live_), hn::Zero(d));
+    }
+    M in_cell() const {
+        const D d;
+        return hn::Gt(hn::Load(d, in_cell_), hn::Zero(d));
+    }
+    // The lanes of m, one at a time.
+    template <class F>
+    static void each(M m, int lanes, F&& f) {
+        const D d;
+        alignas(64) double on[L];
+        hn::Store(hn::IfThenElseZero(m, hn::Set(d, 1.0)), d, on);
+        for (int i = 0; i < lanes; ++i)
+            if (on[i] != 0.0) f(i);
+    }
+
     void start_lane(int i, std::size_t query) {
         RayQuery& q = rays_[query];
         q.found = 0;
@@ -79,16 +131,17 @@ private:
         in_cell_[i] = 0.0;
         const walk::IndexRay& r = ray_[i];
         pos_[i] = view_.value(r.o + r.t0 * r.d) - in_.isovalue >= 0.0 ? 1.0 : 0.0;
-        const walk::Dda unit(r.o, r.d, 1);
-        block_[i] = unit;  // the same reciprocals, for cells of B
-        block_[i].size = B;
-        block_[i].start(r.t0, ivec3(0), in_.blocks->blocks() - 1);
+        walk::Dda g(r.o, r.d, B);
+        g.start(r.t0, ivec3(0), in_.blocks->blocks() - 1);
         tblk_[i] = r.t0;
+        t1_[i] = r.t1;
         for (int a = 0; a < 3; ++a) {
-            o_[a][i] = unit.o[a];
-            d_[a][i] = unit.d[a];
-            inv_[a][i] = unit.inv[a];
-            step_[a][i] = double(unit.step[a]);
+            o_[a][i] = g.o[a];
+            d_[a][i] = g.d[a];
+            inv_[a][i] = g.inv[a];
+            step_[a][i] = double(g.step[a]);
+            bc_[a][i] = double(g.c[a]);
+            bt_[a][i] = g.t_next[a];
         }
         live_[i] = 1.0;
     }
@@ -103,87 +156,155 @@ private:
         h.rising = rising;
         return count_[i] < int(q.hits.size());
     }
-    // A region all on one side: the crossing at its entry when the carried side is the other.
-    bool enter_one_sided(int i, bool side, double t_entry) {
-        if (side == (pos_[i] != 0.0)) return true;
-        pos_[i] = side ? 1.0 : 0.0;
-        return add_hit(i, t_entry, side);
-    }
     void stop(int i) {
         rays_[query_[i]].found = count_[i];
         live_[i] = in_cell_[i] = 0.0;
     }
 
-    // Lane i at the macrocell level: a leap, or a visit (one-sided, or into its cells).
-    void block_event(int i) {
-        walk::Dda& g = block_[i];
-        const double t1 = ray_[i].t1;
-        const int r = in_.skip->distance(g.cell()) - 1;
-        if (r > 0) {
-            ++counters_.leaps;
-            ++counters_.blocks;
-            ++counters_.blocks_skipped;
-            if (!walk::leap_cube(g, r, tblk_[i], t1, zero3_, blocks_hi_)) stop(i);
-            return;
+    // The lanes of m enter a region all on one side (`side`) at time t: those whose carried side
+    // is the other cross at t (lane by lane, as rare), and all carry `side` on.
+    void enter_one_sided(M m, M side, const double* t, int lanes) {
+        const D d;
+        const M positive = hn::Gt(hn::Load(d, pos_), hn::Zero(d));
+        const M flip = hn::And(m, hn::Xor(side, positive));
+        const M now = hn::Or(hn::And(m, side), hn::AndNot(m, positive));
+        hn::Store(hn::IfThenElseZero(now, hn::Set(d, 1.0)), d, pos_);
+        if (!hn::AllFalse(d, flip))
+            each(flip, lanes, [&](int i) {
+                if (!add_hit(i, t[i], pos_[i] != 0.0)) stop(i);
+            });
+    }
+
+    // One step at the macrocell level for each lane there (walk_leaping's loop body).
+    void block_events(int lanes) {
+        const D d;
+        const hn::RebindToUnsigned<D> du;
+        const hn::RebindToSigned<D> di;
+        const M here = hn::AndNot(in_cell(), live());
+        if (hn::AllFalse(d, here)) return;
+        V bc[3];
+        for (int a = 0; a < 3; ++a) bc[a] = hn::Load(d, bc_[a]);
+        const V linear = hn::Add(
+            bc[0],
+            hn::Mul(hn::Set(d, blocks_x_), hn::Add(bc[1], hn::Mul(hn::Set(d, blocks_y_), bc[2]))));
+        const auto word = hn::GatherIndex(du, in_.skip->block_words(),
+                                          hn::ConvertTo(di, hn::IfThenElseZero(here, linear)));
+        const V distance = hn::ConvertTo(d, hn::BitCast(di, hn::And(word, hn::Set(du, 0xff))));
+        const M above = hn::RebindMask(
+            d, hn::Eq(hn::And(hn::ShiftRight<8>(word), hn::Set(du, 1)), hn::Set(du, 1)));
+        const V mask = hn::ConvertTo(d, hn::BitCast(di, hn::ShiftRight<32>(word)));
+        const M leap = hn::And(here, hn::Ge(distance, hn::Set(d, 2.0)));
+        const M visit = hn::AndNot(leap, here);
+        if (!hn::AllFalse(d, leap)) {
+            alignas(64) double dist[L];
+            hn::Store(distance, d, dist);
+            each(leap, lanes, [&](int i) { leap_lane(i, int(dist[i]) - 1); });
         }
-        const int axis = g.axis();
-        const double t_exit = std::max(tblk_[i], std::min(g.t_next[axis], t1));
-        ++counters_.blocks;
-        const ivec3 b = g.cell();
-        if (r < 0) {
-            // Spanning: walk its cells from tblk to t_exit.
-            const ivec3 lo = b * B, hi = glm::min(lo + B, in_.volume->dims() - 1) - 1;
-            walk::Dda cells = g;  // the ray's reciprocals, not divided again
-            cells.size = 1;
-            cells.start(tblk_[i], lo, hi);
+        if (hn::AllFalse(d, visit)) return;
+        counters_.blocks += hn::CountTrue(d, visit);
+        const Exit e = nearest_exit(bt_);
+        const V tblk = hn::Load(d, tblk_);
+        const V t_exit = max_of(tblk, min_of(e.t, hn::Load(d, t1_)));
+        const M spans = hn::And(visit, hn::Eq(distance, hn::Zero(d)));
+        const M empty = hn::AndNot(spans, visit);
+        // A spanning macrocell: its cells from tblk to t_exit (Dda::start with cells of 1).
+        if (!hn::AllFalse(d, spans)) {
+            const V eight = hn::Set(d, double(B)), one = hn::Set(d, 1.0);
             for (int a = 0; a < 3; ++a) {
-                cc_[a][i] = cells.c[a];
-                ct_[a][i] = cells.t_next[a];
-                lo_[a][i] = lo[a];
-                hi_[a][i] = hi[a];
+                const V lo = hn::Mul(bc[a], eight);
+                const V hi = hn::Sub(min_of(hn::Add(lo, eight), hn::Set(d, cells_[a])), one);
+                const V o = hn::Load(d, o_[a]), dir = hn::Load(d, d_[a]);
+                const V p = hn::Add(o, hn::Mul(tblk, dir));
+                V c = hn::Floor(p);
+                c = hn::IfThenElse(hn::And(hn::Lt(dir, hn::Zero(d)), hn::Eq(c, p)), hn::Sub(c, one),
+                                   c);
+                c = hn::IfThenElse(hn::Lt(c, lo), lo, hn::IfThenElse(hn::Lt(hi, c), hi, c));
+                const V t = exit_time(c, o, hn::Load(d, inv_[a]), hn::Load(d, step_[a]), 1.0);
+                hn::Store(hn::IfThenElse(spans, lo, hn::Load(d, lo_[a])), d, lo_[a]);
+                hn::Store(hn::IfThenElse(spans, hi, hn::Load(d, hi_[a])), d, hi_[a]);
+                hn::Store(hn::IfThenElse(spans, c, hn::Load(d, cc_[a])), d, cc_[a]);
+                hn::Store(hn::IfThenElse(spans, t, hn::Load(d, ct_[a])), d, ct_[a]);
             }
-            word_[i] = double(2 * B) * in_.skip->mask_index(b);
-            tcell_[i] = tblk_[i];
-            tb_[i] = t_exit;
-            in_cell_[i] = 1.0;
-            return;
+            hn::Store(hn::IfThenElse(spans, hn::Mul(mask, hn::Set(d, 2.0 * B)), hn::Load(d, word_)),
+                      d, word_);
+            hn::Store(hn::IfThenElse(spans, tblk, hn::Load(d, tcell_)), d, tcell_);
+            hn::Store(hn::IfThenElse(spans, t_exit, hn::Load(d, tb_)), d, tb_);
+            hn::Store(hn::IfThenElse(spans, one, hn::Load(d, in_cell_)), d, in_cell_);
         }
+        // An empty one: its side carried across, and on to the next.
+        if (!hn::AllFalse(d, empty)) {
+            counters_.blocks_skipped += hn::CountTrue(d, empty);
+            alignas(64) double t_in[L];
+            hn::Store(tblk, d, t_in);
+            enter_one_sided(empty, above, t_in, lanes);
+            advance_blocks(hn::And(empty, live()), lanes);
+        }
+    }
+
+    // walk::leap_cube for one lane, its DDA taken out of the lanes and put back.
+    void leap_lane(int i, int r) {
+        ++counters_.leaps;
+        ++counters_.blocks;
         ++counters_.blocks_skipped;
-        if (!enter_one_sided(i, in_.blocks->lo(b) > in_.isovalue, tblk_[i])) return stop(i);
-        block_advance(i);
+        walk::Dda g;
+        g.size = B;
+        for (int a = 0; a < 3; ++a) {
+            g.o[a] = o_[a][i];
+            g.d[a] = d_[a][i];
+            g.inv[a] = inv_[a][i];
+            g.step[a] = int(step_[a][i]);
+            g.c[a] = int(bc_[a][i]);
+            g.t_next[a] = bt_[a][i];
+        }
+        if (!walk::leap_cube(g, r, tblk_[i], t1_[i], zero3_, blocks_hi_)) return stop(i);
+        for (int a = 0; a < 3; ++a) {
+            bc_[a][i] = double(g.c[a]);
+            bt_[a][i] = g.t_next[a];
+        }
     }
 
-    // After a visit: on to the next macrocell, or the end of the lane's walk.
-    void block_advance(int i) {
-        walk::Dda& g = block_[i];
-        const double t1 = ray_[i].t1;
-        const int axis = g.axis();
-        if (g.t_next[axis] >= t1) return stop(i);
-        tblk_[i] = std::max(tblk_[i], std::min(g.t_next[axis], t1));
-        g.c[axis] += g.step[axis];
-        if (g.c[axis] < 0 || g.c[axis] > blocks_hi_[axis]) return stop(i);
-        g.t_next[axis] = g.exit_time(axis, g.c[axis]);
+    // After a visit, the lanes of m go on to the next macrocell, or end their walk.
+    void advance_blocks(M m, int lanes) {
+        const D d;
+        if (hn::AllFalse(d, m)) return;
+        const Exit e = nearest_exit(bt_);
+        const V t1 = hn::Load(d, t1_);
+        const M ended = hn::And(m, hn::Ge(e.t, t1));
+        const M moving = hn::AndNot(ended, m);
+        const V tblk = hn::Load(d, tblk_);
+        hn::Store(hn::IfThenElse(moving, max_of(tblk, min_of(e.t, t1)), tblk), d, tblk_);
+        M out = hn::FirstN(d, 0);
+        V c[3];
+        for (int a = 0; a < 3; ++a) {
+            const M step = hn::And(moving, e.axis[a]);
+            const V now = hn::Load(d, bc_[a]);
+            c[a] = hn::IfThenElse(step, hn::Add(now, hn::Load(d, step_[a])), now);
+            hn::Store(c[a], d, bc_[a]);
+            const M outside =
+                hn::Or(hn::Lt(c[a], hn::Zero(d)), hn::Gt(c[a], hn::Set(d, double(blocks_hi_[a]))));
+            out = hn::Or(out, hn::And(step, outside));
+        }
+        for (int a = 0; a < 3; ++a) {
+            const M step = hn::AndNot(out, hn::And(moving, e.axis[a]));
+            const V t = exit_time(c[a], hn::Load(d, o_[a]), hn::Load(d, inv_[a]),
+                                  hn::Load(d, step_[a]), double(B));
+            hn::Store(hn::IfThenElse(step, t, hn::Load(d, bt_[a])), d, bt_[a]);
+        }
+        const M done = hn::Or(ended, out);
+        if (!hn::AllFalse(d, done)) each(done, lanes, [&](int i) { stop(i); });
     }
 
-    // One cell step for every lane walking cells, in the lanes: the nearest exit, the cell's two
-    // mask bits (gathered), the one-sided test and its side; then, lane by lane, only what is
-    // rare — a crossing at a one-sided cell's entry, and the corners of a mixed cell, whose
-    // roots are found with the other lanes' together (packed into the first slots of a packet).
-    void cell_events(D d, int lanes) {
+    // One cell step for every lane walking cells (walk_grid's loop body with exact_walk's cell).
+    void cell_events(int lanes) {
+        const D d;
         const hn::RebindToUnsigned<D> du;
         const hn::RebindToSigned<D> di;
         const V zero = hn::Zero(d), one = hn::Set(d, 1.0);
-        const M walking =
-            hn::And(hn::Gt(hn::Load(d, live_), zero), hn::Gt(hn::Load(d, in_cell_), zero));
+        const M walking = hn::And(live(), in_cell());
         if (hn::AllFalse(d, walking)) return;
-        const V t0 = hn::Load(d, ct_[0]), t1 = hn::Load(d, ct_[1]), t2 = hn::Load(d, ct_[2]);
-        const M le01 = hn::Le(t0, t1), le02 = hn::Le(t0, t2), le12 = hn::Le(t1, t2);
-        const M is_x = hn::And(le01, le02);
-        const M is_y = hn::AndNot(le01, le12);
-        const M is_z = hn::Not(hn::Or(is_x, is_y));
-        const V t_axis = hn::IfThenElse(is_x, t0, hn::IfThenElse(is_y, t1, t2));
+        const Exit e = nearest_exit(ct_);
         const V tcell = hn::Load(d, tcell_), tb = hn::Load(d, tb_);
-        const V t_exit = max_of(tcell, min_of(t_axis, tb));
+        const V t_exit = max_of(tcell, min_of(e.t, tb));
         // The cell's bits: word z of its macrocell's mask, bit x + 8 y.
         V c[3], l[3];
         for (int a = 0; a < 3; ++a) {
@@ -201,27 +322,16 @@ private:
         const M mixed = hn::And(walking, hn::RebindMask(d, hn::Eq(mixed_bit, one_u)));
         const M side = hn::RebindMask(d, hn::Eq(side_bit, one_u));
         const M one_sided = hn::AndNot(mixed, walking);
-        const M positive = hn::Gt(hn::Load(d, pos_), zero);
-        const M flip = hn::And(one_sided, hn::Xor(side, positive));
-        const M now_positive = hn::Or(hn::And(one_sided, side), hn::AndNot(one_sided, positive));
-        hn::Store(hn::IfThenElseZero(now_positive, one), d, pos_);
         counters_.cells_skipped += hn::CountTrue(d, one_sided);
-        if (!hn::AllFalse(d, flip)) {
-            alignas(64) double flips[L];
-            hn::Store(hn::IfThenElseZero(flip, one), d, flips);
-            for (int i = 0; i < lanes; ++i)
-                if (flips[i] != 0.0 && !add_hit(i, tcell_[i], pos_[i] != 0.0)) stop(i);
-        }
+        enter_one_sided(one_sided, side, tcell_, lanes);
         if (!hn::AllFalse(d, mixed)) {
-            alignas(64) double te[L], is_mixed[L];
+            alignas(64) double te[L];
             hn::Store(t_exit, d, te);
-            hn::Store(hn::IfThenElseZero(mixed, one), d, is_mixed);
             CellPacket packet;
             packet.count = 0;
             std::uint8_t side_in[L] = {};
             int lane_of[L] = {};
-            for (int i = 0; i < lanes; ++i) {
-                if (is_mixed[i] == 0.0) continue;
+            each(mixed, lanes, [&](int i) {
                 ++counters_.cells;
                 const int k = packet.count++;
                 lane_of[k] = i;
@@ -237,7 +347,7 @@ private:
                 }
                 packet.s_max[k] = te[i] - tcell_[i];
                 side_in[k] = pos_[i] != 0.0;
-            }
+            });
             PacketRoots roots;
             packet_cell_roots(packet, side_in, roots);
             for (int k = 0; k < packet.count; ++k) {
@@ -251,46 +361,32 @@ private:
             }
         }
         // The step, in the lanes still walking cells.
-        const M still = hn::And(walking, hn::Gt(hn::Load(d, live_), zero));
-        const M ended = hn::And(still, hn::Ge(t_axis, tb));
+        const M still = hn::And(walking, live());
+        const M ended = hn::And(still, hn::Ge(e.t, tb));
         const M moving = hn::AndNot(ended, still);
         hn::Store(hn::IfThenElse(moving, t_exit, tcell), d, tcell_);
-        const M is[3] = {is_x, is_y, is_z};
-        M out = hn::FirstN(d, 0);  // none yet
+        M out = hn::FirstN(d, 0);
         V c_new[3];
         for (int a = 0; a < 3; ++a) {
-            const M here = hn::And(moving, is[a]);
-            c_new[a] = hn::IfThenElse(here, hn::Add(c[a], hn::Load(d, step_[a])), c[a]);
+            const M step = hn::And(moving, e.axis[a]);
+            c_new[a] = hn::IfThenElse(step, hn::Add(c[a], hn::Load(d, step_[a])), c[a]);
             hn::Store(c_new[a], d, cc_[a]);
             const M outside = hn::Or(hn::Lt(c_new[a], hn::Load(d, lo_[a])),
                                      hn::Gt(c_new[a], hn::Load(d, hi_[a])));
-            out = hn::Or(out, hn::And(here, outside));
+            out = hn::Or(out, hn::And(step, outside));
         }
         for (int a = 0; a < 3; ++a) {
-            const M here = hn::AndNot(out, hn::And(moving, is[a]));
-            const V next = exit_time(d, c_new[a], hn::Load(d, o_[a]), hn::Load(d, inv_[a]),
-                                     hn::Load(d, step_[a]));
-            hn::Store(hn::IfThenElse(here, next, hn::Load(d, ct_[a])), d, ct_[a]);
+            const M step = hn::AndNot(out, hn::And(moving, e.axis[a]));
+            const V t = exit_time(c_new[a], hn::Load(d, o_[a]), hn::Load(d, inv_[a]),
+                                  hn::Load(d, step_[a]), 1.0);
+            hn::Store(hn::IfThenElse(step, t, hn::Load(d, ct_[a])), d, ct_[a]);
         }
         // Lanes whose walk over this macrocell's cells is over go on to the next macrocell.
         const M leave = hn::Or(ended, out);
         if (!hn::AllFalse(d, leave)) {
-            alignas(64) double leaving[L];
-            hn::Store(hn::IfThenElseZero(leave, one), d, leaving);
-            for (int i = 0; i < lanes; ++i)
-                if (leaving[i] != 0.0) {
-                    in_cell_[i] = 0.0;
-                    block_advance(i);
-                }
+            hn::Store(hn::IfThenElseZero(hn::AndNot(leave, in_cell()), one), d, in_cell_);
+            advance_blocks(leave, lanes);
         }
-    }
-
-    // Dda::exit_time for cells of edge 1.
-    static V exit_time(D d, V k, V o, V inv, V step) {
-        const V zero = hn::Zero(d);
-        const V plane = hn::IfThenElse(hn::Gt(step, zero), hn::Add(k, hn::Set(d, 1.0)), k);
-        const V t = hn::Mul(hn::Sub(plane, o), inv);
-        return hn::IfThenElse(hn::Eq(step, zero), hn::Set(d, walk::inf), t);
     }
 
     const PacketWalkInput& in_;
@@ -298,14 +394,17 @@ private:
     std::span<RayQuery> rays_;
     CrossingCounters& counters_;
     int blocks_hi_[3];
+    double cells_[3], blocks_x_ = 0.0, blocks_y_ = 0.0;
     const int zero3_[3] = {0, 0, 0};
     std::size_t next_ = 0;       // the next query to start
     std::size_t query_[L] = {};  // each lane's query
     walk::IndexRay ray_[L];
-    walk::Dda block_[L];
-    double tblk_[L];
-    int count_[L];
+    int count_[L] = {};
+    // The lanes' state, structure of arrays; integers (cell, macrocell, step) held exactly as
+    // doubles. bc, bt, tblk: the macrocell walk (cell, exit times, time); cc, ct, tcell: the walk
+    // over a spanning macrocell's cells [lo, hi] until tb; word: where its mask starts.
     alignas(64) double o_[3][L], d_[3][L], inv_[3][L], step_[3][L];
+    alignas(64) double bc_[3][L], bt_[3][L], tblk_[L], t1_[L];
     alignas(64) double cc_[3][L], ct_[3][L], lo_[3][L], hi_[3][L];
     alignas(64) double tcell_[L], tb_[L], live_[L], in_cell_[L];
     alignas(64) double pos_[L];   // 1: the field at the lane's point is ≥ the isovalue

@@ -59,6 +59,15 @@ SkipMap::SkipMap(const Volume& volume, const Macrocells& blocks, double iso)
                     spanning.emplace_back(x, y, z);
                 }
     distance_ = chessboard_distance(spans, blocks_);
+    block_words_.resize(count);
+    for (int z = 0; z < blocks_.z; ++z)
+        for (int y = 0; y < blocks_.y; ++y)
+            for (int x = 0; x < blocks_.x; ++x) {
+                const std::size_t n = index(ivec3(x, y, z));
+                const std::uint64_t above = blocks.lo(ivec3(x, y, z)) > iso ? 1 : 0;
+                const std::uint64_t mask = mask_of_[n] < 0 ? 0 : std::uint64_t(mask_of_[n]);
+                block_words_[n] = std::uint64_t(distance_[n]) | above << 8 | mask << 32;
+            }
     check_allocation(spanning.size() * sizeof(CellMask), volume.source + " cell masks");
     masks_.assign(spanning.size(), CellMask{});
     const ivec3 cells = volume.dims() - 1;

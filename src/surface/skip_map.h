@@ -48,9 +48,13 @@ public:
     }
     // The index m of macrocell b's mask (as mask_words counts them), or −1.
     int mask_index(const ivec3& b) const { return mask_of_[index(b)]; }
+    // One word per macrocell (x fastest), for lookups gathered in SIMD lanes: bits 0–7 its
+    // distance, bit 8 whether its samples all lie above the isovalue (min > isovalue: the side a
+    // walk carries across it when it does not span), bits 32–63 its mask index (0 when none).
+    const std::uint64_t* block_words() const { return block_words_.data(); }
     std::size_t bytes() const {
         return distance_.size() + mask_of_.size() * sizeof(std::int32_t) +
-               masks_.size() * sizeof(CellMask);
+               masks_.size() * sizeof(CellMask) + block_words_.size() * sizeof(std::uint64_t);
     }
 
 private:
@@ -62,6 +66,7 @@ private:
     std::vector<std::uint8_t> distance_;
     std::vector<std::int32_t> mask_of_;  // per macrocell: its mask, or −1
     std::vector<CellMask> masks_;
+    std::vector<std::uint64_t> block_words_;
 };
 
 // The chessboard distance of every cell of a grid (x fastest) to the nearest `true` one (0 on
