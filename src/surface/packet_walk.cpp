@@ -27,15 +27,15 @@ constexpr int B = Macrocells::block_cells;
 constexpr int L = packet_rays;
 
 // std::min and std::max to the bit (which operand a tie returns, so the sign of a zero too).
-V min_of(V a, V b) { return hn::IfThenElse(hn::Lt(b, a), b, a); }
-V max_of(V a, V b) { return hn::IfThenElse(hn::Lt(a, b), b, a); }
+HWY_INLINE V min_of(V a, V b) { return hn::IfThenElse(hn::Lt(b, a), b, a); }
+HWY_INLINE V max_of(V a, V b) { return hn::IfThenElse(hn::Lt(a, b), b, a); }
 
 // The nearest exit of a DDA (Dda::axis: ties to x, then y) in each lane: which axis, and when.
 struct Exit {
     M axis[3];
     V t;
 };
-Exit nearest_exit(const double (*t_next)[L]) {
+HWY_INLINE Exit nearest_exit(const double (*t_next)[L]) {
     const D d;
     const V t0 = hn::Load(d, t_next[0]), t1 = hn::Load(d, t_next[1]), t2 = hn::Load(d, t_next[2]);
     const M le01 = hn::Le(t0, t1), le02 = hn::Le(t0, t2), le12 = hn::Le(t1, t2);
@@ -48,7 +48,7 @@ Exit nearest_exit(const double (*t_next)[L]) {
 }
 
 // Dda::exit_time for cells of edge `size`: the time the ray leaves cell k along an axis.
-V exit_time(V k, V o, V inv, V step, double size) {
+HWY_INLINE V exit_time(V k, V o, V inv, V step, double size) {
     const D d;
     const V zero = hn::Zero(d);
     const V plane = hn::IfThenElse(hn::Gt(step, zero), hn::Add(k, hn::Set(d, 1.0)), k);
