@@ -1,5 +1,7 @@
 #include "surface/packet_roots.h"
 
+#include "surface/trilinear_roots.h"
+
 #include <algorithm>
 #include <cstring>
 
@@ -239,11 +241,42 @@ namespace isoink {
 
 HWY_EXPORT(PacketCellRoots);
 
+// Below this many cells the lanes cost more than they save: the scalar function lane by lane
+// (measured on the bench still: 1.19× one ray at a time with every packet in lanes, 1.25× from
+// four cells up; bench/README.md).
+constexpr int simd_from = 4;
+
+// A few cells: lane by lane with the scalar function itself (the same answers).
+void scalar_lanes(const CellPacket& cells, std::uint8_t* positive, PacketRoots& out) {
+    for (int i = 0; i < cells.count; ++i) {
+        CellSegment seg;
+        for (int n = 0; n < 8; ++n) seg.v[n] = cells.v[n][i];
+        for (int a = 0; a < 3; ++a) {
+            seg.entry[a] = cells.entry[a][i];
+            seg.dir[a] = cells.dir[a][i];
+        }
+        seg.s_max = cells.s_max[i];
+        bool side = positive[i] != 0;
+        double roots[3];
+        bool rising[3];
+        const int n = cell_roots(seg, side, roots, rising);
+        positive[i] = side;
+        out.count[i] = std::uint8_t(n);
+        for (int k = 0; k < 3; ++k) {
+            out.roots[k][i] = k < n ? roots[k] : 0.0;
+            out.rising[k][i] = k < n && rising[k];
+        }
+    }
+}
+
 void packet_cell_roots(const CellPacket& cells, std::uint8_t positive[packet_cells],
                        PacketRoots& out) {
     std::uint8_t kept[packet_cells];
     std::memcpy(kept, positive, sizeof kept);
-    HWY_DYNAMIC_DISPATCH(PacketCellRoots)(cells, positive, out);
+    if (cells.count < simd_from)
+        scalar_lanes(cells, positive, out);
+    else
+        HWY_DYNAMIC_DISPATCH(PacketCellRoots)(cells, positive, out);
     // The last chunk may run past `count`: those lanes' answers are not anyone's.
     for (int i = cells.count; i < packet_cells; ++i) {
         positive[i] = kept[i];

@@ -30,6 +30,7 @@ struct PacketRoots {
 };
 
 // `positive[i]`: the carried sign at lane i's entry on the way in, at its exit on the way out.
+// Fewer than four cells go through cell_roots one by one (faster than half-empty lanes).
 void packet_cell_roots(const CellPacket& cells, std::uint8_t positive[packet_cells],
                        PacketRoots& out);
 
