@@ -14,6 +14,7 @@
 #include "lines/line_families.h"
 #include "metrics/image_error.h"
 #include "pipeline/render_pipeline.h"
+#include "render/render.h"
 #include "strokes/texture_table.h"
 
 #include <gtest/gtest.h>
@@ -134,17 +135,18 @@ void check_reference(const std::string& name, const json& doc) {
         return;
     }
     {
-        // The scene traced in SIMD lanes (render.packets): the same image to the bit.
-        Scene lanes = scene;
-        lanes.render.packets = true;
-        Report lanes_report;
-        const Film& one = p.film;
-        const Film got = render_products(lanes, lanes_report).film;
-        ASSERT_EQ(got.rgba_data().size(), one.rgba_data().size());
-        EXPECT_EQ(std::memcmp(got.rgba_data().data(), one.rgba_data().data(),
-                              one.rgba_data().size() * sizeof(fvec4)),
+        // The scene traced the other way (rays in SIMD lanes, or one at a time): the same image
+        // to the bit.
+        Scene other = scene;
+        other.render.packets = !uses_packets(scene.render);
+        Report other_report;
+        const Film& mine = p.film;
+        const Film got = render_products(other, other_report).film;
+        ASSERT_EQ(got.rgba_data().size(), mine.rgba_data().size());
+        EXPECT_EQ(std::memcmp(got.rgba_data().data(), mine.rgba_data().data(),
+                              mine.rgba_data().size() * sizeof(fvec4)),
                   0)
-            << name << ": the packets' image differs from one ray at a time";
+            << name << ": the image in packets differs from one ray at a time";
     }
     ASSERT_TRUE(fs::exists(ref_exr))
         << ref_exr << " is missing: run with ISOINK_UPDATE_REFERENCES=1 and look at it";

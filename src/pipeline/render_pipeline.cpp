@@ -209,7 +209,7 @@ json scene_settings_json(const Scene& s, const FramePlan& plan) {
     j["normal_kernel"] = "central differences, trilinear";
     j["termination_alpha"] = s.render.termination_alpha;
     j["max_crossings"] = s.render.max_crossings;
-    j["ray_packets"] = s.render.packets;
+    j["ray_packets"] = uses_packets(s.render);
     j["simd"] = simd_target();
     j["macrocell_cells"] = Macrocells::block_cells;
     j["memory_limit_bytes"] = memory_limit_bytes();

@@ -2,6 +2,7 @@
 
 #include "core/color.h"
 #include "core/random.h"
+#include "core/simd.h"
 #include "volume/voxel_view.h"
 
 #include <tbb/blocked_range2d.h>
@@ -364,6 +365,12 @@ double window_value(double v, double width, double level) {
     return std::clamp((v - (level - 0.5 * width)) / width, 0.0, 1.0);
 }
 
+bool uses_packets(const RenderSettings& settings) {
+    if (settings.packets) return *settings.packets;
+    const std::string isa = simd_target();
+    return isa == "avx512" || isa == "avx2";
+}
+
 vec2 sample_offset(int x, int y, int index, int samples, std::uint64_t seed) {
     if (samples <= 1) return vec2(0.5);
     const int cols = int(std::ceil(std::sqrt(double(samples))));
@@ -399,6 +406,7 @@ RenderCounters render(const std::vector<SurfaceLayer>& surfaces,
         ((film.width() + tile - 1) / tile) * ((film.height() + tile - 1) / tile);
     std::atomic<int> tiles_done{0};
     const int samples = std::max(1, settings.samples);
+    const bool packets = uses_packets(settings);
     // Per thread: each ray's scratch for a batch of a tile's rays traced together.
     constexpr int batch_w = 4, batch_h = 2, batch = batch_w * batch_h;
     struct Batch {
@@ -436,7 +444,7 @@ RenderCounters render(const std::vector<SurfaceLayer>& surfaces,
                 id[p] = r.id;
             }
         };
-        if (settings.packets) {
+        if (packets) {
             // Blocks of batch_w × batch_h neighbouring pixels, one sample index at a time.
             Ray rays[batch];
             SampleResult r[batch];

@@ -10,6 +10,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <vector>
 
 namespace isoink {
@@ -53,9 +54,9 @@ struct RenderSettings {
     double termination_alpha = 0.995;
     int max_crossings = 64;  // per surface per ray
     bool serial = false;     // one thread, same bits
-    // Trace 4 × 2 neighbouring pixels at once, their walks in SIMD lanes (the same bits as one
-    // ray at a time; not yet faster, so off by default: bench/README.md).
-    bool packets = false;
+    // Trace 4 × 2 neighbouring pixels at once, their walks in SIMD lanes, or one ray at a time:
+    // the same bits either way. Unset: packets where they are faster (uses_packets).
+    std::optional<bool> packets;
 };
 
 struct RenderCounters {
@@ -83,6 +84,10 @@ inline RenderCounters render(const std::vector<SurfaceLayer>& surfaces, const Ca
                              Film& film, const std::function<void(double)>& progress = {}) {
     return render(surfaces, {}, camera, shading, settings, film, progress);
 }
+
+// Whether a render with these settings traces packets: as set, else when the instruction set
+// in use is AVX-512 or AVX2 (measured faster there, slower on SSE4: bench/README.md).
+bool uses_packets(const RenderSettings& settings);
 
 // The jitter of sample `index` of pixel (x, y): a hash, so every thread count gives the same bits.
 vec2 sample_offset(int x, int y, int index, int samples, std::uint64_t seed);

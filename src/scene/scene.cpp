@@ -290,7 +290,7 @@ void parse_render(JsonObject o, Scene& s) {
     s.render.step_mm = o.number("step_mm", 0.5, 1e-4, 1e6);
     s.render.max_crossings = o.integer("max_crossings", 64, 1, 4096);
     s.render.termination_alpha = o.number("termination_alpha", 0.995, 0.5, 1.0);
-    s.render.packets = o.boolean("packets", false);
+    if (o.has("packets")) s.render.packets = o.boolean("packets", true);
     o.finish();
 }
 
