@@ -63,6 +63,8 @@ Volume blob_volume(const ivec3& dims, const Grid& base, std::uint64_t seed, doub
     return v;
 }
 
+// Each cell's mask bits against its corners; the macrocell words and the interleaved masks the
+// SIMD lanes gather against the same.
 TEST(SkipMap, MasksAgreeWithEachCellsCorners) {
     const Volume v = blob_volume(ivec3(37, 29, 41), Grid{}, 1);
     const Macrocells blocks(v);
@@ -77,6 +79,12 @@ TEST(SkipMap, MasksAgreeWithEachCellsCorners) {
                     const auto* mask = map.cell_mask(b);
                     ASSERT_EQ(mask != nullptr, blocks.spans(b, iso));
                     ASSERT_EQ(map.distance(b) == 0, blocks.spans(b, iso));
+                    // The word the lanes gather: distance, side, mask index.
+                    const std::uint64_t word = map.block_words()[std::size_t(
+                        bx + blocks.blocks().x * (by + blocks.blocks().y * bz))];
+                    ASSERT_EQ(int(word & 0xff), map.distance(b));
+                    ASSERT_EQ((word >> 8) & 1, std::uint64_t(blocks.lo(b) > iso));
+                    ASSERT_EQ(int(word >> 32), mask ? map.mask_index(b) : 0);
                     if (!mask) continue;
                     const ivec3 lo = b * 8, hi = glm::min(lo + 8, v.dims() - 1);
                     for (int z = lo.z; z < hi.z; ++z)
@@ -89,6 +97,13 @@ TEST(SkipMap, MasksAgreeWithEachCellsCorners) {
                                 const ivec3 l = ivec3(x, y, z) - lo;
                                 ASSERT_EQ(mask->mixed(l), up != 0 && up != 8);
                                 if (up == 0 || up == 8) ASSERT_EQ(mask->positive(l), up == 8);
+                                // The same two bits as the lanes gather them.
+                                const std::uint64_t lane =
+                                    map.lane_mask_words()[std::size_t(16 * map.mask_index(b) +
+                                                                      2 * l.z + l.y / 4)] >>
+                                    (2 * (8 * (l.y % 4) + l.x));
+                                ASSERT_EQ(lane & 1, std::uint64_t(mask->mixed(l)));
+                                ASSERT_EQ((lane >> 1) & 1, std::uint64_t(mask->positive(l)));
                                 mixed += up != 0 && up != 8;
                             }
                 }

@@ -305,22 +305,25 @@ private:
         const Exit e = nearest_exit(ct_);
         const V tcell = hn::Load(d, tcell_), tb = hn::Load(d, tb_);
         const V t_exit = max_of(tcell, min_of(e.t, tb));
-        // The cell's bits: word z of its macrocell's mask, bit x + 8 y.
+        // The cell's two bits, in one gathered word (SkipMap::lane_mask_words).
         V c[3], l[3];
         for (int a = 0; a < 3; ++a) {
             c[a] = hn::Load(d, cc_[a]);
             l[a] = hn::Sub(c[a], hn::Load(d, lo_[a]));
         }
-        const V word = hn::IfThenElseZero(walking, hn::Add(hn::Load(d, word_), l[2]));
-        const auto index = hn::ConvertTo(di, word);
-        const auto bit =
-            hn::BitCast(du, hn::ConvertTo(di, hn::Add(l[0], hn::Mul(hn::Set(d, double(B)), l[1]))));
-        const std::uint64_t* words = in_.skip->mask_words();
+        const V four = hn::Set(d, 4.0);
+        const M upper = hn::Ge(l[1], four);  // y ≥ 4: the second word of the row pair
+        const V word =
+            hn::IfThenElseZero(walking, hn::Add(hn::Add(hn::Load(d, word_), hn::Add(l[2], l[2])),
+                                                hn::IfThenElseZero(upper, one)));
+        const V y4 = hn::IfThenElse(upper, hn::Sub(l[1], four), l[1]);
+        const V shift = hn::Add(hn::Add(l[0], l[0]), hn::Mul(hn::Set(d, 16.0), y4));
         const auto one_u = hn::Set(du, 1);
-        const auto mixed_bit = hn::And(hn::Shr(hn::GatherIndex(du, words, index), bit), one_u);
-        const auto side_bit = hn::And(hn::Shr(hn::GatherIndex(du, words + B, index), bit), one_u);
-        const M mixed = hn::And(walking, hn::RebindMask(d, hn::Eq(mixed_bit, one_u)));
-        const M side = hn::RebindMask(d, hn::Eq(side_bit, one_u));
+        const auto bits =
+            hn::Shr(hn::GatherIndex(du, in_.skip->lane_mask_words(), hn::ConvertTo(di, word)),
+                    hn::BitCast(du, hn::ConvertTo(di, shift)));
+        const M mixed = hn::And(walking, hn::RebindMask(d, hn::Eq(hn::And(bits, one_u), one_u)));
+        const M side = hn::RebindMask(d, hn::Eq(hn::And(hn::ShiftRight<1>(bits), one_u), one_u));
         const M one_sided = hn::AndNot(mixed, walking);
         counters_.cells_skipped += hn::CountTrue(d, one_sided);
         enter_one_sided(one_sided, side, tcell_, lanes);
@@ -408,7 +411,7 @@ private:
     alignas(64) double cc_[3][L], ct_[3][L], lo_[3][L], hi_[3][L];
     alignas(64) double tcell_[L], tb_[L], live_[L], in_cell_[L];
     alignas(64) double pos_[L];   // 1: the field at the lane's point is ≥ the isovalue
-    alignas(64) double word_[L];  // where the lane's macrocell's mask starts in mask_words
+    alignas(64) double word_[L];  // where the lane's macrocell's mask starts in lane_mask_words
 };
 
 void WalkPacket(const PacketWalkInput& in, std::span<RayQuery> rays, CrossingCounters& counters) {

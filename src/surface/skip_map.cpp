@@ -99,6 +99,17 @@ SkipMap::SkipMap(const Volume& volume, const Macrocells& blocks, double iso)
         });
         return 0;
     });
+    lane_masks_.assign(masks_.size() * 2 * B, 0);
+    for (std::size_t m = 0; m < masks_.size(); ++m)
+        for (int z = 0; z < B; ++z)
+            for (int y = 0; y < B; ++y)
+                for (int x = 0; x < B; ++x) {
+                    const ivec3 l(x, y, z);
+                    const std::uint64_t bits = std::uint64_t(masks_[m].mixed(l)) |
+                                               std::uint64_t(masks_[m].positive(l)) << 1;
+                    lane_masks_[m * 2 * B + std::size_t(2 * z + y / 4)] |=
+                        bits << (2 * (8 * (y % 4) + x));
+                }
 }
 
 }  // namespace isoink

@@ -40,11 +40,12 @@ public:
         return m < 0 ? nullptr : &masks_[std::size_t(m)];
     }
     std::size_t spanning_blocks() const { return masks_.size(); }
-    // Every mask as words: mask m's mixed_bits at 2 B m, its positive_bits at 2 B m + B (for
-    // lookups gathered in SIMD lanes); null when no macrocell spans the isovalue.
-    const std::uint64_t* mask_words() const {
-        static_assert(sizeof(CellMask) == 2 * B * sizeof(std::uint64_t));
-        return masks_.empty() ? nullptr : masks_.front().mixed_bits;
+    // Every mask again, for lookups gathered in SIMD lanes: both bits of a cell in one word.
+    // Mask m is 2 B words from 2 B m; the cell at local (x, y, z) is in word 2 B m + 2 z + y / 4,
+    // at bit 2 (8 (y mod 4) + x) whether its corners are mixed, at the next bit whether all are
+    // at or above the isovalue. Null when no macrocell spans the isovalue.
+    const std::uint64_t* lane_mask_words() const {
+        return lane_masks_.empty() ? nullptr : lane_masks_.data();
     }
     // The index m of macrocell b's mask (as mask_words counts them), or −1.
     int mask_index(const ivec3& b) const { return mask_of_[index(b)]; }
@@ -54,7 +55,8 @@ public:
     const std::uint64_t* block_words() const { return block_words_.data(); }
     std::size_t bytes() const {
         return distance_.size() + mask_of_.size() * sizeof(std::int32_t) +
-               masks_.size() * sizeof(CellMask) + block_words_.size() * sizeof(std::uint64_t);
+               masks_.size() * sizeof(CellMask) +
+               (block_words_.size() + lane_masks_.size()) * sizeof(std::uint64_t);
     }
 
 private:
@@ -67,6 +69,7 @@ private:
     std::vector<std::int32_t> mask_of_;  // per macrocell: its mask, or −1
     std::vector<CellMask> masks_;
     std::vector<std::uint64_t> block_words_;
+    std::vector<std::uint64_t> lane_masks_;
 };
 
 // The chessboard distance of every cell of a grid (x fastest) to the nearest `true` one (0 on
