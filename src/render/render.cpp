@@ -367,8 +367,7 @@ double window_value(double v, double width, double level) {
 
 bool uses_packets(const RenderSettings& settings) {
     if (settings.packets) return *settings.packets;
-    const std::string isa = simd_target();
-    return isa == "avx512" || isa == "avx2";
+    return simd_target() == "avx512";
 }
 
 vec2 sample_offset(int x, int y, int index, int samples, std::uint64_t seed) {
