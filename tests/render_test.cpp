@@ -162,13 +162,19 @@ TEST(Render, LayersOfOneOpacityCompositeToOneMinusPowerN) {
     EXPECT_NEAR(film.rgba(4, 4).a, 1.0 - std::pow(1.0 - a, 4), 1e-6);
 }
 
-TEST(Render, OneAndTwoThreadsGiveIdenticalBits) {
+// The dose phantom's 30 Gy level, transparent, over its opaque target.
+struct DoseAndTarget {
     const Volume dose = make_phantom("dose", {{"size", 48}});
     const Volume target = make_phantom("dose_target", {{"size", 48}});
-    const Macrocells bd(dose), bt(target);
-    std::vector<SurfaceLayer> layers(2);
-    layers[0] = SurfaceLayer{&dose, &bd, 30.0, vec3(0.5, 0.6, 1.0), 0.35, false};
-    layers[1] = SurfaceLayer{&target, &bt, 0.0, vec3(0.9, 0.2, 0.2), 1.0, false};
+    const Macrocells bd{dose}, bt{target};
+    const std::vector<SurfaceLayer> layers{
+        SurfaceLayer{&dose, &bd, 30.0, vec3(0.5, 0.6, 1.0), 0.35, false},
+        SurfaceLayer{&target, &bt, 0.0, vec3(0.9, 0.2, 0.2), 1.0, false}};
+};
+
+TEST(Render, OneAndTwoThreadsGiveIdenticalBits) {
+    const DoseAndTarget plan;
+    const std::vector<SurfaceLayer>& layers = plan.layers;
     CameraSpec spec;
     spec.eye = orbit_eye(vec3(0), 30, 20, 400);
     spec.target = vec3(0);
@@ -201,14 +207,10 @@ TEST(Render, OneAndTwoThreadsGiveIdenticalBits) {
 // instruction set the CPU has, at one and two threads: a transparent dose level over an opaque
 // target and a slice plane, 5 jittered samples per pixel, an odd image size (partial blocks).
 TEST(Render, RayPacketsGiveTheOneRayImageBitsOnEveryInstructionSet) {
-    const Volume dose = make_phantom("dose", {{"size", 48}});
-    const Volume target = make_phantom("dose_target", {{"size", 48}});
-    const Macrocells bd(dose), bt(target);
-    std::vector<SurfaceLayer> layers(2);
-    layers[0] = SurfaceLayer{&dose, &bd, 30.0, vec3(0.5, 0.6, 1.0), 0.35, false};
-    layers[1] = SurfaceLayer{&target, &bt, 0.0, vec3(0.9, 0.2, 0.2), 1.0, false};
+    const DoseAndTarget plan;
+    const std::vector<SurfaceLayer>& layers = plan.layers;
     PlaneLayer plane;
-    plane.volume = &dose;
+    plane.volume = &plan.dose;
     plane.normal = vec3(0, 0, 1);
     plane.offset = -10.0;
     plane.opacity = 0.6;

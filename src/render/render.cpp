@@ -137,6 +137,20 @@ SampleResult composite(const std::vector<SurfaceLayer>& surfaces,
                        const RenderSettings& settings, const Ray& ray, Scratch& scratch,
                        RenderCounters& counters);
 
+// The order of the surfaces' searches along a ray: opaque surfaces first, as their nearest
+// crossing bounds every other search. search(i, opaque, how many crossings to keep).
+template <class Search>
+void in_search_order(const std::vector<SurfaceLayer>& surfaces, const RenderSettings& settings,
+                     Search&& search) {
+    for (int pass = 0; pass < 2; ++pass)
+        for (int i = 0; i < int(surfaces.size()); ++i) {
+            const SurfaceLayer& s = surfaces[std::size_t(i)];
+            const bool opaque = s.opacity >= 1.0;
+            if (opaque != (pass == 0)) continue;
+            search(i, opaque, (opaque || s.first_crossing_only) ? 1 : settings.max_crossings);
+        }
+}
+
 // `reach`: how far past the nearest opaque crossing the searches look for what is in its place
 // (the largest resolution_mm).
 SampleResult trace(const std::vector<SurfaceLayer>& surfaces,
@@ -145,32 +159,24 @@ SampleResult trace(const std::vector<SurfaceLayer>& surfaces,
                    const RenderSettings& settings, const Ray& ray, Scratch& scratch,
                    RenderCounters& counters) {
     ++counters.rays;
-    const int n_surf = int(surfaces.size());
-    const int cap = settings.max_crossings;
     scratch.merged.clear();
     double t_limit = 1e300;
-    add_planes(planes, n_surf, ray, scratch, t_limit);
+    add_planes(planes, int(surfaces.size()), ray, scratch, t_limit);
     CrossingCounters cc;
-    // Opaque surfaces first: their nearest crossing bounds every other search.
-    for (int pass = 0; pass < 2; ++pass)
-        for (int i = 0; i < n_surf; ++i) {
-            const SurfaceLayer& s = surfaces[i];
-            const bool opaque = s.opacity >= 1.0;
-            if (opaque != (pass == 0)) continue;
-            double t0 = 0.0, t1 = 0.0;
-            if (!search_span(prepared[i], ray, t_limit, reach, t0, t1)) continue;
-            const IsoTracer& tracer = prepared[i].tracer;
-            const int want = (opaque || s.first_crossing_only) ? 1 : cap;
-            std::span<SurfaceHit> out(scratch.hits.data(), std::size_t(want));
-            const int n = settings.method == IntersectMethod::exact
-                              ? tracer.find_crossings(ray, t0, t1, out, cc)
-                              : tracer.march_crossings(ray, t0, t1, settings.step_mm, out, cc);
-            for (int k = 0; k < n; ++k) {
-                out[k].surface = i;
-                scratch.merged.push_back(out[k]);
-            }
-            if (opaque && n > 0) t_limit = std::min(t_limit, out[0].t_world);
+    in_search_order(surfaces, settings, [&](int i, bool opaque, int want) {
+        double t0 = 0.0, t1 = 0.0;
+        if (!search_span(prepared[i], ray, t_limit, reach, t0, t1)) return;
+        const IsoTracer& tracer = prepared[i].tracer;
+        std::span<SurfaceHit> out(scratch.hits.data(), std::size_t(want));
+        const int n = settings.method == IntersectMethod::exact
+                          ? tracer.find_crossings(ray, t0, t1, out, cc)
+                          : tracer.march_crossings(ray, t0, t1, settings.step_mm, out, cc);
+        for (int k = 0; k < n; ++k) {
+            out[k].surface = i;
+            scratch.merged.push_back(out[k]);
         }
+        if (opaque && n > 0) t_limit = std::min(t_limit, out[0].t_world);
+    });
     add_counters(cc, counters);
     return composite(surfaces, prepared, reach, planes, shading, settings, ray, scratch, counters);
 }
@@ -196,42 +202,36 @@ void trace_packet(const std::vector<SurfaceLayer>& surfaces,
         add_planes(planes, n_surf, rays[std::size_t(k)], scratch[k], t_limit[std::size_t(k)]);
     }
     CrossingCounters cc;
-    for (int pass = 0; pass < 2; ++pass)
-        for (int i = 0; i < n_surf; ++i) {
-            const SurfaceLayer& s = surfaces[i];
-            const bool opaque = s.opacity >= 1.0;
-            if (opaque != (pass == 0)) continue;
-            const int want = (opaque || s.first_crossing_only) ? 1 : settings.max_crossings;
-            std::size_t m = 0;
-            for (int k = 0; k < n; ++k) {
-                RayQuery& q = query[m];
-                q.ray = rays[std::size_t(k)];
-                if (!search_span(prepared[i], q.ray, t_limit[std::size_t(k)], reach, q.t_min,
-                                 q.t_max))
-                    continue;
-                q.hits = std::span<SurfaceHit>(scratch[k].hits.data(), std::size_t(want));
-                lane[m++] = k;
-            }
-            if (m == 0) continue;
-            const IsoTracer& tracer = prepared[i].tracer;
-            if (settings.method == IntersectMethod::exact)
-                tracer.find_crossings_packet(std::span<RayQuery>(query.data(), m), cc);
-            else
-                for (std::size_t j = 0; j < m; ++j)
-                    query[j].found =
-                        tracer.march_crossings(query[j].ray, query[j].t_min, query[j].t_max,
-                                               settings.step_mm, query[j].hits, cc);
-            for (std::size_t j = 0; j < m; ++j) {
-                const int k = lane[j];
-                for (int h = 0; h < query[j].found; ++h) {
-                    query[j].hits[std::size_t(h)].surface = i;
-                    scratch[k].merged.push_back(query[j].hits[std::size_t(h)]);
-                }
-                if (opaque && query[j].found > 0)
-                    t_limit[std::size_t(k)] =
-                        std::min(t_limit[std::size_t(k)], query[j].hits[0].t_world);
-            }
+    in_search_order(surfaces, settings, [&](int i, bool opaque, int want) {
+        std::size_t m = 0;
+        for (int k = 0; k < n; ++k) {
+            RayQuery& q = query[m];
+            q.ray = rays[std::size_t(k)];
+            if (!search_span(prepared[i], q.ray, t_limit[std::size_t(k)], reach, q.t_min, q.t_max))
+                continue;
+            q.hits = std::span<SurfaceHit>(scratch[k].hits.data(), std::size_t(want));
+            lane[m++] = k;
         }
+        if (m == 0) return;
+        const IsoTracer& tracer = prepared[i].tracer;
+        if (settings.method == IntersectMethod::exact)
+            tracer.find_crossings_packet(std::span<RayQuery>(query.data(), m), cc);
+        else
+            for (std::size_t j = 0; j < m; ++j)
+                query[j].found =
+                    tracer.march_crossings(query[j].ray, query[j].t_min, query[j].t_max,
+                                           settings.step_mm, query[j].hits, cc);
+        for (std::size_t j = 0; j < m; ++j) {
+            const int k = lane[j];
+            for (int h = 0; h < query[j].found; ++h) {
+                query[j].hits[std::size_t(h)].surface = i;
+                scratch[k].merged.push_back(query[j].hits[std::size_t(h)]);
+            }
+            if (opaque && query[j].found > 0)
+                t_limit[std::size_t(k)] =
+                    std::min(t_limit[std::size_t(k)], query[j].hits[0].t_world);
+        }
+    });
     add_counters(cc, counters);
     for (int k = 0; k < n; ++k)
         results[k] = composite(surfaces, prepared, reach, planes, shading, settings,
