@@ -15,7 +15,8 @@ std::string simd_target();
 // Every instruction set this CPU can run, best first, whatever the cap.
 std::vector<std::string> simd_targets_available();
 // Caps dispatch at `name` (one of "avx512", "avx2", "sse4", "scalar", or "best" to lift the cap).
-// Throws UsageError naming the choices for any other name, or for one this CPU lacks.
+// Throws UsageError naming the choices for any other name, or for one this CPU lacks. The cap is
+// the process's: set it (and call simd_targets_available) only while nothing else runs.
 void limit_simd(const std::string& name);
 // Applies ISOINK_SIMD when it is set (what `isoink` does at start-up); its errors name the
 // variable.

@@ -13,8 +13,8 @@ namespace HWY_NAMESPACE {
 namespace hn = hwy::HWY_NAMESPACE;
 
 // A sample is NaN or infinite exactly when its exponent bits are all set. Four vectors per step
-// OR their tests together (independent chains), the tail goes through a masked-off load, and
-// nothing branches until the end.
+// OR their tests together (independent chains), then single vectors, then the last few samples
+// one by one; nothing branches on the data until the end.
 template <class T, class U>
 bool AnyNonFinite(const T* samples, std::uint64_t n) {
     const hn::ScalableTag<U> du;
