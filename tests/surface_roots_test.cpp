@@ -187,6 +187,37 @@ TEST(TrilinearRoots, RootsAtCornersAndIsovaluesEqualToSamples) {
     EXPECT_TRUE(positive);
 }
 
+// Where the field is linear along the ray the cubic is a line, Newton's first step lands on the
+// root, and the next step is zero: the search stops there. Its answer is the root to the
+// rounding of the arithmetic (a few ulps), not somewhere in a 1e-12 bracket that bisection
+// would leave — which is what a search that only accepts steps strictly inside the bracket did,
+// every time the root lay on the bracket's end (forty bisections).
+TEST(TrilinearRoots, NewtonStopsOnTheRootOfALinearField) {
+    std::mt19937 rng(7);
+    std::uniform_real_distribution<double> u(0.05, 0.95), w(-1.0, 1.0);
+    int checked = 0;
+    for (int trial = 0; trial < 2000; ++trial) {
+        // f = g · (p − p0): linear in the cell, so the trilinear interpolant of its corners.
+        const vec3 g = glm::normalize(vec3(w(rng), w(rng), w(rng)));
+        const vec3 p0(u(rng), u(rng), u(rng));
+        CellSegment s;
+        for (int n = 0; n < 8; ++n)
+            s.v[n] = glm::dot(g, vec3(n & 1, (n >> 1) & 1, (n >> 2) & 1) - p0);
+        const vec3 d = glm::normalize(vec3(w(rng), w(rng), w(rng)));
+        if (!clip_to_cell(p0 - 2.0 * d, d, s)) continue;
+        const double along = glm::dot(g, d);
+        if (std::abs(along) < 0.2) continue;  // well conditioned: the field changes along the ray
+        const double truth = -glm::dot(g, s.entry - p0) / along;
+        if (truth < 0.05 * s.s_max || truth > 0.95 * s.s_max) continue;
+        bool positive = eval(s, 0.0) >= 0.0;
+        double roots[3];
+        ASSERT_EQ(cell_roots(s, positive, roots), 1) << trial;
+        EXPECT_NEAR(roots[0], truth, 1e-14 * s.s_max) << trial;
+        ++checked;
+    }
+    EXPECT_GT(checked, 500);
+}
+
 // A packet of cells in SIMD lanes gives cell_roots' answers to the bit in every lane, on every
 // instruction set the CPU has, for packets of every fill: random cells and rays, three roots
 // ((x − a)(y − b)(z − c) near the diagonal), grazing rays (two roots 1e-4 apart), axis-parallel

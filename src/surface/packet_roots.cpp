@@ -101,12 +101,14 @@ struct Chunk {
             hi = hn::IfThenElse(hn::AndNot(above, act), s, hi);
             const V slope = cubic_slope(s);
             const M flat = hn::Eq(slope, zero);
-            const V newton =
+            const V next =
                 hn::Sub(s, hn::Div(cubic(s), hn::IfThenElse(flat, hn::Set(d, 1.0), slope)));
-            const V next = hn::IfThenElse(flat, hn::Sub(lo, hn::Set(d, 1.0)), newton);
-            const M inside = hn::And(hn::Gt(next, lo), hn::Lt(next, hi));
-            const M bisect = hn::AndNot(inside, act), step = hn::And(act, inside);
-            const M done = hn::And(step, hn::Le(hn::Abs(hn::Sub(next, s)), tol));
+            // A step within the tolerance is the answer wherever it lands; else a step inside
+            // the bracket is taken, and anything else bisects.
+            const M done = hn::AndNot(flat, hn::Le(hn::Abs(hn::Sub(next, s)), tol));
+            const M inside = hn::AndNot(flat, hn::And(hn::Gt(next, lo), hn::Lt(next, hi)));
+            const M step = hn::And(act, hn::Or(done, inside));
+            const M bisect = hn::AndNot(step, act);
             s = hn::IfThenElse(bisect, hn::Mul(half, hn::Add(lo, hi)), s);
             s = hn::IfThenElse(step, next, s);
             act = hn::AndNot(done, act);

@@ -43,7 +43,10 @@ int derivative_roots(const double c[4], double s_max, double out[2]) {
 
 // The root in (lo, hi], where sign(lo) = lo_positive ≠ sign(hi). Newton steps on the cubic
 // (monotone on the bracket), kept inside a bracket that the robust sign shrinks at every step;
-// a step that would leave the bracket becomes a bisection. At most 60 steps.
+// a step that would leave the bracket becomes a bisection. A step within the tolerance is the
+// answer wherever it lands: at the root the step rounds onto s, which the bracket has just been
+// moved to, so "strictly inside" would turn a converged search into forty bisections. At most
+// 60 steps.
 double refine(const CellSegment& seg, const double c[4], double lo, double hi, bool lo_positive) {
     const double tol = 1e-12 * std::max(seg.s_max, 1e-300);
     double s = 0.5 * (lo + hi);
@@ -53,14 +56,18 @@ double refine(const CellSegment& seg, const double c[4], double lo, double hi, b
         else
             hi = s;
         const double slope = cubic_slope(c, s);
-        const double next = slope != 0.0 ? s - cubic(c, s) / slope : lo - 1.0;
-        if (!(next > lo && next < hi)) {
-            s = 0.5 * (lo + hi);
-            continue;
+        if (slope != 0.0) {
+            const double next = s - cubic(c, s) / slope;
+            if (std::abs(next - s) <= tol) {
+                s = next;
+                break;
+            }
+            if (next > lo && next < hi) {
+                s = next;
+                continue;
+            }
         }
-        const bool done = std::abs(next - s) <= tol;
-        s = next;
-        if (done) break;
+        s = 0.5 * (lo + hi);
     }
     return std::clamp(s, lo, hi);
 }
