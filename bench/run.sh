@@ -18,6 +18,14 @@ echo "Machine: $(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -
 echo
 "$bin/bench/isoink_bench_raycast" 256 1024 "$reps"
 echo
+"$bin/bench/isoink_bench_raycast" 256 1024 "$reps" packets
+echo
+
+# Rays in packets against one ray at a time on real scenes (one thread).
+echo "## Rays in packets on real scenes (1 thread, median of $reps)"
+echo
+ISOINK_BUILD_DIR=$bin bash "$root/bench/packets_real.sh" "$reps"
+echo
 
 # A still, side by side with VTK (raycast against re-render, end to end against extraction + render).
 bash "$root/bench/still_vs_vtk.sh" "$reps"

@@ -30,6 +30,24 @@ constexpr int L = packet_rays;
 HWY_INLINE V min_of(V a, V b) { return hn::IfThenElse(hn::Lt(b, a), b, a); }
 HWY_INLINE V max_of(V a, V b) { return hn::IfThenElse(hn::Lt(a, b), b, a); }
 
+// A lane's small non-negative integer held in a double (below 2^52), as an unsigned integer:
+// added to 2^52 its bits are 2^52's with the integer in the mantissa. Two operations, where
+// ConvertTo guards against overflow with several more.
+HWY_INLINE hn::Vec<hn::RebindToUnsigned<D>> exact_index(V x) {
+    const D d;
+    const hn::RebindToUnsigned<D> du;
+    return hn::Xor(hn::BitCast(du, hn::Add(x, hn::Set(d, 0x1p52))),
+                   hn::Set(du, 0x4330000000000000ull));
+}
+
+// And back: an unsigned integer below 2^52 as a double, exactly.
+HWY_INLINE V exact_double(hn::Vec<hn::RebindToUnsigned<D>> n) {
+    const D d;
+    const hn::RebindToUnsigned<D> du;
+    return hn::Sub(hn::BitCast(d, hn::Or(n, hn::Set(du, 0x4330000000000000ull))),
+                   hn::Set(d, 0x1p52));
+}
+
 // The nearest exit of a DDA (Dda::axis: ties to x, then y) in each lane: which axis, and when.
 struct Exit {
     M axis[3];
@@ -110,14 +128,13 @@ private:
         const D d;
         return hn::Gt(hn::Load(d, in_cell_), hn::Zero(d));
     }
-    // The lanes of m, one at a time.
+    // The lanes of m, one at a time, in ascending order.
     template <class F>
-    static void each(M m, int lanes, F&& f) {
+    static void each(M m, int /*lanes*/, F&& f) {
         const D d;
-        alignas(64) double on[L];
-        hn::Store(hn::IfThenElseZero(m, hn::Set(d, 1.0)), d, on);
-        for (int i = 0; i < lanes; ++i)
-            if (on[i] != 0.0) f(i);
+        std::uint8_t bits[8] = {};
+        hn::StoreMaskBits(d, m, bits);  // lanes ≤ 8: one byte
+        for (unsigned b = bits[0]; b != 0; b &= b - 1) f(__builtin_ctz(b));
     }
 
     void start_lane(int i, std::size_t query) {
@@ -187,12 +204,13 @@ private:
         const V linear = hn::Add(
             bc[0],
             hn::Mul(hn::Set(d, blocks_x_), hn::Add(bc[1], hn::Mul(hn::Set(d, blocks_y_), bc[2]))));
-        const auto word = hn::GatherIndex(du, in_.skip->block_words(),
-                                          hn::ConvertTo(di, hn::IfThenElseZero(here, linear)));
-        const V distance = hn::ConvertTo(d, hn::BitCast(di, hn::And(word, hn::Set(du, 0xff))));
+        const auto word =
+            hn::GatherIndex(du, in_.skip->block_words(),
+                            hn::BitCast(di, exact_index(hn::IfThenElseZero(here, linear))));
+        const V distance = exact_double(hn::And(word, hn::Set(du, 0xff)));
         const M above = hn::RebindMask(
             d, hn::Eq(hn::And(hn::ShiftRight<8>(word), hn::Set(du, 1)), hn::Set(du, 1)));
-        const V mask = hn::ConvertTo(d, hn::BitCast(di, hn::ShiftRight<32>(word)));
+        const V mask = exact_double(hn::ShiftRight<32>(word));
         const M leap = hn::And(here, hn::Ge(distance, hn::Set(d, 2.0)));
         const M visit = hn::AndNot(leap, here);
         if (!hn::AllFalse(d, leap)) {
@@ -299,7 +317,7 @@ private:
         const D d;
         const hn::RebindToUnsigned<D> du;
         const hn::RebindToSigned<D> di;
-        const V zero = hn::Zero(d), one = hn::Set(d, 1.0);
+        const V one = hn::Set(d, 1.0);
         const M walking = hn::And(live(), in_cell());
         if (hn::AllFalse(d, walking)) return;
         const Exit e = nearest_exit(ct_);
@@ -319,9 +337,9 @@ private:
         const V y4 = hn::IfThenElse(upper, hn::Sub(l[1], four), l[1]);
         const V shift = hn::Add(hn::Add(l[0], l[0]), hn::Mul(hn::Set(d, 16.0), y4));
         const auto one_u = hn::Set(du, 1);
-        const auto bits =
-            hn::Shr(hn::GatherIndex(du, in_.skip->lane_mask_words(), hn::ConvertTo(di, word)),
-                    hn::BitCast(du, hn::ConvertTo(di, shift)));
+        const auto bits = hn::Shr(
+            hn::GatherIndex(du, in_.skip->lane_mask_words(), hn::BitCast(di, exact_index(word))),
+            exact_index(shift));
         const M mixed = hn::And(walking, hn::RebindMask(d, hn::Eq(hn::And(bits, one_u), one_u)));
         const M side = hn::RebindMask(d, hn::Eq(hn::And(hn::ShiftRight<1>(bits), one_u), one_u));
         const M one_sided = hn::AndNot(mixed, walking);
