@@ -108,12 +108,10 @@ public:
             }
         }
         for (;;) {
-            bool any = false;
-            for (int i = 0; i < lanes; ++i) {
-                while (live_[i] == 0.0 && next_ < rays_.size()) start_lane(i, next_++);
-                any = any || live_[i] != 0.0;
-            }
-            if (!any) break;
+            if (next_ < rays_.size())
+                for (int i = 0; i < lanes; ++i)
+                    while (live_[i] == 0.0 && next_ < rays_.size()) start_lane(i, next_++);
+            if (hn::AllFalse(d, live())) break;
             block_events(lanes);
             cell_events(lanes);
         }
