@@ -53,9 +53,8 @@ struct Exit {
     M axis[3];
     V t;
 };
-HWY_INLINE Exit nearest_exit(const double (*t_next)[L]) {
-    const D d;
-    const V t0 = hn::Load(d, t_next[0]), t1 = hn::Load(d, t_next[1]), t2 = hn::Load(d, t_next[2]);
+HWY_INLINE Exit nearest_exit_of(const V* t) {
+    const V t0 = t[0], t1 = t[1], t2 = t[2];
     const M le01 = hn::Le(t0, t1), le02 = hn::Le(t0, t2), le12 = hn::Le(t1, t2);
     Exit e;
     e.axis[0] = hn::And(le01, le02);
@@ -63,6 +62,11 @@ HWY_INLINE Exit nearest_exit(const double (*t_next)[L]) {
     e.axis[2] = hn::Not(hn::Or(e.axis[0], e.axis[1]));
     e.t = hn::IfThenElse(e.axis[0], t0, hn::IfThenElse(e.axis[1], t1, t2));
     return e;
+}
+HWY_INLINE Exit nearest_exit(const double (*t_next)[L]) {
+    const D d;
+    const V t[3] = {hn::Load(d, t_next[0]), hn::Load(d, t_next[1]), hn::Load(d, t_next[2])};
+    return nearest_exit_of(t);
 }
 
 // Dda::exit_time for cells of edge `size`: the time the ray leaves cell k along an axis.
@@ -211,11 +215,7 @@ private:
         const V mask = exact_double(hn::ShiftRight<32>(word));
         const M leap = hn::And(here, hn::Ge(distance, hn::Set(d, 2.0)));
         const M visit = hn::AndNot(leap, here);
-        if (!hn::AllFalse(d, leap)) {
-            alignas(64) double dist[L];
-            hn::Store(distance, d, dist);
-            each(leap, lanes, [&](int i) { leap_lane(i, int(dist[i]) - 1); });
-        }
+        if (!hn::AllFalse(d, leap)) leap_lanes(leap, hn::Sub(distance, hn::Set(d, 1.0)), lanes);
         if (hn::AllFalse(d, visit)) return;
         counters_.blocks += hn::CountTrue(d, visit);
         const Exit e = nearest_exit(bt_);
@@ -257,26 +257,74 @@ private:
         }
     }
 
-    // walk::leap_cube for one lane, its DDA taken out of the lanes and put back.
-    void leap_lane(int i, int r) {
-        ++counters_.leaps;
-        ++counters_.blocks;
-        ++counters_.blocks_skipped;
-        walk::Dda g;
-        g.size = B;
+    // walk::leap_cube in the lanes of m, each over its cube of radius r: out through the
+    // nearest far face, into the cell whose planes bracket that time on the other axes (the
+    // estimate from the position corrected by masked steps, as the scalar loops do), or the
+    // end of the lane's walk.
+    void leap_lanes(M m, V r, int lanes) {
+        const D d;
+        const V zero = hn::Zero(d), size = hn::Set(d, double(B));
+        const std::size_t n = hn::CountTrue(d, m);
+        counters_.leaps += n;
+        counters_.blocks += n;
+        counters_.blocks_skipped += n;
+        V o[3], dir[3], inv[3], step[3], c[3], far[3];
         for (int a = 0; a < 3; ++a) {
-            g.o[a] = o_[a][i];
-            g.d[a] = d_[a][i];
-            g.inv[a] = inv_[a][i];
-            g.step[a] = int(step_[a][i]);
-            g.c[a] = int(bc_[a][i]);
-            g.t_next[a] = bt_[a][i];
+            o[a] = hn::Load(d, o_[a]);
+            dir[a] = hn::Load(d, d_[a]);
+            inv[a] = hn::Load(d, inv_[a]);
+            step[a] = hn::Load(d, step_[a]);
+            c[a] = hn::Load(d, bc_[a]);
+            far[a] = exit_time(hn::Add(c[a], hn::Mul(step[a], r)), o[a], inv[a], step[a], B);
         }
-        if (!walk::leap_cube(g, r, tblk_[i], t1_[i], zero3_, blocks_hi_)) return stop(i);
+        const Exit e = nearest_exit_of(far);
+        const M ended = hn::And(m, hn::Ge(e.t, hn::Load(d, t1_)));
+        m = hn::AndNot(ended, m);
+        const V t_exit = max_of(hn::Load(d, tblk_), e.t);
         for (int a = 0; a < 3; ++a) {
-            bc_[a][i] = double(g.c[a]);
-            bt_[a][i] = g.t_next[a];
+            const M axis = hn::AndNot(hn::Or(e.axis[a], hn::Eq(step[a], zero)), m);
+            if (hn::AllFalse(d, axis)) continue;
+            const V first = c[a], last = hn::Add(c[a], hn::Mul(step[a], r));
+            const M up = hn::Gt(step[a], zero);
+            const V lo = hn::IfThenElse(up, first, last), hi = hn::IfThenElse(up, last, first);
+            V k = hn::Floor(hn::Div(hn::Add(o[a], hn::Mul(t_exit, dir[a])), size));
+            k = hn::IfThenElse(hn::Lt(k, lo), lo, hn::IfThenElse(hn::Lt(hi, k), hi, k));
+            for (M more = axis;;) {
+                more =
+                    hn::And(more, hn::And(hn::Ne(k, last),
+                                          hn::Lt(exit_time(k, o[a], inv[a], step[a], B), t_exit)));
+                if (hn::AllFalse(d, more)) break;
+                k = hn::IfThenElse(more, hn::Add(k, step[a]), k);
+            }
+            for (M more = axis;;) {
+                const V back = hn::Sub(k, step[a]);
+                more = hn::And(more,
+                               hn::And(hn::Ne(k, first),
+                                       hn::Ge(exit_time(back, o[a], inv[a], step[a], B), t_exit)));
+                if (hn::AllFalse(d, more)) break;
+                k = hn::IfThenElse(more, back, k);
+            }
+            c[a] = hn::IfThenElse(axis, k, c[a]);
         }
+        M outside = hn::FirstN(d, 0);
+        for (int a = 0; a < 3; ++a) {
+            const M out = hn::And(m, e.axis[a]);
+            c[a] = hn::IfThenElse(out, hn::Add(c[a], hn::Mul(step[a], hn::Add(r, hn::Set(d, 1.0)))),
+                                  c[a]);
+            outside = hn::Or(outside, hn::Or(hn::Lt(c[a], zero),
+                                             hn::Gt(c[a], hn::Set(d, double(blocks_hi_[a])))));
+        }
+        outside = hn::And(m, outside);
+        m = hn::AndNot(outside, m);
+        for (int a = 0; a < 3; ++a) {
+            hn::Store(hn::IfThenElse(m, c[a], hn::Load(d, bc_[a])), d, bc_[a]);
+            hn::Store(
+                hn::IfThenElse(m, exit_time(c[a], o[a], inv[a], step[a], B), hn::Load(d, bt_[a])),
+                d, bt_[a]);
+        }
+        hn::Store(hn::IfThenElse(m, t_exit, hn::Load(d, tblk_)), d, tblk_);
+        const M done = hn::Or(ended, outside);
+        if (!hn::AllFalse(d, done)) each(done, lanes, [&](int i) { stop(i); });
     }
 
     // After a visit, the lanes of m go on to the next macrocell, or end their walk.
@@ -414,7 +462,6 @@ private:
     CrossingCounters& counters_;
     int blocks_hi_[3];
     double cells_[3], blocks_x_ = 0.0, blocks_y_ = 0.0;
-    const int zero3_[3] = {0, 0, 0};
     std::size_t next_ = 0;       // the next query to start
     std::size_t query_[L] = {};  // each lane's query
     walk::IndexRay ray_[L];
