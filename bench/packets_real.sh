@@ -36,7 +36,7 @@ row() {  # name, then the render arguments
     $py -c "print(f'| $name | {$a:.3f} | {$b:.3f} | {$a / $b:.2f} | $same |')"
 }
 if [ -f "$data/headsq/headsq.nhdr" ]; then
-    row "headsq CT, two isovalues, 800² (lines on, not timed here)" "$root/data/scenes/headsq_lines.json" \
+    row "headsq CT, two isovalues, 800², 4 samples" "$root/data/scenes/headsq_lines.json" \
         --set image.width=800 --set image.height=800
 else
     echo "| headsq CT | skipped: no $data/headsq/headsq.nhdr (set ISOINK_DATA) | | | |"

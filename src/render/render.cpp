@@ -367,7 +367,8 @@ double window_value(double v, double width, double level) {
 
 bool uses_packets(const RenderSettings& settings) {
     if (settings.packets) return *settings.packets;
-    return simd_target() == "avx512";
+    const std::string isa = simd_target();
+    return isa == "avx512" || isa == "avx2";
 }
 
 vec2 sample_offset(int x, int y, int index, int samples, std::uint64_t seed) {

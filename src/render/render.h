@@ -86,7 +86,7 @@ inline RenderCounters render(const std::vector<SurfaceLayer>& surfaces, const Ca
 }
 
 // Whether a render with these settings traces packets: as set, else when the instruction set
-// in use is AVX-512 (measured faster there; on AVX2 even, on SSE4 slower: bench/README.md).
+// in use is AVX-512 or AVX2 (measured faster there; on SSE4 slower: bench/README.md).
 bool uses_packets(const RenderSettings& settings);
 
 // The jitter of sample `index` of pixel (x, y): a hash, so every thread count gives the same bits.
