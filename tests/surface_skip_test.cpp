@@ -290,5 +290,65 @@ TEST(PacketWalk, EveryLaneHasTheOneRayWalksCrossingsToTheBit) {
     EXPECT_GT(masked, rays);
 }
 
+// The leap over a cube of empty macrocells, in the lanes, against the one-ray walk's: rays from
+// near the macrocell lattice's lines and corners (exactly on them and 1e-15 … 1e-9 off), along
+// directions with two or three equal components, so the cube's far faces tie and the cell on
+// the other axes is decided by the planes' times, the position's estimate corrected up or down.
+// Every hit and every count — leaps, macrocells, cells — equal, on every instruction set.
+TEST(PacketWalk, LeapsFromMacrocellEdgesAndCornersMatchTheOneRayWalk) {
+    const Volume v = blob_volume(ivec3(65, 65, 65), Grid{}, 3, 5.0);  // small blobs, much empty
+    const Macrocells blocks(v);
+    std::mt19937_64 rng(5);
+    std::uniform_int_distribution<int> lattice(0, 8);
+    std::uniform_real_distribution<double> sign(-1.0, 1.0);
+    const double offsets[] = {0.0, 1e-15, -1e-15, 1e-12, -1e-12, 1e-9, -1e-9};
+    const vec3 dirs[] = {vec3(1, 1, 0),   vec3(1, -1, 0),  vec3(1, 1, 1), vec3(-1, 1, 1),
+                         vec3(1, 1, 0.5), vec3(0.5, 1, 1), vec3(1, 0, 1), vec3(-1, -1, -1)};
+    std::uint64_t leaps = 0, met = 0;
+    for (const std::string& isa : simd_targets_available()) {
+        SCOPED_TRACE(isa);
+        limit_simd(isa);
+        for (const double iso : {0.2, 0.8}) {
+            const IsoTracer tracer(v, blocks, iso);
+            for (int trial = 0; trial < 300; ++trial) {
+                const int n = 1 + trial % packet_rays;
+                std::vector<SurfaceHit> want(std::size_t(n) * 64), got(want.size());
+                std::vector<RayQuery> packet(static_cast<std::size_t>(n));
+                CrossingCounters one, many;
+                for (int r = 0; r < n; ++r) {
+                    RayQuery& q = packet[std::size_t(r)];
+                    const vec3 d = glm::normalize(dirs[(trial + r) % 8]);
+                    vec3 at(8 * lattice(rng), 8 * lattice(rng), 8 * lattice(rng));
+                    for (int a = 0; a < 3; ++a)
+                        at[a] +=
+                            offsets[std::size_t(trial + 3 * r + a) % 7] * (sign(rng) < 0 ? 1 : 2);
+                    q.ray = Ray{at - 200.0 * d, d};
+                    q.t_min = 0.0;
+                    q.t_max = 1e9;
+                    q.hits = std::span<SurfaceHit>(got.data() + 64 * r, 64);
+                }
+                tracer.find_crossings_packet(packet, many);
+                for (int r = 0; r < n; ++r) {
+                    const RayQuery& q = packet[std::size_t(r)];
+                    std::span<SurfaceHit> mine(want.data() + 64 * r, 64);
+                    const int k = tracer.find_crossings(q.ray, q.t_min, q.t_max, mine, one);
+                    ASSERT_TRUE(same_hits(mine.data(), k, q.hits.data(), q.found))
+                        << "iso " << iso << " trial " << trial << " ray " << r;
+                    met += k > 0;
+                }
+                ASSERT_EQ(one.leaps, many.leaps) << "iso " << iso << " trial " << trial;
+                ASSERT_EQ(one.blocks, many.blocks) << "iso " << iso << " trial " << trial;
+                ASSERT_EQ(one.blocks_skipped, many.blocks_skipped);
+                ASSERT_EQ(one.cells, many.cells) << "iso " << iso << " trial " << trial;
+                ASSERT_EQ(one.cells_skipped, many.cells_skipped);
+                leaps += many.leaps;
+            }
+        }
+    }
+    limit_simd("best");
+    EXPECT_GT(leaps, 1000u);
+    EXPECT_GT(met, 50u);
+}
+
 }  // namespace
 }  // namespace isoink
