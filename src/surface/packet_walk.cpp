@@ -116,8 +116,8 @@ public:
                 for (int i = 0; i < lanes; ++i)
                     while (live_[i] == 0.0 && next_ < rays_.size()) start_lane(i, next_++);
             if (hn::AllFalse(d, live())) break;
-            block_events(lanes);
-            cell_events(lanes);
+            block_events();
+            cell_events();
         }
     }
 
@@ -132,7 +132,7 @@ private:
     }
     // The lanes of m, one at a time, in ascending order.
     template <class F>
-    static void each(M m, int /*lanes*/, F&& f) {
+    static void each(M m, F&& f) {
         const D d;
         std::uint8_t bits[8] = {};
         hn::StoreMaskBits(d, m, bits);  // lanes ≤ 8: one byte
@@ -182,20 +182,20 @@ private:
 
     // The lanes of m enter a region all on one side (`side`) at time t: those whose carried side
     // is the other cross at t (lane by lane, as rare), and all carry `side` on.
-    void enter_one_sided(M m, M side, const double* t, int lanes) {
+    void enter_one_sided(M m, M side, const double* t) {
         const D d;
         const M positive = hn::Gt(hn::Load(d, pos_), hn::Zero(d));
         const M flip = hn::And(m, hn::Xor(side, positive));
         const M now = hn::Or(hn::And(m, side), hn::AndNot(m, positive));
         hn::Store(hn::IfThenElseZero(now, hn::Set(d, 1.0)), d, pos_);
         if (!hn::AllFalse(d, flip))
-            each(flip, lanes, [&](int i) {
+            each(flip, [&](int i) {
                 if (!add_hit(i, t[i], pos_[i] != 0.0)) stop(i);
             });
     }
 
     // One step at the macrocell level for each lane there (walk_leaping's loop body).
-    void block_events(int lanes) {
+    void block_events() {
         const D d;
         const hn::RebindToUnsigned<D> du;
         const hn::RebindToSigned<D> di;
@@ -215,7 +215,7 @@ private:
         const V mask = exact_double(hn::ShiftRight<32>(word));
         const M leap = hn::And(here, hn::Ge(distance, hn::Set(d, 2.0)));
         const M visit = hn::AndNot(leap, here);
-        if (!hn::AllFalse(d, leap)) leap_lanes(leap, hn::Sub(distance, hn::Set(d, 1.0)), lanes);
+        if (!hn::AllFalse(d, leap)) leap_lanes(leap, hn::Sub(distance, hn::Set(d, 1.0)));
         if (hn::AllFalse(d, visit)) return;
         counters_.blocks += hn::CountTrue(d, visit);
         const Exit e = nearest_exit(bt_);
@@ -252,8 +252,8 @@ private:
             counters_.blocks_skipped += hn::CountTrue(d, empty);
             alignas(64) double t_in[L];
             hn::Store(tblk, d, t_in);
-            enter_one_sided(empty, above, t_in, lanes);
-            advance_blocks(hn::And(empty, live()), lanes);
+            enter_one_sided(empty, above, t_in);
+            advance_blocks(hn::And(empty, live()));
         }
     }
 
@@ -261,7 +261,7 @@ private:
     // nearest far face, into the cell whose planes bracket that time on the other axes (the
     // estimate from the position corrected by masked steps, as the scalar loops do), or the
     // end of the lane's walk.
-    void leap_lanes(M m, V r, int lanes) {
+    void leap_lanes(M m, V r) {
         const D d;
         const V zero = hn::Zero(d), size = hn::Set(d, double(B));
         const std::size_t n = hn::CountTrue(d, m);
@@ -324,11 +324,11 @@ private:
         }
         hn::Store(hn::IfThenElse(m, t_exit, hn::Load(d, tblk_)), d, tblk_);
         const M done = hn::Or(ended, outside);
-        if (!hn::AllFalse(d, done)) each(done, lanes, [&](int i) { stop(i); });
+        if (!hn::AllFalse(d, done)) each(done, [&](int i) { stop(i); });
     }
 
     // After a visit, the lanes of m go on to the next macrocell, or end their walk.
-    void advance_blocks(M m, int lanes) {
+    void advance_blocks(M m) {
         const D d;
         if (hn::AllFalse(d, m)) return;
         const Exit e = nearest_exit(bt_);
@@ -355,11 +355,11 @@ private:
             hn::Store(hn::IfThenElse(step, t, hn::Load(d, bt_[a])), d, bt_[a]);
         }
         const M done = hn::Or(ended, out);
-        if (!hn::AllFalse(d, done)) each(done, lanes, [&](int i) { stop(i); });
+        if (!hn::AllFalse(d, done)) each(done, [&](int i) { stop(i); });
     }
 
     // One cell step for every lane walking cells (walk_grid's loop body with exact_walk's cell).
-    void cell_events(int lanes) {
+    void cell_events() {
         const D d;
         const hn::RebindToUnsigned<D> du;
         const hn::RebindToSigned<D> di;
@@ -390,7 +390,7 @@ private:
         const M side = hn::RebindMask(d, hn::Eq(hn::And(hn::ShiftRight<1>(bits), one_u), one_u));
         const M one_sided = hn::AndNot(mixed, walking);
         counters_.cells_skipped += hn::CountTrue(d, one_sided);
-        enter_one_sided(one_sided, side, tcell_, lanes);
+        enter_one_sided(one_sided, side, tcell_);
         if (!hn::AllFalse(d, mixed)) {
             alignas(64) double te[L];
             hn::Store(t_exit, d, te);
@@ -398,7 +398,7 @@ private:
             packet.count = 0;
             std::uint8_t side_in[L] = {};
             int lane_of[L] = {};
-            each(mixed, lanes, [&](int i) {
+            each(mixed, [&](int i) {
                 ++counters_.cells;
                 const int k = packet.count++;
                 lane_of[k] = i;
@@ -452,7 +452,7 @@ private:
         const M leave = hn::Or(ended, out);
         if (!hn::AllFalse(d, leave)) {
             hn::Store(hn::IfThenElseZero(hn::AndNot(leave, in_cell()), one), d, in_cell_);
-            advance_blocks(leave, lanes);
+            advance_blocks(leave);
         }
     }
 
