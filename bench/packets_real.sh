@@ -36,7 +36,10 @@ row() {  # name, then the render arguments
     $py -c "print(f'| $name | {$a:.3f} | {$b:.3f} | {$a / $b:.2f} | $same |')"
 }
 if [ -f "$data/headsq/headsq.nhdr" ]; then
-    row "headsq CT, two isovalues, 800², 4 samples" "$root/data/scenes/headsq_lines.json" \
+    # Its lines scene without the lines: the surfaces, camera and samples alone.
+    $py -c "import json,sys; s=json.load(open(sys.argv[1])); [s.pop(k, None) for k in ('lines', 'output')]; json.dump(s, open(sys.argv[2], 'w'))" \
+        "$root/data/scenes/headsq_lines.json" "$work/headsq.json"
+    row "headsq CT, two isovalues, 800², 4 samples" "$work/headsq.json" \
         --set image.width=800 --set image.height=800
 else
     echo "| headsq CT | skipped: no $data/headsq/headsq.nhdr (set ISOINK_DATA) | | | |"
