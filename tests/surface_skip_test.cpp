@@ -120,6 +120,23 @@ bool same_hits(const SurfaceHit* a, int na, const SurfaceHit* b, int nb) {
     return true;
 }
 
+// The walk's counts of two runs equal: cells read, cells passed by mask, macrocells visited and
+// skipped, leaps; the first that differs named.
+::testing::AssertionResult same_counts(const CrossingCounters& a, const CrossingCounters& b) {
+    const std::pair<const char*, std::uint64_t CrossingCounters::*> counts[] = {
+        {"cells", &CrossingCounters::cells},
+        {"cells_skipped", &CrossingCounters::cells_skipped},
+        {"blocks", &CrossingCounters::blocks},
+        {"blocks_skipped", &CrossingCounters::blocks_skipped},
+        {"leaps", &CrossingCounters::leaps}};
+    for (const auto& [name, member] : counts)
+        if (a.*member != b.*member)
+            return ::testing::AssertionFailure()
+                   << name << ": " << a.*member << " one ray at a time, " << b.*member
+                   << " in lanes";
+    return ::testing::AssertionSuccess();
+}
+
 TEST(SkipMap, EverySkipGivesTheCrossingsOfTheWalkOverEveryCell) {
     const Grid odd = test::odd_grid();  // anisotropic and rotated
     std::mt19937_64 rng(17);
@@ -272,11 +289,8 @@ TEST(PacketWalk, EveryLaneHasTheOneRayWalksCrossingsToTheBit) {
                         met += k > 0;
                         ++rays;
                     }
-                    ASSERT_EQ(one.cells, many.cells);
-                    ASSERT_EQ(one.cells_skipped, many.cells_skipped);
-                    ASSERT_EQ(one.blocks, many.blocks);
-                    ASSERT_EQ(one.blocks_skipped, many.blocks_skipped);
-                    ASSERT_EQ(one.leaps, many.leaps);
+                    ASSERT_TRUE(same_counts(one, many))
+                        << "volume " << vi << " iso " << iso << " trial " << trial;
                     leaps += many.leaps;
                     masked += many.cells_skipped;
                 }
@@ -336,11 +350,7 @@ TEST(PacketWalk, LeapsFromMacrocellEdgesAndCornersMatchTheOneRayWalk) {
                         << "iso " << iso << " trial " << trial << " ray " << r;
                     met += k > 0;
                 }
-                ASSERT_EQ(one.leaps, many.leaps) << "iso " << iso << " trial " << trial;
-                ASSERT_EQ(one.blocks, many.blocks) << "iso " << iso << " trial " << trial;
-                ASSERT_EQ(one.blocks_skipped, many.blocks_skipped);
-                ASSERT_EQ(one.cells, many.cells) << "iso " << iso << " trial " << trial;
-                ASSERT_EQ(one.cells_skipped, many.cells_skipped);
+                ASSERT_TRUE(same_counts(one, many)) << "iso " << iso << " trial " << trial;
                 leaps += many.leaps;
             }
         }
