@@ -159,10 +159,15 @@ target_link_libraries(isoink_lines PUBLIC isoink_surface)
 target_compile_options(isoink_lines PRIVATE -Wall -Wextra)
 
 add_library(isoink_render STATIC
+    src/render/composite.cpp
     src/render/film.cpp
     src/render/render.cpp
+    src/render/shade_queue.cpp
     src/render/shading.cpp
 )
+# The lanes of the shade queue repeat shade()'s operations to the bit: no fused multiply-adds.
+set_source_files_properties(src/render/shade_queue.cpp src/render/shading.cpp
+                            PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 target_link_libraries(isoink_render PUBLIC isoink_strokes)
 target_compile_options(isoink_render PRIVATE -Wall -Wextra)
 

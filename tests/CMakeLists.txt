@@ -23,6 +23,7 @@ add_executable(isoink_tests
     surface_skip_test.cpp
     render_test.cpp
     render_coincident_faces_test.cpp
+    render_shading_test.cpp
     io_image_test.cpp
     surface_curvature_test.cpp
     surface_marching_cubes_test.cpp

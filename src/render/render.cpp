@@ -1,8 +1,8 @@
 #include "render/render.h"
 
-#include "core/color.h"
 #include "core/random.h"
 #include "core/simd.h"
+#include "render/composite.h"
 #include "volume/voxel_view.h"
 
 #include <tbb/blocked_range2d.h>
@@ -16,31 +16,11 @@
 namespace isoink {
 namespace {
 
-// Per-tile scratch: crossings of every surface for one ray, then merged.
+// Per-thread scratch for one ray: crossings of every surface, then merged, ordered, layered.
 struct Scratch {
     std::vector<SurfaceHit> hits, merged, order;
+    std::vector<Layer> layers;
 };
-
-struct SampleResult {
-    vec4 rgba{0.0};  // premultiplied
-    double depth = -1.0;
-    int id = -1;
-};
-
-vec3 surface_normal(const SurfaceLayer& s, const SurfaceHit& h, const Ray& ray, RenderCounters& c) {
-    const vec3 g_index = dispatch_sample_type(s.volume->type(), [&](auto tag) {
-        using T = std::remove_const_t<std::remove_pointer_t<decltype(tag)>>;
-        return VoxelView<T>(*s.volume).gradient(h.p_index);
-    });
-    const vec3 g = s.volume->grid().gradient_to_world(g_index);
-    const double len = glm::length(g);
-    if (!(len > 0.0) ||
-        !std::isfinite(len)) {  // relative to nothing: a field scaled by 1e-30 is still a field
-        ++c.zero_gradient_normals;
-        return -ray.dir;
-    }
-    return -g / len;
-}
 
 }  // namespace
 
@@ -69,32 +49,10 @@ bool plane_hit(const PlaneLayer& p, const Ray& ray, double t_max, double& t, dou
 
 namespace {
 
-// Crossings of different surfaces closer than this along a ray (mm) are one place: two
-// structures that share a face (the shared water phantom's cubes share their caps) cross it at
-// depths that differ only by rounding in their own grids (roots are refined to 1e-6 of a cell),
-// and which is nearer must not be decided by that rounding, pixel by pixel — a speckle. Within
-// it the lower surface index is in front, as for equal depths.
-constexpr double coincident_mm = 1e-5;
-
-// Where an opaque surface ends a ray, what lies within the two surfaces' resolution of it is
-// in the same place: a quarter of the coarser grid's largest spacing. A dose level along a
-// target's face (the shared water phantom's) crosses the ray a little before or after the face
-// as the dose's noise and the two grids' reconstructions decide, pixel by pixel; so a
-// transparent crossing that close behind the face is drawn in front of it (the level shows
-// on the whole face, evenly), and of opaque crossings that close the lower surface index is
-// in front (two targets sharing a face).
-constexpr double resolution_fraction = 0.25;
-
-double resolution_mm(const Volume& v) {
-    const vec3 s = v.grid().spacing;
-    return resolution_fraction * std::max({s.x, s.y, s.z});
-}
-
 // What each surface needs per ray, built once per render.
 struct PreparedSurface {
     IsoTracer tracer;
     Box bounds;
-    double resolution_mm;  // resolution_mm(volume)
 };
 
 // A ray's crossings of the slice planes, into scratch.merged (a plane's hit carries its grey in
@@ -131,12 +89,6 @@ void add_counters(const CrossingCounters& cc, RenderCounters& counters) {
     counters.samples += cc.samples;
 }
 
-SampleResult composite(const std::vector<SurfaceLayer>& surfaces,
-                       const std::vector<PreparedSurface>& prepared, double reach,
-                       const std::vector<PlaneLayer>& planes, const ShadingParams& shading,
-                       const RenderSettings& settings, const Ray& ray, Scratch& scratch,
-                       RenderCounters& counters);
-
 // The order of the surfaces' searches along a ray: opaque surfaces first, as their nearest
 // crossing bounds every other search. search(i, opaque, how many crossings to keep).
 template <class Search>
@@ -151,22 +103,39 @@ void in_search_order(const std::vector<SurfaceLayer>& surfaces, const RenderSett
         }
 }
 
-// `reach`: how far past the nearest opaque crossing the searches look for what is in its place
-// (the largest resolution_mm).
-SampleResult trace(const std::vector<SurfaceLayer>& surfaces,
-                   const std::vector<PreparedSurface>& prepared, double reach,
-                   const std::vector<PlaneLayer>& planes, const ShadingParams& shading,
-                   const RenderSettings& settings, const Ray& ray, Scratch& scratch,
+// What every ray of a render shares. `reach`: how far past the nearest opaque crossing the
+// searches look for what is in its place (the largest resolution_mm).
+struct Tracing {
+    const std::vector<SurfaceLayer>& surfaces;
+    const std::vector<PreparedSurface>& prepared;
+    double reach;
+    const std::vector<PlaneLayer>& planes;
+    const ShadingParams& shading;
+    const RenderSettings& settings;
+    const Compositor& compositor;
+};
+
+// Per thread: each ray's scratch for a batch of a tile's rays traced together.
+struct Batch {
+    std::vector<Scratch> scratch;
+    std::vector<RayQuery> query;
+    std::vector<double> t_limit;
+    std::vector<int> lane;
+    ShadeQueue queue;
+};
+
+SampleResult trace(const Tracing& tr, const Ray& ray, Scratch& scratch, ShadeQueue& queue,
                    RenderCounters& counters) {
+    const RenderSettings& settings = tr.settings;
     ++counters.rays;
     scratch.merged.clear();
     double t_limit = 1e300;
-    add_planes(planes, int(surfaces.size()), ray, scratch, t_limit);
+    add_planes(tr.planes, int(tr.surfaces.size()), ray, scratch, t_limit);
     CrossingCounters cc;
-    in_search_order(surfaces, settings, [&](int i, bool opaque, int want) {
+    in_search_order(tr.surfaces, settings, [&](int i, bool opaque, int want) {
         double t0 = 0.0, t1 = 0.0;
-        if (!search_span(prepared[i], ray, t_limit, reach, t0, t1)) return;
-        const IsoTracer& tracer = prepared[i].tracer;
+        if (!search_span(tr.prepared[i], ray, t_limit, tr.reach, t0, t1)) return;
+        const IsoTracer& tracer = tr.prepared[i].tracer;
         std::span<SurfaceHit> out(scratch.hits.data(), std::size_t(want));
         const int n = settings.method == IntersectMethod::exact
                           ? tracer.find_crossings(ray, t0, t1, out, cc)
@@ -178,42 +147,49 @@ SampleResult trace(const std::vector<SurfaceLayer>& surfaces,
         if (opaque && n > 0) t_limit = std::min(t_limit, out[0].t_world);
     });
     add_counters(cc, counters);
-    return composite(surfaces, prepared, reach, planes, shading, settings, ray, scratch, counters);
+    SampleResult r;
+    queue.clear();
+    tr.compositor.plan(ray, scratch.merged, scratch.order, scratch.layers, queue, r, counters);
+    queue.shade_each(tr.shading);
+    tr.compositor.finish(scratch.layers, queue, r);
+    return r;
 }
 
 // trace() for many rays at once: each surface's search runs for all of them together
 // (IsoTracer::find_crossings_packet, SIMD lanes), in the same order and over the same spans as
-// one ray's, so every result is trace()'s to the bit. scratch[k] and results[k] are ray k's.
-void trace_packet(const std::vector<SurfaceLayer>& surfaces,
-                  const std::vector<PreparedSurface>& prepared, double reach,
-                  const std::vector<PlaneLayer>& planes, const ShadingParams& shading,
-                  const RenderSettings& settings, std::span<const Ray> rays, Scratch* scratch,
-                  std::vector<RayQuery>& query, std::vector<double>& t_limit,
-                  std::vector<int>& lane, SampleResult* results, RenderCounters& counters) {
-    const int n_surf = int(surfaces.size());
+// one ray's, and their points are shaded together in lanes (ShadeQueue::shade_lanes), so every
+// result is trace()'s to the bit. b.scratch[k] and results[k] are ray k's.
+void trace_packet(const Tracing& tr, std::span<const Ray> rays, Batch& b, SampleResult* results,
+                  RenderCounters& counters) {
+    const RenderSettings& settings = tr.settings;
+    const int n_surf = int(tr.surfaces.size());
     const int n = int(rays.size());
+    Scratch* scratch = b.scratch.data();
+    std::vector<RayQuery>& query = b.query;
+    std::vector<double>& t_limit = b.t_limit;
     query.resize(rays.size());
     t_limit.resize(rays.size());
-    lane.resize(rays.size());
+    b.lane.resize(rays.size());
     for (int k = 0; k < n; ++k) {
         ++counters.rays;
         scratch[k].merged.clear();
         t_limit[std::size_t(k)] = 1e300;
-        add_planes(planes, n_surf, rays[std::size_t(k)], scratch[k], t_limit[std::size_t(k)]);
+        add_planes(tr.planes, n_surf, rays[std::size_t(k)], scratch[k], t_limit[std::size_t(k)]);
     }
     CrossingCounters cc;
-    in_search_order(surfaces, settings, [&](int i, bool opaque, int want) {
+    in_search_order(tr.surfaces, settings, [&](int i, bool opaque, int want) {
         std::size_t m = 0;
         for (int k = 0; k < n; ++k) {
             RayQuery& q = query[m];
             q.ray = rays[std::size_t(k)];
-            if (!search_span(prepared[i], q.ray, t_limit[std::size_t(k)], reach, q.t_min, q.t_max))
+            if (!search_span(tr.prepared[i], q.ray, t_limit[std::size_t(k)], tr.reach, q.t_min,
+                             q.t_max))
                 continue;
             q.hits = std::span<SurfaceHit>(scratch[k].hits.data(), std::size_t(want));
-            lane[m++] = k;
+            b.lane[m++] = k;
         }
         if (m == 0) return;
-        const IsoTracer& tracer = prepared[i].tracer;
+        const IsoTracer& tracer = tr.prepared[i].tracer;
         if (settings.method == IntersectMethod::exact)
             tracer.find_crossings_packet(std::span<RayQuery>(query.data(), m), cc);
         else
@@ -222,7 +198,7 @@ void trace_packet(const std::vector<SurfaceLayer>& surfaces,
                     tracer.march_crossings(query[j].ray, query[j].t_min, query[j].t_max,
                                            settings.step_mm, query[j].hits, cc);
         for (std::size_t j = 0; j < m; ++j) {
-            const int k = lane[j];
+            const int k = b.lane[j];
             for (int h = 0; h < query[j].found; ++h) {
                 query[j].hits[std::size_t(h)].surface = i;
                 scratch[k].merged.push_back(query[j].hits[std::size_t(h)]);
@@ -233,114 +209,14 @@ void trace_packet(const std::vector<SurfaceLayer>& surfaces,
         }
     });
     add_counters(cc, counters);
-    for (int k = 0; k < n; ++k)
-        results[k] = composite(surfaces, prepared, reach, planes, shading, settings,
-                               rays[std::size_t(k)], scratch[k], counters);
-}
-
-// What a ray's crossings (scratch.merged) make: in ray order, coincident ones in surface order,
-// up to the opaque one that ends the ray, shaded and composited front to back.
-SampleResult composite(const std::vector<SurfaceLayer>& surfaces,
-                       const std::vector<PreparedSurface>& prepared, double reach,
-                       const std::vector<PlaneLayer>& planes, const ShadingParams& shading,
-                       const RenderSettings& settings, const Ray& ray, Scratch& scratch,
-                       RenderCounters& counters) {
-    const int n_surf = int(surfaces.size());
-    auto& m = scratch.merged;
-    std::sort(m.begin(), m.end(), [](const SurfaceHit& a, const SurfaceHit& b) {
-        return a.t_world != b.t_world ? a.t_world < b.t_world : a.surface < b.surface;
-    });
-    // Coincident crossings (each run within coincident_mm of its first) in surface order.
-    for (std::size_t a = 0; a < m.size();) {
-        std::size_t b = a + 1;
-        while (b < m.size() && m[b].t_world - m[a].t_world <= coincident_mm) ++b;
-        if (b - a > 1)
-            std::sort(m.begin() + std::ptrdiff_t(a), m.begin() + std::ptrdiff_t(b),
-                      [](const SurfaceHit& x, const SurfaceHit& y) {
-                          return x.surface != y.surface ? x.surface < y.surface
-                                                        : x.t_world < y.t_world;
-                      });
-        a = b;
+    b.queue.clear();
+    for (int k = 0; k < n; ++k) {
+        results[k] = SampleResult{};
+        tr.compositor.plan(rays[std::size_t(k)], scratch[k].merged, scratch[k].order,
+                           scratch[k].layers, b.queue, results[k], counters);
     }
-    // The opaque crossing that ends the ray: the nearest, or one within the pair's resolution
-    // of it with a lower index; and what is composited before it.
-    const auto opaque = [&](const SurfaceHit& h) {
-        return h.surface < n_surf ? surfaces[std::size_t(h.surface)].opacity >= 1.0
-                                  : planes[std::size_t(h.surface - n_surf)].opacity >= 1.0;
-    };
-    const auto resolution = [&](const SurfaceHit& h) {
-        return h.surface < n_surf ? prepared[std::size_t(h.surface)].resolution_mm : 0.0;
-    };
-    const auto close = [&](const SurfaceHit& a, const SurfaceHit& b) {
-        return std::abs(a.t_world - b.t_world) <=
-               std::max({coincident_mm, resolution(a), resolution(b)});
-    };
-    std::size_t end = m.size(), first = m.size();
-    for (std::size_t j = 0; j < m.size(); ++j) {
-        if (!opaque(m[j])) continue;
-        if (first == m.size()) {
-            end = first = j;
-            continue;
-        }
-        if (m[j].t_world - m[first].t_world > reach) break;
-        if (m[j].surface < m[end].surface && close(m[j], m[first])) end = j;
-    }
-    std::vector<SurfaceHit>& order = scratch.order;
-    order.clear();
-    for (std::size_t j = 0; j < m.size(); ++j)
-        if (end == m.size() ||
-            (j != end && !opaque(m[j]) && (m[j].t_world <= m[end].t_world || close(m[j], m[end]))))
-            order.push_back(m[j]);
-    if (end < m.size()) order.push_back(m[end]);
-    SampleResult r;
-    double alpha = 0.0;
-    vec3 color(0.0);
-    for (const SurfaceHit& h : order) {
-        if (r.id < 0) {
-            r.id = h.surface;
-            r.depth = h.t_world;
-        }
-        ++counters.hits;
-        if (h.surface >= n_surf) {
-            // A slice plane: the window's grey is a display value, unshaded.
-            ++counters.plane_hits;
-            const double a = std::clamp(planes[std::size_t(h.surface - n_surf)].opacity, 0.0, 1.0);
-            color += (1.0 - alpha) * a * vec3(srgb_to_linear(h.p_index.x));
-            alpha += (1.0 - alpha) * a;
-            if (alpha >= settings.termination_alpha) {
-                ++counters.early_terminations;
-                break;
-            }
-            continue;
-        }
-        const SurfaceLayer& s = surfaces[h.surface];
-        const vec3 n = surface_normal(s, h, ray, counters);
-        vec3 c = shade(shading, s.color, n, -ray.dir);
-        double a = std::clamp(s.opacity, 0.0, 1.0);
-        if (s.texture && s.texture->marks()) {
-            // A covered point takes the mark's colour and becomes opaque in proportion.
-            ++counters.texture_queries;
-            const double cover = s.texture->coverage(ray.at(h.t_world));
-            if (cover > 0.0) {
-                ++counters.texture_covered;
-                c = glm::mix(c, shade(shading, s.texture->color, n, -ray.dir), cover);
-                a = a + (1.0 - a) * cover;
-            }
-        }
-        color += (1.0 - alpha) * a * c;
-        alpha += (1.0 - alpha) * a;
-        if (alpha >= settings.termination_alpha) {
-            ++counters.early_terminations;
-            break;
-        }
-    }
-    // The background shows through what the surfaces leave.
-    const vec4 bg(settings.background);
-    const double bg_a = std::clamp(bg.a, 0.0, 1.0);
-    color += (1.0 - alpha) * bg_a * vec3(bg);
-    const double total_alpha = alpha + (1.0 - alpha) * bg_a;
-    r.rgba = vec4(color, total_alpha);
-    return r;
+    b.queue.shade_lanes(tr.shading);
+    for (int k = 0; k < n; ++k) tr.compositor.finish(scratch[k].layers, b.queue, results[k]);
 }
 
 }  // namespace
@@ -390,16 +266,19 @@ RenderCounters render(const std::vector<SurfaceLayer>& surfaces,
     // needs corners on both sides, so no crossing lies outside it); a surface that crosses no
     // cell gets an empty box.
     std::vector<PreparedSurface> prepared;
+    std::vector<SurfaceGrid> grids;
+    double reach = coincident_mm;
     for (const SurfaceLayer& s : surfaces) {
         Box active;
         if (!s.blocks->surface_bounds(*s.volume, s.isovalue, active))
             active = Box{vec3(1e300), vec3(-1e300)};
         prepared.push_back(
-            PreparedSurface{IsoTracer(*s.volume, *s.blocks, s.isovalue, settings.walk), active,
-                            resolution_mm(*s.volume)});
+            PreparedSurface{IsoTracer(*s.volume, *s.blocks, s.isovalue, settings.walk), active});
+        grids.push_back(surface_grid(*s.volume));
+        reach = std::max(reach, grids.back().resolution_mm);
     }
-    double reach = coincident_mm;
-    for (const PreparedSurface& p : prepared) reach = std::max(reach, p.resolution_mm);
+    const Compositor compositor(surfaces, grids, planes, reach, settings);
+    const Tracing tr{surfaces, prepared, reach, planes, shading, settings, compositor};
     tbb::enumerable_thread_specific<RenderCounters> counters;
     const int tile = 16;
     const int tiles_total =
@@ -407,14 +286,7 @@ RenderCounters render(const std::vector<SurfaceLayer>& surfaces,
     std::atomic<int> tiles_done{0};
     const int samples = std::max(1, settings.samples);
     const bool packets = uses_packets(settings);
-    // Per thread: each ray's scratch for a batch of a tile's rays traced together.
     constexpr int batch_w = 4, batch_h = 2, batch = batch_w * batch_h;
-    struct Batch {
-        std::vector<Scratch> scratch;
-        std::vector<RayQuery> query;
-        std::vector<double> t_limit;
-        std::vector<int> lane;
-    };
     tbb::enumerable_thread_specific<Batch> batches([&] {
         Batch b;
         b.scratch.resize(batch);
@@ -427,7 +299,7 @@ RenderCounters render(const std::vector<SurfaceLayer>& surfaces,
     auto render_tile = [&](const tbb::blocked_range2d<int>& range) {
         RenderCounters& c = counters.local();
         Batch& b = batches.local();
-        Scratch* scratch = b.scratch.data();
+        Scratch* scratch = b.scratch.data();  // one ray at a time: the first
         const int x0 = range.cols().begin(), x1 = range.cols().end();
         const int y0 = range.rows().begin(), y1 = range.rows().end();
         // Each pixel's samples are summed in their order, whether traced one by one or in
@@ -460,9 +332,7 @@ RenderCounters render(const std::vector<SurfaceLayer>& surfaces,
                                 px[n] = x;
                                 py[n++] = y;
                             }
-                        trace_packet(surfaces, prepared, reach, planes, shading, settings,
-                                     std::span<const Ray>(rays, std::size_t(n)), scratch, b.query,
-                                     b.t_limit, b.lane, r, c);
+                        trace_packet(tr, std::span<const Ray>(rays, std::size_t(n)), b, r, c);
                         for (int k = 0; k < n; ++k) take(px[k], py[k], r[k]);
                     }
         } else {
@@ -470,9 +340,7 @@ RenderCounters render(const std::vector<SurfaceLayer>& surfaces,
                 for (int x = x0; x < x1; ++x)
                     for (int s = 0; s < samples; ++s) {
                         const vec2 o = sample_offset(x, y, s, samples, settings.seed);
-                        take(x, y,
-                             trace(surfaces, prepared, reach, planes, shading, settings,
-                                   camera.ray(x + o.x, y + o.y), scratch[0], c));
+                        take(x, y, trace(tr, camera.ray(x + o.x, y + o.y), scratch[0], b.queue, c));
                     }
         }
         for (int y = y0; y < y1; ++y)
