@@ -116,12 +116,30 @@ public:
                 for (int i = 0; i < lanes; ++i)
                     while (live_[i] == 0.0 && next_ < rays_.size()) start_lane(i, next_++);
             if (hn::AllFalse(d, live())) break;
-            block_events();
-            cell_events();
+            // Each lane meets at most one one-sided region per step (an empty macrocell, or a
+            // cell its mask passes), and then may go on to the next macrocell: both in one
+            // pass over the lanes of the two levels, in that order.
+            const M none = hn::FirstN(d, 0);
+            Step step{none, none, none, hn::Zero(d)};
+            block_events(step);
+            cell_events(step);
+            if (!hn::AllFalse(d, step.enter)) {
+                alignas(64) double t[L];
+                hn::Store(step.t, d, t);
+                enter_one_sided(step.enter, step.side, t);
+            }
+            advance_blocks(hn::And(step.advance, live()));
         }
     }
 
 private:
+    // What a step leaves for its end: the lanes entering a one-sided region (on which side, at
+    // what time), and those going on to the next macrocell.
+    struct Step {
+        M enter, side, advance;
+        V t;
+    };
+
     M live() const {
         const D d;
         return hn::Gt(hn::Load(d, live_), hn::Zero(d));
@@ -180,6 +198,9 @@ private:
         live_[i] = in_cell_[i] = 0.0;
     }
 
+    // Per lane, `yes` where m holds, else `no`.
+    static M select(M m, M yes, M no) { return hn::Or(hn::And(m, yes), hn::AndNot(m, no)); }
+
     // The lanes of m enter a region all on one side (`side`) at time t: those whose carried side
     // is the other cross at t (lane by lane, as rare), and all carry `side` on.
     void enter_one_sided(M m, M side, const double* t) {
@@ -195,7 +216,7 @@ private:
     }
 
     // One step at the macrocell level for each lane there (walk_leaping's loop body).
-    void block_events() {
+    void block_events(Step& step) {
         const D d;
         const hn::RebindToUnsigned<D> du;
         const hn::RebindToSigned<D> di;
@@ -248,13 +269,11 @@ private:
             hn::Store(hn::IfThenElse(spans, one, hn::Load(d, in_cell_)), d, in_cell_);
         }
         // An empty one: its side carried across, and on to the next.
-        if (!hn::AllFalse(d, empty)) {
-            counters_.blocks_skipped += hn::CountTrue(d, empty);
-            alignas(64) double t_in[L];
-            hn::Store(tblk, d, t_in);
-            enter_one_sided(empty, above, t_in);
-            advance_blocks(hn::And(empty, live()));
-        }
+        counters_.blocks_skipped += hn::CountTrue(d, empty);
+        step.enter = empty;
+        step.side = above;
+        step.t = tblk;
+        step.advance = empty;
     }
 
     // walk::leap_cube in the lanes of m, each over its cube of radius r: out through the
@@ -359,7 +378,7 @@ private:
     }
 
     // One cell step for every lane walking cells (walk_grid's loop body with exact_walk's cell).
-    void cell_events() {
+    void cell_events(Step& step) {
         const D d;
         const hn::RebindToUnsigned<D> du;
         const hn::RebindToSigned<D> di;
@@ -390,7 +409,9 @@ private:
         const M side = hn::RebindMask(d, hn::Eq(hn::And(hn::ShiftRight<1>(bits), one_u), one_u));
         const M one_sided = hn::AndNot(mixed, walking);
         counters_.cells_skipped += hn::CountTrue(d, one_sided);
-        enter_one_sided(one_sided, side, tcell_);
+        step.enter = hn::Or(step.enter, one_sided);
+        step.side = select(one_sided, side, step.side);
+        step.t = hn::IfThenElse(one_sided, tcell, step.t);
         if (!hn::AllFalse(d, mixed)) {
             alignas(64) double te[L];
             hn::Store(t_exit, d, te);
@@ -452,7 +473,7 @@ private:
         const M leave = hn::Or(ended, out);
         if (!hn::AllFalse(d, leave)) {
             hn::Store(hn::IfThenElseZero(hn::AndNot(leave, in_cell()), one), d, in_cell_);
-            advance_blocks(leave);
+            step.advance = hn::Or(step.advance, leave);
         }
     }
 
