@@ -360,5 +360,85 @@ TEST(PacketWalk, LeapsFromMacrocellEdgesAndCornersMatchTheOneRayWalk) {
     EXPECT_GT(met, 50u);
 }
 
+// The lanes' start, against the one-ray walk's, on the queries a render can give it: rays along
+// an axis outside the lattice (missed) and inside it, a span that is empty (t_min > t_max), a
+// query with no room for hits, rays starting inside the volume and on its faces, and lists
+// longer than the lanes (the rest started as lanes free up) — each query's crossings and every
+// count equal, on every instruction set; and a volume one sample thick, which has no cells.
+TEST(PacketWalk, LanesStartAsTheOneRayWalkDoes) {
+    Grid axes;  // anisotropic, off the origin, along the world axes: a ray along one stays on it
+    axes.spacing = vec3(1.3, 0.7, 2.1);
+    axes.origin = vec3(-5.0, 3.0, 2.0);
+    const Volume v = blob_volume(ivec3(40, 33, 29), axes, 7, 7.0);
+    const Macrocells blocks(v);
+    const Box box = v.grid().world_bounds();
+    const vec3 mid = box.center(), ext = box.extent();
+    std::mt19937_64 rng(17);
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    std::uint64_t met = 0;
+    for (const std::string& isa : simd_targets_available()) {
+        SCOPED_TRACE(isa);
+        limit_simd(isa);
+        const IsoTracer tracer(v, blocks, 0.05);
+        for (int trial = 0; trial < 200; ++trial) {
+            const int n = 1 + trial % 20;
+            std::vector<SurfaceHit> want(std::size_t(n) * 16), got(want.size());
+            std::vector<RayQuery> packet(static_cast<std::size_t>(n));
+            for (int r = 0; r < n; ++r) {
+                RayQuery& q = packet[std::size_t(r)];
+                const int kind = (trial + r) % 6;
+                const vec3 inside = mid + 0.45 * ext * vec3(u(rng), u(rng), u(rng));
+                if (kind == 0) {  // along an index axis: missing the lattice, or through it
+                    const vec3 axis = v.grid().index_to_world(vec3(0, 1, 0)) - v.grid().origin;
+                    const vec3 off = r % 2 ? 3.0 * ext : vec3(0.0);
+                    q.ray = Ray{inside + off - 200.0 * axis, glm::normalize(axis)};
+                } else if (kind == 1) {  // from inside the volume
+                    q.ray = Ray{inside, glm::normalize(vec3(u(rng), u(rng), u(rng)))};
+                } else if (kind == 2) {  // from a corner of the lattice
+                    q.ray = Ray{v.grid().index_to_world(vec3(0.0)), glm::normalize(mid - box.lo)};
+                } else {
+                    const vec3 dir = glm::normalize(vec3(u(rng), u(rng), u(rng)));
+                    q.ray = Ray{inside - 300.0 * dir, dir};
+                }
+                q.t_min = kind == 3 ? 400.0 : 0.0;
+                q.t_max = kind == 3 ? 350.0 : 1e9;  // kind 3: an empty span
+                const std::size_t room = kind == 4 ? 0 : 1 + std::size_t(r % 16);
+                q.hits = std::span<SurfaceHit>(got.data() + 16 * r, room);
+            }
+            CrossingCounters one, many;
+            tracer.find_crossings_packet(packet, many);
+            for (int r = 0; r < n; ++r) {
+                const RayQuery& q = packet[std::size_t(r)];
+                std::span<SurfaceHit> mine(want.data() + 16 * r, q.hits.size());
+                const int k = tracer.find_crossings(q.ray, q.t_min, q.t_max, mine, one);
+                ASSERT_TRUE(same_hits(mine.data(), k, q.hits.data(), q.found))
+                    << "trial " << trial << " ray " << r << ": " << k << " against " << q.found;
+                met += k > 0;
+            }
+            ASSERT_TRUE(same_counts(one, many)) << "trial " << trial;
+        }
+        // One sample thick: no cells, so no crossings either way.
+        Grid thin;
+        thin.dims = ivec3(12, 1, 9);
+        Volume flat(thin, SampleType::float32);
+        const Macrocells flat_blocks(flat);
+        const IsoTracer flat_tracer(flat, flat_blocks, 0.5);
+        std::vector<SurfaceHit> hits(4);
+        std::vector<RayQuery> packet(3);
+        for (RayQuery& q : packet) {
+            q.ray = Ray{vec3(-5, 0, 4), glm::normalize(vec3(1, 0.01, 0.02))};
+            q.t_min = 0.0;
+            q.t_max = 1e9;
+            q.hits = std::span<SurfaceHit>(hits);
+            q.found = -1;
+        }
+        CrossingCounters c;
+        flat_tracer.find_crossings_packet(packet, c);
+        for (const RayQuery& q : packet) EXPECT_EQ(q.found, 0);
+    }
+    limit_simd("best");
+    EXPECT_GT(met, 50 * simd_targets_available().size());  // rays that met the surface, per ISA
+}
+
 }  // namespace
 }  // namespace isoink

@@ -111,6 +111,7 @@ public:
                 cc_[a][i] = ct_[a][i] = lo_[a][i] = hi_[a][i] = bc_[a][i] = bt_[a][i] = 0.0;
             }
         }
+        start_lanes();
         for (;;) {
             if (next_ < rays_.size())
                 for (int i = 0; i < lanes; ++i)
@@ -181,6 +182,127 @@ private:
             bt_[a][i] = g.t_next[a];
         }
         live_[i] = 1.0;
+    }
+
+    // start_lane for the first queries, one per lane, all at once: walk::to_index_ray (the ray
+    // into index space, clipped to the lattice and its span), the side at its entry (the
+    // trilinear value: VoxelView::value's cell and weights) and Dda::start over the macrocells,
+    // each in the lanes with the scalar code's operations in its order. A query whose ray misses
+    // the lattice leaves its lane free for the next.
+    void start_lanes() {
+        const D d;
+        const std::size_t lanes = hn::Lanes(d), n = std::min(lanes, rays_.size());
+        const Grid& grid = in_.volume->grid();
+        const ivec3 dims = in_.volume->dims();
+        if (dims.x < 2 || dims.y < 2 || dims.z < 2) {
+            for (std::size_t i = 0; i < n; ++i) rays_[i].found = 0;
+            next_ = n;
+            return;
+        }
+        alignas(64) double from[3][L] = {}, dir[3][L] = {}, t_min[L] = {}, t_max[L] = {};
+        alignas(64) double wanted[L] = {};
+        for (std::size_t i = 0; i < n; ++i) {
+            RayQuery& q = rays_[i];
+            q.found = 0;
+            const vec3 rel = q.ray.origin - grid.origin;
+            for (int a = 0; a < 3; ++a) {
+                from[a][i] = rel[a];
+                dir[a][i] = q.ray.dir[a];
+            }
+            t_min[i] = q.t_min;
+            t_max[i] = q.t_max;
+            wanted[i] = q.hits.empty() ? 0.0 : 1.0;
+        }
+        next_ = n;
+        const V zero = hn::Zero(d), one = hn::Set(d, 1.0);
+        // w2i * v, glm's order: (m[0] x + m[1] y) + m[2] z.
+        const mat3& m = in_.world_to_index;
+        V o[3], dv[3];
+        auto to_index = [&](const double(*v)[L], V* out) {
+            const V x = hn::Load(d, v[0]), y = hn::Load(d, v[1]), z = hn::Load(d, v[2]);
+            for (int r = 0; r < 3; ++r)
+                out[r] = hn::Add(
+                    hn::Add(hn::Mul(hn::Set(d, m[0][r]), x), hn::Mul(hn::Set(d, m[1][r]), y)),
+                    hn::Mul(hn::Set(d, m[2][r]), z));
+        };
+        to_index(from, o);
+        to_index(dir, dv);
+        // clip_ray_to_box over [0, dims − 1]: an axis the ray runs along rejects an origin
+        // outside it; the others narrow [t0, t1] (a failure on any axis is final).
+        V t0 = hn::Load(d, t_min), t1 = hn::Load(d, t_max);
+        M ok = hn::And(hn::FirstN(d, n), hn::Gt(hn::Load(d, wanted), zero));
+        for (int a = 0; a < 3; ++a) {
+            const V lo = zero, hi = hn::Set(d, double(dims[a] - 1));
+            const M along = hn::Eq(dv[a], zero);
+            ok = hn::AndNot(hn::And(along, hn::Or(hn::Lt(o[a], lo), hn::Gt(o[a], hi))), ok);
+            const V inv = hn::Div(one, dv[a]);
+            V a0 = hn::Mul(hn::Sub(lo, o[a]), inv), a1 = hn::Mul(hn::Sub(hi, o[a]), inv);
+            const M swap = hn::Gt(a0, a1);
+            const V s0 = hn::IfThenElse(swap, a1, a0), s1 = hn::IfThenElse(swap, a0, a1);
+            const M across = hn::Not(along);
+            t0 = hn::IfThenElse(hn::And(across, hn::Gt(s0, t0)), s0, t0);
+            t1 = hn::IfThenElse(hn::And(across, hn::Lt(s1, t1)), s1, t1);
+            ok = hn::AndNot(hn::And(across, hn::Gt(t0, t1)), ok);
+        }
+        if (hn::AllFalse(d, ok)) return;
+        // The side at the entry: VoxelView::locate's cell and weights, the corners lane by lane.
+        V u[3];
+        alignas(64) double cell[3][L];
+        for (int a = 0; a < 3; ++a) {
+            const V p = hn::Add(o[a], hn::Mul(t0, dv[a]));
+            const V top = hn::Set(d, double(dims[a] - 1));
+            const V lo = hn::IfThenElse(hn::Gt(p, zero), p, zero);
+            const V x = hn::IfThenElse(hn::Lt(lo, top), lo, top);
+            const V c = min_of(hn::Floor(x), hn::Set(d, double(dims[a] - 2)));
+            u[a] = hn::Sub(x, c);
+            hn::Store(c, d, cell[a]);
+        }
+        alignas(64) double corner[8][L] = {};
+        each(ok, [&](int i) {
+            double v[8];
+            view_.cell(ivec3(int(cell[0][i]), int(cell[1][i]), int(cell[2][i])), v);
+            for (int k = 0; k < 8; ++k) corner[k][i] = v[k];
+        });
+        auto lerp = [](V a, V b, V t) { return hn::Add(a, hn::Mul(hn::Sub(b, a), t)); };
+        V c[8];
+        for (int k = 0; k < 8; ++k) c[k] = hn::Load(d, corner[k]);
+        const V x0 = lerp(c[0], c[1], u[0]), x4 = lerp(c[4], c[5], u[0]);
+        const V x2 = lerp(c[2], c[3], u[0]), x6 = lerp(c[6], c[7], u[0]);
+        const V value = lerp(lerp(x0, x2, u[1]), lerp(x4, x6, u[1]), u[2]);
+        const M positive = hn::Ge(hn::Sub(value, hn::Set(d, in_.isovalue)), zero);
+        // Dda(o, d, B) and its start at t0 over the macrocells.
+        const ivec3 nb = in_.blocks->blocks();
+        const V size = hn::Set(d, double(B));
+        for (int a = 0; a < 3; ++a) {
+            const V inv = hn::Div(one, dv[a]);
+            const V step = hn::IfThenElse(hn::Gt(dv[a], zero), one,
+                                          hn::IfThenElseZero(hn::Lt(dv[a], zero), hn::Neg(one)));
+            const V p = hn::Add(o[a], hn::Mul(t0, dv[a]));
+            V k = hn::Floor(hn::Div(p, size));
+            k = hn::IfThenElse(hn::And(hn::Lt(dv[a], zero), hn::Eq(hn::Mul(k, size), p)),
+                               hn::Sub(k, one), k);
+            const V hi = hn::Set(d, double(nb[a] - 1));
+            k = hn::IfThenElse(hn::Lt(k, zero), zero, hn::IfThenElse(hn::Lt(hi, k), hi, k));
+            hn::Store(hn::IfThenElseZero(ok, o[a]), d, o_[a]);
+            hn::Store(hn::IfThenElseZero(ok, dv[a]), d, d_[a]);
+            hn::Store(hn::IfThenElseZero(ok, inv), d, inv_[a]);
+            hn::Store(hn::IfThenElseZero(ok, step), d, step_[a]);
+            hn::Store(hn::IfThenElseZero(ok, k), d, bc_[a]);
+            hn::Store(hn::IfThenElseZero(ok, exit_time(k, o[a], inv, step, B)), d, bt_[a]);
+        }
+        hn::Store(hn::IfThenElseZero(ok, t0), d, tblk_);
+        hn::Store(hn::IfThenElseZero(ok, t1), d, t1_);
+        hn::Store(hn::IfThenElseZero(hn::And(ok, positive), one), d, pos_);
+        hn::Store(hn::IfThenElseZero(ok, one), d, live_);
+        each(ok, [&](int i) {
+            query_[i] = std::size_t(i);
+            count_[i] = 0;
+            walk::IndexRay& r = ray_[i];
+            r.o = vec3(o_[0][i], o_[1][i], o_[2][i]);
+            r.d = vec3(d_[0][i], d_[1][i], d_[2][i]);
+            r.t0 = tblk_[i];
+            r.t1 = t1_[i];
+        });
     }
 
     // A crossing at t on lane i; false when its hits are full (the walk of that lane is over).
