@@ -64,6 +64,7 @@ find_path(NIFTI_INCLUDE_DIR nifti1_io.h PATH_SUFFIXES nifti REQUIRED)
 add_library(isoink_core STATIC
     src/core/atomic_file.cpp
     src/core/camera.cpp
+    src/core/camera_lanes.cpp
     src/core/error.cpp
     src/core/memory.cpp
     src/core/simd.cpp
@@ -165,8 +166,10 @@ add_library(isoink_render STATIC
     src/render/shade_queue.cpp
     src/render/shading.cpp
 )
-# The lanes of the shade queue repeat shade()'s operations to the bit: no fused multiply-adds.
+# The lanes of the shade queue and of the camera repeat shade()'s and ray()'s operations to the
+# bit: no fused multiply-adds.
 set_source_files_properties(src/render/shade_queue.cpp src/render/shading.cpp
+                            src/core/camera.cpp src/core/camera_lanes.cpp
                             PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 target_link_libraries(isoink_render PUBLIC isoink_strokes)
 target_compile_options(isoink_render PRIVATE -Wall -Wextra)

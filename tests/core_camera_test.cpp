@@ -1,7 +1,12 @@
 #include "core/camera.h"
 #include "core/error.h"
+#include "core/simd.h"
 
 #include <gtest/gtest.h>
+
+#include <cstring>
+#include <random>
+#include <string>
 
 namespace isoink {
 
@@ -32,6 +37,43 @@ TEST(Camera, ProjectInvertsRayForBothProjections) {
             EXPECT_GT(depth, 0.0);
         }
     }
+}
+
+// Camera::rays gives ray()'s rays to the bit, on every instruction set, for both projections,
+// an odd aspect, points inside and at the edges of the image, and batches of 1 … 8.
+TEST(Camera, RaysInLanesAreRayBits) {
+    std::mt19937_64 rng(3);
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    for (const std::string& isa : simd_targets_available()) {
+        limit_simd(isa);
+        for (Projection proj : {Projection::perspective, Projection::orthographic}) {
+            CameraSpec spec;
+            spec.projection = proj;
+            spec.eye = vec3(31.5, -280.25, 77.0);
+            spec.target = vec3(-3, 4, 11);
+            spec.up = vec3(0.1, 0.2, 1.0);
+            spec.fov_deg = 33.0;
+            spec.height_mm = 187.0;
+            const Camera cam(spec, 97, 61);
+            for (int n = 1; n <= 8; ++n) {
+                double x[8], y[8];
+                for (int i = 0; i < n; ++i) {
+                    x[i] = i == 0 ? 0.0 : i == 1 ? 97.0 : 97.0 * u(rng);
+                    y[i] = i == 0 ? 61.0 : i == 1 ? 0.0 : 61.0 * u(rng);
+                }
+                Ray got[8];
+                cam.rays(x, y, n, got);
+                for (int i = 0; i < n; ++i) {
+                    const Ray want = cam.ray(x[i], y[i]);
+                    EXPECT_EQ(std::memcmp(&want.origin, &got[i].origin, sizeof(vec3)), 0)
+                        << isa << " point " << i;
+                    EXPECT_EQ(std::memcmp(&want.dir, &got[i].dir, sizeof(vec3)), 0)
+                        << isa << " point " << i;
+                }
+            }
+        }
+    }
+    limit_simd("best");
 }
 
 TEST(Camera, OrbitAzimuthZeroLooksFromMinusY) {

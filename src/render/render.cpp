@@ -247,15 +247,28 @@ bool uses_packets(const RenderSettings& settings) {
     return isa == "avx512" || isa == "avx2";
 }
 
+namespace {
+
+// The strata of `samples` per pixel: cols × rows cells, one sample jittered in each.
+struct Strata {
+    int samples, cols, rows;
+    explicit Strata(int n)
+        : samples(n), cols(int(std::ceil(std::sqrt(double(n))))), rows((n + cols - 1) / cols) {}
+
+    vec2 offset(int x, int y, int index, std::uint64_t seed) const {
+        if (samples <= 1) return vec2(0.5);
+        const std::uint64_t h =
+            hash64(hash64(hash64(seed) ^ std::uint64_t(std::uint32_t(x))) ^
+                   (std::uint64_t(std::uint32_t(y)) << 20) ^ std::uint64_t(index) << 42);
+        const double jx = unit_double(h), jy = unit_double(hash64(h));
+        return vec2((index % cols + jx) / cols, (index / cols + jy) / rows);
+    }
+};
+
+}  // namespace
+
 vec2 sample_offset(int x, int y, int index, int samples, std::uint64_t seed) {
-    if (samples <= 1) return vec2(0.5);
-    const int cols = int(std::ceil(std::sqrt(double(samples))));
-    const int rows = (samples + cols - 1) / cols;
-    const std::uint64_t h =
-        hash64(hash64(hash64(seed) ^ std::uint64_t(std::uint32_t(x))) ^
-               (std::uint64_t(std::uint32_t(y)) << 20) ^ std::uint64_t(index) << 42);
-    const double jx = unit_double(h), jy = unit_double(hash64(h));
-    return vec2((index % cols + jx) / cols, (index / cols + jy) / rows);
+    return Strata(samples).offset(x, y, index, seed);
 }
 
 RenderCounters render(const std::vector<SurfaceLayer>& surfaces,
@@ -285,6 +298,7 @@ RenderCounters render(const std::vector<SurfaceLayer>& surfaces,
         ((film.width() + tile - 1) / tile) * ((film.height() + tile - 1) / tile);
     std::atomic<int> tiles_done{0};
     const int samples = std::max(1, settings.samples);
+    const Strata strata(samples);
     const bool packets = uses_packets(settings);
     constexpr int batch_w = 4, batch_h = 2, batch = batch_w * batch_h;
     tbb::enumerable_thread_specific<Batch> batches([&] {
@@ -325,13 +339,16 @@ RenderCounters render(const std::vector<SurfaceLayer>& surfaces,
                 for (int by = y0; by < y1; by += batch_h)
                     for (int bx = x0; bx < x1; bx += batch_w) {
                         int n = 0;
+                        double sx[batch], sy[batch];
                         for (int y = by; y < std::min(by + batch_h, y1); ++y)
                             for (int x = bx; x < std::min(bx + batch_w, x1); ++x) {
-                                const vec2 o = sample_offset(x, y, s, samples, settings.seed);
-                                rays[n] = camera.ray(x + o.x, y + o.y);
+                                const vec2 o = strata.offset(x, y, s, settings.seed);
+                                sx[n] = x + o.x;
+                                sy[n] = y + o.y;
                                 px[n] = x;
                                 py[n++] = y;
                             }
+                        camera.rays(sx, sy, n, rays);
                         trace_packet(tr, std::span<const Ray>(rays, std::size_t(n)), b, r, c);
                         for (int k = 0; k < n; ++k) take(px[k], py[k], r[k]);
                     }
@@ -339,7 +356,7 @@ RenderCounters render(const std::vector<SurfaceLayer>& surfaces,
             for (int y = y0; y < y1; ++y)
                 for (int x = x0; x < x1; ++x)
                     for (int s = 0; s < samples; ++s) {
-                        const vec2 o = sample_offset(x, y, s, samples, settings.seed);
+                        const vec2 o = strata.offset(x, y, s, settings.seed);
                         take(x, y, trace(tr, camera.ray(x + o.x, y + o.y), scratch[0], b.queue, c));
                     }
         }
