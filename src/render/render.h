@@ -54,8 +54,9 @@ struct RenderSettings {
     double termination_alpha = 0.995;
     int max_crossings = 64;  // per surface per ray
     bool serial = false;     // one thread, same bits
-    // Trace 4 × 2 neighbouring pixels at once, their walks in SIMD lanes, or one ray at a time:
-    // the same bits either way. Unset: packets where they are faster (uses_packets).
+    // Trace 4 × 2 neighbouring pixels at once — their camera rays, walks and shading in SIMD
+    // lanes — or one ray at a time: the same bits either way. Unset: packets where they are
+    // faster (uses_packets).
     std::optional<bool> packets;
 };
 
