@@ -218,16 +218,19 @@ TEST(TrilinearRoots, NewtonStopsOnTheRootOfALinearField) {
     EXPECT_GT(checked, 500);
 }
 
-// A packet of cells in SIMD lanes gives cell_roots' answers to the bit in every lane, on every
-// instruction set the CPU has, for packets of every fill: random cells and rays, three roots
-// ((x − a)(y − b)(z − c) near the diagonal), grazing rays (two roots 1e-4 apart), axis-parallel
-// rays along faces, cells with corners exactly at the isovalue, plateaus of zeros, one-sided cells
-// with either carried sign (the entry crossing), and segments from a full diagonal down to 1e-12.
-TEST(PacketRoots, EveryLaneIsTheScalarRootsToTheBitOnEveryInstructionSet) {
-    std::mt19937_64 rng(2026);
-    std::uniform_real_distribution<double> u(-1.0, 1.0), w(0.0, 1.0);
+// Cell segments with a carried side for the packet tests: three roots near the diagonal,
+// grazing saddles, rays along an axis on a face, corners at the isovalue, plateaus, one-sided
+// cells, tiny and huge values, and short pieces of segments.
+struct RootsCorpus {
     std::vector<CellSegment> cells;
     std::vector<bool> carried;
+};
+RootsCorpus roots_corpus() {
+    std::mt19937_64 rng(2026);
+    std::uniform_real_distribution<double> u(-1.0, 1.0), w(0.0, 1.0);
+    RootsCorpus c;
+    std::vector<CellSegment>& cells = c.cells;
+    std::vector<bool>& carried = c.carried;
     while (cells.size() < 20000) {
         CellSegment s;
         const int kind = int(cells.size() % 8);
@@ -269,6 +272,34 @@ TEST(PacketRoots, EveryLaneIsTheScalarRootsToTheBitOnEveryInstructionSet) {
         // Mostly the sign at the entry, sometimes the other (a face the last cell rounded).
         carried.push_back((rng() % 5 == 0) != (eval(s, 0.0) >= 0.0));
     }
+    return c;
+}
+
+// Up to `fill` cells of the corpus from `next` into a packet, with their carried sides.
+void fill_packet(const RootsCorpus& corpus, std::size_t next, int fill, CellPacket& packet,
+                 std::uint8_t* positive) {
+    packet.count = int(std::min<std::size_t>(std::size_t(fill), corpus.cells.size() - next));
+    for (int l = 0; l < packet.count; ++l) {
+        const CellSegment& c = corpus.cells[next + std::size_t(l)];
+        for (int n = 0; n < 8; ++n) packet.v[n][l] = c.v[n];
+        for (int a = 0; a < 3; ++a) {
+            packet.entry[a][l] = c.entry[a];
+            packet.dir[a][l] = c.dir[a];
+        }
+        packet.s_max[l] = c.s_max;
+        positive[l] = corpus.carried[next + std::size_t(l)];
+    }
+}
+
+// A packet of cells in SIMD lanes gives cell_roots' answers to the bit in every lane, on every
+// instruction set the CPU has, for packets of every fill: random cells and rays, three roots
+// ((x − a)(y − b)(z − c) near the diagonal), grazing rays (two roots 1e-4 apart), axis-parallel
+// rays along faces, cells with corners exactly at the isovalue, plateaus of zeros, one-sided cells
+// with either carried sign (the entry crossing), and segments from a full diagonal down to 1e-12.
+TEST(PacketRoots, EveryLaneIsTheScalarRootsToTheBitOnEveryInstructionSet) {
+    const RootsCorpus corpus = roots_corpus();
+    const std::vector<CellSegment>& cells = corpus.cells;
+    const std::vector<bool>& carried = corpus.carried;
     // The scalar answers.
     std::vector<int> count(cells.size());
     std::vector<std::array<double, 3>> roots(cells.size());
@@ -292,17 +323,7 @@ TEST(PacketRoots, EveryLaneIsTheScalarRootsToTheBitOnEveryInstructionSet) {
         for (int fill = 1; next < cells.size(); fill = fill % packet_cells + 1) {
             CellPacket packet;
             std::uint8_t positive[packet_cells] = {};
-            packet.count = int(std::min<std::size_t>(std::size_t(fill), cells.size() - next));
-            for (int l = 0; l < packet.count; ++l) {
-                const CellSegment& s = cells[next + std::size_t(l)];
-                for (int n = 0; n < 8; ++n) packet.v[n][l] = s.v[n];
-                for (int a = 0; a < 3; ++a) {
-                    packet.entry[a][l] = s.entry[a];
-                    packet.dir[a][l] = s.dir[a];
-                }
-                packet.s_max[l] = s.s_max;
-                positive[l] = carried[next + std::size_t(l)];
-            }
+            fill_packet(corpus, next, fill, packet, positive);
             PacketRoots out;
             packet_cell_roots(packet, positive, out);
             for (int l = 0; l < packet.count; ++l) {
@@ -319,6 +340,94 @@ TEST(PacketRoots, EveryLaneIsTheScalarRootsToTheBitOnEveryInstructionSet) {
             next += std::size_t(packet.count);
         }
         EXPECT_EQ(mismatches, 0u);
+    }
+    limit_simd("best");
+}
+
+// For a cell whose corners are on both sides, the side cell_roots returns at the exit is the
+// interpolant's at s_max, whichever side is carried in: what lets a packet's walk go on before
+// a cell's roots are found (packet_cell_brackets). Every mixed cell of the corpus, both sides.
+TEST(PacketRoots, AMixedCellIsLeftByTheSideAtItsEndWhateverSideComesIn) {
+    const RootsCorpus corpus = roots_corpus();
+    int mixed = 0, against = 0;
+    for (const CellSegment& cell : corpus.cells) {
+        bool pos = false, neg = false;
+        for (const double v : cell.v) (v >= 0.0 ? pos : neg) = true;
+        if (!pos || !neg) continue;
+        ++mixed;
+        const bool end = eval(cell, cell.s_max) >= 0.0;
+        for (const bool carried : {false, true}) {
+            bool side = carried;
+            double roots[3];
+            cell_roots(cell, side, roots);
+            EXPECT_EQ(side, end) << "a mixed cell carrying " << carried;
+            against += carried != end;
+        }
+    }
+    EXPECT_GT(mixed, 10000);
+    EXPECT_GT(against, 10000);  // half the cases carry the side the cell does not end on
+}
+
+// packet_cell_roots in two halves — the brackets of a packet, then the brackets of many packets
+// refined together in other packets — gives its counts, rising flags, exit sides and roots to
+// the bit, on every instruction set, for packets of every fill and brackets from any cells.
+TEST(PacketRoots, BracketsRefinedLaterAreTheRootsToTheBit) {
+    const RootsCorpus corpus = roots_corpus();
+    const std::vector<CellSegment>& cells = corpus.cells;
+    for (const std::string& isa : simd_targets_available()) {
+        SCOPED_TRACE(isa);
+        limit_simd(isa);
+        std::size_t next = 0, mismatches = 0, refined = 0;
+        // Brackets waiting to be refined, with the root packet_cell_roots gave each.
+        BracketPacket waiting;
+        double want[packet_room];
+        auto refine = [&] {
+            double got[packet_cells];
+            packet_refine(waiting, got);
+            for (int l = 0; l < waiting.cells.count; ++l)
+                if (got[l] != want[l] && mismatches++ < 5)
+                    ADD_FAILURE() << "refined " << got[l] << " against " << want[l];
+            refined += std::size_t(waiting.cells.count);
+            waiting.cells.count = 0;
+        };
+        for (int fill = 1; next < cells.size(); fill = fill % packet_cells + 1) {
+            CellPacket packet;
+            std::uint8_t side_roots[packet_cells] = {}, side_brackets[packet_cells] = {};
+            fill_packet(corpus, next, fill, packet, side_roots);
+            std::copy(side_roots, side_roots + packet_cells, side_brackets);
+            PacketRoots roots;
+            packet_cell_roots(packet, side_roots, roots);
+            PacketBrackets b;
+            packet_cell_brackets(packet, side_brackets, b);
+            for (int l = 0; l < packet.count; ++l) {
+                bool same = b.count[l] == roots.count[l] && side_brackets[l] == side_roots[l];
+                for (int r = 0; same && r < roots.count[l]; ++r)
+                    same = b.rising[r][l] == roots.rising[r][l];
+                if (!same && mismatches++ < 5)
+                    ADD_FAILURE() << "cell " << next + std::size_t(l) << ": " << int(b.count[l])
+                                  << " brackets against " << int(roots.count[l]) << " roots";
+                for (int r = 0; r < roots.count[l]; ++r) {
+                    const int k = waiting.cells.count++;
+                    for (int n = 0; n < 8; ++n) waiting.cells.v[n][k] = packet.v[n][l];
+                    for (int a = 0; a < 3; ++a) {
+                        waiting.cells.entry[a][k] = packet.entry[a][l];
+                        waiting.cells.dir[a][k] = packet.dir[a][l];
+                    }
+                    waiting.cells.s_max[k] = packet.s_max[l];
+                    for (int n = 0; n < 4; ++n) waiting.c[n][k] = b.c[n][l];
+                    waiting.lo[k] = b.lo[r][l];
+                    waiting.hi[k] = b.hi[r][l];
+                    waiting.lo_positive[k] = b.lo_positive[r][l];
+                    want[k] = roots.roots[r][l];
+                    // Refined in packets of every fill, from one to eight.
+                    if (waiting.cells.count == 1 + int(refined % packet_cells)) refine();
+                }
+            }
+            next += std::size_t(packet.count);
+        }
+        if (waiting.cells.count > 0) refine();
+        EXPECT_EQ(mismatches, 0u);
+        EXPECT_GT(refined, 15000u);
     }
     limit_simd("best");
 }

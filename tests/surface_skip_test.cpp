@@ -202,8 +202,8 @@ TEST(SkipMap, RaysAlongGridLinesAndMacrocellFaces) {
 // The walk of a packet of rays in SIMD lanes gives every lane the one-ray walk's crossings to the
 // bit (t, point, direction) and the same counts of cells, masks, macrocells and leaps, on every
 // instruction set: coherent packets (neighbouring pixels of a camera) and incoherent ones
-// (random rays), packets of every size from 1 to 8, hit capacities of 1 (an opaque surface), 2
-// and 64, spans cut short, rays along cell and macrocell faces and through cell edges (two axes'
+// (random rays), packets of every size from 1 to 8, hit capacities from 1 (an opaque surface)
+// to 64, spans cut short, rays along cell and macrocell faces and through cell edges (two axes'
 // exits at the same time), a rotated anisotropic grid, and
 // a uint8 volume whose plateaus sit exactly at the isovalue.
 TEST(PacketWalk, EveryLaneHasTheOneRayWalksCrossingsToTheBit) {
@@ -235,7 +235,10 @@ TEST(PacketWalk, EveryLaneHasTheOneRayWalksCrossingsToTheBit) {
                 const IsoTracer tracer(v, blocks, iso);
                 for (int trial = 0; trial < 400; ++trial) {
                     const int n = 1 + trial % packet_rays;
-                    const int capacity = trial % 3 == 0 ? 1 : trial % 3 == 1 ? 2 : 64;
+                    // 1: an opaque surface; 3, 4, 7: a lane's cells waiting for their roots
+                    // meet the capacity (each may hold 3); 64: they never do.
+                    static const int capacities[] = {1, 2, 64, 4, 7, 64, 3};
+                    const int capacity = capacities[trial % 7];
                     std::vector<SurfaceHit> want(std::size_t(n) * 64), got(want.size());
                     std::vector<RayQuery> packet(static_cast<std::size_t>(n));
                     CrossingCounters one, many;
@@ -358,6 +361,60 @@ TEST(PacketWalk, LeapsFromMacrocellEdgesAndCornersMatchTheOneRayWalk) {
     limit_simd("best");
     EXPECT_GT(leaps, 1000u);
     EXPECT_GT(met, 50u);
+}
+
+// Cells with three crossings each: samples (p(i) − ½)(p(j) − ½)(p(k) − ½), p the parity, so every
+// cell's interpolant is ±(x − ½)(y − ½)(z − ½) and a ray near the diagonal, off the cells'
+// centres, crosses its three planes inside every cell. Hits fill at every capacity from 1 to 12
+// in the middle of a cell, also in cells whose roots the lanes let wait (a lane may let a
+// cell's roots wait only while its hits cannot fill in them): each lane's crossings and every
+// count are the one-ray walk's, on every instruction set.
+TEST(PacketWalk, HitsFillInCellsOfThreeCrossings) {
+    Grid grid;
+    grid.dims = ivec3(26);
+    Volume v(grid, SampleType::float32);
+    for (int k = 0; k < 26; ++k)
+        for (int j = 0; j < 26; ++j)
+            for (int i = 0; i < 26; ++i)
+                v.set_value(i, j, k, ((i & 1) - 0.5) * ((j & 1) - 0.5) * ((k & 1) - 0.5));
+    const Macrocells blocks(v);
+    const IsoTracer tracer(v, blocks, 0.0);
+    std::mt19937_64 rng(5);
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    int threes = 0;
+    for (const std::string& isa : simd_targets_available()) {
+        SCOPED_TRACE(isa);
+        limit_simd(isa);
+        for (int trial = 0; trial < 120; ++trial) {
+            const int n = 1 + trial % packet_rays, capacity = 1 + trial % 12;
+            std::vector<SurfaceHit> want(std::size_t(n) * 16), got(want.size());
+            std::vector<RayQuery> packet(static_cast<std::size_t>(n));
+            for (int r = 0; r < n; ++r) {
+                RayQuery& q = packet[std::size_t(r)];
+                const vec3 off = 0.05 * vec3(u(rng), u(rng), u(rng));
+                const vec3 dir = glm::normalize(vec3(1.0) + 0.01 * vec3(u(rng), u(rng), u(rng)));
+                q.ray = Ray{
+                    vec3(0.5) + off + vec3(double(r % 3), double(r / 3 % 3), 0.0) - 3.0 * dir, dir};
+                q.t_min = 0.0;
+                q.t_max = 1e9;
+                q.hits = std::span<SurfaceHit>(got.data() + 16 * r, std::size_t(capacity));
+            }
+            CrossingCounters one, many;
+            tracer.find_crossings_packet(packet, many);
+            for (int r = 0; r < n; ++r) {
+                const RayQuery& q = packet[std::size_t(r)];
+                std::span<SurfaceHit> mine(want.data() + 16 * r, std::size_t(capacity));
+                const int k = tracer.find_crossings(q.ray, q.t_min, q.t_max, mine, one);
+                ASSERT_TRUE(same_hits(mine.data(), k, q.hits.data(), q.found))
+                    << "trial " << trial << " ray " << r << ": " << k << " crossings against "
+                    << q.found;
+                threes += k == capacity && capacity % 3 == 0;
+            }
+            ASSERT_TRUE(same_counts(one, many)) << "trial " << trial;
+        }
+    }
+    limit_simd("best");
+    EXPECT_GT(threes, 40);  // rays filled their hits with the third crossing of a cell
 }
 
 // The lanes' start, against the one-ray walk's, on the queries a render can give it: rays along

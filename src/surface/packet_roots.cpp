@@ -9,6 +9,9 @@
 #define HWY_TARGET_INCLUDE "surface/packet_roots.cpp"
 #include <hwy/foreach_target.h>  // IWYU pragma: keep
 #include <hwy/highway.h>
+// clang-format off: a per-target header, after Highway's
+#include "surface/lane_cell-inl.h"
+// clang-format on
 
 HWY_BEFORE_NAMESPACE();
 namespace isoink {
@@ -34,21 +37,16 @@ struct Chunk {
         }
         s_max = hn::Load(d, p.s_max + base);
     }
+    // A chunk of brackets: their cells and cubics.
+    Chunk(const BracketPacket& p, int base) : Chunk(p.cells, base) {
+        c0 = hn::Load(d, p.c[0] + base);
+        c1 = hn::Load(d, p.c[1] + base);
+        c2 = hn::Load(d, p.c[2] + base);
+        c3 = hn::Load(d, p.c[3] + base);
+    }
 
     // value_at: the trilinear interpolant at the clamped point entry + s dir.
-    V value_at(V s) const {
-        const V zero = hn::Zero(d), one = hn::Set(d, 1.0);
-        V u[3];
-        for (int a = 0; a < 3; ++a) {
-            const V x = hn::Add(e[a], hn::Mul(s, dir[a]));
-            u[a] = hn::IfThenElse(hn::Lt(x, zero), zero, hn::IfThenElse(hn::Lt(one, x), one, x));
-        }
-        auto lerp = [](V a, V b, V t) { return hn::Add(a, hn::Mul(hn::Sub(b, a), t)); };
-        const V x0 = lerp(v[0], v[1], u[0]), x4 = lerp(v[4], v[5], u[0]);
-        const V x2 = lerp(v[2], v[3], u[0]), x6 = lerp(v[6], v[7], u[0]);
-        const V y0 = lerp(x0, x2, u[1]), y1 = lerp(x4, x6, u[1]);
-        return lerp(y0, y1, u[2]);
-    }
+    V value_at(V s) const { return lane_cell::value_at(v, e, dir, s); }
 
     V cubic(V s) const {
         return hn::Add(hn::Mul(hn::Add(hn::Mul(hn::Add(hn::Mul(c3, s), c2), s), c1), s), c0);
@@ -119,15 +117,24 @@ struct Chunk {
 };
 
 // Per lane, `yes` where m holds, else `no`.
-M select(M m, M yes, M no) { return hn::Or(hn::And(m, yes), hn::AndNot(m, no)); }
+HWY_INLINE M select(M m, M yes, M no) { return hn::Or(hn::And(m, yes), hn::AndNot(m, no)); }
 
-void RootsChunk(const CellPacket& p, int base, std::uint8_t* positive_io, PacketRoots& out) {
-    Chunk k(p, base);
+// What cell_roots finds before it refines: each lane's count of roots, and for each of its
+// roots (slot 0, 1, 2, nearest first) the bracket [lo, hi] with the side at lo, and whether the
+// field rises through it; `pos` the side at the exit.
+struct Brackets {
+    V count;
+    V lo[3], hi[3];
+    M lo_positive[3], rising[3];
+    M pos;
+};
+
+Brackets FindBrackets(Chunk& k, const CellPacket& p, int base, const std::uint8_t* positive_in) {
     const D d;
     const V zero = hn::Zero(d), one = hn::Set(d, 1.0);
     const int lanes = int(hn::Lanes(d));
     double in_pos[packet_cells];
-    for (int i = 0; i < lanes; ++i) in_pos[i] = positive_io[base + i] ? 1.0 : 0.0;
+    for (int i = 0; i < lanes; ++i) in_pos[i] = positive_in[base + i] ? 1.0 : 0.0;
     M pos = hn::Gt(hn::LoadU(d, in_pos), hn::Set(d, 0.5));
     // cell_roots: corners on one side give no root inside, or the entry crossing.
     M any_pos = hn::Ge(k.v[0], zero), any_neg = hn::Lt(k.v[0], zero);
@@ -139,11 +146,17 @@ void RootsChunk(const CellPacket& p, int base, std::uint8_t* positive_io, Packet
     const M valid = hn::FirstN(d, std::size_t(std::max(0, p.count - base)));
     const M mixed = hn::And(valid, hn::And(any_pos, any_neg));
     const M entry_flip = hn::And(valid, hn::AndNot(mixed, hn::Xor(pos, any_pos)));
-    V count = hn::IfThenElseZero(entry_flip, one);
-    V root[3] = {zero, zero, zero};
-    V rise[3] = {hn::IfThenElseZero(hn::And(entry_flip, any_pos), one), zero, zero};
+    const M none = hn::FirstN(d, 0);
+    // The entry crossing is a root at 0 (a bracket of zero width, never refined).
+    Brackets b{hn::IfThenElseZero(entry_flip, one),
+               {zero, zero, zero},
+               {zero, zero, zero},
+               {none, none, none},
+               {hn::And(entry_flip, any_pos), none, none},
+               none};
     pos = select(mixed, pos, any_pos);
     M live = mixed;
+    k.c0 = k.c1 = k.c2 = k.c3 = zero;
     if (!hn::AllFalse(d, live)) {
         k.coefficients();
         // The Bernstein bound: all four coefficients clearly on the carried side, no root.
@@ -163,18 +176,18 @@ void RootsChunk(const CellPacket& p, int base, std::uint8_t* positive_io, Packet
     }
     if (!hn::AllFalse(d, live)) {
         // derivative_roots: 3 c3 s² + 2 c2 s + c1 inside (0, s_max), ascending.
-        const V a = hn::Mul(hn::Set(d, 3.0), k.c3), b = hn::Mul(hn::Set(d, 2.0), k.c2), cc = k.c1;
+        const V a = hn::Mul(hn::Set(d, 3.0), k.c3), bb = hn::Mul(hn::Set(d, 2.0), k.c2), cc = k.c1;
         const V abs_a_s = hn::Mul(hn::Abs(a), k.s_max);
-        const V scale = hn::Add(abs_a_s, hn::Abs(b));
+        const V scale = hn::Add(abs_a_s, hn::Abs(bb));
         const M linear = hn::Le(
             abs_a_s, hn::Mul(hn::Set(d, 1e-14), hn::Add(scale, hn::Div(hn::Abs(cc), k.s_max))));
-        const M b_nonzero = hn::Ne(b, zero);
-        const V safe_b = hn::IfThenElse(b_nonzero, b, one);
+        const M b_nonzero = hn::Ne(bb, zero);
+        const V safe_b = hn::IfThenElse(b_nonzero, bb, one);
         const V r_lin = hn::Div(hn::Neg(cc), safe_b);
-        const V disc = hn::Sub(hn::Mul(b, b), hn::Mul(hn::Mul(hn::Set(d, 4.0), a), cc));
+        const V disc = hn::Sub(hn::Mul(bb, bb), hn::Mul(hn::Mul(hn::Set(d, 4.0), a), cc));
         const M real = hn::Ge(disc, zero);
         const V root_disc = hn::Sqrt(hn::IfThenElse(real, disc, zero));
-        const V q = hn::Mul(hn::Set(d, -0.5), hn::Add(b, hn::CopySign(root_disc, b)));
+        const V q = hn::Mul(hn::Set(d, -0.5), hn::Add(bb, hn::CopySign(root_disc, bb)));
         const M q_nonzero = hn::Ne(q, zero);
         const V safe_a = hn::IfThenElse(hn::Eq(a, zero), one, a);
         const V r_q0 = hn::Div(q, safe_a);
@@ -194,7 +207,8 @@ void RootsChunk(const CellPacket& p, int base, std::uint8_t* positive_io, Packet
         const V second = hn::Max(r0, r_q1);
         const M has_first = hn::Or(ok0, ok1);
         // The breaks in order, each a masked step over every lane: the first root, the second,
-        // s_max. At each, the sign by the robust form; a change is a root refined in [a, b].
+        // s_max. At each, the sign by the robust form; a change is a root in [a, b], in the
+        // lane's next slot.
         V at = zero;
         const V breaks[3] = {first, second, k.s_max};
         const M where[3] = {hn::And(live, has_first), hn::And(live, both), live};
@@ -205,28 +219,89 @@ void RootsChunk(const CellPacket& p, int base, std::uint8_t* positive_io, Packet
             const M b_pos = hn::Ge(k.value_at(b_at), zero);
             const M change = hn::And(act, hn::Xor(b_pos, pos));
             if (!hn::AllFalse(d, change)) {
-                const V r = k.refine(change, at, b_at, pos);
                 for (int slot = 0; slot < 3; ++slot) {
-                    const M here = hn::And(change, hn::Eq(count, hn::Set(d, double(slot))));
-                    root[slot] = hn::IfThenElse(here, r, root[slot]);
-                    rise[slot] = hn::IfThenElse(hn::And(here, b_pos), one, rise[slot]);
+                    const M here = hn::And(change, hn::Eq(b.count, hn::Set(d, double(slot))));
+                    b.lo[slot] = hn::IfThenElse(here, at, b.lo[slot]);
+                    b.hi[slot] = hn::IfThenElse(here, b_at, b.hi[slot]);
+                    b.lo_positive[slot] = select(here, pos, b.lo_positive[slot]);
+                    b.rising[slot] = select(here, b_pos, b.rising[slot]);
                 }
-                count = hn::Add(count, hn::IfThenElseZero(change, one));
+                b.count = hn::Add(b.count, hn::IfThenElseZero(change, one));
                 pos = select(change, b_pos, pos);
             }
             at = hn::IfThenElse(act, b_at, at);
         }
     }
+    b.pos = pos;
+    return b;
+}
+
+// Stores a chunk's count, rising flags and exit sides.
+void StoreCounts(const Brackets& b, int base, std::uint8_t* count,
+                 std::uint8_t (*rising)[packet_cells], std::uint8_t* positive_out) {
+    const D d;
+    const V one = hn::Set(d, 1.0);
+    const int lanes = int(hn::Lanes(d));
     double tmp[packet_cells];
-    hn::StoreU(count, d, tmp);
-    for (int i = 0; i < lanes; ++i) out.count[base + i] = std::uint8_t(tmp[i]);
+    hn::StoreU(b.count, d, tmp);
+    for (int i = 0; i < lanes; ++i) count[base + i] = std::uint8_t(tmp[i]);
     for (int slot = 0; slot < 3; ++slot) {
-        hn::StoreU(root[slot], d, out.roots[slot] + base);
-        hn::StoreU(rise[slot], d, tmp);
-        for (int i = 0; i < lanes; ++i) out.rising[slot][base + i] = tmp[i] > 0.5;
+        hn::StoreU(hn::IfThenElseZero(b.rising[slot], one), d, tmp);
+        for (int i = 0; i < lanes; ++i) rising[slot][base + i] = tmp[i] > 0.5;
     }
-    hn::StoreU(hn::IfThenElseZero(pos, one), d, tmp);
-    for (int i = 0; i < lanes; ++i) positive_io[base + i] = tmp[i] > 0.5;
+    hn::StoreU(hn::IfThenElseZero(b.pos, one), d, tmp);
+    for (int i = 0; i < lanes; ++i) positive_out[base + i] = tmp[i] > 0.5;
+}
+
+void RootsChunk(const CellPacket& p, int base, std::uint8_t* positive_io, PacketRoots& out) {
+    const D d;
+    Chunk k(p, base);
+    const Brackets b = FindBrackets(k, p, base, positive_io);
+    // Each slot's roots refined together: refine is each lane's own, so the order of the
+    // searches does not change a root.
+    for (int slot = 0; slot < 3; ++slot) {
+        // (The entry crossing's bracket has no width: refine gives back its end, 0.)
+        const M has = hn::Gt(b.count, hn::Set(d, double(slot)));
+        const V r = hn::AllFalse(d, has)
+                        ? hn::Zero(d)
+                        : k.refine(has, b.lo[slot], b.hi[slot], b.lo_positive[slot]);
+        hn::StoreU(hn::IfThenElseZero(has, r), d, out.roots[slot] + base);
+    }
+    StoreCounts(b, base, out.count, out.rising, positive_io);
+}
+
+void BracketsChunk(const CellPacket& p, int base, std::uint8_t* positive_io, PacketBrackets& out) {
+    const D d;
+    Chunk k(p, base);
+    const Brackets b = FindBrackets(k, p, base, positive_io);
+    const V one = hn::Set(d, 1.0);
+    for (int slot = 0; slot < 3; ++slot) {
+        hn::StoreU(b.lo[slot], d, out.lo[slot] + base);
+        hn::StoreU(b.hi[slot], d, out.hi[slot] + base);
+        hn::StoreU(hn::IfThenElseZero(b.lo_positive[slot], one), d, out.lo_positive[slot] + base);
+    }
+    hn::StoreU(k.c0, d, out.c[0] + base);
+    hn::StoreU(k.c1, d, out.c[1] + base);
+    hn::StoreU(k.c2, d, out.c[2] + base);
+    hn::StoreU(k.c3, d, out.c[3] + base);
+    StoreCounts(b, base, out.count, out.rising, positive_io);
+}
+
+void PacketCellBrackets(const CellPacket& cells, std::uint8_t* positive, PacketBrackets& out) {
+    const int lanes = int(hn::Lanes(D()));
+    for (int base = 0; base < cells.count; base += lanes) BracketsChunk(cells, base, positive, out);
+}
+
+void PacketRefine(const BracketPacket& p, double* roots) {
+    const D d;
+    const int lanes = int(hn::Lanes(d));
+    for (int base = 0; base < p.cells.count; base += lanes) {
+        const Chunk k(p, base);
+        const M valid = hn::FirstN(d, std::size_t(p.cells.count - base));
+        const M lo_positive = hn::Gt(hn::Load(d, p.lo_positive + base), hn::Set(d, 0.5));
+        const V lo = hn::Load(d, p.lo + base), hi = hn::Load(d, p.hi + base);
+        hn::StoreU(k.refine(valid, lo, hi, lo_positive), d, roots + base);
+    }
 }
 
 void PacketCellRoots(const CellPacket& cells, std::uint8_t* positive, PacketRoots& out) {
@@ -242,6 +317,8 @@ HWY_AFTER_NAMESPACE();
 namespace isoink {
 
 HWY_EXPORT(PacketCellRoots);
+HWY_EXPORT(PacketCellBrackets);
+HWY_EXPORT(PacketRefine);
 
 // Below this many cells the lanes cost more than they save: the scalar function lane by lane
 // (measured on the bench still: 1.19× one ray at a time with every packet in lanes, 1.25× from
@@ -288,6 +365,15 @@ void packet_cell_roots(const CellPacket& cells, std::uint8_t positive[packet_cel
             out.rising[slot][i] = 0;
         }
     }
+}
+
+void packet_cell_brackets(const CellPacket& cells, std::uint8_t positive[packet_cells],
+                          PacketBrackets& out) {
+    HWY_DYNAMIC_DISPATCH(PacketCellBrackets)(cells, positive, out);
+}
+
+void packet_refine(const BracketPacket& brackets, double roots[packet_cells]) {
+    HWY_DYNAMIC_DISPATCH(PacketRefine)(brackets, roots);
 }
 
 }  // namespace isoink

@@ -13,6 +13,33 @@
 #define HWY_TARGET_INCLUDE "surface/packet_walk.cpp"
 #include <hwy/foreach_target.h>  // IWYU pragma: keep
 #include <hwy/highway.h>
+// clang-format off: a per-target header, after Highway's
+#include "surface/lane_cell-inl.h"
+// clang-format on
+
+#ifndef ISOINK_SURFACE_PACKET_WALK_COMPRESS_TABLE
+#define ISOINK_SURFACE_PACKET_WALK_COMPRESS_TABLE
+namespace isoink {
+// For each mask of up to 8 lanes, its lanes in order and then the others: the permutation that
+// compresses a vector (Highway 1.0's Compress of 64-bit lanes copies its own table to the stack
+// at every call).
+struct CompressTable {
+    std::int64_t lanes[256][8];
+};
+constexpr CompressTable make_compress_table() {
+    CompressTable t{};
+    for (int m = 0; m < 256; ++m) {
+        int k = 0;
+        for (int i = 0; i < 8; ++i)
+            if (m & (1 << i)) t.lanes[m][k++] = i;
+        for (int i = 0; i < 8; ++i)
+            if (!(m & (1 << i))) t.lanes[m][k++] = i;
+    }
+    return t;
+}
+inline constexpr CompressTable compress_table = make_compress_table();
+}  // namespace isoink
+#endif
 
 HWY_BEFORE_NAMESPACE();
 namespace isoink {
@@ -78,6 +105,14 @@ HWY_INLINE V exit_time(V k, V o, V inv, V step, double size) {
     return hn::IfThenElse(hn::Eq(step, zero), hn::Set(d, walk::inf), t);
 }
 
+// exit_time on an axis the lane has just stepped along (its step is ±1, never 0): the plane is
+// k + 1 going up and k going down, k + max(step, 0), the same integer, hence the same bits.
+HWY_INLINE V stepped_exit_time(V k, V o, V inv, V step, double size) {
+    const D d;
+    const V plane = hn::Add(k, hn::Max(step, hn::Zero(d)));
+    return hn::Mul(hn::Sub(size == 1.0 ? plane : hn::Mul(plane, hn::Set(d, size)), o), inv);
+}
+
 // The walk of a list of queries through the lanes, every level in the lanes: at the macrocell
 // level the macrocell's word (distance, side, mask) gathered, a visit's one-sided test or its
 // entry into the cells (Dda::start in the lanes), the step; at the cell level the nearest exit,
@@ -115,7 +150,10 @@ public:
         for (;;) {
             if (next_ < rays_.size())
                 for (int i = 0; i < lanes; ++i)
-                    while (live_[i] == 0.0 && next_ < rays_.size()) start_lane(i, next_++);
+                    while (live_[i] == 0.0 && next_ < rays_.size()) {
+                        if (pending_[i] > 0) flush();
+                        start_lane(i, next_++);
+                    }
             if (hn::AllFalse(d, live())) break;
             // Each lane meets at most one one-sided region per step (an empty macrocell, or a
             // cell its mask passes), and then may go on to the next macrocell: both in one
@@ -131,6 +169,8 @@ public:
             }
             advance_blocks(hn::And(step.advance, live()));
         }
+        flush();
+        while (refining_.cells.count > 0) refine();
     }
 
 private:
@@ -165,7 +205,7 @@ private:
             !walk::to_index_ray(*in_.volume, in_.world_to_index, q.ray, q.t_min, q.t_max, ray_[i]))
             return;
         query_[i] = query;
-        count_[i] = 0;
+        pending_[i] = 0;
         in_cell_[i] = 0.0;
         const walk::IndexRay& r = ray_[i];
         pos_[i] = view_.value(r.o + r.t0 * r.d) - in_.isovalue >= 0.0 ? 1.0 : 0.0;
@@ -296,7 +336,7 @@ private:
         hn::Store(hn::IfThenElseZero(ok, one), d, live_);
         each(ok, [&](int i) {
             query_[i] = std::size_t(i);
-            count_[i] = 0;
+            pending_[i] = 0;
             walk::IndexRay& r = ray_[i];
             r.o = vec3(o_[0][i], o_[1][i], o_[2][i]);
             r.d = vec3(d_[0][i], d_[1][i], d_[2][i]);
@@ -305,19 +345,140 @@ private:
         });
     }
 
-    // A crossing at t on lane i; false when its hits are full (the walk of that lane is over).
-    bool add_hit(int i, double t, bool rising) {
-        RayQuery& q = rays_[query_[i]];
-        const walk::IndexRay& r = ray_[i];
-        SurfaceHit& h = q.hits[std::size_t(count_[i]++)];
+    // A crossing at t of a query's index-space ray o + t d; false when its hits are full (the
+    // walk of its lane is over).
+    bool add_hit(std::size_t query, const vec3& o, const vec3& dir, double t, bool rising) {
+        RayQuery& q = rays_[query];
+        SurfaceHit& h = q.hits[std::size_t(q.found++)];
         h.t_world = t;
-        h.p_index = r.o + t * r.d;
+        h.p_index = o + t * dir;
         h.rising = rising;
-        return count_[i] < int(q.hits.size());
+        return q.found < int(q.hits.size());
     }
-    void stop(int i) {
-        rays_[query_[i]].found = count_[i];
-        live_[i] = in_cell_[i] = 0.0;
+    bool add_hit(int i, double t, bool rising) {
+        return add_hit(query_[i], ray_[i].o, ray_[i].d, t, rising);
+    }
+    void stop(int i) { live_[i] = in_cell_[i] = 0.0; }
+
+    // Whether lane i's roots in one more mixed cell can wait: its hits cannot fill before they
+    // are found (each cell holds at most 3), so its walk would not have ended there.
+    bool can_defer(int i) const {
+        const RayQuery& q = rays_[query_[i]];
+        return q.found + 3 * (pending_[i] + 1) < int(q.hits.size());
+    }
+
+    // The waiting cells' brackets, packet_cells at a time (every waiting cell, or while a full
+    // packet waits): each root takes its place in its query's hits (in the order the cells were
+    // met: a lane's cells wait in its order, and nothing else adds to a lane's hits while it has
+    // cells waiting), and its bracket joins refining_, which gives the time and point.
+    void flush(bool all = true) {
+        const D d;
+        const int lanes = int(hn::Lanes(d));
+        WaitingCells& w = waiting_;
+        while (w.count >= (all ? 1 : packet_cells)) {
+            const int n = std::min(w.count, packet_cells), rest = w.count - n;
+            w.cells.count = n;
+            std::uint8_t side[packet_cells] = {};
+            for (int k = 0; k < n; ++k) side[k] = w.side[k] != 0.0;
+            PacketBrackets b;
+            packet_cell_brackets(w.cells, side, b);
+            // Each cell's hits, in order: the first of them, and their counts as doubles.
+            alignas(64) double count[packet_cells] = {};
+            SurfaceHit* first[packet_cells];
+            for (int k = 0; k < n; ++k) {
+                --pending_[int(w.lane[k])];
+                RayQuery& q = rays_[std::size_t(w.query[k])];
+                first[k] = q.hits.data() + q.found;
+                q.found += b.count[k];
+                for (int j = 0; j < b.count[k]; ++j) first[k][j].rising = b.rising[j][k];
+                count[k] = double(b.count[k]);
+            }
+            // The j-th roots of the cells that have one, compressed into refining_.
+            BracketPacket& r = refining_;
+            for (int j = 0; j < 3; ++j)
+                for (int base = 0; base < n; base += lanes) {
+                    const M m = hn::And(hn::FirstN(d, std::size_t(n - base)),
+                                        hn::Gt(hn::Load(d, count + base), hn::Set(d, double(j))));
+                    if (hn::AllFalse(d, m)) continue;
+                    const auto order = compression(m);
+                    const int at = r.cells.count;
+                    auto put = [&](const double* from, double* to) HWY_ATTR {
+                        hn::StoreU(hn::TableLookupLanes(hn::Load(d, from + base), order), d,
+                                   to + at);
+                    };
+                    for (int k = 0; k < 8; ++k) put(w.cells.v[k], r.cells.v[k]);
+                    for (int a = 0; a < 3; ++a) {
+                        put(w.cells.entry[a], r.cells.entry[a]);
+                        put(w.cells.dir[a], r.cells.dir[a]);
+                        put(w.o[a], refining_o_[a]);
+                    }
+                    put(w.cells.s_max, r.cells.s_max);
+                    put(w.t, refining_t_);
+                    for (int k = 0; k < 4; ++k) put(b.c[k], r.c[k]);
+                    put(b.lo[j], r.lo);
+                    put(b.hi[j], r.hi);
+                    put(b.lo_positive[j], r.lo_positive);
+                    int slot = at;
+                    each(m, [&](int i) { refining_hit_[slot++] = first[base + i] + j; });
+                    r.cells.count = slot;
+                    if (r.cells.count >= packet_cells) refine();
+                }
+            // The rest (fewer than packet_cells) to the front.
+            auto keep = [&](double* col) {
+                for (int k = 0; k < rest; k += lanes)
+                    hn::StoreU(hn::LoadU(d, col + n + k), d, col + k);
+            };
+            for (int k = 0; k < 8; ++k) keep(w.cells.v[k]);
+            for (int a = 0; a < 3; ++a) {
+                keep(w.cells.entry[a]);
+                keep(w.cells.dir[a]);
+                keep(w.o[a]);
+            }
+            keep(w.cells.s_max);
+            keep(w.side);
+            keep(w.t);
+            keep(w.query);
+            keep(w.lane);
+            w.count = rest;
+        }
+        w.cells.count = w.count;
+    }
+
+    // The first packet_cells waiting brackets' roots (or all, when fewer wait), together: each
+    // hit's time and point.
+    void refine() {
+        const D d;
+        const int lanes = int(hn::Lanes(d));
+        BracketPacket& r = refining_;
+        const int total = r.cells.count, n = std::min(total, packet_cells), rest = total - n;
+        if (n == 0) return;
+        r.cells.count = n;
+        alignas(64) double roots[packet_cells];
+        packet_refine(r, roots);
+        for (int k = 0; k < n; ++k) {
+            SurfaceHit& h = *refining_hit_[k];
+            h.t_world = refining_t_[k] + roots[k];
+            const vec3 o(refining_o_[0][k], refining_o_[1][k], refining_o_[2][k]);
+            const vec3 dir(r.cells.dir[0][k], r.cells.dir[1][k], r.cells.dir[2][k]);
+            h.p_index = o + h.t_world * dir;
+        }
+        auto keep = [&](double* col) {
+            for (int k = 0; k < rest; k += lanes) hn::StoreU(hn::LoadU(d, col + n + k), d, col + k);
+        };
+        for (int k = 0; k < 8; ++k) keep(r.cells.v[k]);
+        for (int a = 0; a < 3; ++a) {
+            keep(r.cells.entry[a]);
+            keep(r.cells.dir[a]);
+            keep(refining_o_[a]);
+        }
+        keep(r.cells.s_max);
+        keep(refining_t_);
+        for (int k = 0; k < 4; ++k) keep(r.c[k]);
+        keep(r.lo);
+        keep(r.hi);
+        keep(r.lo_positive);
+        for (int k = 0; k < rest; ++k) refining_hit_[k] = refining_hit_[n + k];
+        r.cells.count = rest;
     }
 
     // Per lane, `yes` where m holds, else `no`.
@@ -331,10 +492,13 @@ private:
         const M flip = hn::And(m, hn::Xor(side, positive));
         const M now = hn::Or(hn::And(m, side), hn::AndNot(m, positive));
         hn::Store(hn::IfThenElseZero(now, hn::Set(d, 1.0)), d, pos_);
-        if (!hn::AllFalse(d, flip))
-            each(flip, [&](int i) {
-                if (!add_hit(i, t[i], pos_[i] != 0.0)) stop(i);
-            });
+        if (hn::AllFalse(d, flip)) return;
+        each(flip, [&](int i) {
+            if (pending_[i] > 0) flush();
+        });
+        each(flip, [&](int i) {
+            if (!add_hit(i, t[i], pos_[i] != 0.0)) stop(i);
+        });
     }
 
     // One step at the macrocell level for each lane there (walk_leaping's loop body).
@@ -369,6 +533,7 @@ private:
         // A spanning macrocell: its cells from tblk to t_exit (Dda::start with cells of 1).
         if (!hn::AllFalse(d, spans)) {
             const V eight = hn::Set(d, double(B)), one = hn::Set(d, 1.0);
+            V first[3], low[3];
             for (int a = 0; a < 3; ++a) {
                 const V lo = hn::Mul(bc[a], eight);
                 const V hi = hn::Sub(min_of(hn::Add(lo, eight), hn::Set(d, cells_[a])), one);
@@ -382,10 +547,18 @@ private:
                 hn::Store(hn::IfThenElse(spans, lo, hn::Load(d, lo_[a])), d, lo_[a]);
                 hn::Store(hn::IfThenElse(spans, hi, hn::Load(d, hi_[a])), d, hi_[a]);
                 hn::Store(hn::IfThenElse(spans, c, hn::Load(d, cc_[a])), d, cc_[a]);
+                first[a] = c;
+                low[a] = lo;
                 hn::Store(hn::IfThenElse(spans, t, hn::Load(d, ct_[a])), d, ct_[a]);
             }
-            hn::Store(hn::IfThenElse(spans, hn::Mul(mask, hn::Set(d, 2.0 * B)), hn::Load(d, word_)),
-                      d, word_);
+            const V word = hn::Mul(mask, hn::Set(d, 2.0 * B));
+            hn::Store(hn::IfThenElse(spans, word, hn::Load(d, word_)), d, word_);
+            const hn::RebindToUnsigned<D> du;
+            hn::Store(
+                hn::IfThenElse(hn::RebindMask(du, spans),
+                               cell_bits(in_.skip->lane_mask_words(), spans, first, low, word),
+                               hn::Load(du, bits_)),
+                du, bits_);
             hn::Store(hn::IfThenElse(spans, tblk, hn::Load(d, tcell_)), d, tcell_);
             hn::Store(hn::IfThenElse(spans, t_exit, hn::Load(d, tb_)), d, tb_);
             hn::Store(hn::IfThenElse(spans, one, hn::Load(d, in_cell_)), d, in_cell_);
@@ -491,42 +664,154 @@ private:
         }
         for (int a = 0; a < 3; ++a) {
             const M step = hn::AndNot(out, hn::And(moving, e.axis[a]));
-            const V t = exit_time(c[a], hn::Load(d, o_[a]), hn::Load(d, inv_[a]),
-                                  hn::Load(d, step_[a]), double(B));
+            const V t = stepped_exit_time(c[a], hn::Load(d, o_[a]), hn::Load(d, inv_[a]),
+                                          hn::Load(d, step_[a]), double(B));
             hn::Store(hn::IfThenElse(step, t, hn::Load(d, bt_[a])), d, bt_[a]);
         }
         const M done = hn::Or(ended, out);
         if (!hn::AllFalse(d, done)) each(done, [&](int i) { stop(i); });
     }
 
+    // The permutation that puts the lanes of m first, in order.
+    static HWY_INLINE auto compression(M m) {
+        const D d;
+        std::uint8_t bits[8] = {};
+        hn::StoreMaskBits(d, m, bits);
+        return hn::SetTableIndices(d, compress_table.lanes[bits[0]]);
+    }
+
+    // The lanes of m are in mixed cells c, from tcell to t_exit. Their corners are read lane by
+    // lane; the rest is done in the lanes: each cell's segment (CellSegment: corners less the
+    // isovalue, entry, direction, length), and either its roots found now (a lane whose hits
+    // might fill in it) or the side it leaves by taken now and the cell put in waiting_, its
+    // roots found later with others'.
+    void mixed_cells(M m, const V* c, V tcell, V t_exit) {
+        const D d;
+        counters_.cells += hn::CountTrue(d, m);
+        alignas(64) double corner[8][L], wait[L] = {};
+        bool flush_first = false;
+        each(m, [&](int i) {
+            double v[8];
+            view_.cell(ivec3(int(cc_[0][i]), int(cc_[1][i]), int(cc_[2][i])), v);
+            for (int n = 0; n < 8; ++n) corner[n][i] = v[n];
+            if (can_defer(i))
+                wait[i] = 1.0;
+            else
+                flush_first = flush_first || pending_[i] > 0;
+        });
+        // A lane whose cell cannot wait has its waiting cells' roots found first.
+        if (flush_first) flush();
+        const V zero = hn::Zero(d), one = hn::Set(d, 1.0);
+        const M later = hn::And(m, hn::Gt(hn::Load(d, wait), zero));
+        const M now = hn::AndNot(later, m);
+        V v[8], entry[3], dir[3];
+        const V iso = hn::Set(d, in_.isovalue);
+        for (int n = 0; n < 8; ++n) v[n] = hn::Sub(hn::Load(d, corner[n]), iso);
+        for (int a = 0; a < 3; ++a) {
+            dir[a] = hn::Load(d, d_[a]);
+            // r.o + tcell r.d − cell, glm's order
+            entry[a] = hn::Sub(hn::Add(hn::Load(d, o_[a]), hn::Mul(tcell, dir[a])), c[a]);
+        }
+        const V s_max = hn::Sub(t_exit, tcell);
+        const V side_in = hn::Load(d, pos_);
+        if (!hn::AllFalse(d, later)) {
+            // The side a mixed cell is left by is the interpolant's at s_max whatever the side
+            // carried in (packet_cell_brackets), so the walk goes on with it now.
+            const M exit = hn::Ge(lane_cell::value_at(v, entry, dir, s_max), zero);
+            hn::Store(hn::IfThenElse(later, hn::IfThenElseZero(exit, one), side_in), d, pos_);
+            const std::size_t n = hn::CountTrue(d, later);
+            WaitingCells& w = waiting_;
+            const auto first = compression(later);
+            auto put = [&](V x, double* col) HWY_ATTR {
+                hn::StoreU(hn::TableLookupLanes(x, first), d, col + w.count);
+            };
+            for (int k = 0; k < 8; ++k) put(v[k], w.cells.v[k]);
+            for (int a = 0; a < 3; ++a) {
+                put(entry[a], w.cells.entry[a]);
+                put(dir[a], w.cells.dir[a]);
+                put(hn::Load(d, o_[a]), w.o[a]);
+            }
+            put(s_max, w.cells.s_max);
+            put(side_in, w.side);
+            put(tcell, w.t);
+            alignas(64) double query[L];
+            for (int i = 0; i < L; ++i) query[i] = double(query_[i]);
+            put(hn::Load(d, query), w.query);
+            put(hn::Iota(d, 0.0), w.lane);
+            each(later, [&](int i) { ++pending_[i]; });
+            w.count += int(n);
+            w.cells.count = w.count;
+            flush(false);
+        }
+        if (hn::AllFalse(d, now)) return;
+        CellPacket p;
+        p.count = int(hn::CountTrue(d, now));
+        const auto first = compression(now);
+        auto put = [&](V x, double* col)
+                       HWY_ATTR { hn::StoreU(hn::TableLookupLanes(x, first), d, col); };
+        for (int k = 0; k < 8; ++k) put(v[k], p.v[k]);
+        for (int a = 0; a < 3; ++a) {
+            put(entry[a], p.entry[a]);
+            put(dir[a], p.dir[a]);
+        }
+        put(s_max, p.s_max);
+        alignas(64) double lane[L], side[L];
+        put(hn::Iota(d, 0.0), lane);
+        put(side_in, side);
+        std::uint8_t positive[L] = {};
+        for (int k = 0; k < p.count; ++k) positive[k] = side[k] != 0.0;
+        PacketRoots roots;
+        packet_cell_roots(p, positive, roots);
+        for (int k = 0; k < p.count; ++k) {
+            const int i = int(lane[k]);
+            pos_[i] = positive[k] ? 1.0 : 0.0;
+            for (int j = 0; j < roots.count[k]; ++j)
+                if (!add_hit(i, tcell_[i] + roots.roots[j][k], roots.rising[j][k])) {
+                    stop(i);
+                    break;
+                }
+        }
+    }
+
+    // The cell's two bits (mixed, side) from its macrocell's mask (SkipMap::lane_mask_words):
+    // for the lanes of m, at cell c of the macrocell whose lowest cell is lo and whose mask
+    // starts at `word`; zero in the other lanes.
+    static hn::Vec<hn::RebindToUnsigned<D>> cell_bits(const std::uint64_t* words, M m, const V* c,
+                                                      const V* lo, V word) {
+        const D d;
+        const hn::RebindToUnsigned<D> du;
+        const hn::RebindToSigned<D> di;
+        V l[3];
+        for (int a = 0; a < 3; ++a) l[a] = hn::Sub(c[a], lo[a]);
+        const V four = hn::Set(d, 4.0);
+        const M upper = hn::Ge(l[1], four);  // y ≥ 4: the second word of the row pair
+        const V at = hn::IfThenElseZero(m, hn::Add(hn::Add(word, hn::Add(l[2], l[2])),
+                                                   hn::IfThenElseZero(upper, hn::Set(d, 1.0))));
+        const V y4 = hn::IfThenElse(upper, hn::Sub(l[1], four), l[1]);
+        const V shift = hn::Add(hn::Add(l[0], l[0]), hn::Mul(hn::Set(d, 16.0), y4));
+        const auto bits = hn::Shr(hn::GatherIndex(du, words, hn::BitCast(di, exact_index(at))),
+                                  exact_index(shift));
+        return hn::IfThenElseZero(hn::RebindMask(du, m), bits);
+    }
+
     // One cell step for every lane walking cells (walk_grid's loop body with exact_walk's cell).
     void cell_events(Step& step) {
         const D d;
         const hn::RebindToUnsigned<D> du;
-        const hn::RebindToSigned<D> di;
         const V one = hn::Set(d, 1.0);
         const M walking = hn::And(live(), in_cell());
         if (hn::AllFalse(d, walking)) return;
         const Exit e = nearest_exit(ct_);
         const V tcell = hn::Load(d, tcell_), tb = hn::Load(d, tb_);
         const V t_exit = max_of(tcell, min_of(e.t, tb));
-        // The cell's two bits, in one gathered word (SkipMap::lane_mask_words).
-        V c[3], l[3];
+        // The cell's two bits, gathered when the lane stepped into it (cell_bits).
+        V c[3], lo[3];
         for (int a = 0; a < 3; ++a) {
             c[a] = hn::Load(d, cc_[a]);
-            l[a] = hn::Sub(c[a], hn::Load(d, lo_[a]));
+            lo[a] = hn::Load(d, lo_[a]);
         }
-        const V four = hn::Set(d, 4.0);
-        const M upper = hn::Ge(l[1], four);  // y ≥ 4: the second word of the row pair
-        const V word =
-            hn::IfThenElseZero(walking, hn::Add(hn::Add(hn::Load(d, word_), hn::Add(l[2], l[2])),
-                                                hn::IfThenElseZero(upper, one)));
-        const V y4 = hn::IfThenElse(upper, hn::Sub(l[1], four), l[1]);
-        const V shift = hn::Add(hn::Add(l[0], l[0]), hn::Mul(hn::Set(d, 16.0), y4));
         const auto one_u = hn::Set(du, 1);
-        const auto bits = hn::Shr(
-            hn::GatherIndex(du, in_.skip->lane_mask_words(), hn::BitCast(di, exact_index(word))),
-            exact_index(shift));
+        const auto bits = hn::Load(du, bits_);
         const M mixed = hn::And(walking, hn::RebindMask(d, hn::Eq(hn::And(bits, one_u), one_u)));
         const M side = hn::RebindMask(d, hn::Eq(hn::And(hn::ShiftRight<1>(bits), one_u), one_u));
         const M one_sided = hn::AndNot(mixed, walking);
@@ -534,42 +819,7 @@ private:
         step.enter = hn::Or(step.enter, one_sided);
         step.side = select(one_sided, side, step.side);
         step.t = hn::IfThenElse(one_sided, tcell, step.t);
-        if (!hn::AllFalse(d, mixed)) {
-            alignas(64) double te[L];
-            hn::Store(t_exit, d, te);
-            CellPacket packet;
-            packet.count = 0;
-            std::uint8_t side_in[L] = {};
-            int lane_of[L] = {};
-            each(mixed, [&](int i) {
-                ++counters_.cells;
-                const int k = packet.count++;
-                lane_of[k] = i;
-                const ivec3 cell(int(cc_[0][i]), int(cc_[1][i]), int(cc_[2][i]));
-                double v[8];
-                view_.cell(cell, v);
-                for (int n = 0; n < 8; ++n) packet.v[n][k] = v[n] - in_.isovalue;
-                const walk::IndexRay& r = ray_[i];
-                const vec3 entry = r.o + tcell_[i] * r.d - vec3(cell);
-                for (int a = 0; a < 3; ++a) {
-                    packet.entry[a][k] = entry[a];
-                    packet.dir[a][k] = r.d[a];
-                }
-                packet.s_max[k] = te[i] - tcell_[i];
-                side_in[k] = pos_[i] != 0.0;
-            });
-            PacketRoots roots;
-            packet_cell_roots(packet, side_in, roots);
-            for (int k = 0; k < packet.count; ++k) {
-                const int i = lane_of[k];
-                pos_[i] = side_in[k] ? 1.0 : 0.0;
-                for (int j = 0; j < roots.count[k]; ++j)
-                    if (!add_hit(i, tcell_[i] + roots.roots[j][k], roots.rising[j][k])) {
-                        stop(i);
-                        break;
-                    }
-            }
-        }
+        if (!hn::AllFalse(d, mixed)) mixed_cells(mixed, c, tcell, t_exit);
         // The step, in the lanes still walking cells.
         const M still = hn::And(walking, live());
         const M ended = hn::And(still, hn::Ge(e.t, tb));
@@ -581,18 +831,22 @@ private:
             const M step = hn::And(moving, e.axis[a]);
             c_new[a] = hn::IfThenElse(step, hn::Add(c[a], hn::Load(d, step_[a])), c[a]);
             hn::Store(c_new[a], d, cc_[a]);
-            const M outside = hn::Or(hn::Lt(c_new[a], hn::Load(d, lo_[a])),
-                                     hn::Gt(c_new[a], hn::Load(d, hi_[a])));
+            const M outside =
+                hn::Or(hn::Lt(c_new[a], lo[a]), hn::Gt(c_new[a], hn::Load(d, hi_[a])));
             out = hn::Or(out, hn::And(step, outside));
         }
         for (int a = 0; a < 3; ++a) {
             const M step = hn::AndNot(out, hn::And(moving, e.axis[a]));
-            const V t = exit_time(c_new[a], hn::Load(d, o_[a]), hn::Load(d, inv_[a]),
-                                  hn::Load(d, step_[a]), 1.0);
+            const V t = stepped_exit_time(c_new[a], hn::Load(d, o_[a]), hn::Load(d, inv_[a]),
+                                          hn::Load(d, step_[a]), 1.0);
             hn::Store(hn::IfThenElse(step, t, hn::Load(d, ct_[a])), d, ct_[a]);
         }
-        // Lanes whose walk over this macrocell's cells is over go on to the next macrocell.
+        // The next cell's bits, for the next step (the gather's latency off its path).
         const M leave = hn::Or(ended, out);
+        hn::Store(cell_bits(in_.skip->lane_mask_words(), hn::AndNot(leave, moving), c_new, lo,
+                            hn::Load(d, word_)),
+                  du, bits_);
+        // Lanes whose walk over this macrocell's cells is over go on to the next macrocell.
         if (!hn::AllFalse(d, leave)) {
             hn::Store(hn::IfThenElseZero(hn::AndNot(leave, in_cell()), one), d, in_cell_);
             step.advance = hn::Or(step.advance, leave);
@@ -608,7 +862,22 @@ private:
     std::size_t next_ = 0;       // the next query to start
     std::size_t query_[L] = {};  // each lane's query
     walk::IndexRay ray_[L];
-    int count_[L] = {};
+    int pending_[L] = {};  // cells of the lane's query waiting in waiting_
+    // Mixed cells whose roots wait for a full packet: their segments (cells.count is kept equal
+    // to count), the side carried into each, and where its roots go (its query and lane, its
+    // index-space ray's origin, the time it entered the cell).
+    struct WaitingCells {
+        CellPacket cells;
+        alignas(64) double side[packet_room], query[packet_room], lane[packet_room];
+        alignas(64) double o[3][packet_room], t[packet_room];
+        int count = 0;
+    };
+    WaitingCells waiting_;
+    // Roots waiting for a full packet of brackets: their brackets, and the hit each goes to,
+    // with its ray's origin and the time it entered the cell.
+    BracketPacket refining_;
+    alignas(64) double refining_o_[3][packet_room], refining_t_[packet_room];
+    SurfaceHit* refining_hit_[packet_room] = {};
     // The lanes' state, structure of arrays; integers (cell, macrocell, step) held exactly as
     // doubles. bc, bt, tblk: the macrocell walk (cell, exit times, time); cc, ct, tcell: the walk
     // over a spanning macrocell's cells [lo, hi] until tb; word: where its mask starts.
@@ -618,6 +887,7 @@ private:
     alignas(64) double tcell_[L], tb_[L], live_[L], in_cell_[L];
     alignas(64) double pos_[L];   // 1: the field at the lane's point is ≥ the isovalue
     alignas(64) double word_[L];  // where the lane's macrocell's mask starts in lane_mask_words
+    alignas(64) std::uint64_t bits_[L] = {};  // the bits of the cell the lane is in (cell_bits)
 };
 
 void WalkPacket(const PacketWalkInput& in, std::span<RayQuery> rays, CrossingCounters& counters) {
