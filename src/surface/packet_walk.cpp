@@ -680,30 +680,67 @@ private:
         return hn::SetTableIndices(d, compress_table.lanes[bits[0]]);
     }
 
-    // The lanes of m are in mixed cells c, from tcell to t_exit. Their corners are read lane by
-    // lane; the rest is done in the lanes: each cell's segment (CellSegment: corners less the
-    // isovalue, entry, direction, length), and either its roots found now (a lane whose hits
-    // might fill in it) or the side it leaves by taken now and the cell put in waiting_, its
-    // roots found later with others'.
-    void mixed_cells(M m, const V* c, V tcell, V t_exit) {
+    // The lanes of m are in mixed cells c, from tcell to t_exit (te, lane by lane). A lane whose
+    // hits might fill in its cell has the cell's roots found now, with the other such lanes'
+    // (packed lane by lane). Any other lane takes the side its cell is left by now and puts the
+    // cell in waiting_, to have its roots found later with other cells' (each cell's segment
+    // made in the lanes: corners less the isovalue, entry, direction, length).
+    void mixed_cells(M m, const V* c, V tcell, V t_exit, const double* te) {
         const D d;
         counters_.cells += hn::CountTrue(d, m);
         alignas(64) double corner[8][L], wait[L] = {};
-        bool flush_first = false;
+        CellPacket now;
+        now.count = 0;
+        std::uint8_t side_now[L] = {};
+        int lane_now[L] = {};
+        bool flush_first = false, any_wait = false;
         each(m, [&](int i) {
             double v[8];
-            view_.cell(ivec3(int(cc_[0][i]), int(cc_[1][i]), int(cc_[2][i])), v);
-            for (int n = 0; n < 8; ++n) corner[n][i] = v[n];
-            if (can_defer(i))
+            const ivec3 cell(int(cc_[0][i]), int(cc_[1][i]), int(cc_[2][i]));
+            view_.cell(cell, v);
+            if (can_defer(i)) {
+                for (int n = 0; n < 8; ++n) corner[n][i] = v[n];
                 wait[i] = 1.0;
-            else
-                flush_first = flush_first || pending_[i] > 0;
+                any_wait = true;
+                return;
+            }
+            flush_first = flush_first || pending_[i] > 0;
+            const int k = now.count++;
+            lane_now[k] = i;
+            for (int n = 0; n < 8; ++n) now.v[n][k] = v[n] - in_.isovalue;
+            const walk::IndexRay& r = ray_[i];
+            const vec3 entry = r.o + tcell_[i] * r.d - vec3(cell);
+            for (int a = 0; a < 3; ++a) {
+                now.entry[a][k] = entry[a];
+                now.dir[a][k] = r.d[a];
+            }
+            now.s_max[k] = te[i] - tcell_[i];
+            side_now[k] = pos_[i] != 0.0;
         });
         // A lane whose cell cannot wait has its waiting cells' roots found first.
         if (flush_first) flush();
-        const V zero = hn::Zero(d), one = hn::Set(d, 1.0);
-        const M later = hn::And(m, hn::Gt(hn::Load(d, wait), zero));
-        const M now = hn::AndNot(later, m);
+        if (any_wait)
+            wait_for_roots(hn::And(m, hn::Gt(hn::Load(d, wait), hn::Zero(d))), corner, c, tcell,
+                           t_exit);
+        if (now.count == 0) return;
+        PacketRoots roots;
+        packet_cell_roots(now, side_now, roots);
+        for (int k = 0; k < now.count; ++k) {
+            const int i = lane_now[k];
+            pos_[i] = side_now[k] ? 1.0 : 0.0;
+            for (int j = 0; j < roots.count[k]; ++j)
+                if (!add_hit(i, tcell_[i] + roots.roots[j][k], roots.rising[j][k])) {
+                    stop(i);
+                    break;
+                }
+        }
+    }
+
+    // The lanes of m put their mixed cells (corners in `corner`) in waiting_ and go on with the
+    // side each cell is left by: the interpolant's at s_max whatever the side carried in
+    // (packet_cell_brackets).
+    void wait_for_roots(M m, const double (*corner)[L], const V* c, V tcell, V t_exit) {
+        const D d;
         V v[8], entry[3], dir[3];
         const V iso = hn::Set(d, in_.isovalue);
         for (int n = 0; n < 8; ++n) v[n] = hn::Sub(hn::Load(d, corner[n]), iso);
@@ -714,63 +751,29 @@ private:
         }
         const V s_max = hn::Sub(t_exit, tcell);
         const V side_in = hn::Load(d, pos_);
-        if (!hn::AllFalse(d, later)) {
-            // The side a mixed cell is left by is the interpolant's at s_max whatever the side
-            // carried in (packet_cell_brackets), so the walk goes on with it now.
-            const M exit = hn::Ge(lane_cell::value_at(v, entry, dir, s_max), zero);
-            hn::Store(hn::IfThenElse(later, hn::IfThenElseZero(exit, one), side_in), d, pos_);
-            const std::size_t n = hn::CountTrue(d, later);
-            WaitingCells& w = waiting_;
-            const auto first = compression(later);
-            auto put = [&](V x, double* col) HWY_ATTR {
-                hn::StoreU(hn::TableLookupLanes(x, first), d, col + w.count);
-            };
-            for (int k = 0; k < 8; ++k) put(v[k], w.cells.v[k]);
-            for (int a = 0; a < 3; ++a) {
-                put(entry[a], w.cells.entry[a]);
-                put(dir[a], w.cells.dir[a]);
-                put(hn::Load(d, o_[a]), w.o[a]);
-            }
-            put(s_max, w.cells.s_max);
-            put(side_in, w.side);
-            put(tcell, w.t);
-            alignas(64) double query[L];
-            for (int i = 0; i < L; ++i) query[i] = double(query_[i]);
-            put(hn::Load(d, query), w.query);
-            put(hn::Iota(d, 0.0), w.lane);
-            each(later, [&](int i) { ++pending_[i]; });
-            w.count += int(n);
-            w.cells.count = w.count;
-            flush(false);
-        }
-        if (hn::AllFalse(d, now)) return;
-        CellPacket p;
-        p.count = int(hn::CountTrue(d, now));
-        const auto first = compression(now);
+        const M exit = hn::Ge(lane_cell::value_at(v, entry, dir, s_max), hn::Zero(d));
+        hn::Store(hn::IfThenElse(m, hn::IfThenElseZero(exit, hn::Set(d, 1.0)), side_in), d, pos_);
+        WaitingCells& w = waiting_;
+        const auto order = compression(m);
         auto put = [&](V x, double* col)
-                       HWY_ATTR { hn::StoreU(hn::TableLookupLanes(x, first), d, col); };
-        for (int k = 0; k < 8; ++k) put(v[k], p.v[k]);
+                       HWY_ATTR { hn::StoreU(hn::TableLookupLanes(x, order), d, col + w.count); };
+        for (int k = 0; k < 8; ++k) put(v[k], w.cells.v[k]);
         for (int a = 0; a < 3; ++a) {
-            put(entry[a], p.entry[a]);
-            put(dir[a], p.dir[a]);
+            put(entry[a], w.cells.entry[a]);
+            put(dir[a], w.cells.dir[a]);
+            put(hn::Load(d, o_[a]), w.o[a]);
         }
-        put(s_max, p.s_max);
-        alignas(64) double lane[L], side[L];
-        put(hn::Iota(d, 0.0), lane);
-        put(side_in, side);
-        std::uint8_t positive[L] = {};
-        for (int k = 0; k < p.count; ++k) positive[k] = side[k] != 0.0;
-        PacketRoots roots;
-        packet_cell_roots(p, positive, roots);
-        for (int k = 0; k < p.count; ++k) {
-            const int i = int(lane[k]);
-            pos_[i] = positive[k] ? 1.0 : 0.0;
-            for (int j = 0; j < roots.count[k]; ++j)
-                if (!add_hit(i, tcell_[i] + roots.roots[j][k], roots.rising[j][k])) {
-                    stop(i);
-                    break;
-                }
-        }
+        put(s_max, w.cells.s_max);
+        put(side_in, w.side);
+        put(tcell, w.t);
+        alignas(64) double query[L];
+        for (int i = 0; i < L; ++i) query[i] = double(query_[i]);
+        put(hn::Load(d, query), w.query);
+        put(hn::Iota(d, 0.0), w.lane);
+        each(m, [&](int i) { ++pending_[i]; });
+        w.count += int(hn::CountTrue(d, m));
+        w.cells.count = w.count;
+        flush(false);
     }
 
     // The cell's two bits (mixed, side) from its macrocell's mask (SkipMap::lane_mask_words):
@@ -819,7 +822,11 @@ private:
         step.enter = hn::Or(step.enter, one_sided);
         step.side = select(one_sided, side, step.side);
         step.t = hn::IfThenElse(one_sided, tcell, step.t);
-        if (!hn::AllFalse(d, mixed)) mixed_cells(mixed, c, tcell, t_exit);
+        if (!hn::AllFalse(d, mixed)) {
+            alignas(64) double te[L];
+            hn::Store(t_exit, d, te);
+            mixed_cells(mixed, c, tcell, t_exit, te);
+        }
         // The step, in the lanes still walking cells.
         const M still = hn::And(walking, live());
         const M ended = hn::And(still, hn::Ge(e.t, tb));
