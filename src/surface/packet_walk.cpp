@@ -105,14 +105,6 @@ HWY_INLINE V exit_time(V k, V o, V inv, V step, double size) {
     return hn::IfThenElse(hn::Eq(step, zero), hn::Set(d, walk::inf), t);
 }
 
-// exit_time on an axis the lane has just stepped along (its step is ±1, never 0): the plane is
-// k + 1 going up and k going down, k + max(step, 0), the same integer, hence the same bits.
-HWY_INLINE V stepped_exit_time(V k, V o, V inv, V step, double size) {
-    const D d;
-    const V plane = hn::Add(k, hn::Max(step, hn::Zero(d)));
-    return hn::Mul(hn::Sub(size == 1.0 ? plane : hn::Mul(plane, hn::Set(d, size)), o), inv);
-}
-
 // The walk of a list of queries through the lanes, every level in the lanes: at the macrocell
 // level the macrocell's word (distance, side, mask) gathered, a visit's one-sided test or its
 // entry into the cells (Dda::start in the lanes), the step; at the cell level the nearest exit,
@@ -533,7 +525,6 @@ private:
         // A spanning macrocell: its cells from tblk to t_exit (Dda::start with cells of 1).
         if (!hn::AllFalse(d, spans)) {
             const V eight = hn::Set(d, double(B)), one = hn::Set(d, 1.0);
-            V first[3], low[3];
             for (int a = 0; a < 3; ++a) {
                 const V lo = hn::Mul(bc[a], eight);
                 const V hi = hn::Sub(min_of(hn::Add(lo, eight), hn::Set(d, cells_[a])), one);
@@ -547,18 +538,10 @@ private:
                 hn::Store(hn::IfThenElse(spans, lo, hn::Load(d, lo_[a])), d, lo_[a]);
                 hn::Store(hn::IfThenElse(spans, hi, hn::Load(d, hi_[a])), d, hi_[a]);
                 hn::Store(hn::IfThenElse(spans, c, hn::Load(d, cc_[a])), d, cc_[a]);
-                first[a] = c;
-                low[a] = lo;
                 hn::Store(hn::IfThenElse(spans, t, hn::Load(d, ct_[a])), d, ct_[a]);
             }
-            const V word = hn::Mul(mask, hn::Set(d, 2.0 * B));
-            hn::Store(hn::IfThenElse(spans, word, hn::Load(d, word_)), d, word_);
-            const hn::RebindToUnsigned<D> du;
-            hn::Store(
-                hn::IfThenElse(hn::RebindMask(du, spans),
-                               cell_bits(in_.skip->lane_mask_words(), spans, first, low, word),
-                               hn::Load(du, bits_)),
-                du, bits_);
+            hn::Store(hn::IfThenElse(spans, hn::Mul(mask, hn::Set(d, 2.0 * B)), hn::Load(d, word_)),
+                      d, word_);
             hn::Store(hn::IfThenElse(spans, tblk, hn::Load(d, tcell_)), d, tcell_);
             hn::Store(hn::IfThenElse(spans, t_exit, hn::Load(d, tb_)), d, tb_);
             hn::Store(hn::IfThenElse(spans, one, hn::Load(d, in_cell_)), d, in_cell_);
@@ -664,8 +647,8 @@ private:
         }
         for (int a = 0; a < 3; ++a) {
             const M step = hn::AndNot(out, hn::And(moving, e.axis[a]));
-            const V t = stepped_exit_time(c[a], hn::Load(d, o_[a]), hn::Load(d, inv_[a]),
-                                          hn::Load(d, step_[a]), double(B));
+            const V t = exit_time(c[a], hn::Load(d, o_[a]), hn::Load(d, inv_[a]),
+                                  hn::Load(d, step_[a]), double(B));
             hn::Store(hn::IfThenElse(step, t, hn::Load(d, bt_[a])), d, bt_[a]);
         }
         const M done = hn::Or(ended, out);
@@ -776,45 +759,34 @@ private:
         flush(false);
     }
 
-    // The cell's two bits (mixed, side) from its macrocell's mask (SkipMap::lane_mask_words):
-    // for the lanes of m, at cell c of the macrocell whose lowest cell is lo and whose mask
-    // starts at `word`; zero in the other lanes.
-    static hn::Vec<hn::RebindToUnsigned<D>> cell_bits(const std::uint64_t* words, M m, const V* c,
-                                                      const V* lo, V word) {
-        const D d;
-        const hn::RebindToUnsigned<D> du;
-        const hn::RebindToSigned<D> di;
-        V l[3];
-        for (int a = 0; a < 3; ++a) l[a] = hn::Sub(c[a], lo[a]);
-        const V four = hn::Set(d, 4.0);
-        const M upper = hn::Ge(l[1], four);  // y ≥ 4: the second word of the row pair
-        const V at = hn::IfThenElseZero(m, hn::Add(hn::Add(word, hn::Add(l[2], l[2])),
-                                                   hn::IfThenElseZero(upper, hn::Set(d, 1.0))));
-        const V y4 = hn::IfThenElse(upper, hn::Sub(l[1], four), l[1]);
-        const V shift = hn::Add(hn::Add(l[0], l[0]), hn::Mul(hn::Set(d, 16.0), y4));
-        const auto bits = hn::Shr(hn::GatherIndex(du, words, hn::BitCast(di, exact_index(at))),
-                                  exact_index(shift));
-        return hn::IfThenElseZero(hn::RebindMask(du, m), bits);
-    }
-
     // One cell step for every lane walking cells (walk_grid's loop body with exact_walk's cell).
     void cell_events(Step& step) {
         const D d;
         const hn::RebindToUnsigned<D> du;
+        const hn::RebindToSigned<D> di;
         const V one = hn::Set(d, 1.0);
         const M walking = hn::And(live(), in_cell());
         if (hn::AllFalse(d, walking)) return;
         const Exit e = nearest_exit(ct_);
         const V tcell = hn::Load(d, tcell_), tb = hn::Load(d, tb_);
         const V t_exit = max_of(tcell, min_of(e.t, tb));
-        // The cell's two bits, gathered when the lane stepped into it (cell_bits).
-        V c[3], lo[3];
+        // The cell's two bits, in one gathered word (SkipMap::lane_mask_words).
+        V c[3], l[3];
         for (int a = 0; a < 3; ++a) {
             c[a] = hn::Load(d, cc_[a]);
-            lo[a] = hn::Load(d, lo_[a]);
+            l[a] = hn::Sub(c[a], hn::Load(d, lo_[a]));
         }
+        const V four = hn::Set(d, 4.0);
+        const M upper = hn::Ge(l[1], four);  // y ≥ 4: the second word of the row pair
+        const V word =
+            hn::IfThenElseZero(walking, hn::Add(hn::Add(hn::Load(d, word_), hn::Add(l[2], l[2])),
+                                                hn::IfThenElseZero(upper, one)));
+        const V y4 = hn::IfThenElse(upper, hn::Sub(l[1], four), l[1]);
+        const V shift = hn::Add(hn::Add(l[0], l[0]), hn::Mul(hn::Set(d, 16.0), y4));
         const auto one_u = hn::Set(du, 1);
-        const auto bits = hn::Load(du, bits_);
+        const auto bits = hn::Shr(
+            hn::GatherIndex(du, in_.skip->lane_mask_words(), hn::BitCast(di, exact_index(word))),
+            exact_index(shift));
         const M mixed = hn::And(walking, hn::RebindMask(d, hn::Eq(hn::And(bits, one_u), one_u)));
         const M side = hn::RebindMask(d, hn::Eq(hn::And(hn::ShiftRight<1>(bits), one_u), one_u));
         const M one_sided = hn::AndNot(mixed, walking);
@@ -838,22 +810,18 @@ private:
             const M step = hn::And(moving, e.axis[a]);
             c_new[a] = hn::IfThenElse(step, hn::Add(c[a], hn::Load(d, step_[a])), c[a]);
             hn::Store(c_new[a], d, cc_[a]);
-            const M outside =
-                hn::Or(hn::Lt(c_new[a], lo[a]), hn::Gt(c_new[a], hn::Load(d, hi_[a])));
+            const M outside = hn::Or(hn::Lt(c_new[a], hn::Load(d, lo_[a])),
+                                     hn::Gt(c_new[a], hn::Load(d, hi_[a])));
             out = hn::Or(out, hn::And(step, outside));
         }
         for (int a = 0; a < 3; ++a) {
             const M step = hn::AndNot(out, hn::And(moving, e.axis[a]));
-            const V t = stepped_exit_time(c_new[a], hn::Load(d, o_[a]), hn::Load(d, inv_[a]),
-                                          hn::Load(d, step_[a]), 1.0);
+            const V t = exit_time(c_new[a], hn::Load(d, o_[a]), hn::Load(d, inv_[a]),
+                                  hn::Load(d, step_[a]), 1.0);
             hn::Store(hn::IfThenElse(step, t, hn::Load(d, ct_[a])), d, ct_[a]);
         }
-        // The next cell's bits, for the next step (the gather's latency off its path).
-        const M leave = hn::Or(ended, out);
-        hn::Store(cell_bits(in_.skip->lane_mask_words(), hn::AndNot(leave, moving), c_new, lo,
-                            hn::Load(d, word_)),
-                  du, bits_);
         // Lanes whose walk over this macrocell's cells is over go on to the next macrocell.
+        const M leave = hn::Or(ended, out);
         if (!hn::AllFalse(d, leave)) {
             hn::Store(hn::IfThenElseZero(hn::AndNot(leave, in_cell()), one), d, in_cell_);
             step.advance = hn::Or(step.advance, leave);
@@ -894,7 +862,6 @@ private:
     alignas(64) double tcell_[L], tb_[L], live_[L], in_cell_[L];
     alignas(64) double pos_[L];   // 1: the field at the lane's point is ≥ the isovalue
     alignas(64) double word_[L];  // where the lane's macrocell's mask starts in lane_mask_words
-    alignas(64) std::uint64_t bits_[L] = {};  // the bits of the cell the lane is in (cell_bits)
 };
 
 void WalkPacket(const PacketWalkInput& in, std::span<RayQuery> rays, CrossingCounters& counters) {
