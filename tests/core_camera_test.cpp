@@ -40,7 +40,7 @@ TEST(Camera, ProjectInvertsRayForBothProjections) {
 }
 
 // Camera::rays gives ray()'s rays to the bit, on every instruction set, for both projections,
-// an odd aspect, points inside and at the edges of the image, and batches of 1 … 8.
+// an odd aspect, points inside and at the edges of the image, and batches of 1 … 21.
 TEST(Camera, RaysInLanesAreRayBits) {
     std::mt19937_64 rng(3);
     std::uniform_real_distribution<double> u(0.0, 1.0);
@@ -55,13 +55,13 @@ TEST(Camera, RaysInLanesAreRayBits) {
             spec.fov_deg = 33.0;
             spec.height_mm = 187.0;
             const Camera cam(spec, 97, 61);
-            for (int n = 1; n <= 8; ++n) {
-                double x[8], y[8];
+            for (int n = 1; n <= 21; ++n) {  // several calls' worth of lanes too
+                double x[21], y[21];
                 for (int i = 0; i < n; ++i) {
                     x[i] = i == 0 ? 0.0 : i == 1 ? 97.0 : 97.0 * u(rng);
                     y[i] = i == 0 ? 61.0 : i == 1 ? 0.0 : 61.0 * u(rng);
                 }
-                Ray got[8];
+                Ray got[21];
                 cam.rays(x, y, n, got);
                 for (int i = 0; i < n; ++i) {
                     const Ray want = cam.ray(x[i], y[i]);

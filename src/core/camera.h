@@ -28,7 +28,7 @@ public:
 
     // The ray through image point (x, y) in pixels; dir is unit length, t in millimetres.
     Ray ray(double x, double y) const;
-    // ray() for up to 8 image points at once, in SIMD lanes (core/camera_lanes.cpp): the same
+    // ray() for n image points, 8 at a time in SIMD lanes (core/camera_lanes.cpp): the same
     // operations in the same order, so the same bits.
     void rays(const double* x, const double* y, int n, Ray* out) const;
     // The image point of a world point and its depth along the view axis (mm, > 0 in front).

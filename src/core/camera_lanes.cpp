@@ -84,15 +84,17 @@ void Camera::rays(const double* x, const double* y, int n, Ray* out) const {
     c.forward = forward_;
     c.right = right_;
     c.up = up_;
-    n = std::clamp(n, 0, 8);
-    for (int i = 0; i < 8; ++i) {
-        c.x[i] = i < n ? x[i] : 0.0;
-        c.y[i] = i < n ? y[i] : 0.0;
+    for (int from = 0; from < n; from += 8) {  // 8 points (padded) a call
+        const int m = std::min(8, n - from);
+        for (int i = 0; i < 8; ++i) {
+            c.x[i] = i < m ? x[from + i] : 0.0;
+            c.y[i] = i < m ? y[from + i] : 0.0;
+        }
+        HWY_DYNAMIC_DISPATCH(RaysInLanes)(c);
+        for (int i = 0; i < m; ++i)
+            out[from + i] = Ray{vec3(c.origin[0][i], c.origin[1][i], c.origin[2][i]),
+                                vec3(c.dir[0][i], c.dir[1][i], c.dir[2][i])};
     }
-    HWY_DYNAMIC_DISPATCH(RaysInLanes)(c);
-    for (int i = 0; i < n; ++i)
-        out[i] = Ray{vec3(c.origin[0][i], c.origin[1][i], c.origin[2][i]),
-                     vec3(c.dir[0][i], c.dir[1][i], c.dir[2][i])};
 }
 
 }  // namespace isoink
