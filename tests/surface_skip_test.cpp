@@ -65,6 +65,17 @@ Volume blob_volume(const ivec3& dims, const Grid& base, std::uint64_t seed, doub
 
 // Each cell's mask bits against its corners; the macrocell words and the interleaved masks the
 // SIMD lanes gather against the same.
+// The largest r ≤ 3 such that no cell of the cube [l − r, l + r] ∩ [0, cells) of a mask is
+// mixed (0 for a mixed cell), by looking at every cell of it.
+int one_sided_radius(const SkipMap::CellMask& mask, const ivec3& l, const ivec3& cells) {
+    for (int r = 0; r <= 3; ++r)
+        for (int z = std::max(l.z - r, 0); z <= std::min(l.z + r, cells.z - 1); ++z)
+            for (int y = std::max(l.y - r, 0); y <= std::min(l.y + r, cells.y - 1); ++y)
+                for (int x = std::max(l.x - r, 0); x <= std::min(l.x + r, cells.x - 1); ++x)
+                    if (mask.mixed(ivec3(x, y, z))) return std::max(r - 1, 0);
+    return 3;
+}
+
 TEST(SkipMap, MasksAgreeWithEachCellsCorners) {
     const Volume v = blob_volume(ivec3(37, 29, 41), Grid{}, 1);
     const Macrocells blocks(v);
@@ -97,13 +108,15 @@ TEST(SkipMap, MasksAgreeWithEachCellsCorners) {
                                 const ivec3 l = ivec3(x, y, z) - lo;
                                 ASSERT_EQ(mask->mixed(l), up != 0 && up != 8);
                                 if (up == 0 || up == 8) ASSERT_EQ(mask->positive(l), up == 8);
-                                // The same two bits as the lanes gather them.
+                                // The same two bits as the lanes gather them, and the
+                                // radius of the cube of one-sided cells around it.
                                 const std::uint64_t lane =
-                                    map.lane_mask_words()[std::size_t(16 * map.mask_index(b) +
-                                                                      2 * l.z + l.y / 4)] >>
-                                    (2 * (8 * (l.y % 4) + l.x));
+                                    map.lane_mask_words()[std::size_t(32 * map.mask_index(b) +
+                                                                      4 * l.z + l.y / 2)] >>
+                                    (4 * (8 * (l.y % 2) + l.x));
                                 ASSERT_EQ(lane & 1, std::uint64_t(mask->mixed(l)));
                                 ASSERT_EQ((lane >> 1) & 1, std::uint64_t(mask->positive(l)));
+                                ASSERT_EQ(int(lane >> 2 & 3), one_sided_radius(*mask, l, hi - lo));
                                 mixed += up != 0 && up != 8;
                             }
                 }

@@ -108,9 +108,11 @@ HWY_INLINE V exit_time(V k, V o, V inv, V step, double size) {
 // The walk of a list of queries through the lanes, every level in the lanes: at the macrocell
 // level the macrocell's word (distance, side, mask) gathered, a visit's one-sided test or its
 // entry into the cells (Dda::start in the lanes), the step; at the cell level the nearest exit,
-// the mask's bits gathered, the one-sided test, the step. Lane by lane only what is rare: a
-// leap over a cube of empty macrocells (walk::leap_cube), a crossing, the corners of a mixed
-// cell — whose roots are found with the other lanes' at once — and a new query.
+// the mask's bits gathered, the one-sided test, the step (over a whole cube of one-sided cells
+// where the mask gives one: leap_cells, the one-cell steps' end to the bit, which the one ray
+// walk takes cell by cell). Lane by lane only what is rare: a leap over a cube of empty
+// macrocells (walk::leap_cube), a crossing, the corners of a mixed cell — whose roots are found
+// with the other lanes' at once — and a new query.
 template <class T>
 class LaneWalk {
 public:
@@ -416,10 +418,7 @@ private:
                     if (r.cells.count >= packet_cells) refine();
                 }
             // The rest (fewer than packet_cells) to the front.
-            auto keep = [&](double* col) {
-                for (int k = 0; k < rest; k += lanes)
-                    hn::StoreU(hn::LoadU(d, col + n + k), d, col + k);
-            };
+            auto keep = [&](double* col) { to_front(col, n, rest); };
             for (int k = 0; k < 8; ++k) keep(w.cells.v[k]);
             for (int a = 0; a < 3; ++a) {
                 keep(w.cells.entry[a]);
@@ -436,11 +435,17 @@ private:
         w.cells.count = w.count;
     }
 
+    // A queue's column after its first n entries are taken: the next `rest` moved to the front
+    // (whole vectors: the columns have packet_room entries).
+    static void to_front(double* col, int n, int rest) {
+        const D d;
+        const int lanes = int(hn::Lanes(d));
+        for (int k = 0; k < rest; k += lanes) hn::StoreU(hn::LoadU(d, col + n + k), d, col + k);
+    }
+
     // The first packet_cells waiting brackets' roots (or all, when fewer wait), together: each
     // hit's time and point.
     void refine() {
-        const D d;
-        const int lanes = int(hn::Lanes(d));
         BracketPacket& r = refining_;
         const int total = r.cells.count, n = std::min(total, packet_cells), rest = total - n;
         if (n == 0) return;
@@ -454,9 +459,7 @@ private:
             const vec3 dir(r.cells.dir[0][k], r.cells.dir[1][k], r.cells.dir[2][k]);
             h.p_index = o + h.t_world * dir;
         }
-        auto keep = [&](double* col) {
-            for (int k = 0; k < rest; k += lanes) hn::StoreU(hn::LoadU(d, col + n + k), d, col + k);
-        };
+        auto keep = [&](double* col) { to_front(col, n, rest); };
         for (int k = 0; k < 8; ++k) keep(r.cells.v[k]);
         for (int a = 0; a < 3; ++a) {
             keep(r.cells.entry[a]);
@@ -540,7 +543,7 @@ private:
                 hn::Store(hn::IfThenElse(spans, c, hn::Load(d, cc_[a])), d, cc_[a]);
                 hn::Store(hn::IfThenElse(spans, t, hn::Load(d, ct_[a])), d, ct_[a]);
             }
-            hn::Store(hn::IfThenElse(spans, hn::Mul(mask, hn::Set(d, 2.0 * B)), hn::Load(d, word_)),
+            hn::Store(hn::IfThenElse(spans, hn::Mul(mask, hn::Set(d, 4.0 * B)), hn::Load(d, word_)),
                       d, word_);
             hn::Store(hn::IfThenElse(spans, tblk, hn::Load(d, tcell_)), d, tcell_);
             hn::Store(hn::IfThenElse(spans, t_exit, hn::Load(d, tb_)), d, tb_);
@@ -777,12 +780,11 @@ private:
             l[a] = hn::Sub(c[a], hn::Load(d, lo_[a]));
         }
         const V four = hn::Set(d, 4.0);
-        const M upper = hn::Ge(l[1], four);  // y ≥ 4: the second word of the row pair
-        const V word =
-            hn::IfThenElseZero(walking, hn::Add(hn::Add(hn::Load(d, word_), hn::Add(l[2], l[2])),
-                                                hn::IfThenElseZero(upper, one)));
-        const V y4 = hn::IfThenElse(upper, hn::Sub(l[1], four), l[1]);
-        const V shift = hn::Add(hn::Add(l[0], l[0]), hn::Mul(hn::Set(d, 16.0), y4));
+        const V half = hn::Floor(hn::Mul(l[1], hn::Set(d, 0.5)));  // y / 2: a word holds 2 rows
+        const V odd = hn::Sub(l[1], hn::Add(half, half));
+        const V word = hn::IfThenElseZero(
+            walking, hn::Add(hn::Add(hn::Load(d, word_), hn::Mul(four, l[2])), half));
+        const V shift = hn::Mul(four, hn::Add(l[0], hn::Mul(hn::Set(d, 8.0), odd)));
         const auto one_u = hn::Set(du, 1);
         const auto bits = hn::Shr(
             hn::GatherIndex(du, in_.skip->lane_mask_words(), hn::BitCast(di, exact_index(word))),
@@ -799,8 +801,18 @@ private:
             hn::Store(t_exit, d, te);
             mixed_cells(mixed, c, tcell, t_exit, te);
         }
-        // The step, in the lanes still walking cells.
+        // The step, in the lanes still walking cells: over a cube of one-sided cells where a
+        // lane's cell has one around it and the lane does not cross into it (a crossing might
+        // fill its hits: the walk would end here).
         const M still = hn::And(walking, live());
+        const M carried = hn::Gt(hn::Load(d, pos_), hn::Zero(d));
+        const V radius =
+            hn::IfThenElseZero(hn::AndNot(hn::Xor(side, carried), hn::And(still, one_sided)),
+                               exact_double(hn::And(hn::ShiftRight<2>(bits), hn::Set(du, 3))));
+        if (!hn::AllFalse(d, hn::Gt(radius, hn::Zero(d)))) {
+            leap_cells(still, c, radius, tcell, tb, step);
+            return;
+        }
         const M ended = hn::And(still, hn::Ge(e.t, tb));
         const M moving = hn::AndNot(ended, still);
         hn::Store(hn::IfThenElse(moving, t_exit, tcell), d, tcell_);
@@ -822,6 +834,96 @@ private:
         }
         // Lanes whose walk over this macrocell's cells is over go on to the next macrocell.
         const M leave = hn::Or(ended, out);
+        if (!hn::AllFalse(d, leave)) {
+            hn::Store(hn::IfThenElseZero(hn::AndNot(leave, in_cell()), one), d, in_cell_);
+            step.advance = hn::Or(step.advance, leave);
+        }
+    }
+
+    // The step of the lanes of m from cell c over the cube of one-sided cells of radius r
+    // around it (within the macrocell: [c − r, c + r] ∩ [lo, hi]; r = 0 is the cell alone), to
+    // where the one-cell steps would have brought it. Nothing happens in those cells (they lie
+    // on the side the lane carries), so only the end counts: the cube is left at the nearest of
+    // its far faces' exit times T (ties to x, then y, as the steps break them); the steps before
+    // that one are those of each other axis whose time comes first (t < T, or t = T on an axis
+    // of lower index), each axis's count from the point at T corrected by masked steps. If the
+    // walk ends first (T ≥ tb) it takes the steps before tb and is over; if the cube's face is
+    // the macrocell's, the lane leaves it; else it lands in the next cell, entered at T.
+    void leap_cells(M m, const V* c, V r, V tcell, V tb, Step& step) {
+        const D d;
+        const V zero = hn::Zero(d), one = hn::Set(d, 1.0);
+        V o[3], dir[3], inv[3], st[3], lo[3], hi[3], far[3], t_far[3];
+        for (int a = 0; a < 3; ++a) {
+            o[a] = hn::Load(d, o_[a]);
+            dir[a] = hn::Load(d, d_[a]);
+            inv[a] = hn::Load(d, inv_[a]);
+            st[a] = hn::Load(d, step_[a]);
+            lo[a] = hn::Load(d, lo_[a]);
+            hi[a] = hn::Load(d, hi_[a]);
+            const V f = hn::Add(c[a], hn::Mul(st[a], r));
+            far[a] =
+                hn::IfThenElse(hn::Lt(f, lo[a]), lo[a], hn::IfThenElse(hn::Lt(hi[a], f), hi[a], f));
+            t_far[a] = exit_time(far[a], o[a], inv[a], st[a], 1.0);
+        }
+        const Exit e = nearest_exit_of(t_far);
+        const M before = hn::Lt(e.t, tb);  // the cube is left before the walk's end
+        const V until = hn::IfThenElse(before, e.t, tb);
+        // Whether a plane of axis a crossed at t comes before the leap's end.
+        const M none = hn::FirstN(d, 0);
+        const M tie[3] = {hn::AndNot(e.axis[0], before), hn::And(before, e.axis[2]), none};
+        auto precedes = [&](int a, V k) HWY_ATTR {
+            const V t = exit_time(k, o[a], inv[a], st[a], 1.0);
+            return hn::Or(hn::Lt(t, until), hn::And(hn::Eq(t, until), tie[a]));
+        };
+        V k[3], cells = zero;
+        for (int a = 0; a < 3; ++a) {
+            const M leaves = hn::And(before, e.axis[a]);
+            const M count = hn::AndNot(hn::Or(leaves, hn::Eq(st[a], zero)), m);
+            k[a] = c[a];
+            if (!hn::AllFalse(d, count)) {
+                const M up = hn::Gt(st[a], zero);
+                const V first = c[a], last = far[a];
+                const V low = hn::IfThenElse(up, first, last),
+                        high = hn::IfThenElse(up, last, first);
+                const V p = hn::Add(o[a], hn::Mul(until, dir[a]));
+                V q = hn::Floor(p);
+                q = hn::IfThenElse(hn::And(hn::Lt(dir[a], zero), hn::Eq(q, p)), hn::Sub(q, one), q);
+                q = hn::IfThenElse(hn::Lt(q, low), low, hn::IfThenElse(hn::Lt(high, q), high, q));
+                for (M more = count;;) {
+                    more = hn::And(more, hn::And(hn::Ne(q, last), precedes(a, q)));
+                    if (hn::AllFalse(d, more)) break;
+                    q = hn::IfThenElse(more, hn::Add(q, st[a]), q);
+                }
+                for (M more = count;;) {
+                    const V back = hn::Sub(q, st[a]);
+                    more = hn::And(more, hn::AndNot(precedes(a, back), hn::Ne(q, first)));
+                    if (hn::AllFalse(d, more)) break;
+                    q = hn::IfThenElse(more, back, q);
+                }
+                k[a] = hn::IfThenElse(count, q, c[a]);
+            }
+            k[a] = hn::IfThenElse(hn::And(m, leaves), far[a], k[a]);
+            cells = hn::Add(cells, hn::Abs(hn::Sub(k[a], c[a])));
+        }
+        counters_.cells_skipped += std::uint64_t(hn::GetLane(hn::SumOfLanes(d, cells)));
+        // Where the cube is left through a face inside the macrocell, the next cell.
+        M out = hn::FirstN(d, 0);
+        V next[3];
+        for (int a = 0; a < 3; ++a) {
+            const M leaves = hn::And(hn::And(m, before), e.axis[a]);
+            next[a] = hn::IfThenElse(leaves, hn::Add(k[a], st[a]), k[a]);
+            out = hn::Or(out,
+                         hn::And(leaves, hn::Or(hn::Lt(next[a], lo[a]), hn::Gt(next[a], hi[a]))));
+        }
+        const M land = hn::AndNot(out, hn::And(m, before));
+        for (int a = 0; a < 3; ++a) {
+            hn::Store(hn::IfThenElse(land, next[a], c[a]), d, cc_[a]);
+            hn::Store(hn::IfThenElse(land, exit_time(next[a], o[a], inv[a], st[a], 1.0),
+                                     hn::Load(d, ct_[a])),
+                      d, ct_[a]);
+        }
+        hn::Store(hn::IfThenElse(land, max_of(tcell, e.t), tcell), d, tcell_);
+        const M leave = hn::AndNot(land, m);
         if (!hn::AllFalse(d, leave)) {
             hn::Store(hn::IfThenElseZero(hn::AndNot(leave, in_cell()), one), d, in_cell_);
             step.advance = hn::Or(step.advance, leave);

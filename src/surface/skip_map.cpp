@@ -99,17 +99,38 @@ SkipMap::SkipMap(const Volume& volume, const Macrocells& blocks, double iso)
         });
         return 0;
     });
-    lane_masks_.assign(masks_.size() * 2 * B, 0);
-    for (std::size_t m = 0; m < masks_.size(); ++m)
+    lane_masks_.assign(masks_.size() * 4 * B, 0);
+    tbb::parallel_for(std::size_t(0), masks_.size(), [&](std::size_t m) {
+        // The cells within chessboard distance 1, 2, 3 of a mixed one: the mixed bits dilated
+        // by one cell at a time (x: bit ± 1 within a row, y: bit ± 8, z: the neighbouring words).
+        const std::uint64_t not_first = 0xfefefefefefefefeull, not_last = 0x7f7f7f7f7f7f7f7full;
+        std::uint64_t near[4][B];
+        for (int z = 0; z < B; ++z) near[0][z] = masks_[m].mixed_bits[z];
+        for (int k = 1; k < 4; ++k) {
+            std::uint64_t row[B];
+            for (int z = 0; z < B; ++z) {
+                const std::uint64_t w = near[k - 1][z];
+                const std::uint64_t x = w | (w << 1 & not_first) | (w >> 1 & not_last);
+                row[z] = x | x << B | x >> B;
+            }
+            for (int z = 0; z < B; ++z)
+                near[k][z] = row[z] | (z > 0 ? row[z - 1] : 0) | (z + 1 < B ? row[z + 1] : 0);
+        }
         for (int z = 0; z < B; ++z)
             for (int y = 0; y < B; ++y)
                 for (int x = 0; x < B; ++x) {
                     const ivec3 l(x, y, z);
+                    const int bit = x + B * y;
+                    // The largest r ≤ 3 whose cube [l − r, l + r] holds no mixed cell.
+                    int r = 3;
+                    while (r > 0 && (near[r][z] >> bit & 1)) --r;
                     const std::uint64_t bits = std::uint64_t(masks_[m].mixed(l)) |
-                                               std::uint64_t(masks_[m].positive(l)) << 1;
-                    lane_masks_[m * 2 * B + std::size_t(2 * z + y / 4)] |=
-                        bits << (2 * (8 * (y % 4) + x));
+                                               std::uint64_t(masks_[m].positive(l)) << 1 |
+                                               std::uint64_t(r) << 2;
+                    lane_masks_[m * 4 * B + std::size_t(4 * z + y / 2)] |=
+                        bits << (4 * (8 * (y % 2) + x));
                 }
+    });
 }
 
 }  // namespace isoink

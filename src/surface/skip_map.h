@@ -3,7 +3,8 @@
 // nearest one that spans the isovalue, so a ray leaves a whole cube of empty macrocells in one
 // step; and, inside each spanning macrocell, one bit per cell telling whether its 8 corners lie
 // on both sides of the isovalue (only those cells can hold a crossing) and, for the others,
-// which side they lie on (the sign a walk carries across them).
+// which side they lie on (the sign a walk carries across them); for the walk in SIMD lanes, how
+// large a cube of such cells lies around each, to be crossed in one step.
 #pragma once
 
 #include "volume/macrocells.h"
@@ -40,10 +41,13 @@ public:
         return m < 0 ? nullptr : &masks_[std::size_t(m)];
     }
     std::size_t spanning_blocks() const { return masks_.size(); }
-    // Every mask again, for lookups gathered in SIMD lanes: both bits of a cell in one word.
-    // Mask m is 2 B words from 2 B m; the cell at local (x, y, z) is in word 2 B m + 2 z + y / 4,
-    // at bit 2 (8 (y mod 4) + x) whether its corners are mixed, at the next bit whether all are
-    // at or above the isovalue. Null when no macrocell spans the isovalue.
+    // Every mask again, for lookups gathered in SIMD lanes, with how far a walk may leap: four
+    // bits per cell in one word. Mask m is 4 B words from 4 B m; the cell at local (x, y, z) is in
+    // word 4 B m + 4 z + y / 2, from bit 4 (8 (y mod 2) + x): whether its corners are mixed,
+    // whether all are at or above the isovalue, then (2 bits) the largest r ≤ 3 such that the
+    // cube of cells [l − r, l + r] (within the macrocell) holds no mixed cell, 0 for a mixed
+    // cell. Such a cube's cells all lie on one side (neighbours share four corners). Null when
+    // no macrocell spans the isovalue.
     const std::uint64_t* lane_mask_words() const {
         return lane_masks_.empty() ? nullptr : lane_masks_.data();
     }
