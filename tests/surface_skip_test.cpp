@@ -376,6 +376,91 @@ TEST(PacketWalk, LeapsFromMacrocellEdgesAndCornersMatchTheOneRayWalk) {
     EXPECT_GT(met, 50u);
 }
 
+// The step over a cube of one-sided cells inside a spanning macrocell (leap_cells), against the
+// one-ray walk's steps cell by cell: every macrocell holds one raised voxel (its 8 cells mixed,
+// the rest of it one-sided, with cubes of radius up to 3), over a field below the isovalue, over
+// a half-space above it, and over a plateau exactly at it (so lanes carry either side into the
+// cubes, and cross into them at their faces). Rays from cell corners and edges (exactly and 1e-12
+// off) along directions with equal components, so the cubes' far faces and the planes' times tie;
+// spans that end inside a cube; hit capacities of 1 and 2, where a crossing into a cube ends the
+// walk. Every hit and every count equal, on every instruction set.
+TEST(PacketWalk, CubesOfOneSidedCellsAreCrossedAsTheOneCellStepsCrossThem) {
+    Grid grid;
+    grid.dims = ivec3(49);
+    grid.spacing = vec3(1.0, 1.25, 0.8);  // anisotropic: unequal times along the axes
+    std::vector<Volume> volumes;
+    for (int kind = 0; kind < 3; ++kind) {
+        Volume v(grid, SampleType::float32);
+        for (int k = 0; k < 49; ++k)
+            for (int j = 0; j < 49; ++j)
+                for (int i = 0; i < 49; ++i) {
+                    const bool raised = i % 8 == 1 + (j / 8) % 5 && j % 8 == 2 + (k / 8) % 4 &&
+                                        k % 8 == 3 + (i / 8) % 3;
+                    // 0: below the isovalue; 1: above it where i ≥ 21; 2: on it (a plateau
+                    // at 0.5), the raised voxel above or below it by macrocell.
+                    float ground = kind == 1 && i >= 21 ? 1.0f : 0.0f, spike = 1.0f - ground;
+                    if (kind == 2) {
+                        ground = 0.5f;
+                        spike = (i / 8 + j / 8 + k / 8) % 2 ? 1.0f : 0.0f;
+                    }
+                    v.set_value(i, j, k, raised ? spike : ground);
+                }
+        volumes.push_back(std::move(v));
+    }
+    std::mt19937_64 rng(11);
+    std::uniform_real_distribution<double> w(0.0, 1.0);
+    const vec3 dirs[] = {vec3(1, 1, 0),   vec3(1, -1, 1),  vec3(1, 1, 1),   vec3(-1, 2, 1),
+                         vec3(2, 1, 0.5), vec3(0.3, 1, 1), vec3(1, 0, 0.2), vec3(-1, -1, -1)};
+    const double offsets[] = {0.0, 1e-12, -1e-12, 0.5};
+    std::uint64_t wide = 0, met = 0;
+    for (const Volume& v : volumes) {
+        const Macrocells blocks(v);
+        const IsoTracer tracer(v, blocks, 0.5);
+        // Room to leap: cells with a cube of radius 2 or 3 around them.
+        const SkipMap map(v, blocks, 0.5);
+        ASSERT_EQ(map.spanning_blocks(), 6u * 6 * 6);
+        for (std::size_t m = 0; m < 32 * map.spanning_blocks(); ++m)
+            for (int c = 0; c < 16; ++c) wide += (map.lane_mask_words()[m] >> (4 * c + 2) & 3) >= 2;
+        for (const std::string& isa : simd_targets_available()) {
+            SCOPED_TRACE(isa);
+            limit_simd(isa);
+            for (int trial = 0; trial < 300; ++trial) {
+                const int n = 1 + trial % packet_rays;
+                const int capacity = trial % 3 == 0 ? 1 : trial % 3 == 1 ? 2 : 64;
+                std::vector<SurfaceHit> want(std::size_t(n) * 64), got(want.size());
+                std::vector<RayQuery> packet(static_cast<std::size_t>(n));
+                CrossingCounters one, many;
+                for (int r = 0; r < n; ++r) {
+                    RayQuery& q = packet[std::size_t(r)];
+                    const vec3 d =
+                        glm::normalize(grid.index_to_world(dirs[(trial + r) % 8]) - grid.origin);
+                    vec3 at(int(w(rng) * 48), int(w(rng) * 48), int(w(rng) * 48));
+                    for (int a = 0; a < 3; ++a) at[a] += offsets[std::size_t(trial + r + a) % 4];
+                    const vec3 p = grid.index_to_world(at);
+                    q.ray = Ray{p - 100.0 * d, d};
+                    q.t_min = trial % 4 == 1 ? 100.0 : 0.0;  // from inside a macrocell
+                    q.t_max = trial % 2 ? 100.0 + 40.0 * w(rng) : 1e9;
+                    q.hits = std::span<SurfaceHit>(got.data() + 64 * r, std::size_t(capacity));
+                }
+                tracer.find_crossings_packet(packet, many);
+                for (int r = 0; r < n; ++r) {
+                    const RayQuery& q = packet[std::size_t(r)];
+                    std::span<SurfaceHit> mine(want.data() + 64 * r, std::size_t(capacity));
+                    const int k = tracer.find_crossings(q.ray, q.t_min, q.t_max, mine, one);
+                    ASSERT_TRUE(same_hits(mine.data(), k, q.hits.data(), q.found))
+                        << "trial " << trial << " ray " << r << ": " << k << " crossings against "
+                        << q.found;
+                    met += k > 0;
+                }
+                ASSERT_TRUE(same_counts(one, many)) << "trial " << trial;
+            }
+        }
+    }
+    limit_simd("best");
+    EXPECT_GT(wide, 20000u);
+    EXPECT_GT(met, 2000u);  // thousands of rays met a raised voxel or the half-space
+}
+
 // Cells with three crossings each: samples (p(i) − ½)(p(j) − ½)(p(k) − ½), p the parity, so every
 // cell's interpolant is ±(x − ½)(y − ½)(z − ½) and a ray near the diagonal, off the cells'
 // centres, crosses its three planes inside every cell. Hits fill at every capacity from 1 to 12
