@@ -150,6 +150,30 @@ bool same_hits(const SurfaceHit* a, int na, const SurfaceHit* b, int nb) {
     return ::testing::AssertionSuccess();
 }
 
+// A packet's queries walked in the lanes, then each ray walked alone (its hits into `want`, 64
+// a ray, its capacity the query's): the same hits for every ray and the same counts, else the
+// first that differs. `many` gets the lanes' counts; `crossings` and `met` add each ray's
+// crossings and whether it had one.
+::testing::AssertionResult lanes_match_one_ray(const IsoTracer& tracer,
+                                               std::vector<RayQuery>& packet,
+                                               std::vector<SurfaceHit>& want,
+                                               CrossingCounters& many, std::uint64_t& crossings,
+                                               std::uint64_t& met) {
+    CrossingCounters one;
+    tracer.find_crossings_packet(packet, many);
+    for (std::size_t r = 0; r < packet.size(); ++r) {
+        const RayQuery& q = packet[r];
+        std::span<SurfaceHit> mine(want.data() + 64 * r, q.hits.size());
+        const int k = tracer.find_crossings(q.ray, q.t_min, q.t_max, mine, one);
+        if (!same_hits(mine.data(), k, q.hits.data(), q.found))
+            return ::testing::AssertionFailure()
+                   << "ray " << r << ": " << k << " crossings against " << q.found;
+        crossings += std::uint64_t(k);
+        met += k > 0;
+    }
+    return same_counts(one, many);
+}
+
 TEST(SkipMap, EverySkipGivesTheCrossingsOfTheWalkOverEveryCell) {
     const Grid odd = test::odd_grid();  // anisotropic and rotated
     std::mt19937_64 rng(17);
@@ -254,7 +278,7 @@ TEST(PacketWalk, EveryLaneHasTheOneRayWalksCrossingsToTheBit) {
                     const int capacity = capacities[trial % 7];
                     std::vector<SurfaceHit> want(std::size_t(n) * 64), got(want.size());
                     std::vector<RayQuery> packet(static_cast<std::size_t>(n));
-                    CrossingCounters one, many;
+                    CrossingCounters many;
                     const vec3 eye =
                         box.center() +
                         2.0 * box.extent() * glm::normalize(vec3(u(rng), u(rng), u(rng)));
@@ -293,20 +317,9 @@ TEST(PacketWalk, EveryLaneHasTheOneRayWalksCrossingsToTheBit) {
                         q.t_max = trial % 5 == 1 ? 100.0 + 300.0 * w(rng) : 1e9;
                         q.hits = std::span<SurfaceHit>(got.data() + 64 * r, std::size_t(capacity));
                     }
-                    tracer.find_crossings_packet(packet, many);
-                    for (int r = 0; r < n; ++r) {
-                        const RayQuery& q = packet[std::size_t(r)];
-                        std::span<SurfaceHit> mine(want.data() + 64 * r, std::size_t(capacity));
-                        const int k = tracer.find_crossings(q.ray, q.t_min, q.t_max, mine, one);
-                        ASSERT_TRUE(same_hits(mine.data(), k, q.hits.data(), q.found))
-                            << "volume " << vi << " iso " << iso << " trial " << trial << " ray "
-                            << r << ": " << k << " crossings against " << q.found;
-                        crossings += std::uint64_t(k);
-                        met += k > 0;
-                        ++rays;
-                    }
-                    ASSERT_TRUE(same_counts(one, many))
+                    ASSERT_TRUE(lanes_match_one_ray(tracer, packet, want, many, crossings, met))
                         << "volume " << vi << " iso " << iso << " trial " << trial;
+                    rays += std::uint64_t(n);
                     leaps += many.leaps;
                     masked += many.cells_skipped;
                 }
@@ -334,7 +347,7 @@ TEST(PacketWalk, LeapsFromMacrocellEdgesAndCornersMatchTheOneRayWalk) {
     const double offsets[] = {0.0, 1e-15, -1e-15, 1e-12, -1e-12, 1e-9, -1e-9};
     const vec3 dirs[] = {vec3(1, 1, 0),   vec3(1, -1, 0),  vec3(1, 1, 1), vec3(-1, 1, 1),
                          vec3(1, 1, 0.5), vec3(0.5, 1, 1), vec3(1, 0, 1), vec3(-1, -1, -1)};
-    std::uint64_t leaps = 0, met = 0;
+    std::uint64_t leaps = 0, met = 0, crossings = 0;
     for (const std::string& isa : simd_targets_available()) {
         SCOPED_TRACE(isa);
         limit_simd(isa);
@@ -344,7 +357,7 @@ TEST(PacketWalk, LeapsFromMacrocellEdgesAndCornersMatchTheOneRayWalk) {
                 const int n = 1 + trial % packet_rays;
                 std::vector<SurfaceHit> want(std::size_t(n) * 64), got(want.size());
                 std::vector<RayQuery> packet(static_cast<std::size_t>(n));
-                CrossingCounters one, many;
+                CrossingCounters many;
                 for (int r = 0; r < n; ++r) {
                     RayQuery& q = packet[std::size_t(r)];
                     const vec3 d = glm::normalize(dirs[(trial + r) % 8]);
@@ -357,16 +370,8 @@ TEST(PacketWalk, LeapsFromMacrocellEdgesAndCornersMatchTheOneRayWalk) {
                     q.t_max = 1e9;
                     q.hits = std::span<SurfaceHit>(got.data() + 64 * r, 64);
                 }
-                tracer.find_crossings_packet(packet, many);
-                for (int r = 0; r < n; ++r) {
-                    const RayQuery& q = packet[std::size_t(r)];
-                    std::span<SurfaceHit> mine(want.data() + 64 * r, 64);
-                    const int k = tracer.find_crossings(q.ray, q.t_min, q.t_max, mine, one);
-                    ASSERT_TRUE(same_hits(mine.data(), k, q.hits.data(), q.found))
-                        << "iso " << iso << " trial " << trial << " ray " << r;
-                    met += k > 0;
-                }
-                ASSERT_TRUE(same_counts(one, many)) << "iso " << iso << " trial " << trial;
+                ASSERT_TRUE(lanes_match_one_ray(tracer, packet, want, many, crossings, met))
+                    << "iso " << iso << " trial " << trial;
                 leaps += many.leaps;
             }
         }
@@ -412,7 +417,7 @@ TEST(PacketWalk, CubesOfOneSidedCellsAreCrossedAsTheOneCellStepsCrossThem) {
     const vec3 dirs[] = {vec3(1, 1, 0),   vec3(1, -1, 1),  vec3(1, 1, 1),   vec3(-1, 2, 1),
                          vec3(2, 1, 0.5), vec3(0.3, 1, 1), vec3(1, 0, 0.2), vec3(-1, -1, -1)};
     const double offsets[] = {0.0, 1e-12, -1e-12, 0.5};
-    std::uint64_t wide = 0, met = 0;
+    std::uint64_t wide = 0, met = 0, crossings = 0;
     for (const Volume& v : volumes) {
         const Macrocells blocks(v);
         const IsoTracer tracer(v, blocks, 0.5);
@@ -429,7 +434,7 @@ TEST(PacketWalk, CubesOfOneSidedCellsAreCrossedAsTheOneCellStepsCrossThem) {
                 const int capacity = trial % 3 == 0 ? 1 : trial % 3 == 1 ? 2 : 64;
                 std::vector<SurfaceHit> want(std::size_t(n) * 64), got(want.size());
                 std::vector<RayQuery> packet(static_cast<std::size_t>(n));
-                CrossingCounters one, many;
+                CrossingCounters many;
                 for (int r = 0; r < n; ++r) {
                     RayQuery& q = packet[std::size_t(r)];
                     const vec3 d =
@@ -442,17 +447,8 @@ TEST(PacketWalk, CubesOfOneSidedCellsAreCrossedAsTheOneCellStepsCrossThem) {
                     q.t_max = trial % 2 ? 100.0 + 40.0 * w(rng) : 1e9;
                     q.hits = std::span<SurfaceHit>(got.data() + 64 * r, std::size_t(capacity));
                 }
-                tracer.find_crossings_packet(packet, many);
-                for (int r = 0; r < n; ++r) {
-                    const RayQuery& q = packet[std::size_t(r)];
-                    std::span<SurfaceHit> mine(want.data() + 64 * r, std::size_t(capacity));
-                    const int k = tracer.find_crossings(q.ray, q.t_min, q.t_max, mine, one);
-                    ASSERT_TRUE(same_hits(mine.data(), k, q.hits.data(), q.found))
-                        << "trial " << trial << " ray " << r << ": " << k << " crossings against "
-                        << q.found;
-                    met += k > 0;
-                }
-                ASSERT_TRUE(same_counts(one, many)) << "trial " << trial;
+                ASSERT_TRUE(lanes_match_one_ray(tracer, packet, want, many, crossings, met))
+                    << "trial " << trial;
             }
         }
     }
