@@ -803,7 +803,9 @@ private:
         }
         // The step, in the lanes still walking cells: over a cube of one-sided cells where a
         // lane's cell has one around it and the lane does not cross into it (a crossing might
-        // fill its hits: the walk would end here).
+        // fill its hits: the walk would end here). leap_cells with r = 0 is the one-cell step
+        // below; that step is kept for the steps where no lane has a cube, as it costs less
+        // (taking leap_cells for every step is 7 % slower on the bench still, bench/README).
         const M still = hn::And(walking, live());
         const M carried = hn::Gt(hn::Load(d, pos_), hn::Zero(d));
         const V radius =
